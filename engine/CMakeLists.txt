@@ -1,0 +1,10 @@
+add_library(obscura_engine STATIC
+  src/frame_renderer.cpp
+  src/image_io.cpp
+  src/scene.cpp
+  src/tbb_scheduler.cpp)
+target_include_directories(obscura_engine PUBLIC include PRIVATE src)
+target_link_libraries(obscura_engine
+  PUBLIC obscura_rasterizer obscura_postfx glm::glm
+  PRIVATE TBB::tbb PkgConfig::OIIO)
+obscura_warnings(obscura_engine)

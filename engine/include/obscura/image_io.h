@@ -1,0 +1,19 @@
+#pragma once
+// Image output through OpenImageIO. Files are written to a temporary file in
+// the destination folder and renamed into place, so a failed or interrupted
+// write never leaves a half-written image and never replaces a good one.
+#include <cstdint>
+#include <string>
+
+#include "obscura/status.h"
+
+namespace obscura {
+
+//! Writes 8-bit RGBA pixels (R in the low byte, row 0 at the top) to `path`;
+//! the format follows the extension (.png, .jpg, .tif, .exr). Alpha is dropped for JPEG.
+Status writeRgba8(const std::string& path, int width, int height, const uint32_t* pixels, int stride);
+
+//! Writes `channels` float channels per pixel (interleaved, row 0 at the top).
+Status writeFloat(const std::string& path, int width, int height, int channels, const float* pixels);
+
+}  // namespace obscura

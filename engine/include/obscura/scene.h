@@ -1,0 +1,66 @@
+#pragma once
+// Scene description: meshes, materials and instances, in world units.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace obscura {
+
+struct Mesh {
+    std::vector<float> positions;   //!< xyz per vertex
+    std::vector<float> normals;     //!< xyz per vertex, or empty (flat shading)
+    std::vector<uint32_t> indices;  //!< three per triangle
+    uint32_t numVertices() const { return uint32_t(positions.size() / 3); }
+    uint32_t numTriangles() const { return uint32_t(indices.size() / 3); }
+};
+
+struct Material {
+    glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};  //!< linear RGB, alpha
+    bool doubleSided = false;                     //!< no culling; back faces get flipped normals
+};
+
+struct Instance {
+    uint32_t mesh = 0;
+    uint32_t material = 0;
+    glm::mat4 world{1.0f};
+};
+
+//! A perspective camera, as the CLI flags spell it.
+struct Camera {
+    glm::vec3 eye{0.0f, 0.0f, 5.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fovYDegrees = 50.0f;  //!< vertical field of view
+    float nearPlane = 0.1f;     //!< world units, > 0
+    float farPlane = 100.0f;    //!< world units, > nearPlane
+};
+
+struct BoundingSphere {
+    glm::vec3 center{0.0f};
+    float radius = 0.0f;
+};
+
+struct Scene {
+    std::string name;
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Instance> instances;
+    std::optional<Camera> defaultCamera;  //!< the scene's preferred view, if it has one
+
+    uint64_t numTriangles() const;
+    //! World-space bounds of all instanced geometry (centre of the AABB, radius
+    //! enclosing every vertex).
+    BoundingSphere bounds() const;
+};
+
+//! The fallback view: look at the bounding sphere's centre from direction
+//! normalize(1, 0.6, 1.4), at the distance that fits the sphere in a 50 degree
+//! vertical field of view; near and far enclose the sphere.
+Camera frameSphere(const BoundingSphere& sphere);
+
+}  // namespace obscura

@@ -1,0 +1,91 @@
+#include "obscura/frame_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace obscura {
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+uint32_t packAlbedo(const glm::vec4& linear) {
+    uint32_t out = 0;
+    for (int c = 0; c < 3; ++c)
+        out |= uint32_t(std::lround(linearToSrgb(linear[c]) * 255.0f)) << (8 * c);
+    return out | (uint32_t(std::lround(std::clamp(linear.a, 0.0f, 1.0f) * 255.0f)) << 24);
+}
+
+}  // namespace
+
+glm::mat4 viewMatrix(const Camera& camera) { return glm::lookAt(camera.eye, camera.target, camera.up); }
+
+glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
+    return glm::perspective(glm::radians(camera.fovYDegrees), float(width) / float(height), camera.nearPlane,
+                            camera.farPlane);
+}
+
+FrameRenderer::FrameRenderer(const FrameSettings& settings)
+    : mSettings(settings), mRasterizer(RasterSettings{settings.simd}) {}
+
+FrameRenderer::~FrameRenderer() = default;
+
+Status FrameRenderer::setScene(const Scene& scene) {
+    mDraws.clear();
+    mDraws.reserve(scene.instances.size());
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        if (inst.mesh >= scene.meshes.size())
+            return Status::error(StatusCode::kBadInput, "instance " + std::to_string(i) + " names a missing mesh");
+        const Mesh& mesh = scene.meshes[inst.mesh];
+        const Material material = inst.material < scene.materials.size() ? scene.materials[inst.material] : Material{};
+        DrawCall d;
+        d.positions = mesh.positions.data();
+        d.normals = mesh.normals.empty() ? nullptr : mesh.normals.data();
+        d.indices = mesh.indices.data();
+        d.numVertices = mesh.numVertices();
+        d.numIndices = uint32_t(mesh.indices.size());
+        d.world = inst.world;
+        d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
+        d.albedo = packAlbedo(material.baseColor);
+        d.materialId = inst.material;
+        mDraws.push_back(d);
+    }
+    return Status::success();
+}
+
+Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timingsOut) {
+    const int w = mSettings.width, h = mSettings.height;
+    if (!(camera.nearPlane > 0.0f) || !(camera.farPlane > camera.nearPlane) || !(camera.fovYDegrees > 0.0f) ||
+        !(camera.fovYDegrees < 180.0f))
+        return Status::error(StatusCode::kInvalidArgument, "camera needs 0 < near < far and 0 < fov < 180");
+    const auto frameStart = std::chrono::steady_clock::now();
+    FrameTimings t;
+    if (mGBuffer.width() != w || mGBuffer.height() != h) mGBuffer.resize(w, h);
+    mImage.resize(size_t(w) * h);
+
+    RasterFrame frame;
+    frame.draws = mDraws.data();
+    frame.numDraws = uint32_t(mDraws.size());
+    frame.view = viewMatrix(camera);
+    frame.projection = projectionMatrix(camera, w, h);
+    Status s = mRasterizer.render(frame, mGBuffer.view(), scheduler, &t.raster);
+    if (!s.ok()) return s;
+    t.vertexMs = t.raster.vertexMs;
+    t.setupMs = t.raster.setupMs;
+    t.rasterMs = t.raster.rasterMs;
+    t.gbufferMs = msSince(frameStart);
+
+    const auto compositeStart = std::chrono::steady_clock::now();
+    composite(mGBuffer.view(), nullptr, 0, mSettings.composite, mImage.data(), w, scheduler);
+    t.compositeMs = msSince(compositeStart);
+    t.frameMs = msSince(frameStart);
+    if (timingsOut) *timingsOut = t;
+    return Status::success();
+}
+
+}  // namespace obscura

@@ -1,0 +1,84 @@
+#include "obscura/image_io.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <OpenImageIO/imageio.h>
+
+namespace obscura {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string extensionOf(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// Writes through a temporary name beside `path`, renamed only after a
+// successful close; the temporary keeps the real extension so that
+// OpenImageIO picks the right format.
+Status writeAtomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc format,
+                       const void* data, OIIO::stride_t yStride) {
+    const fs::path target(path);
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        return Status::error(StatusCode::kIoError, path + ": folder " + dir.string() + " does not exist");
+    const fs::path temp = dir / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                                 target.extension().string());
+    auto out = OIIO::ImageOutput::create(temp.string());
+    if (!out) return Status::error(StatusCode::kIoError, path + ": no image writer for this extension");
+    bool ok = out->open(temp.string(), spec);
+    ok = ok && out->write_image(format, data, OIIO::AutoStride, yStride);
+    ok = out->close() && ok;
+    if (!ok) {
+        const std::string err = out->geterror();
+        fs::remove(temp, ec);
+        return Status::error(StatusCode::kIoError, path + ": " + (err.empty() ? "write failed" : err));
+    }
+    fs::rename(temp, target, ec);
+    if (ec) {
+        fs::remove(temp, ec);
+        return Status::error(StatusCode::kIoError, path + ": cannot rename the finished file into place");
+    }
+    return Status::success();
+}
+
+}  // namespace
+
+Status writeRgba8(const std::string& path, int width, int height, const uint32_t* pixels, int stride) {
+    const std::string ext = extensionOf(path);
+    const bool dropAlpha = ext == ".jpg" || ext == ".jpeg";
+    const int channels = dropAlpha ? 3 : 4;
+    std::vector<uint8_t> packed;
+    const void* data = pixels;
+    OIIO::stride_t yStride = OIIO::stride_t(stride) * 4;
+    if (dropAlpha) {
+        packed.resize(size_t(width) * height * 3);
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x)
+                for (int c = 0; c < 3; ++c)
+                    packed[(size_t(y) * width + x) * 3 + c] = uint8_t(pixels[size_t(y) * stride + x] >> (8 * c));
+        data = packed.data();
+        yStride = OIIO::stride_t(width) * 3;
+    }
+    OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    return writeAtomically(path, spec, OIIO::TypeDesc::UINT8, data, yStride);
+}
+
+Status writeFloat(const std::string& path, int width, int height, int channels, const float* pixels) {
+    const std::string ext = extensionOf(path);
+    const bool isFloatFormat = ext == ".exr" || ext == ".tif" || ext == ".tiff";
+    OIIO::ImageSpec spec(width, height, channels, isFloatFormat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "Linear");
+    return writeAtomically(path, spec, OIIO::TypeDesc::FLOAT, pixels, OIIO::stride_t(width) * channels * 4);
+}
+
+}  // namespace obscura

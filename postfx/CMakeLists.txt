@@ -1,0 +1,7 @@
+add_library(obscura_postfx STATIC
+  src/composite.cpp)
+target_include_directories(obscura_postfx PUBLIC include PRIVATE src)
+# Post-fx reads G-buffer planes only; it needs the rasterizer's public headers, not its internals.
+target_link_libraries(obscura_postfx PUBLIC obscura_rasterizer glm::glm PRIVATE hwy::hwy)
+target_compile_definitions(obscura_postfx PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
+obscura_warnings(obscura_postfx)

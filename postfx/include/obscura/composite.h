@@ -1,0 +1,29 @@
+#pragma once
+// Final shading: albedo x (ambient x AO + direct diffuse from one directional
+// light), written as RGBA8 sRGB. Reads the G-buffer planes only.
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+#include "obscura/gbuffer.h"
+#include "obscura/scheduler.h"
+
+namespace obscura {
+
+struct CompositeSettings {
+    glm::vec3 lightDirView{0.35f, 0.8f, 0.5f};  //!< direction towards the light, view space (normalized internally)
+    glm::vec3 lightColor{0.85f, 0.82f, 0.78f};  //!< linear radiance scale of the direct term
+    glm::vec3 ambientColor{0.45f, 0.47f, 0.52f};//!< linear ambient term, multiplied by AO
+    uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels
+};
+
+//! out[y * outStride + x] = shaded RGBA8 (R in the low byte). `ao` may be
+//! nullptr (AO = 1); otherwise full-resolution, gbuffer.width x height, stride aoStride.
+void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, const CompositeSettings& settings,
+               uint32_t* out, int outStride, Scheduler& scheduler);
+
+//! sRGB transfer functions (IEC 61966-2-1), exact float formulas.
+float srgbToLinear(float c);
+float linearToSrgb(float c);
+
+}  // namespace obscura

@@ -1,0 +1,10 @@
+add_library(obscura_rasterizer STATIC
+  src/rasterizer.cpp
+  src/setup.cpp
+  src/simd.cpp
+  src/tile_kernel.cpp)
+target_include_directories(obscura_rasterizer PUBLIC include PRIVATE src)
+target_link_libraries(obscura_rasterizer PUBLIC glm::glm PRIVATE hwy::hwy)
+# Compile the portable EMU128 target too: it is the scalar reference path.
+target_compile_definitions(obscura_rasterizer PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
+obscura_warnings(obscura_rasterizer)

@@ -1,0 +1,110 @@
+#pragma once
+// The G-buffer: the only thing the rasterizer hands to post-fx.
+//
+// Layout: structure of arrays, one plane per attribute, row-major, row 0 at the
+// top of the image, `stride` pixels between the starts of consecutive rows.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace obscura {
+
+//! primId value of a pixel no triangle covers.
+inline constexpr uint32_t kNoPrimitive = 0xFFFFFFFFu;
+//! Largest accepted width or height, in pixels (see the bit budget in rasterizer.h).
+inline constexpr int kMaxImageSize = 16384;
+
+//! Mutable view of caller- or renderer-owned G-buffer planes.
+struct GBufferView {
+    int width = 0;
+    int height = 0;
+    int stride = 0;             //!< pixels between row starts, >= width
+    float* depth = nullptr;     //!< linear view-space depth (distance along -Z, world units); 0 = background
+    uint32_t* normal = nullptr; //!< view-space unit normal, octahedral, two snorm16: x in bits 0-15, y in 16-31
+    uint32_t* albedo = nullptr; //!< RGBA8, R in the low byte; RGB sRGB-encoded, A linear
+    uint32_t* primId = nullptr; //!< global triangle index in submission order; kNoPrimitive = background
+};
+
+//! Read-only view, as post-fx sees it.
+struct GBufferConstView {
+    int width = 0;
+    int height = 0;
+    int stride = 0;
+    const float* depth = nullptr;
+    const uint32_t* normal = nullptr;
+    const uint32_t* albedo = nullptr;
+    const uint32_t* primId = nullptr;
+
+    GBufferConstView() = default;
+    GBufferConstView(const GBufferView& v)  // NOLINT: implicit by design
+        : width(v.width), height(v.height), stride(v.stride), depth(v.depth),
+          normal(v.normal), albedo(v.albedo), primId(v.primId) {}
+};
+
+//! Owning G-buffer with tightly packed planes (stride == width).
+class GBuffer {
+public:
+    GBuffer() = default;
+    GBuffer(int width, int height) { resize(width, height); }
+    //! Reallocates only when the pixel count grows.
+    void resize(int width, int height) {
+        mWidth = width;
+        mHeight = height;
+        const size_t n = size_t(width) * size_t(height);
+        mDepth.resize(n);
+        mNormal.resize(n);
+        mAlbedo.resize(n);
+        mPrimId.resize(n);
+    }
+    int width() const { return mWidth; }
+    int height() const { return mHeight; }
+    GBufferView view() {
+        return {mWidth, mHeight, mWidth, mDepth.data(), mNormal.data(), mAlbedo.data(), mPrimId.data()};
+    }
+    GBufferConstView view() const {
+        GBufferConstView v;
+        v.width = mWidth; v.height = mHeight; v.stride = mWidth;
+        v.depth = mDepth.data(); v.normal = mNormal.data(); v.albedo = mAlbedo.data(); v.primId = mPrimId.data();
+        return v;
+    }
+
+private:
+    int mWidth = 0, mHeight = 0;
+    std::vector<float> mDepth;
+    std::vector<uint32_t> mNormal, mAlbedo, mPrimId;
+};
+
+// Octahedral normal encoding (Cigolle et al. 2014, "A Survey of Efficient
+// Representations for Independent Unit Vectors", JCGT 3(2)), snorm16 per axis:
+// worst-case angular error about 0.003 degrees.
+inline uint32_t encodeOctahedral(glm::vec3 n) {
+    const float l1 = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
+    if (!(l1 > 0.0f) || !std::isfinite(l1)) return 0;  // degenerate input: encodes +Z
+    float u = n.x / l1, v = n.y / l1;
+    if (n.z < 0.0f) {
+        const float ou = u, ov = v;
+        u = (1.0f - std::fabs(ov)) * (ou >= 0.0f ? 1.0f : -1.0f);
+        v = (1.0f - std::fabs(ou)) * (ov >= 0.0f ? 1.0f : -1.0f);
+    }
+    const auto q = [](float x) {
+        return uint32_t(uint16_t(int16_t(std::nearbyint(std::fmin(std::fmax(x, -1.0f), 1.0f) * 32767.0f))));
+    };
+    return q(u) | (q(v) << 16);
+}
+
+inline glm::vec3 decodeOctahedral(uint32_t packed) {
+    const float u = float(int16_t(uint16_t(packed & 0xFFFFu))) / 32767.0f;
+    const float v = float(int16_t(uint16_t(packed >> 16))) / 32767.0f;
+    glm::vec3 n(u, v, 1.0f - std::fabs(u) - std::fabs(v));
+    if (n.z < 0.0f) {
+        const float ou = n.x, ov = n.y;
+        n.x = (1.0f - std::fabs(ov)) * (ou >= 0.0f ? 1.0f : -1.0f);
+        n.y = (1.0f - std::fabs(ou)) * (ov >= 0.0f ? 1.0f : -1.0f);
+    }
+    const float len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    return n / len;
+}
+
+}  // namespace obscura

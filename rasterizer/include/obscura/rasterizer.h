@@ -1,0 +1,101 @@
+#pragma once
+// Tile-based, multithreaded CPU rasterizer that writes a G-buffer.
+//
+// Pipeline (one frame): vertex processing (each vertex transformed once) ->
+// triangle set-up, clipping and binning in parallel chunks -> per-tile
+// rasterization of a visibility buffer (inverse-w depth + triangle id) with
+// hierarchical 64 -> 8x8 descent and SIMD edge evaluation -> per-tile resolve
+// of attributes into the caller's G-buffer planes.
+//
+// Conventions: right-handed, OpenGL clip space (as glm::perspective), pixel
+// centres at (x + 0.5, y + 0.5), image row 0 at the top. Front faces are
+// counter-clockwise in normalized device coordinates.
+//
+// Depth: the depth test compares interpolated 1/w (reversed, infinite-far
+// semantics: larger is nearer, cleared to 0, test GREATER, float32). 1/w is
+// affine in screen space and spreads float precision evenly over view
+// distance, so it is both the depth key and the perspective-correction term.
+// The G-buffer's depth plane holds the linear view depth w = 1/(1/w).
+// Hence the projection must be perspective with w_clip = -z_view.
+//
+// Determinism: within a tile, triangles are rasterized in submission order and
+// ties in depth keep the earlier triangle, so the planes never depend on the
+// number of threads or on how the scheduler orders tasks.
+#include <cstdint>
+#include <memory>
+
+#include <glm/mat4x4.hpp>
+
+#include "obscura/gbuffer.h"
+#include "obscura/scheduler.h"
+#include "obscura/simd.h"
+#include "obscura/status.h"
+
+namespace obscura {
+
+enum class CullMode : uint8_t {
+    kNone,   //!< double-sided: both faces drawn, back faces get the flipped normal
+    kBack,   //!< clockwise (in NDC) triangles are discarded
+    kFront,  //!< counter-clockwise triangles are discarded
+};
+
+//! One mesh instance. All pointers are borrowed for the duration of render().
+struct DrawCall {
+    const float* positions = nullptr;  //!< xyz per vertex, object space, numVertices * 3 floats
+    const float* normals = nullptr;    //!< xyz per vertex, object space; nullptr = flat face normals
+    const uint32_t* indices = nullptr; //!< three per triangle, each < numVertices
+    uint32_t numVertices = 0;
+    uint32_t numIndices = 0;           //!< multiple of 3
+    glm::mat4 world{1.0f};             //!< object -> world
+    CullMode cull = CullMode::kBack;
+    uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 written to the G-buffer (RGB sRGB-encoded)
+    uint32_t materialId = 0;           //!< carried for the caller; the rasterizer does not read it
+};
+
+struct RasterFrame {
+    const DrawCall* draws = nullptr;
+    uint32_t numDraws = 0;
+    glm::mat4 view{1.0f};        //!< world -> view (glm::lookAt)
+    glm::mat4 projection{1.0f};  //!< view -> clip, perspective (glm::perspective)
+};
+
+struct RasterSettings {
+    SimdTarget simd = SimdTarget::kBest;  //!< kernel target; kScalar is the portable reference
+};
+
+//! Per-frame counters and stage times (milliseconds of wall time).
+struct RasterStats {
+    double vertexMs = 0;      //!< vertex transform
+    double setupMs = 0;       //!< clip, cull, snap, set-up and binning
+    double rasterMs = 0;      //!< tile rasterization and attribute resolve
+    uint64_t trianglesIn = 0;     //!< triangles submitted
+    uint64_t trianglesSetUp = 0;  //!< triangles (after clipping) that reached binning
+    uint64_t binEntries = 0;      //!< triangle-tile pairs
+    uint32_t rejectedDraws = 0;   //!< draws refused (bad pointers, non-finite transform)
+    uint64_t rejectedTriangles = 0;  //!< triangles with an out-of-range index
+};
+
+class Rasterizer {
+public:
+    explicit Rasterizer(const RasterSettings& settings = {});
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
+
+    //! Rasterizes `frame` into `target` (every pixel of every plane is written).
+    //! target.width/height in [1, kMaxImageSize]. Scratch grows to the largest
+    //! frame seen and is reused, so steady-state frames do not allocate.
+    //! Bad draws are skipped and counted in `stats`; the frame still completes.
+    //! Not thread-safe on one instance; distinct instances are independent.
+    Status render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
+                  RasterStats* stats = nullptr);
+
+    //! Tile edge length in pixels.
+    static constexpr int kTileSize = 64;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace obscura

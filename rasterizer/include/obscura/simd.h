@@ -1,0 +1,25 @@
+#pragma once
+// SIMD target selection. Kernels are written once with Google Highway and
+// compiled for every target below; a renderer picks one at creation time.
+#include <cstdint>
+#include <string_view>
+
+namespace obscura {
+
+enum class SimdTarget : uint8_t {
+    kBest = 0,  //!< the best target this CPU supports
+    kScalar,    //!< Highway's portable emulated target (HWY_EMU128): the reference path
+    kSse4,
+    kAvx2,
+    kAvx512,
+};
+
+//! Parses "best", "scalar", "sse4", "avx2", "avx512"; false on anything else.
+bool parseSimdTarget(std::string_view text, SimdTarget* out);
+const char* simdTargetName(SimdTarget target);
+//! Whether this CPU can run `target` (kBest and kScalar: always).
+bool simdTargetSupported(SimdTarget target);
+//! The concrete target kBest resolves to on this CPU.
+SimdTarget resolveSimdTarget(SimdTarget target);
+
+}  // namespace obscura

@@ -1,0 +1,325 @@
+#include "obscura/rasterizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <hwy/aligned_allocator.h>
+
+#include "setup.h"
+#include "tile_kernel.h"
+
+namespace obscura {
+namespace {
+
+using detail::ClipVertex;
+using detail::kTile;
+using detail::SetupTri;
+
+constexpr uint32_t kVerticesPerTask = 8192;
+constexpr uint32_t kMinTrianglesPerChunk = 2048;
+constexpr uint32_t kMaxChunks = (1u << (32 - detail::kChunkShift)) - 2;  // 4094; id all-ones is "empty"
+
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+struct DrawInfo {
+    bool valid = false;
+    uint32_t firstVertex = 0;   // into the post-transform vertex array
+    uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
+    glm::mat4 clipFromObject{1.0f};
+    glm::mat3 viewNormalFromObject{1.0f};
+};
+
+struct Range {
+    uint32_t draw, begin, end;
+};
+
+struct Chunk {
+    std::vector<SetupTri> tris;
+    std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
+    std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
+    uint32_t rejected = 0;
+};
+
+}  // namespace
+
+struct Rasterizer::Impl {
+    detail::RasterTrisFn rasterTris = nullptr;
+
+    // Per-frame inputs, valid during render().
+    const RasterFrame* frame = nullptr;
+    GBufferView target;
+    detail::ViewportParams viewport{};
+    int tilesX = 0, tilesY = 0;
+
+    // Scratch, grown to the largest frame seen and reused.
+    std::vector<DrawInfo> draws;
+    std::vector<Range> vertexTasks;
+    std::vector<Range> triangleTasks;
+    std::vector<ClipVertex> vertices;
+    std::vector<Chunk> chunks;
+    std::vector<uint32_t> tileOrder;
+    std::vector<uint32_t> tileLoad;
+    hwy::AlignedFreeUniquePtr<float[]> tileInvW;
+    hwy::AlignedFreeUniquePtr<uint32_t[]> tileIds;
+    size_t tileCapacity = 0;
+
+    void transformVertices(uint32_t task);
+    void setupChunk(uint32_t chunk);
+    void rasterTile(uint32_t tile);
+    void resolveTile(int tileX, int tileY, const detail::TileBuffer& buf) const;
+};
+
+Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<Impl>()) {
+    SimdTarget target = resolveSimdTarget(settings.simd);
+    if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
+    mImpl->rasterTris = detail::rasterTrisKernel(target);
+}
+
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::Impl::transformVertices(uint32_t task) {
+    const Range& r = vertexTasks[task];
+    const DrawCall& d = frame->draws[r.draw];
+    const DrawInfo& info = draws[r.draw];
+    for (uint32_t v = r.begin; v < r.end; ++v) {
+        const glm::vec4 p(d.positions[3 * v], d.positions[3 * v + 1], d.positions[3 * v + 2], 1.0f);
+        ClipVertex& out = vertices[info.firstVertex + v];
+        out.pos = info.clipFromObject * p;
+        if (d.normals) {
+            const glm::vec3 n(d.normals[3 * v], d.normals[3 * v + 1], d.normals[3 * v + 2]);
+            out.normal = info.viewNormalFromObject * n;
+        } else {
+            out.normal = glm::vec3(0.0f);
+        }
+    }
+}
+
+void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
+    const Range& r = triangleTasks[chunkIndex];
+    const DrawCall& d = frame->draws[r.draw];
+    const DrawInfo& info = draws[r.draw];
+    Chunk& chunk = chunks[chunkIndex];
+    chunk.tris.clear();
+    chunk.rejected = 0;
+    const ClipVertex* base = vertices.data() + info.firstVertex;
+    for (uint32_t tri = r.begin; tri < r.end; ++tri) {
+        const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
+        if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
+            ++chunk.rejected;
+            continue;
+        }
+        ClipVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
+        if (!d.normals) {
+            // Flat shading: the face normal, CCW front, in view space.
+            const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
+            const glm::vec3 p1(d.positions[3 * i1], d.positions[3 * i1 + 1], d.positions[3 * i1 + 2]);
+            const glm::vec3 p2(d.positions[3 * i2], d.positions[3 * i2 + 1], d.positions[3 * i2 + 2]);
+            const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
+            v0.normal = v1.normal = v2.normal = n;
+        }
+        detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, viewport, chunk.tris);
+    }
+
+    // Binning: counting sort by tile keeps each tile's list in submission order.
+    const uint32_t numTiles = uint32_t(tilesX * tilesY);
+    chunk.tileStart.assign(numTiles + 1, 0);
+    auto forEachTile = [&](const SetupTri& t, auto&& fn) {
+        const int tx0 = t.minX / kTile, tx1 = t.maxX / kTile;
+        const int ty0 = t.minY / kTile, ty1 = t.maxY / kTile;
+        if (tx0 == tx1 && ty0 == ty1) {
+            fn(uint32_t(ty0 * tilesX + tx0));
+            return;
+        }
+        for (int ty = ty0; ty <= ty1; ++ty) {
+            for (int tx = tx0; tx <= tx1; ++tx) {
+                // Reject tiles the bounding box overlaps but the triangle misses.
+                bool outside = false;
+                for (int e = 0; e < 3 && !outside; ++e) {
+                    const int64_t A = t.edgeA[e], B = t.edgeB[e];
+                    const int64_t hi = t.edgeQ[e] + A * (A > 0 ? tx * kTile + kTile - 1 : tx * kTile) +
+                                       B * (B > 0 ? ty * kTile + kTile - 1 : ty * kTile);
+                    outside = hi < 0;
+                }
+                if (!outside) fn(uint32_t(ty * tilesX + tx));
+            }
+        }
+    };
+    for (const SetupTri& t : chunk.tris) forEachTile(t, [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
+    for (uint32_t i = 0; i < numTiles; ++i) chunk.tileStart[i + 1] += chunk.tileStart[i];
+    chunk.bins.resize(chunk.tileStart[numTiles]);
+    // Reuse tileLoad-free cursor: the start offsets themselves, restored after filling.
+    for (uint32_t local = 0; local < chunk.tris.size(); ++local)
+        forEachTile(chunk.tris[local], [&](uint32_t tile) { chunk.bins[chunk.tileStart[tile]++] = local; });
+    for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
+    chunk.tileStart[0] = 0;
+}
+
+void Rasterizer::Impl::rasterTile(uint32_t order) {
+    const uint32_t tile = tileOrder[order];
+    const int tileX = int(tile % uint32_t(tilesX)) * kTile, tileY = int(tile / uint32_t(tilesX)) * kTile;
+    detail::TileBuffer buf{tileInvW.get() + size_t(tile) * kTile * kTile, tileIds.get() + size_t(tile) * kTile * kTile};
+    std::fill(buf.invW, buf.invW + kTile * kTile, 0.0f);
+    std::fill(buf.ids, buf.ids + kTile * kTile, kNoPrimitive);
+    for (uint32_t c = 0; c < triangleTasks.size(); ++c) {
+        const Chunk& chunk = chunks[c];
+        const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
+        if (begin == end) continue;
+        rasterTris(chunk.tris.data(), chunk.bins.data() + begin, end - begin, c << detail::kChunkShift, tileX,
+                   tileY, buf);
+    }
+    resolveTile(tileX, tileY, buf);
+}
+
+void Rasterizer::Impl::resolveTile(int tileX, int tileY, const detail::TileBuffer& buf) const {
+    const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
+    uint32_t lastId = kNoPrimitive;
+    const SetupTri* t = nullptr;
+    constexpr uint32_t kLocalMask = (1u << detail::kChunkShift) - 1;
+    for (int ly = 0; ly < h; ++ly) {
+        const int py = tileY + ly;
+        const size_t row = size_t(py) * size_t(target.stride) + size_t(tileX);
+        const uint32_t* ids = buf.ids + ly * kTile;
+        for (int lx = 0; lx < w; ++lx) {
+            const uint32_t id = ids[lx];
+            if (id == kNoPrimitive) {
+                target.depth[row + lx] = 0.0f;
+                target.normal[row + lx] = 0;
+                target.albedo[row + lx] = 0;
+                target.primId[row + lx] = kNoPrimitive;
+                continue;
+            }
+            if (id != lastId) {
+                t = &chunks[id >> detail::kChunkShift].tris[id & kLocalMask];
+                lastId = id;
+            }
+            const float dx = (float(tileX + lx) + 0.5f) - t->x0;
+            const float dy = (float(py) + 0.5f) - t->y0;
+            auto eval = [&](const detail::Plane& p) { return (p.c + p.a * dx) + p.b * dy; };
+            const float invW = eval(t->invW);
+            glm::vec3 n(eval(t->nx), eval(t->ny), eval(t->nz));
+            const float len2 = glm::dot(n, n);
+            n = len2 > 0.0f ? n / std::sqrt(len2) : glm::vec3(0, 0, 1);
+            if (t->backFacing) n = -n;
+            target.depth[row + lx] = 1.0f / invW;
+            target.normal[row + lx] = encodeOctahedral(n);
+            target.albedo[row + lx] = t->albedo;
+            target.primId[row + lx] = t->primId;
+        }
+    }
+}
+
+Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
+                          RasterStats* statsOut) {
+    Impl& m = *mImpl;
+    if (target.width < 1 || target.height < 1 || target.width > kMaxImageSize || target.height > kMaxImageSize)
+        return Status::error(StatusCode::kInvalidArgument,
+                             "G-buffer size " + std::to_string(target.width) + "x" + std::to_string(target.height) +
+                                 " is outside 1x1 .. 16384x16384");
+    if (target.stride < target.width || !target.depth || !target.normal || !target.albedo || !target.primId)
+        return Status::error(StatusCode::kInvalidArgument, "G-buffer view has a null plane or stride < width");
+    if (frame.numDraws > 0 && !frame.draws)
+        return Status::error(StatusCode::kInvalidArgument, "frame.draws is null with numDraws > 0");
+    const glm::mat4& P = frame.projection;
+    if (!finite(frame.view) || !finite(P))
+        return Status::error(StatusCode::kInvalidArgument, "view or projection matrix is not finite");
+    if (P[2][3] != -1.0f || P[3][3] != 0.0f || P[0][3] != 0.0f || P[1][3] != 0.0f)
+        return Status::error(StatusCode::kUnsupported, "projection must be perspective with w_clip = -z_view");
+
+    RasterStats stats;
+    m.frame = &frame;
+    m.target = target;
+    m.viewport = detail::makeViewport(target.width, target.height);
+    m.tilesX = (target.width + kTile - 1) / kTile;
+    m.tilesY = (target.height + kTile - 1) / kTile;
+    const uint32_t numTiles = uint32_t(m.tilesX * m.tilesY);
+
+    // Draw preparation (serial, per draw).
+    m.draws.resize(frame.numDraws);
+    m.vertexTasks.clear();
+    uint32_t numVertices = 0, numPrims = 0;
+    uint64_t totalTris = 0;
+    for (uint32_t i = 0; i < frame.numDraws; ++i) {
+        const DrawCall& d = frame.draws[i];
+        DrawInfo& info = m.draws[i];
+        info.valid = d.positions && d.indices && d.numIndices % 3 == 0 && finite(d.world);
+        info.firstVertex = numVertices;
+        info.firstPrim = numPrims;
+        numPrims += d.numIndices / 3;  // primitive ids stay stable even for rejected draws
+        if (!info.valid) {
+            ++stats.rejectedDraws;
+            continue;
+        }
+        const glm::mat4 viewFromObject = frame.view * d.world;
+        info.clipFromObject = P * viewFromObject;
+        info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
+        for (uint32_t v = 0; v < d.numVertices; v += kVerticesPerTask)
+            m.vertexTasks.push_back({i, v, std::min(d.numVertices, v + kVerticesPerTask)});
+        numVertices += d.numVertices;
+        totalTris += d.numIndices / 3;
+    }
+    stats.trianglesIn = totalTris;
+
+    auto t0 = std::chrono::steady_clock::now();
+    if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);
+    scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
+                          [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
+    stats.vertexMs = msSince(t0);
+
+    // Set-up chunks: enough for load balance, few enough for the chunk id bits.
+    t0 = std::chrono::steady_clock::now();
+    const uint32_t perChunk = std::max<uint32_t>(kMinTrianglesPerChunk, uint32_t((totalTris + kMaxChunks - 1) / kMaxChunks));
+    m.triangleTasks.clear();
+    for (uint32_t i = 0; i < frame.numDraws; ++i) {
+        if (!m.draws[i].valid) continue;
+        const uint32_t tris = frame.draws[i].numIndices / 3;
+        for (uint32_t b = 0; b < tris; b += perChunk) m.triangleTasks.push_back({i, b, std::min(tris, b + perChunk)});
+    }
+    if (m.chunks.size() < m.triangleTasks.size()) m.chunks.resize(m.triangleTasks.size());
+    scheduler.parallelFor(uint32_t(m.triangleTasks.size()),
+                          [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); }, &m);
+    stats.setupMs = msSince(t0);
+
+    // Raster + resolve, heaviest tiles first (load balance only; results do not depend on order).
+    t0 = std::chrono::steady_clock::now();
+    const size_t tilePixels = size_t(numTiles) * kTile * kTile;
+    if (m.tileCapacity < tilePixels) {
+        m.tileInvW = hwy::AllocateAligned<float>(tilePixels);
+        m.tileIds = hwy::AllocateAligned<uint32_t>(tilePixels);
+        m.tileCapacity = tilePixels;
+    }
+    m.tileLoad.assign(numTiles, 0);
+    for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
+        const Chunk& chunk = m.chunks[c];
+        stats.trianglesSetUp += chunk.tris.size();
+        stats.binEntries += chunk.bins.size();
+        stats.rejectedTriangles += chunk.rejected;
+        for (uint32_t t = 0; t < numTiles; ++t) m.tileLoad[t] += chunk.tileStart[t + 1] - chunk.tileStart[t];
+    }
+    m.tileOrder.resize(numTiles);
+    for (uint32_t t = 0; t < numTiles; ++t) m.tileOrder[t] = t;
+    std::sort(m.tileOrder.begin(), m.tileOrder.end(), [&](uint32_t a, uint32_t b) {
+        return m.tileLoad[a] != m.tileLoad[b] ? m.tileLoad[a] > m.tileLoad[b] : a < b;
+    });
+    scheduler.parallelFor(numTiles, [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, &m);
+    stats.rasterMs = msSince(t0);
+
+    m.frame = nullptr;
+    if (statsOut) *statsOut = stats;
+    return Status::success();
+}
+
+}  // namespace obscura

@@ -1,0 +1,195 @@
+#include "setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace obscura::detail {
+namespace {
+
+// Clip planes as signed distances over homogeneous positions; inside is >= 0.
+// w >= kMinW keeps the divide away from w = 0 even for projections whose near
+// plane does not already guarantee it.
+constexpr float kMinW = 1e-6f;
+constexpr int kNumClipPlanes = 7;
+
+inline float planeDistance(int plane, const glm::vec4& p, const ViewportParams& vp) {
+    switch (plane) {
+        case 0: return p.w - kMinW;
+        case 1: return p.z + p.w;            // near
+        case 2: return p.w - p.z;            // far
+        case 3: return vp.guardX * p.w - p.x;
+        case 4: return vp.guardX * p.w + p.x;
+        case 5: return vp.guardY * p.w - p.y;
+        default: return vp.guardY * p.w + p.y;
+    }
+}
+
+// Outcode against the real frustum (trivial reject) and the clip planes.
+inline uint32_t frustumOutcode(const glm::vec4& p) {
+    uint32_t code = 0;
+    code |= (p.x > p.w) ? 1u : 0u;
+    code |= (p.x < -p.w) ? 2u : 0u;
+    code |= (p.y > p.w) ? 4u : 0u;
+    code |= (p.y < -p.w) ? 8u : 0u;
+    code |= (p.z < -p.w) ? 16u : 0u;
+    code |= (p.z > p.w) ? 32u : 0u;
+    code |= (p.w < kMinW) ? 64u : 0u;
+    return code;
+}
+
+inline bool needsClip(const glm::vec4& p, const ViewportParams& vp) {
+    for (int i = 0; i < kNumClipPlanes; ++i)
+        if (!(planeDistance(i, p, vp) >= 0.0f)) return true;
+    return false;
+}
+
+// Interpolates from the inside vertex towards the outside one, whatever the
+// polygon's winding: two triangles sharing an edge then produce bit-identical
+// clipped vertices, which keeps clipped meshes watertight.
+inline ClipVertex intersect(const ClipVertex& in, float dIn, const ClipVertex& out, float dOut) {
+    const float t = dIn / (dIn - dOut);
+    ClipVertex r;
+    r.pos = in.pos + t * (out.pos - in.pos);
+    r.normal = in.normal + t * (out.normal - in.normal);
+    return r;
+}
+
+// Sutherland-Hodgman against all clip planes. Returns the vertex count (0 when
+// nothing is left). A triangle gains at most one vertex per plane: <= 10.
+int clipPolygon(ClipVertex* poly, int count, const ViewportParams& vp) {
+    ClipVertex tmp[16];
+    for (int plane = 0; plane < kNumClipPlanes && count > 0; ++plane) {
+        float dist[16];
+        bool anyOut = false;
+        for (int i = 0; i < count; ++i) {
+            dist[i] = planeDistance(plane, poly[i].pos, vp);
+            if (!(dist[i] >= 0.0f)) anyOut = true;
+        }
+        if (!anyOut) continue;
+        int n = 0;
+        for (int i = 0; i < count; ++i) {
+            const int j = (i + 1 == count) ? 0 : i + 1;
+            const bool inI = dist[i] >= 0.0f, inJ = dist[j] >= 0.0f;
+            if (inI) tmp[n++] = poly[i];
+            if (inI && !inJ) tmp[n++] = intersect(poly[i], dist[i], poly[j], dist[j]);
+            else if (!inI && inJ) tmp[n++] = intersect(poly[j], dist[j], poly[i], dist[i]);
+        }
+        count = n;
+        std::copy(tmp, tmp + n, poly);
+    }
+    return count;
+}
+
+struct ScreenVertex {
+    int32_t X, Y;  // 24.8 fixed point
+    float invW;
+    glm::vec3 nOverW;
+};
+
+inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
+    ScreenVertex s;
+    const float invW = 1.0f / v.pos.w;
+    const float sx = (v.pos.x * invW * 0.5f + 0.5f) * float(vp.width);
+    const float sy = (0.5f - v.pos.y * invW * 0.5f) * float(vp.height);
+    s.X = int32_t(std::nearbyint(sx * float(kSubpixelScale)));
+    s.Y = int32_t(std::nearbyint(sy * float(kSubpixelScale)));
+    s.invW = invW;
+    s.nOverW = v.normal * invW;
+    return s;
+}
+
+inline Plane makePlane(double f0, double f1, double f2, double dx1, double dy1, double dx2, double dy2,
+                       double invArea) {
+    Plane p;
+    p.a = float(((f1 - f0) * dy2 - (f2 - f0) * dy1) * invArea);
+    p.b = float(((f2 - f0) * dx1 - (f1 - f0) * dx2) * invArea);
+    p.c = float(f0);
+    return p;
+}
+
+void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull, uint32_t primId,
+                  uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
+    // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
+    int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
+    if (area == 0) return;
+    const bool backFacing = area > 0;
+    if ((cull == CullMode::kBack && backFacing) || (cull == CullMode::kFront && !backFacing)) return;
+    if (area < 0) {
+        std::swap(b, c);
+        area = -area;
+    }
+
+    // Bounding box in pixels whose centres can be covered: centre x+0.5 in [min, max].
+    const int32_t minXf = std::min({a.X, b.X, c.X}), maxXf = std::max({a.X, b.X, c.X});
+    const int32_t minYf = std::min({a.Y, b.Y, c.Y}), maxYf = std::max({a.Y, b.Y, c.Y});
+    constexpr int32_t kHalf = kSubpixelScale / 2;
+    // ceil((v - 128) / 256) for the first centre >= v; floor for the last <= v.
+    auto firstCentre = [](int32_t v) { return int32_t((int64_t(v) - kHalf + kSubpixelScale - 1) >> kSubpixelBits); };
+    auto lastCentre = [](int32_t v) { return int32_t((int64_t(v) - kHalf) >> kSubpixelBits); };
+    const int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
+    const int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
+    if (minX > maxX || minY > maxY) return;
+    SetupTri& t = sink.emplace_back();
+    const ScreenVertex* v[3] = {&a, &b, &c};
+    for (int e = 0; e < 3; ++e) {
+        // Edge e runs from vertex e+1 to e+2 and faces vertex e.
+        const ScreenVertex& p = *v[(e + 1) % 3];
+        const ScreenVertex& q = *v[(e + 2) % 3];
+        const int64_t A = int64_t(p.Y) - q.Y;
+        const int64_t B = int64_t(q.X) - p.X;
+        const int64_t C = -(A * p.X + B * p.Y);
+        // Top-left rule: the gradient (A, B) points inside; a left edge has A > 0,
+        // a top edge (y down) has A == 0 and B > 0. Others exclude their centres.
+        const bool topLeft = A > 0 || (A == 0 && B > 0);
+        const int64_t K = A * kHalf + B * kHalf + C + (topLeft ? 0 : -1);
+        t.edgeA[e] = int32_t(A);
+        t.edgeB[e] = int32_t(B);
+        t.edgeQ[e] = K >> kSubpixelBits;  // arithmetic shift = floor division
+    }
+    t.minX = minX; t.minY = minY; t.maxX = maxX; t.maxY = maxY;
+
+    const double s = 1.0 / kSubpixelScale;
+    const double x0 = a.X * s, y0 = a.Y * s;
+    const double dx1 = b.X * s - x0, dy1 = b.Y * s - y0, dx2 = c.X * s - x0, dy2 = c.Y * s - y0;
+    const double invArea = 1.0 / (dx1 * dy2 - dx2 * dy1);
+    t.x0 = float(x0);
+    t.y0 = float(y0);
+    t.invW = makePlane(a.invW, b.invW, c.invW, dx1, dy1, dx2, dy2, invArea);
+    t.nx = makePlane(a.nOverW.x, b.nOverW.x, c.nOverW.x, dx1, dy1, dx2, dy2, invArea);
+    t.ny = makePlane(a.nOverW.y, b.nOverW.y, c.nOverW.y, dx1, dy1, dx2, dy2, invArea);
+    t.nz = makePlane(a.nOverW.z, b.nOverW.z, c.nOverW.z, dx1, dy1, dx2, dy2, invArea);
+    t.primId = primId;
+    t.albedo = albedo;
+    t.backFacing = backFacing ? 1u : 0u;
+    t.small = (maxXf - minXf < kBlock * kSubpixelScale && maxYf - minYf < kBlock * kSubpixelScale) ? 1u : 0u;
+}
+
+}  // namespace
+
+ViewportParams makeViewport(int width, int height) {
+    ViewportParams vp;
+    vp.width = width;
+    vp.height = height;
+    vp.guardX = 1.0f + 2.0f * float(kGuardBandPixels) / float(width);
+    vp.guardY = 1.0f + 2.0f * float(kGuardBandPixels) / float(height);
+    return vp;
+}
+
+void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull,
+                   uint32_t primId, uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
+    const uint32_t o0 = frustumOutcode(v0.pos), o1 = frustumOutcode(v1.pos), o2 = frustumOutcode(v2.pos);
+    if (o0 & o1 & o2) return;  // all outside one frustum plane
+    if (!needsClip(v0.pos, vp) && !needsClip(v1.pos, vp) && !needsClip(v2.pos, vp)) {
+        emitTriangle(project(v0, vp), project(v1, vp), project(v2, vp), cull, primId, albedo, vp, sink);
+        return;
+    }
+    // Non-finite positions never reach the clipper's arithmetic as "inside".
+    ClipVertex poly[16] = {v0, v1, v2};
+    const int n = clipPolygon(poly, 3, vp);
+    if (n < 3) return;
+    ScreenVertex s[16];
+    for (int i = 0; i < n; ++i) s[i] = project(poly[i], vp);
+    for (int i = 1; i + 1 < n; ++i) emitTriangle(s[0], s[i], s[i + 1], cull, primId, albedo, vp, sink);
+}
+
+}  // namespace obscura::detail

@@ -1,0 +1,56 @@
+#pragma once
+// Triangle set-up: clip, cull, snap and compute the planes the tile kernel and
+// the resolve need. Scalar, deterministic (no FMA, fixed evaluation order).
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "fixed_point.h"
+#include "obscura/rasterizer.h"
+
+namespace obscura::detail {
+
+//! Screen-space affine function f(x, y) = c + a*dx + b*dy, dx and dy measured
+//! from the triangle's vertex 0. Evaluation order is fixed so that the SIMD and
+//! the scalar paths produce the same bits.
+struct Plane {
+    float a = 0, b = 0, c = 0;
+};
+
+struct SetupTri {
+    int32_t edgeA[3];   //!< edge i: E = A*px + B*py + q >= 0 inside (see fixed_point.h)
+    int32_t edgeB[3];
+    int64_t edgeQ[3];
+    int32_t minX, minY, maxX, maxY;  //!< inclusive pixel bounds, clamped to the viewport
+    float x0, y0;       //!< vertex 0 in pixels (snapped)
+    Plane invW;         //!< 1/w: the depth key and the perspective divisor
+    Plane nx, ny, nz;   //!< view-space normal divided by w
+    uint32_t primId;
+    uint32_t albedo;
+    uint32_t backFacing;  //!< 1: the normal is flipped in the resolve
+    uint32_t small;       //!< 1: unclipped extent < 8 pixels per axis, so |A|, |B| < 2^11
+};
+
+struct ClipVertex {
+    glm::vec4 pos;     //!< clip space
+    glm::vec3 normal;  //!< view space
+};
+
+struct ViewportParams {
+    int width, height;
+    float guardX, guardY;  //!< guard band half-extent in NDC units (>= 1)
+};
+
+ViewportParams makeViewport(int width, int height);
+
+//! Set-up triangles of one chunk; capacity is kept across frames.
+using SetupSink = std::vector<SetupTri>;
+
+//! Clips, culls and sets up one triangle; appends 0..8 triangles to `sink`.
+void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull,
+                   uint32_t primId, uint32_t albedo, const ViewportParams& vp, SetupSink& sink);
+
+}  // namespace obscura::detail

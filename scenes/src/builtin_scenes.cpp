@@ -1,0 +1,239 @@
+#include "obscura/builtin_scenes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "mesh_builder.h"
+
+namespace obscura {
+namespace {
+
+using scenes::MeshBuilder;
+
+uint32_t addMaterial(Scene& s, glm::vec3 color, bool doubleSided = false) {
+    Material m;
+    m.baseColor = glm::vec4(color, 1.0f);
+    m.doubleSided = doubleSided;
+    s.materials.push_back(m);
+    return uint32_t(s.materials.size() - 1);
+}
+
+// Adds a mesh built by `build` with one instance of `material`.
+template <class Fn>
+void addMesh(Scene& s, uint32_t material, Fn&& build, glm::mat4 world = glm::mat4(1.0f)) {
+    s.meshes.emplace_back();
+    MeshBuilder b(s.meshes.back());
+    build(b);
+    s.instances.push_back({uint32_t(s.meshes.size() - 1), material, world});
+}
+
+// A closed room, 24 x 9 x 20 metres, furnished to show ambient occlusion:
+// a colonnade with bases and capitals, stairs against the back wall, boxes and
+// spheres resting on the floor and against the walls, and a half-open crate.
+// Tessellation scales with sqrt(detail) along each axis.
+Scene makeDefaultScene(float detail) {
+    Scene s;
+    s.name = "default";
+    const float k = std::sqrt(std::max(detail, 0.05f));
+    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+
+    const uint32_t floorMat = addMaterial(s, {0.62f, 0.58f, 0.52f});
+    const uint32_t wallMat = addMaterial(s, {0.78f, 0.76f, 0.72f});
+    const uint32_t stoneMat = addMaterial(s, {0.70f, 0.68f, 0.64f});
+    const uint32_t redMat = addMaterial(s, {0.70f, 0.22f, 0.16f});
+    const uint32_t blueMat = addMaterial(s, {0.20f, 0.34f, 0.62f});
+    const uint32_t goldMat = addMaterial(s, {0.80f, 0.62f, 0.26f});
+    const uint32_t crateMat = addMaterial(s, {0.55f, 0.40f, 0.24f}, /*doubleSided=*/true);
+
+    const float x0 = -12, x1 = 12, z0 = -10, z1 = 10, h = 9;
+    // Floor, walls and ceiling face into the room.
+    addMesh(s, floorMat, [&](MeshBuilder& b) { b.grid({x0, 0, z1}, {x1 - x0, 0, 0}, {0, 0, z0 - z1}, n(200), n(170)); });
+    addMesh(s, wallMat, [&](MeshBuilder& b) {
+        b.grid({x0, 0, z0}, {x1 - x0, 0, 0}, {0, h, 0}, n(120), n(45));  // back
+        b.grid({x0, 0, z1}, {0, 0, z0 - z1}, {0, h, 0}, n(100), n(45));  // left
+        b.grid({x1, 0, z0}, {0, 0, z1 - z0}, {0, h, 0}, n(100), n(45));  // right
+        b.grid({x1, 0, z1}, {x0 - x1, 0, 0}, {0, h, 0}, n(60), n(25));   // front
+        b.grid({x0, h, z0}, {x1 - x0, 0, 0}, {0, 0, z1 - z0}, n(60), n(50));  // ceiling
+    });
+    // Colonnade along x at z = -4.
+    addMesh(s, stoneMat, [&](MeshBuilder& b) {
+        for (int i = 0; i < 7; ++i) {
+            const float cx = -9.0f + 3.0f * float(i), cz = -4.0f;
+            b.box({cx - 0.75f, 0.0f, cz - 0.75f}, {cx + 0.75f, 0.35f, cz + 0.75f}, 8.0f * k);   // plinth
+            b.cylinder({cx, 0.35f, cz}, 0.25f, 0.62f, 0.5f, n(96), n(4));                  // torus-like base
+            b.cylinder({cx, 0.6f, cz}, 5.6f, 0.45f, 0.4f, n(96), n(60));                   // shaft
+            b.cylinder({cx, 6.2f, cz}, 0.5f, 0.4f, 0.7f, n(96), n(6));                     // echinus
+            b.box({cx - 0.85f, 6.7f, cz - 0.85f}, {cx + 0.85f, 7.05f, cz + 0.85f}, 8.0f * k); // abacus
+        }
+        // Architrave resting on the capitals.
+        b.box({-10.0f, 7.05f, -4.9f}, {10.0f, 7.7f, -3.1f}, 6.0f * k);
+    });
+    // Stairs against the back wall, rising to the right.
+    addMesh(s, stoneMat, [&](MeshBuilder& b) {
+        for (int i = 0; i < 10; ++i) {
+            const float x = 3.0f + 0.45f * float(i);
+            b.box({x, 0.0f, -10.0f}, {7.5f, 0.3f * float(i + 1), -7.6f}, 6.0f * k);
+        }
+    });
+    // Boxes on the floor and against the walls.
+    addMesh(s, redMat, [&](MeshBuilder& b) {
+        b.box({-11.9f, 0.0f, 1.0f}, {-10.1f, 1.8f, 2.8f}, 10.0f * k);  // against the left wall
+        b.box({-11.9f, 1.8f, 1.3f}, {-10.7f, 3.0f, 2.5f}, 10.0f * k);  // stacked
+        b.box({-2.5f, 0.0f, 2.0f}, {-1.0f, 1.5f, 3.5f}, 10.0f * k);
+        b.box({-0.9f, 0.0f, 2.4f}, {-0.1f, 0.8f, 3.2f}, 10.0f * k);    // small one beside it
+    });
+    addMesh(s, blueMat, [&](MeshBuilder& b) {
+        b.box({8.0f, 0.0f, -2.0f}, {11.95f, 1.2f, 0.0f}, 10.0f * k);   // long box against the right wall
+        b.box({-8.6f, 0.0f, 5.0f}, {-7.4f, 2.4f, 6.2f}, 10.0f * k);
+    });
+    // Spheres resting on the floor, one against a wall, one on a box.
+    addMesh(s, goldMat, [&](MeshBuilder& b) {
+        const int seg = n(160), rings = n(80);
+        b.sphere({0.0f, 1.0f, 0.0f}, 1.0f, seg, rings);
+        b.sphere({-6.0f, 0.7f, 1.5f}, 0.7f, seg, rings);
+        b.sphere({-11.2f, 0.8f, -3.0f}, 0.8f, seg, rings);  // touching the left wall
+        b.sphere({9.0f, 1.7f, -1.0f}, 0.5f, seg, rings);    // on the blue box
+        b.sphere({2.5f, 0.45f, 1.5f}, 0.45f, seg, rings);
+        b.sphere({-3.8f, 0.35f, 4.5f}, 0.35f, seg, rings);
+    });
+    // Half-open crate: no lid, one side wall cut down.
+    addMesh(s, crateMat, [&](MeshBuilder& b) {
+        b.openBox({-6.5f, 0.0f, -8.5f}, {-3.5f, 1.6f, -6.5f}, 10.0f * k);
+        b.sphere({-5.6f, 0.5f, -7.5f}, 0.5f, n(64), n(32));  // something inside it
+    });
+
+    Camera cam;
+    cam.eye = {7.5f, 2.6f, 7.5f};
+    cam.target = {-2.0f, 1.6f, -4.0f};
+    cam.fovYDegrees = 60.0f;
+    cam.nearPlane = 0.1f;
+    cam.farPlane = 60.0f;
+    s.defaultCamera = cam;
+    return s;
+}
+
+Scene makeTriangleScene() {
+    Scene s;
+    s.name = "triangle";
+    const uint32_t mat = addMaterial(s, {0.9f, 0.5f, 0.2f});
+    addMesh(s, mat, [](MeshBuilder& b) {
+        const glm::vec3 n(0, 0, 1);
+        b.triangle(b.vertex({-1.0f, -0.8f, 0}, n), b.vertex({1.0f, -0.6f, 0}, n), b.vertex({-0.1f, 0.9f, 0}, n));
+    });
+    Camera cam;
+    cam.eye = {0, 0, 3};
+    cam.target = {0, 0, 0};
+    cam.fovYDegrees = 50.0f;
+    cam.nearPlane = 0.1f;
+    cam.farPlane = 10.0f;
+    s.defaultCamera = cam;
+    return s;
+}
+
+// A quad that exactly fills the default view: at distance 1 with a 90 degree
+// vertical field of view, the view spans [-aspect, aspect] x [-1, 1]; the quad
+// is wider than any aspect up to 4:1.
+Scene makeQuadScene() {
+    Scene s;
+    s.name = "quad";
+    const uint32_t mat = addMaterial(s, {0.5f, 0.7f, 0.4f});
+    addMesh(s, mat, [](MeshBuilder& b) { b.grid({-4, -1.5f, 0}, {8, 0, 0}, {0, 3, 0}, 1, 1); });
+    Camera cam;
+    cam.eye = {0, 0, 1};
+    cam.target = {0, 0, 0};
+    cam.fovYDegrees = 90.0f;
+    cam.nearPlane = 0.1f;
+    cam.farPlane = 10.0f;
+    s.defaultCamera = cam;
+    return s;
+}
+
+Scene makeSpherePlaneScene(float detail) {
+    Scene s;
+    s.name = "sphere-plane";
+    const float k = std::sqrt(std::max(detail, 0.05f));
+    const uint32_t floorMat = addMaterial(s, {0.7f, 0.7f, 0.7f});
+    const uint32_t ballMat = addMaterial(s, {0.75f, 0.3f, 0.25f});
+    addMesh(s, floorMat, [&](MeshBuilder& b) { b.grid({-5, 0, 5}, {10, 0, 0}, {0, 0, -10}, 40, 40); });
+    addMesh(s, ballMat, [&](MeshBuilder& b) {
+        b.sphere({0, 1, 0}, 1.0f, std::max(8, int(96 * k)), std::max(4, int(48 * k)));
+    });
+    Camera cam;
+    cam.eye = {3.2f, 2.4f, 4.0f};
+    cam.target = {0, 0.7f, 0};
+    cam.fovYDegrees = 50.0f;
+    cam.nearPlane = 0.1f;
+    cam.farPlane = 30.0f;
+    s.defaultCamera = cam;
+    return s;
+}
+
+// About 1M triangles in a 1000 x 500 grid that fills the default view: at
+// 1920x1080 each triangle covers about 2 pixels (1 at 1280x720).
+Scene makeTinyTrianglesScene(float detail) {
+    Scene s;
+    s.name = "tiny-triangles";
+    const float k = std::sqrt(std::max(detail, 0.05f));
+    const uint32_t mat = addMaterial(s, {0.6f, 0.6f, 0.65f});
+    const int nx = int(1000 * k), ny = int(500 * k);
+    addMesh(s, mat, [&](MeshBuilder& b) { b.grid({-1.8f, -1.05f, 0}, {3.6f, 0, 0}, {0, 2.1f, 0}, nx, ny); });
+    Camera cam;
+    cam.eye = {0, 0, 1};
+    cam.target = {0, 0, 0};
+    cam.fovYDegrees = 90.0f;
+    cam.nearPlane = 0.1f;
+    cam.farPlane = 10.0f;
+    s.defaultCamera = cam;
+    return s;
+}
+
+// Fill rate: eight screen-covering quads (16 triangles), drawn back to front
+// so that every layer passes the depth test and writes every pixel.
+Scene makeFillScene() {
+    Scene s;
+    s.name = "fill";
+    const uint32_t mat = addMaterial(s, {0.8f, 0.8f, 0.8f});
+    addMesh(s, mat, [](MeshBuilder& b) {
+        for (int layer = 0; layer < 8; ++layer) {
+            const float z = -float(7 - layer) * 0.1f;
+            const float half = 1.0f - z;  // covers the 90-degree view at distance 1 - z
+            b.grid({-4 * half, -1.5f * half, z}, {8 * half, 0, 0}, {0, 3 * half, 0}, 1, 1);
+        }
+    });
+    Camera cam;
+    cam.eye = {0, 0, 1};
+    cam.target = {0, 0, 0};
+    cam.fovYDegrees = 90.0f;
+    cam.nearPlane = 0.05f;
+    cam.farPlane = 10.0f;
+    s.defaultCamera = cam;
+    return s;
+}
+
+}  // namespace
+
+const std::vector<BuiltinSceneInfo>& builtinScenes() {
+    static const std::vector<BuiltinSceneInfo> kScenes = {
+        {"default", "furnished room made to show ambient occlusion (>= 250k triangles; --detail scales it)"},
+        {"triangle", "one triangle facing the camera"},
+        {"quad", "a quad that fills the whole view"},
+        {"sphere-plane", "a sphere resting on a plane"},
+        {"tiny-triangles", "about 1M triangles of 1-4 pixels each (benchmark)"},
+        {"fill", "eight full-screen layers drawn back to front (fill-rate benchmark)"},
+    };
+    return kScenes;
+}
+
+std::optional<Scene> makeBuiltinScene(const std::string& name, float detail) {
+    if (name == "default") return makeDefaultScene(detail);
+    if (name == "triangle") return makeTriangleScene();
+    if (name == "quad") return makeQuadScene();
+    if (name == "sphere-plane") return makeSpherePlaneScene(detail);
+    if (name == "tiny-triangles") return makeTinyTrianglesScene(detail);
+    if (name == "fill") return makeFillScene();
+    return std::nullopt;
+}
+
+}  // namespace obscura

@@ -1,0 +1,112 @@
+#include "mesh_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace obscura::scenes {
+
+uint32_t MeshBuilder::vertex(glm::vec3 p, glm::vec3 n) {
+    const uint32_t index = mMesh.numVertices();
+    mMesh.positions.insert(mMesh.positions.end(), {p.x, p.y, p.z});
+    mMesh.normals.insert(mMesh.normals.end(), {n.x, n.y, n.z});
+    return index;
+}
+
+void MeshBuilder::triangle(uint32_t a, uint32_t b, uint32_t c) { mMesh.indices.insert(mMesh.indices.end(), {a, b, c}); }
+
+void MeshBuilder::grid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv) {
+    nu = std::max(nu, 1);
+    nv = std::max(nv, 1);
+    const glm::vec3 n = glm::normalize(glm::cross(u, v));
+    const uint32_t first = mMesh.numVertices();
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) vertex(origin + u * (float(i) / float(nu)) + v * (float(j) / float(nv)), n);
+    const auto at = [&](int i, int j) { return first + uint32_t(j * (nu + 1) + i); };
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+            triangle(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        }
+    }
+}
+
+namespace {
+int cells(float length, float perUnit) { return std::max(1, int(std::lround(length * perUnit))); }
+}  // namespace
+
+void MeshBuilder::box(glm::vec3 lo, glm::vec3 hi, float perUnit) {
+    openBox(lo, hi, perUnit);
+    const glm::vec3 d = hi - lo;
+    grid({lo.x, hi.y, hi.z}, {d.x, 0, 0}, {0, 0, -d.z}, cells(d.x, perUnit), cells(d.z, perUnit));  // +Y
+}
+
+void MeshBuilder::openBox(glm::vec3 lo, glm::vec3 hi, float perUnit) {
+    const glm::vec3 d = hi - lo;
+    const int cx = cells(d.x, perUnit), cy = cells(d.y, perUnit), cz = cells(d.z, perUnit);
+    grid({lo.x, lo.y, hi.z}, {d.x, 0, 0}, {0, d.y, 0}, cx, cy);   // +Z
+    grid({hi.x, lo.y, lo.z}, {-d.x, 0, 0}, {0, d.y, 0}, cx, cy);  // -Z
+    grid({hi.x, lo.y, hi.z}, {0, 0, -d.z}, {0, d.y, 0}, cz, cy);  // +X
+    grid({lo.x, lo.y, lo.z}, {0, 0, d.z}, {0, d.y, 0}, cz, cy);   // -X
+    grid({lo.x, lo.y, lo.z}, {d.x, 0, 0}, {0, 0, d.z}, cx, cz);   // -Y
+}
+
+void MeshBuilder::sphere(glm::vec3 center, float radius, int segments, int rings) {
+    const uint32_t first = mMesh.numVertices();
+    constexpr float kPi = 3.14159265358979f;
+    for (int j = 0; j <= rings; ++j) {
+        const float theta = kPi * float(j) / float(rings);
+        for (int i = 0; i <= segments; ++i) {
+            const float phi = 2.0f * kPi * float(i) / float(segments);
+            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+            vertex(center + radius * n, n);
+        }
+    }
+    const auto at = [&](int i, int j) { return first + uint32_t(j * (segments + 1) + i); };
+    for (int j = 0; j < rings; ++j) {
+        for (int i = 0; i < segments; ++i) {
+            if (j > 0) triangle(at(i, j), at(i, j + 1), at(i + 1, j));
+            if (j + 1 < rings) triangle(at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+        }
+    }
+}
+
+void MeshBuilder::cylinder(glm::vec3 base, float height, float r0, float r1, int segments, int stacks) {
+    constexpr float kPi = 3.14159265358979f;
+    const uint32_t first = mMesh.numVertices();
+    const float slope = (r0 - r1) / height;  // normal tilt of a cone
+    for (int j = 0; j <= stacks; ++j) {
+        const float t = float(j) / float(stacks);
+        const float r = r0 + (r1 - r0) * t;
+        for (int i = 0; i <= segments; ++i) {
+            const float phi = 2.0f * kPi * float(i) / float(segments);
+            const glm::vec3 dir(std::cos(phi), 0.0f, -std::sin(phi));
+            vertex(base + glm::vec3(0, height * t, 0) + r * dir, glm::normalize(dir + glm::vec3(0, slope, 0)));
+        }
+    }
+    const auto at = [&](int i, int j) { return first + uint32_t(j * (segments + 1) + i); };
+    for (int j = 0; j < stacks; ++j) {
+        for (int i = 0; i < segments; ++i) {
+            triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+            triangle(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        }
+    }
+    // Caps: fans around a centre vertex.
+    for (int cap = 0; cap < 2; ++cap) {
+        const float y = cap ? height : 0.0f, r = cap ? r1 : r0;
+        const glm::vec3 n(0, cap ? 1.0f : -1.0f, 0);
+        const uint32_t centre = vertex(base + glm::vec3(0, y, 0), n);
+        const uint32_t ring = mMesh.numVertices();
+        for (int i = 0; i <= segments; ++i) {
+            const float phi = 2.0f * kPi * float(i) / float(segments);
+            vertex(base + glm::vec3(r * std::cos(phi), y, -r * std::sin(phi)), n);
+        }
+        for (int i = 0; i < segments; ++i) {
+            if (cap) triangle(centre, ring + i, ring + i + 1);
+            else triangle(centre, ring + i + 1, ring + i);
+        }
+    }
+}
+
+}  // namespace obscura::scenes

@@ -1,0 +1,35 @@
+#pragma once
+// Small procedural mesh helpers for the built-in scenes. Every shape is emitted
+// with outward normals and counter-clockwise front faces.
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+#include "obscura/scene.h"
+
+namespace obscura::scenes {
+
+class MeshBuilder {
+public:
+    explicit MeshBuilder(Mesh& mesh) : mMesh(mesh) {}
+
+    uint32_t vertex(glm::vec3 p, glm::vec3 n);
+    void triangle(uint32_t a, uint32_t b, uint32_t c);
+
+    //! A grid over the parallelogram origin + s*u + t*v, s, t in [0, 1],
+    //! subdivided nu x nv times; front face along cross(u, v).
+    void grid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv);
+    //! Axis-aligned box [lo, hi], each face a grid with about `cellsPerUnit` cells per unit length.
+    void box(glm::vec3 lo, glm::vec3 hi, float cellsPerUnit);
+    //! Box with its +Y face missing, visible from both sides when drawn double-sided.
+    void openBox(glm::vec3 lo, glm::vec3 hi, float cellsPerUnit);
+    //! Sphere of `rings` latitude bands x `segments` longitude segments.
+    void sphere(glm::vec3 center, float radius, int segments, int rings);
+    //! Capped cylinder along +Y from `base` with varying radius (r0 at the bottom, r1 at the top).
+    void cylinder(glm::vec3 base, float height, float r0, float r1, int segments, int stacks);
+
+private:
+    Mesh& mMesh;
+};
+
+}  // namespace obscura::scenes

@@ -1,0 +1,7 @@
+add_executable(obscura
+  obscura/main.cpp
+  obscura/options.cpp
+  obscura/cmd_render.cpp
+  obscura/cmd_bench.cpp)
+target_link_libraries(obscura PRIVATE obscura_engine obscura_scenes)
+obscura_warnings(obscura)

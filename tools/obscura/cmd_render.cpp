@@ -1,0 +1,66 @@
+// `obscura render`: one frame of a scene to an image file.
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "obscura/image_io.h"
+#include "obscura/tbb_scheduler.h"
+#include "options.h"
+
+namespace obscura::cli {
+
+int runRender(int argc, char** argv) {
+    CommonOptions opt;
+    opt.output = "obscura.png";
+    const std::string err = parseCommon(argc, argv, 2, opt);
+    if (!err.empty()) {
+        std::fprintf(stderr, "obscura render: %s\n", err.c_str());
+        return kExitUsage;
+    }
+    if (opt.help) {
+        std::printf("usage: obscura render [SCENE] [-o FILE] [options]\n\n"
+                    "Renders one frame and writes it to FILE (default obscura.png).\n\n%s",
+                    commonOptionsHelp());
+        return kExitOk;
+    }
+    const auto loadStart = std::chrono::steady_clock::now();
+    std::optional<Scene> scene = loadScene(opt);
+    if (!scene) return kExitBadInput;
+    const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
+
+    FrameSettings settings;
+    settings.width = opt.width;
+    settings.height = opt.height;
+    settings.simd = opt.simd;
+    FrameRenderer renderer(settings);
+    if (Status s = renderer.setScene(*scene); !s.ok()) {
+        std::fprintf(stderr, "obscura render: %s: %s\n", opt.scene.c_str(), s.message.c_str());
+        return kExitBadInput;
+    }
+    const Camera camera = resolveCamera(*scene, opt.camera);
+    TbbScheduler scheduler(opt.threads);
+    FrameTimings t;
+    if (Status s = renderer.render(camera, scheduler, &t); !s.ok()) {
+        std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
+        return kExitUsage;
+    }
+    const auto writeStart = std::chrono::steady_clock::now();
+    if (Status s = writeRgba8(opt.output, opt.width, opt.height, renderer.image().data(), opt.width); !s.ok()) {
+        std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
+        return kExitOutput;
+    }
+    const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
+
+    std::error_code ec;
+    const std::string shown = std::filesystem::absolute(opt.output, ec).string();
+    std::printf("wrote %s (%dx%d, scene '%s', %llu triangles, %u threads, simd %s)\n", shown.c_str(), opt.width,
+                opt.height, scene->name.c_str(), (unsigned long long)scene->numTriangles(), scheduler.concurrency(),
+                simdTargetName(resolveSimdTarget(opt.simd)));
+    std::printf("camera: %s\n", cameraFlags(camera).c_str());
+    std::printf("timings (ms): load %.2f | vertex %.2f  setup+bin %.2f  raster %.2f  = gbuffer %.2f | composite %.2f"
+                " | frame %.2f | write %.2f\n",
+                loadMs, t.vertexMs, t.setupMs, t.rasterMs, t.gbufferMs, t.compositeMs, t.frameMs, writeMs);
+    return kExitOk;
+}
+
+}  // namespace obscura::cli

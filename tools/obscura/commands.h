@@ -1,0 +1,8 @@
+#pragma once
+
+namespace obscura::cli {
+
+int runRender(int argc, char** argv);
+int runBench(int argc, char** argv);
+
+}  // namespace obscura::cli

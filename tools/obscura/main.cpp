@@ -1,0 +1,46 @@
+// The `obscura` command-line tool.
+#include <cstdio>
+#include <cstring>
+
+#include "commands.h"
+#include "obscura/builtin_scenes.h"
+#include "options.h"
+
+namespace {
+
+void usage(FILE* f) {
+    std::fprintf(f,
+                 "usage: obscura COMMAND [options]\n\n"
+                 "commands:\n"
+                 "  render   render one frame to an image file\n"
+                 "  bench    time every stage over many frames\n"
+                 "  scenes   list the built-in scenes\n\n"
+                 "`obscura COMMAND --help` describes each command.\n"
+                 "exit status: 0 success, 2 bad usage, 3 bad input, 4 output error\n");
+}
+
+int listScenes() {
+    for (const obscura::BuiltinSceneInfo& s : obscura::builtinScenes()) std::printf("%-16s %s\n", s.name, s.description);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace obscura::cli;
+    if (argc < 2) {
+        usage(stderr);
+        return kExitUsage;
+    }
+    const char* cmd = argv[1];
+    if (!std::strcmp(cmd, "-h") || !std::strcmp(cmd, "--help") || !std::strcmp(cmd, "help")) {
+        usage(stdout);
+        return kExitOk;
+    }
+    if (!std::strcmp(cmd, "render")) return runRender(argc, argv);
+    if (!std::strcmp(cmd, "bench")) return runBench(argc, argv);
+    if (!std::strcmp(cmd, "scenes")) return listScenes();
+    std::fprintf(stderr, "obscura: unknown command '%s'\n", cmd);
+    usage(stderr);
+    return kExitUsage;
+}

@@ -1,0 +1,162 @@
+#include "options.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "obscura/builtin_scenes.h"
+
+namespace obscura::cli {
+
+bool parseVec3(const std::string& text, glm::vec3* out) {
+    float v[3];
+    size_t pos = 0;
+    for (int i = 0; i < 3; ++i) {
+        const size_t comma = text.find(',', pos);
+        const std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        char* end = nullptr;
+        v[i] = std::strtof(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || !std::isfinite(v[i])) return false;
+        if (i < 2) {
+            if (comma == std::string::npos) return false;
+            pos = comma + 1;
+        } else if (comma != std::string::npos) {
+            return false;
+        }
+    }
+    *out = glm::vec3(v[0], v[1], v[2]);
+    return true;
+}
+
+namespace {
+
+bool parseFloat(const char* text, float* out) {
+    char* end = nullptr;
+    const float v = std::strtof(text, &end);
+    if (end == text || *end != '\0' || !std::isfinite(v)) return false;
+    *out = v;
+    return true;
+}
+
+bool parseInt(const char* text, long lo, long hi, long* out) {
+    char* end = nullptr;
+    const long v = std::strtol(text, &end, 10);
+    if (end == text || *end != '\0' || v < lo || v > hi) return false;
+    *out = v;
+    return true;
+}
+
+}  // namespace
+
+std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
+                        int (*extra)(int argc, char** argv, int i, void* ctx), void* ctx) {
+    bool haveScene = false;
+    for (int i = first; i < argc; ++i) {
+        const std::string a = argv[i];
+        const bool hasValue = i + 1 < argc;
+        const char* value = hasValue ? argv[i + 1] : "";
+        auto need = [&]() -> std::string { return hasValue ? "" : a + " needs a value"; };
+        long n = 0;
+        float f = 0;
+        glm::vec3 v;
+        if (a == "-h" || a == "--help") {
+            out.help = true;
+        } else if (a == "-o" || a == "--output") {
+            if (!hasValue) return need();
+            out.output = value;
+            ++i;
+        } else if (a == "--width" || a == "--height") {
+            if (!hasValue) return need();
+            if (!parseInt(value, 1, kMaxImageSize, &n)) return a + ": expected an integer in [1, 16384], got '" + value + "'";
+            (a == "--width" ? out.width : out.height) = int(n);
+            ++i;
+        } else if (a == "--threads") {
+            if (!hasValue) return need();
+            if (!parseInt(value, 1, 256, &n)) return a + ": expected an integer in [1, 256], got '" + value + "'";
+            out.threads = unsigned(n);
+            ++i;
+        } else if (a == "--simd") {
+            if (!hasValue) return need();
+            if (!parseSimdTarget(value, &out.simd))
+                return a + ": expected scalar, sse4, avx2, avx512 or best, got '" + value + "'";
+            if (!simdTargetSupported(out.simd)) return a + ": this CPU cannot run the " + value + " target";
+            ++i;
+        } else if (a == "--detail") {
+            if (!hasValue) return need();
+            if (!parseFloat(value, &f) || f < 0.05f || f > 64.0f) return a + ": expected a number in [0.05, 64]";
+            out.detail = f;
+            ++i;
+        } else if (a == "--eye" || a == "--target" || a == "--up") {
+            if (!hasValue) return need();
+            if (!parseVec3(value, &v)) return a + ": expected x,y,z, got '" + value + "'";
+            (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
+            ++i;
+        } else if (a == "--fov" || a == "--near" || a == "--far") {
+            if (!hasValue) return need();
+            if (!parseFloat(value, &f) || !(f > 0.0f)) return a + ": expected a positive number, got '" + value + "'";
+            if (a == "--fov" && !(f < 180.0f)) return "--fov: expected degrees in (0, 180)";
+            (a == "--fov" ? out.camera.fov : a == "--near" ? out.camera.nearPlane : out.camera.farPlane) = f;
+            ++i;
+        } else if (extra) {
+            const int used = extra(argc, argv, i, ctx);
+            if (used < 0) return a + ": bad value";
+            if (used > 0) {
+                i += used - 1;
+                continue;
+            }
+            if (!a.empty() && a[0] == '-') return "unknown option " + a;
+            if (haveScene) return "more than one scene given ('" + out.scene + "' and '" + a + "')";
+            out.scene = a;
+            haveScene = true;
+        } else {
+            if (!a.empty() && a[0] == '-') return "unknown option " + a;
+            if (haveScene) return "more than one scene given ('" + out.scene + "' and '" + a + "')";
+            out.scene = a;
+            haveScene = true;
+        }
+    }
+    return "";
+}
+
+const char* commonOptionsHelp() {
+    return "  SCENE                 built-in scene name (see `obscura scenes`); default: default\n"
+           "  -o, --output FILE     output image (.png, .jpg, .tif, .exr)\n"
+           "  --width W --height H  image size in pixels, 1..16384 (default 1280x720)\n"
+           "  --eye x,y,z --target x,y,z --up x,y,z\n"
+           "                        camera position, look-at point and up vector (world units)\n"
+           "  --fov DEG             vertical field of view in degrees\n"
+           "  --near N --far F      clip distances (world units)\n"
+           "  --threads N           worker threads (default: all hardware threads)\n"
+           "  --simd T              scalar | sse4 | avx2 | avx512 | best (default best)\n"
+           "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n";
+}
+
+std::optional<Scene> loadScene(const CommonOptions& opt) {
+    std::optional<Scene> scene = makeBuiltinScene(opt.scene, opt.detail);
+    if (!scene) {
+        std::fprintf(stderr, "obscura: %s: not a built-in scene (run `obscura scenes` for the list)\n",
+                     opt.scene.c_str());
+    }
+    return scene;
+}
+
+Camera resolveCamera(const Scene& scene, const CameraOverrides& o) {
+    Camera c = scene.defaultCamera ? *scene.defaultCamera : frameSphere(scene.bounds());
+    if (o.eye) c.eye = *o.eye;
+    if (o.target) c.target = *o.target;
+    if (o.up) c.up = *o.up;
+    if (o.fov) c.fovYDegrees = *o.fov;
+    if (o.nearPlane) c.nearPlane = *o.nearPlane;
+    if (o.farPlane) c.farPlane = *o.farPlane;
+    return c;
+}
+
+std::string cameraFlags(const Camera& c) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "--eye %.9g,%.9g,%.9g --target %.9g,%.9g,%.9g --up %.9g,%.9g,%.9g --fov %.9g --near %.9g --far %.9g",
+                  c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+                  c.fovYDegrees, c.nearPlane, c.farPlane);
+    return buf;
+}
+
+}  // namespace obscura::cli

@@ -1,0 +1,50 @@
+#pragma once
+// Command-line options shared by `obscura render` and `obscura bench`.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "obscura/frame_renderer.h"
+#include "obscura/scene.h"
+
+namespace obscura::cli {
+
+enum ExitCode { kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitBadInput = 3, kExitOutput = 4 };
+
+struct CameraOverrides {
+    std::optional<glm::vec3> eye, target, up;
+    std::optional<float> fov, nearPlane, farPlane;
+};
+
+struct CommonOptions {
+    std::string scene = "default";
+    std::string output;  // empty: command default
+    int width = 1280, height = 720;
+    unsigned threads = 0;  // 0: all hardware threads
+    SimdTarget simd = SimdTarget::kBest;
+    float detail = 1.0f;
+    CameraOverrides camera;
+    bool help = false;
+};
+
+//! Parses argv[first..]; `extra` is called for options the command adds
+//! (returns the number of arguments it consumed, 0 if unknown, -1 on a bad value).
+//! Returns an error message, or an empty string on success.
+std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
+                        int (*extra)(int argc, char** argv, int i, void* ctx) = nullptr, void* ctx = nullptr);
+
+//! Help text for the shared options.
+const char* commonOptionsHelp();
+
+//! Loads a built-in scene by name. Prints the error and returns nullopt on failure.
+std::optional<Scene> loadScene(const CommonOptions& opt);
+
+//! The scene's default camera (or the bounding-sphere view) with the overrides applied.
+Camera resolveCamera(const Scene& scene, const CameraOverrides& overrides);
+
+//! The camera as flags that reproduce it.
+std::string cameraFlags(const Camera& camera);
+
+bool parseVec3(const std::string& text, glm::vec3* out);
+
+}  // namespace obscura::cli
