@@ -16,13 +16,13 @@
 namespace obscura {
 namespace {
 
-using detail::ClipVertex;
+using detail::PostVertex;
 using detail::kTile;
 using detail::SetupTri;
 
 constexpr uint32_t kVerticesPerTask = 8192;
 constexpr uint32_t kMinTrianglesPerChunk = 2048;
-constexpr uint32_t kMaxChunks = (1u << (32 - detail::kChunkShift)) - 2;  // 4094; id all-ones is "empty"
+constexpr uint32_t kMaxChunks = 4096;  // bounds the per-tile loop over chunks
 
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -57,7 +57,7 @@ struct Chunk {
 }  // namespace
 
 struct Rasterizer::Impl {
-    detail::RasterTrisFn rasterTris = nullptr;
+    detail::TileKernels kernels{};
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -69,24 +69,23 @@ struct Rasterizer::Impl {
     std::vector<DrawInfo> draws;
     std::vector<Range> vertexTasks;
     std::vector<Range> triangleTasks;
-    std::vector<ClipVertex> vertices;
+    std::vector<PostVertex> vertices;
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileOrder;
     std::vector<uint32_t> tileLoad;
     hwy::AlignedFreeUniquePtr<float[]> tileInvW;
-    hwy::AlignedFreeUniquePtr<uint32_t[]> tileIds;
+    hwy::AlignedFreeUniquePtr<uint32_t[]> tileAttributes;  // primId, normal, albedo planes per tile
     size_t tileCapacity = 0;
 
     void transformVertices(uint32_t task);
     void setupChunk(uint32_t chunk);
     void rasterTile(uint32_t tile);
-    void resolveTile(int tileX, int tileY, const detail::TileBuffer& buf) const;
 };
 
 Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<Impl>()) {
     SimdTarget target = resolveSimdTarget(settings.simd);
     if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
-    mImpl->rasterTris = detail::rasterTrisKernel(target);
+    mImpl->kernels = detail::tileKernels(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -97,14 +96,9 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
     const DrawInfo& info = draws[r.draw];
     for (uint32_t v = r.begin; v < r.end; ++v) {
         const glm::vec4 p(d.positions[3 * v], d.positions[3 * v + 1], d.positions[3 * v + 2], 1.0f);
-        ClipVertex& out = vertices[info.firstVertex + v];
-        out.pos = info.clipFromObject * p;
-        if (d.normals) {
-            const glm::vec3 n(d.normals[3 * v], d.normals[3 * v + 1], d.normals[3 * v + 2]);
-            out.normal = info.viewNormalFromObject * n;
-        } else {
-            out.normal = glm::vec3(0.0f);
-        }
+        glm::vec3 n(0.0f);
+        if (d.normals) n = info.viewNormalFromObject * glm::vec3(d.normals[3 * v], d.normals[3 * v + 1], d.normals[3 * v + 2]);
+        detail::processVertex(info.clipFromObject * p, n, viewport, &vertices[info.firstVertex + v]);
     }
 }
 
@@ -115,23 +109,26 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     Chunk& chunk = chunks[chunkIndex];
     chunk.tris.clear();
     chunk.rejected = 0;
-    const ClipVertex* base = vertices.data() + info.firstVertex;
+    const PostVertex* base = vertices.data() + info.firstVertex;
     for (uint32_t tri = r.begin; tri < r.end; ++tri) {
         const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
         if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
             ++chunk.rejected;
             continue;
         }
-        ClipVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
-        if (!d.normals) {
+        if (d.normals) {
+            detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, info.firstPrim + tri, d.albedo, viewport,
+                                  chunk.tris);
+        } else {
             // Flat shading: the face normal, CCW front, in view space.
             const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
             const glm::vec3 p1(d.positions[3 * i1], d.positions[3 * i1 + 1], d.positions[3 * i1 + 2]);
             const glm::vec3 p2(d.positions[3 * i2], d.positions[3 * i2 + 1], d.positions[3 * i2 + 2]);
             const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
-            v0.normal = v1.normal = v2.normal = n;
+            PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
+            for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
+            detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, viewport, chunk.tris);
         }
-        detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, viewport, chunk.tris);
     }
 
     // Binning: counting sort by tile keeps each tile's list in submission order.
@@ -171,55 +168,22 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
 void Rasterizer::Impl::rasterTile(uint32_t order) {
     const uint32_t tile = tileOrder[order];
     const int tileX = int(tile % uint32_t(tilesX)) * kTile, tileY = int(tile / uint32_t(tilesX)) * kTile;
-    detail::TileBuffer buf{tileInvW.get() + size_t(tile) * kTile * kTile, tileIds.get() + size_t(tile) * kTile * kTile};
-    std::fill(buf.invW, buf.invW + kTile * kTile, 0.0f);
-    std::fill(buf.ids, buf.ids + kTile * kTile, kNoPrimitive);
+    constexpr size_t kPixels = size_t(kTile) * kTile;
+    float* invW = tileInvW.get() + size_t(tile) * kPixels;
+    uint32_t* planes = tileAttributes.get() + size_t(tile) * kPixels * 3;
+    const detail::TileBuffer buf{invW, planes, planes + kPixels, planes + 2 * kPixels};
+    std::fill(buf.invW, buf.invW + kPixels, 0.0f);
+    std::fill(buf.primId, buf.primId + kPixels, kNoPrimitive);
     for (uint32_t c = 0; c < triangleTasks.size(); ++c) {
         const Chunk& chunk = chunks[c];
         const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
         if (begin == end) continue;
-        rasterTris(chunk.tris.data(), chunk.bins.data() + begin, end - begin, c << detail::kChunkShift, tileX,
-                   tileY, buf);
+        kernels.rasterTris(chunk.tris.data(), chunk.bins.data() + begin, end - begin, tileX, tileY, buf);
     }
-    resolveTile(tileX, tileY, buf);
-}
-
-void Rasterizer::Impl::resolveTile(int tileX, int tileY, const detail::TileBuffer& buf) const {
     const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
-    uint32_t lastId = kNoPrimitive;
-    const SetupTri* t = nullptr;
-    constexpr uint32_t kLocalMask = (1u << detail::kChunkShift) - 1;
-    for (int ly = 0; ly < h; ++ly) {
-        const int py = tileY + ly;
-        const size_t row = size_t(py) * size_t(target.stride) + size_t(tileX);
-        const uint32_t* ids = buf.ids + ly * kTile;
-        for (int lx = 0; lx < w; ++lx) {
-            const uint32_t id = ids[lx];
-            if (id == kNoPrimitive) {
-                target.depth[row + lx] = 0.0f;
-                target.normal[row + lx] = 0;
-                target.albedo[row + lx] = 0;
-                target.primId[row + lx] = kNoPrimitive;
-                continue;
-            }
-            if (id != lastId) {
-                t = &chunks[id >> detail::kChunkShift].tris[id & kLocalMask];
-                lastId = id;
-            }
-            const float dx = (float(tileX + lx) + 0.5f) - t->x0;
-            const float dy = (float(py) + 0.5f) - t->y0;
-            auto eval = [&](const detail::Plane& p) { return (p.c + p.a * dx) + p.b * dy; };
-            const float invW = eval(t->invW);
-            glm::vec3 n(eval(t->nx), eval(t->ny), eval(t->nz));
-            const float len2 = glm::dot(n, n);
-            n = len2 > 0.0f ? n / std::sqrt(len2) : glm::vec3(0, 0, 1);
-            if (t->backFacing) n = -n;
-            target.depth[row + lx] = 1.0f / invW;
-            target.normal[row + lx] = encodeOctahedral(n);
-            target.albedo[row + lx] = t->albedo;
-            target.primId[row + lx] = t->primId;
-        }
-    }
+    const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
+    kernels.resolveTile(buf, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
+                        target.albedo + origin, size_t(target.stride));
 }
 
 Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
@@ -298,7 +262,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     const size_t tilePixels = size_t(numTiles) * kTile * kTile;
     if (m.tileCapacity < tilePixels) {
         m.tileInvW = hwy::AllocateAligned<float>(tilePixels);
-        m.tileIds = hwy::AllocateAligned<uint32_t>(tilePixels);
+        m.tileAttributes = hwy::AllocateAligned<uint32_t>(tilePixels * 3);
         m.tileCapacity = tilePixels;
     }
     m.tileLoad.assign(numTiles, 0);

@@ -37,10 +37,12 @@ inline uint32_t frustumOutcode(const glm::vec4& p) {
     return code;
 }
 
+// Same planes as planeDistance, written out; NaN compares as outside.
 inline bool needsClip(const glm::vec4& p, const ViewportParams& vp) {
-    for (int i = 0; i < kNumClipPlanes; ++i)
-        if (!(planeDistance(i, p, vp) >= 0.0f)) return true;
-    return false;
+    const float gx = vp.guardX * p.w, gy = vp.guardY * p.w;
+    const bool inside = p.w - kMinW >= 0.0f && p.z + p.w >= 0.0f && p.w - p.z >= 0.0f && gx - p.x >= 0.0f &&
+                        gx + p.x >= 0.0f && gy - p.y >= 0.0f && gy + p.y >= 0.0f;
+    return !inside;
 }
 
 // Interpolates from the inside vertex towards the outside one, whatever the
@@ -80,12 +82,6 @@ int clipPolygon(ClipVertex* poly, int count, const ViewportParams& vp) {
     return count;
 }
 
-struct ScreenVertex {
-    int32_t X, Y;  // 24.8 fixed point
-    float invW;
-    glm::vec3 nOverW;
-};
-
 inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     ScreenVertex s;
     const float invW = 1.0f / v.pos.w;
@@ -107,8 +103,8 @@ inline Plane makePlane(double f0, double f1, double f2, double dx1, double dy1, 
     return p;
 }
 
-void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull, uint32_t primId,
-                  uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
+void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull, uint32_t primId, uint32_t albedo,
+                  const ViewportParams& vp, SetupSink& sink) {
     // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
     int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
     if (area == 0) return;
@@ -158,9 +154,11 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     t.nx = makePlane(a.nOverW.x, b.nOverW.x, c.nOverW.x, dx1, dy1, dx2, dy2, invArea);
     t.ny = makePlane(a.nOverW.y, b.nOverW.y, c.nOverW.y, dx1, dy1, dx2, dy2, invArea);
     t.nz = makePlane(a.nOverW.z, b.nOverW.z, c.nOverW.z, dx1, dy1, dx2, dy2, invArea);
+    if (backFacing) {  // double-sided back faces get the flipped normal
+        for (Plane* p : {&t.nx, &t.ny, &t.nz}) *p = {-p->a, -p->b, -p->c};
+    }
     t.primId = primId;
     t.albedo = albedo;
-    t.backFacing = backFacing ? 1u : 0u;
     t.small = (maxXf - minXf < kBlock * kSubpixelScale && maxYf - minYf < kBlock * kSubpixelScale) ? 1u : 0u;
 }
 
@@ -175,16 +173,27 @@ ViewportParams makeViewport(int width, int height) {
     return vp;
 }
 
-void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull,
+void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const ViewportParams& vp, PostVertex* out) {
+    out->clip.pos = clipPos;
+    out->clip.normal = viewNormal;
+    out->outcode = frustumOutcode(clipPos);
+    out->needsClip = needsClip(clipPos, vp) ? 1u : 0u;
+    if (!out->needsClip) out->screen = project(out->clip, vp);
+}
+
+void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal) {
+    v->clip.normal = viewNormal;
+    if (!v->needsClip) v->screen.nOverW = viewNormal * v->screen.invW;
+}
+
+void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull,
                    uint32_t primId, uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
-    const uint32_t o0 = frustumOutcode(v0.pos), o1 = frustumOutcode(v1.pos), o2 = frustumOutcode(v2.pos);
-    if (o0 & o1 & o2) return;  // all outside one frustum plane
-    if (!needsClip(v0.pos, vp) && !needsClip(v1.pos, vp) && !needsClip(v2.pos, vp)) {
-        emitTriangle(project(v0, vp), project(v1, vp), project(v2, vp), cull, primId, albedo, vp, sink);
+    if (v0.outcode & v1.outcode & v2.outcode) return;  // all outside one frustum plane
+    if (!(v0.needsClip | v1.needsClip | v2.needsClip)) {
+        emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, vp, sink);
         return;
     }
-    // Non-finite positions never reach the clipper's arithmetic as "inside".
-    ClipVertex poly[16] = {v0, v1, v2};
+    ClipVertex poly[16] = {v0.clip, v1.clip, v2.clip};
     const int n = clipPolygon(poly, 3, vp);
     if (n < 3) return;
     ScreenVertex s[16];

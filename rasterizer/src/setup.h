@@ -27,16 +27,29 @@ struct SetupTri {
     int32_t minX, minY, maxX, maxY;  //!< inclusive pixel bounds, clamped to the viewport
     float x0, y0;       //!< vertex 0 in pixels (snapped)
     Plane invW;         //!< 1/w: the depth key and the perspective divisor
-    Plane nx, ny, nz;   //!< view-space normal divided by w
+    Plane nx, ny, nz;   //!< view-space normal divided by w (negated for back faces)
     uint32_t primId;
     uint32_t albedo;
-    uint32_t backFacing;  //!< 1: the normal is flipped in the resolve
     uint32_t small;       //!< 1: unclipped extent < 8 pixels per axis, so |A|, |B| < 2^11
 };
 
 struct ClipVertex {
     glm::vec4 pos;     //!< clip space
     glm::vec3 normal;  //!< view space
+};
+
+struct ScreenVertex {
+    int32_t X, Y;       //!< snapped, 24.8 fixed point
+    float invW;
+    glm::vec3 nOverW;
+};
+
+//! A transformed vertex: computed once per vertex, shared by its triangles.
+struct PostVertex {
+    ClipVertex clip;
+    ScreenVertex screen;  //!< valid when needsClip == 0
+    uint32_t outcode;     //!< bit per frustum plane the vertex is outside of
+    uint32_t needsClip;   //!< outside a clip plane (w, near, far or guard band)
 };
 
 struct ViewportParams {
@@ -49,8 +62,14 @@ ViewportParams makeViewport(int width, int height);
 //! Set-up triangles of one chunk; capacity is kept across frames.
 using SetupSink = std::vector<SetupTri>;
 
+//! Classifies and (when no clipping is needed) projects and snaps one vertex.
+void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const ViewportParams& vp, PostVertex* out);
+
+//! Replaces the vertex normal (flat shading) and its projected copy.
+void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal);
+
 //! Clips, culls and sets up one triangle; appends 0..8 triangles to `sink`.
-void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull,
+void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull,
                    uint32_t primId, uint32_t albedo, const ViewportParams& vp, SetupSink& sink);
 
 }  // namespace obscura::detail

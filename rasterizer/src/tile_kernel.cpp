@@ -5,6 +5,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "tile_kernel.h"
 
@@ -26,34 +27,60 @@ struct EdgeRows {
     int edgeIndex[3];
 };
 
-// Depth test + write of one window of 8 x rows pixels at tile-local (lx, ly).
-// kTestEdges = false: the window is inside the triangle (trivially accepted block).
+// Octahedral encoding (gbuffer.h) of an unnormalized normal: the L1
+// normalization makes the length irrelevant. Rounding is floor(x + 0.5) on
+// every target (NearestInt's emulated path rounds differently in rare ties).
+template <class V>
+HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
+    const DF df;
+    const DI di;
+    const DU du;
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const auto l1 = hn::Add(hn::Add(hn::Abs(nx), hn::Abs(ny)), hn::Abs(nz));
+    const auto valid = l1 > zero;
+    const auto inv = hn::Div(one, hn::IfThenElse(valid, l1, one));
+    auto u = hn::Mul(nx, inv), v = hn::Mul(ny, inv);
+    const auto signU = hn::IfThenElse(u >= zero, one, hn::Neg(one));
+    const auto signV = hn::IfThenElse(v >= zero, one, hn::Neg(one));
+    const auto foldU = hn::Mul(hn::Sub(one, hn::Abs(v)), signU);
+    const auto foldV = hn::Mul(hn::Sub(one, hn::Abs(u)), signV);
+    const auto lower = nz < zero;
+    u = hn::IfThenElse(lower, foldU, u);
+    v = hn::IfThenElse(lower, foldV, v);
+    const auto scale = hn::Set(df, 32767.0f), half = hn::Set(df, 0.5f);
+    const auto qu = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(u, hn::Neg(one)), one), scale), half)));
+    const auto qv = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(v, hn::Neg(one)), one), scale), half)));
+    const auto packed = hn::Or(hn::And(hn::BitCast(du, qu), hn::Set(du, 0xFFFFu)), hn::ShiftLeft<16>(hn::BitCast(du, qv)));
+    return hn::IfThenElseZero(hn::RebindMask(du, valid), packed);
+}
+
+// Depth test, then attribute writes, for a window of 8 x rows pixels at
+// tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
 template <bool kTestEdges>
-HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t id, int tileX, int tileY, int lx, int ly, int rows,
-                            EdgeRows edges, TileBuffer tile) {
+HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int ly, int rows, EdgeRows edges,
+                            TileBuffer tile) {
     const DI di;
     const DF df;
     const DU du;
     constexpr size_t kMaxLanes = 8;
     const size_t N = hn::Lanes(di);
     const auto zeroI = hn::Zero(di);
-    const auto idV = hn::Set(du, id);
-    const auto aV = hn::Set(df, t.invW.a), bV = hn::Set(df, t.invW.b), cV = hn::Set(df, t.invW.c);
     const auto halfV = hn::Set(df, 0.5f);
     const auto x0V = hn::Set(df, t.x0);
     const auto iotaI = hn::Iota(di, 0);
 
     for (int r = 0; r < rows; ++r) {
         const int py = tileY + ly + r;
-        const float dy = (float(py) + 0.5f) - t.y0;
-        const auto bdy = hn::Mul(bV, hn::Set(df, dy));
+        const auto dy = hn::Set(df, (float(py) + 0.5f) - t.y0);
         const size_t rowOffset = size_t(ly + r) * kTile + size_t(lx);
         for (size_t c = 0; c < kMaxLanes; c += N) {
             const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
             const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), halfV), x0V);
-            const auto z = hn::Add(hn::Add(cV, hn::Mul(aV, dx)), bdy);
+            auto eval = [&](const Plane& p) {
+                return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
+            };
+            const auto z = eval(t.invW);
             float* depthPtr = tile.invW + rowOffset + c;
-            uint32_t* idPtr = tile.ids + rowOffset + c;
             const auto oldZ = hn::LoadU(df, depthPtr);
             auto pass = z > oldZ;
             if constexpr (kTestEdges) {
@@ -64,13 +91,18 @@ HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t id, int tileX, int tileY
                                             hn::Mul(hn::Set(di, t.edgeA[e]), iotaI));
                     any = hn::Or(any, ev);
                 }
-                const auto inside = hn::Not(any < zeroI);
-                pass = hn::And(pass, hn::RebindMask(df, inside));
+                pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
             }
             if (hn::AllFalse(df, pass)) continue;
+            const auto passU = hn::RebindMask(du, pass);
             hn::StoreU(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
-            const auto oldId = hn::LoadU(du, idPtr);
-            hn::StoreU(hn::IfThenElse(hn::RebindMask(du, pass), idV, oldId), du, idPtr);
+            auto blend = [&](uint32_t* plane, hn::Vec<DU> value) {
+                uint32_t* p = plane + rowOffset + c;
+                hn::StoreU(hn::IfThenElse(passU, value, hn::LoadU(du, p)), du, p);
+            };
+            blend(tile.primId, hn::Set(du, t.primId));
+            blend(tile.albedo, hn::Set(du, t.albedo));
+            blend(tile.normal, encodeNormal(eval(t.nx), eval(t.ny), eval(t.nz)));
         }
         if constexpr (kTestEdges) {
             for (int k = 0; k < edges.numEdges; ++k) edges.rowStart[k] += edges.stepY[k];
@@ -91,11 +123,10 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
     }
 }
 
-void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t idBase, int tileX,
-                int tileY, TileBuffer tile) {
+void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, int tileX, int tileY,
+                TileBuffer tile) {
     for (uint32_t i = 0; i < count; ++i) {
         const SetupTri& t = tris[list[i]];
-        const uint32_t id = idBase | list[i];
         const int x0 = std::max(t.minX, tileX), x1 = std::min(t.maxX, tileX + kTile - 1);
         const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
         if (x0 > x1 || y0 > y1) continue;
@@ -109,7 +140,7 @@ void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint
             for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
             EdgeRows edges;
             prepareEdges(t, v, all, &edges);
-            shadeWindow<true>(t, id, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+            shadeWindow<true>(t, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
             continue;
         }
 
@@ -142,13 +173,51 @@ void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint
                 const int lx = bx * kBlock, rows = rowLast - rowFirst + 1;
                 if (partial) {
                     prepareEdges(t, v, crosses, &edges);
-                    shadeWindow<true>(t, id, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindow<true>(t, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 } else {
                     edges.numEdges = 0;
-                    shadeWindow<false>(t, id, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindow<false>(t, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 }
             }
         }
+    }
+}
+
+void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId, uint32_t* normal,
+                 uint32_t* albedo, size_t stride) {
+    const DF df;
+    const DU du;
+    const size_t N = hn::Lanes(df);
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    for (int y = 0; y < height; ++y) {
+        const float* invW = tile.invW + size_t(y) * kTile;
+        float* out = depth + size_t(y) * stride;
+        int x = 0;
+        for (; x + int(N) <= width; x += int(N)) {
+            const auto v = hn::Load(df, invW + x);
+            const auto covered = v > zero;
+            hn::StoreU(hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one))), df, out + x);
+        }
+        for (; x < width; ++x) out[x] = invW[x] > 0.0f ? 1.0f / invW[x] : 0.0f;
+        // Normal and albedo are not cleared per tile: uncovered pixels are zeroed here.
+        const uint32_t* ids = tile.primId + size_t(y) * kTile;
+        const uint32_t* nIn = tile.normal + size_t(y) * kTile;
+        const uint32_t* aIn = tile.albedo + size_t(y) * kTile;
+        uint32_t* nOut = normal + size_t(y) * stride;
+        uint32_t* aOut = albedo + size_t(y) * stride;
+        const auto none = hn::Set(du, kNoPrimitive);
+        x = 0;
+        for (; x + int(N) <= width; x += int(N)) {
+            const auto covered = hn::Ne(hn::Load(du, ids + x), none);
+            hn::StoreU(hn::IfThenElseZero(covered, hn::Load(du, nIn + x)), du, nOut + x);
+            hn::StoreU(hn::IfThenElseZero(covered, hn::Load(du, aIn + x)), du, aOut + x);
+        }
+        for (; x < width; ++x) {
+            const bool covered = ids[x] != kNoPrimitive;
+            nOut[x] = covered ? nIn[x] : 0u;
+            aOut[x] = covered ? aIn[x] : 0u;
+        }
+        std::memcpy(primId + size_t(y) * stride, ids, size_t(width) * sizeof(uint32_t));
     }
 }
 
@@ -161,8 +230,11 @@ HWY_AFTER_NAMESPACE();
 
 namespace obscura::detail {
 HWY_EXPORT(RasterTris);
+HWY_EXPORT(ResolveTile);
 
-RasterTrisFn rasterTrisKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(RasterTris), target); }
+TileKernels tileKernels(SimdTarget target) {
+    return {pickKernel(HWY_DISPATCH_TABLE(RasterTris), target), pickKernel(HWY_DISPATCH_TABLE(ResolveTile), target)};
+}
 
 }  // namespace obscura::detail
 #endif

@@ -7,20 +7,32 @@
 
 namespace obscura::detail {
 
-//! Visibility-buffer storage of one 64x64 tile, row-major, 64-byte aligned.
+//! Storage of one 64x64 tile, row-major planes, 64-byte aligned. Attributes
+//! are written by every fragment that passes the depth test (shading at
+//! rasterization time, in SIMD), so the copy-out needs no triangle look-ups.
 struct TileBuffer {
-    float* invW;     //!< depth key, 0 = empty
-    uint32_t* ids;   //!< (chunk << kChunkShift) | index in chunk; kNoPrimitive = empty
+    float* invW;        //!< depth key, 0 = empty
+    uint32_t* primId;   //!< kNoPrimitive = empty
+    uint32_t* normal;   //!< octahedral snorm16 x 2
+    uint32_t* albedo;
 };
 
-inline constexpr int kChunkShift = 20;  //!< set-up triangles per chunk < 2^20, chunks < 4095
-
 //! Rasterizes tris[list[i]] for i in [0, count) into the tile whose top-left
-//! pixel is (tileX, tileY), in list order, writing id (idBase | list[i]).
-using RasterTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t idBase,
-                              int tileX, int tileY, TileBuffer tile);
+//! pixel is (tileX, tileY), in list order.
+using RasterTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, int tileX, int tileY,
+                              TileBuffer tile);
 
-//! The kernel for `target` (already resolved: not kBest, and supported).
-RasterTrisFn rasterTrisKernel(SimdTarget target);
+//! Copies the tile's first `width` x `height` pixels into the G-buffer
+//! (depth = 1 / invW, 0 where empty).
+using ResolveTileFn = void (*)(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId,
+                               uint32_t* normal, uint32_t* albedo, size_t stride);
+
+struct TileKernels {
+    RasterTrisFn rasterTris;
+    ResolveTileFn resolveTile;
+};
+
+//! The kernels for `target` (already resolved: not kBest, and supported).
+TileKernels tileKernels(SimdTarget target);
 
 }  // namespace obscura::detail
