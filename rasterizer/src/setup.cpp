@@ -96,7 +96,7 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
 
 inline Plane makePlane(double f0, double f1, double f2, double dx1, double dy1, double dx2, double dy2,
                        double invArea) {
-    Plane p;
+    Plane p{};
     p.a = float(((f1 - f0) * dy2 - (f2 - f0) * dy1) * invArea);
     p.b = float(((f2 - f0) * dx1 - (f1 - f0) * dx2) * invArea);
     p.c = float(f0);
@@ -125,7 +125,8 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     const int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
     const int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
     if (minX > maxX || minY > maxY) return;
-    SetupTri& t = sink.emplace_back();
+    // Filled in a local and pushed: emplace_back() would first zero all 136 bytes (measured: a third of set-up).
+    SetupTri t;
     const ScreenVertex* v[3] = {&a, &b, &c};
     for (int e = 0; e < 3; ++e) {
         // Edge e runs from vertex e+1 to e+2 and faces vertex e.
@@ -160,6 +161,7 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     t.primId = primId;
     t.albedo = albedo;
     t.small = (maxXf - minXf < kBlock * kSubpixelScale && maxYf - minYf < kBlock * kSubpixelScale) ? 1u : 0u;
+    sink.push_back(t);
 }
 
 }  // namespace

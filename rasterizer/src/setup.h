@@ -17,7 +17,7 @@ namespace obscura::detail {
 //! from the triangle's vertex 0. Evaluation order is fixed so that the SIMD and
 //! the scalar paths produce the same bits.
 struct Plane {
-    float a = 0, b = 0, c = 0;
+    float a, b, c;
 };
 
 struct SetupTri {
