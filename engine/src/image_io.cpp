@@ -30,8 +30,11 @@ Status writeAtomically(const std::string& path, const OIIO::ImageSpec& spec, OII
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
         return Status::error(StatusCode::kIoError, path + ": folder " + dir.string() + " does not exist");
-    const fs::path temp = dir / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                                 target.extension().string());
+    // Built with append: GCC 12's -Wrestrict misfires on chained operator+ (GCC bug 105329).
+    std::string tempName = ".";
+    tempName.append(target.stem().string()).append(".tmp").append(std::to_string(::getpid()));
+    tempName.append(target.extension().string());
+    const fs::path temp = dir / tempName;
     auto out = OIIO::ImageOutput::create(temp.string());
     if (!out) return Status::error(StatusCode::kIoError, path + ": no image writer for this extension");
     bool ok = out->open(temp.string(), spec);
