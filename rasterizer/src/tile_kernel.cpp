@@ -62,50 +62,66 @@ HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int
     const DI di;
     const DF df;
     const DU du;
-    constexpr size_t kMaxLanes = 8;
+    using VF = hn::Vec<DF>;
+    using VI = hn::Vec<DI>;
+    constexpr size_t kMaxLanes = 8, kMaxCols = 8;  // 8 lanes: 1, 2 or 8 (HWY_SCALAR) vectors per row
     const size_t N = hn::Lanes(di);
+    const size_t numCols = kMaxLanes / N;
     const auto zeroI = hn::Zero(di);
-    const auto halfV = hn::Set(df, 0.5f);
-    const auto x0V = hn::Set(df, t.x0);
     const auto iotaI = hn::Iota(di, 0);
+
+    // Loop-invariant parts, hoisted out of the row loop. The evaluation order of
+    // each plane stays (c + a*dx) + b*dy on every target.
+    const Plane* planes[4] = {&t.invW, &t.nx, &t.ny, &t.nz};
+    VF colPart[4][kMaxCols];
+    VI edge[3][kMaxCols];
+    VI edgeStepY[3];
+    for (size_t col = 0; col < numCols; ++col) {
+        const size_t c = col * N;
+        const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
+        const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
+        for (int p = 0; p < 4; ++p)
+            colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
+        if constexpr (kTestEdges) {
+            for (int k = 0; k < edges.numEdges; ++k) {
+                const int32_t A = t.edgeA[edges.edgeIndex[k]];
+                edge[k][col] = hn::Add(hn::Set(di, edges.rowStart[k] + A * int32_t(c)), hn::Mul(hn::Set(di, A), iotaI));
+            }
+        }
+    }
+    if constexpr (kTestEdges) {
+        for (int k = 0; k < edges.numEdges; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k]);
+    }
+    const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
 
     for (int r = 0; r < rows; ++r) {
         const int py = tileY + ly + r;
-        const auto dy = hn::Set(df, (float(py) + 0.5f) - t.y0);
+        const float dyScalar = (float(py) + 0.5f) - t.y0;
+        const auto dy = hn::Set(df, dyScalar);
         const size_t rowOffset = size_t(ly + r) * kTile + size_t(lx);
-        for (size_t c = 0; c < kMaxLanes; c += N) {
-            const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
-            const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), halfV), x0V);
-            auto eval = [&](const Plane& p) {
-                return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
-            };
-            const auto z = eval(t.invW);
+        for (size_t col = 0; col < numCols; ++col) {
+            const size_t c = col * N;
+            auto eval = [&](int p) { return hn::Add(colPart[p][col], hn::Mul(hn::Set(df, planes[p]->b), dy)); };
+            const auto z = eval(0);
             float* depthPtr = tile.invW + rowOffset + c;
-            const auto oldZ = hn::LoadU(df, depthPtr);
+            const auto oldZ = hn::Load(df, depthPtr);
             auto pass = z > oldZ;
             if constexpr (kTestEdges) {
                 auto any = zeroI;
-                for (int k = 0; k < edges.numEdges; ++k) {
-                    const int e = edges.edgeIndex[k];
-                    const auto ev = hn::Add(hn::Set(di, edges.rowStart[k] + t.edgeA[e] * int32_t(c)),
-                                            hn::Mul(hn::Set(di, t.edgeA[e]), iotaI));
-                    any = hn::Or(any, ev);
-                }
+                for (int k = 0; k < edges.numEdges; ++k) any = hn::Or(any, edge[k][col]);
                 pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
             }
             if (hn::AllFalse(df, pass)) continue;
             const auto passU = hn::RebindMask(du, pass);
-            hn::StoreU(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
-            auto blend = [&](uint32_t* plane, hn::Vec<DU> value) {
-                uint32_t* p = plane + rowOffset + c;
-                hn::StoreU(hn::IfThenElse(passU, value, hn::LoadU(du, p)), du, p);
-            };
-            blend(tile.primId, hn::Set(du, t.primId));
-            blend(tile.albedo, hn::Set(du, t.albedo));
-            blend(tile.normal, encodeNormal(eval(t.nx), eval(t.ny), eval(t.nz)));
+            hn::Store(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
+            // Masked stores: no load of the old attributes (the tile is this task's alone).
+            hn::BlendedStore(primIdV, passU, du, tile.primId + rowOffset + c);
+            hn::BlendedStore(albedoV, passU, du, tile.albedo + rowOffset + c);
+            hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + rowOffset + c);
         }
         if constexpr (kTestEdges) {
-            for (int k = 0; k < edges.numEdges; ++k) edges.rowStart[k] += edges.stepY[k];
+            for (int k = 0; k < edges.numEdges; ++k)
+                for (size_t col = 0; col < numCols; ++col) edge[k][col] = hn::Add(edge[k][col], edgeStepY[k]);
         }
     }
 }
@@ -131,16 +147,19 @@ void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, int 
         const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
         if (x0 > x1 || y0 > y1) continue;
 
-        if (t.small && x1 - x0 < kBlock) {
-            // Small-triangle path: one 8-wide window over the bounding box, no
-            // block classification. The window is kept inside the tile row.
-            const int wx = std::min(x0, tileX + kTile - kBlock);
-            int64_t v[3];
-            const bool all[3] = {true, true, true};
-            for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
-            EdgeRows edges;
-            prepareEdges(t, v, all, &edges);
-            shadeWindow<true>(t, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+        if (t.small) {
+            // Small-triangle path: one or two block-aligned 8-wide windows over the
+            // bounding box rows, no block classification. Aligned windows keep every
+            // load the exact size and address of an earlier store (store forwarding).
+            const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
+            for (int wx = wx0; wx <= x1; wx += kBlock) {
+                int64_t v[3];
+                const bool all[3] = {true, true, true};
+                for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
+                EdgeRows edges;
+                prepareEdges(t, v, all, &edges);
+                shadeWindow<true>(t, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+            }
             continue;
         }
 
