@@ -263,6 +263,10 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     if (m.tileCapacity < tilePixels) {
         m.tileInvW = hwy::AllocateAligned<float>(tilePixels);
         m.tileAttributes = hwy::AllocateAligned<uint32_t>(tilePixels * 3);
+        // Normal and albedo are not cleared per frame (the copy-out masks them with
+        // primId), but they must be real pages: masked loads from never-written
+        // memory took ~60 ms per 1080p frame here (microcode assists on the zero page).
+        std::fill(m.tileAttributes.get(), m.tileAttributes.get() + tilePixels * 3, 0u);
         m.tileCapacity = tilePixels;
     }
     m.tileLoad.assign(numTiles, 0);

@@ -2,6 +2,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "tile_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include <algorithm>
@@ -141,7 +142,14 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
 
 void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, int tileX, int tileY,
                 TileBuffer tile) {
+    constexpr uint32_t kPrefetchDistance = 4;  // set-up data is cold: written by set-up, read once per tile
     for (uint32_t i = 0; i < count; ++i) {
+        if (i + kPrefetchDistance < count) {
+            const char* next = reinterpret_cast<const char*>(&tris[list[i + kPrefetchDistance]]);
+            hwy::Prefetch(next);
+            hwy::Prefetch(next + 64);
+            hwy::Prefetch(next + 128);
+        }
         const SetupTri& t = tris[list[i]];
         const int x0 = std::max(t.minX, tileX), x1 = std::min(t.maxX, tileX + kTile - 1);
         const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
