@@ -1,10 +1,12 @@
 add_library(obscura_engine STATIC
   src/frame_renderer.cpp
+  src/gltf_accessor.cpp
+  src/gltf_loader.cpp
   src/image_io.cpp
   src/scene.cpp
   src/tbb_scheduler.cpp)
 target_include_directories(obscura_engine PUBLIC include PRIVATE src)
 target_link_libraries(obscura_engine
   PUBLIC obscura_rasterizer obscura_postfx glm::glm
-  PRIVATE TBB::tbb PkgConfig::OIIO)
+  PRIVATE TBB::tbb PkgConfig::OIIO TinyGLTF::TinyGLTF)
 obscura_warnings(obscura_engine)

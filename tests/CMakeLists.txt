@@ -2,13 +2,16 @@ find_package(GTest REQUIRED)
 add_executable(obscura_tests
   raster_coverage_test.cpp
   raster_watertight_test.cpp
-  raster_shading_test.cpp)
+  raster_shading_test.cpp
+  gltf_loader_test.cpp)
 target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_scenes GTest::gtest_main)
 obscura_warnings(obscura_tests)
 include(GoogleTest)
 gtest_discover_tests(obscura_tests DISCOVERY_TIMEOUT 60)
 
 # The main job, at small size: the CLI renders the default scene to a PNG.
+if(TARGET obscura)
 add_test(NAME cli_render_default
   COMMAND ${CMAKE_COMMAND} -DOBSCURA=$<TARGET_FILE:obscura> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
+endif()

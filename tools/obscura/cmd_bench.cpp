@@ -56,8 +56,9 @@ int runBench(int argc, char** argv) {
                     commonOptionsHelp());
         return kExitOk;
     }
-    std::optional<Scene> scene = loadScene(opt);
-    if (!scene) return kExitBadInput;
+    LoadedScene loaded;
+    if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
+    const Scene* scene = &loaded.scene;
     FrameSettings settings;
     settings.width = opt.width;
     settings.height = opt.height;
@@ -67,7 +68,8 @@ int runBench(int argc, char** argv) {
         std::fprintf(stderr, "obscura bench: %s\n", s.message.c_str());
         return kExitBadInput;
     }
-    const Camera camera = resolveCamera(*scene, opt.camera);
+    Camera camera;
+    if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
     TbbScheduler scheduler(opt.threads);
 
     std::vector<double> vertex, setup, raster, gbuffer, composite, frame;

@@ -1,5 +1,6 @@
 // `obscura render`: one frame of a scene to an image file.
 #include <cstdio>
+#include <chrono>
 #include <filesystem>
 
 #include "commands.h"
@@ -23,10 +24,10 @@ int runRender(int argc, char** argv) {
                     commonOptionsHelp());
         return kExitOk;
     }
-    const auto loadStart = std::chrono::steady_clock::now();
-    std::optional<Scene> scene = loadScene(opt);
-    if (!scene) return kExitBadInput;
-    const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
+    LoadedScene loaded;
+    if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
+    const Scene* scene = &loaded.scene;
+    const double loadMs = loaded.loadMs;
 
     FrameSettings settings;
     settings.width = opt.width;
@@ -37,7 +38,8 @@ int runRender(int argc, char** argv) {
         std::fprintf(stderr, "obscura render: %s: %s\n", opt.scene.c_str(), s.message.c_str());
         return kExitBadInput;
     }
-    const Camera camera = resolveCamera(*scene, opt.camera);
+    Camera camera;
+    if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
     TbbScheduler scheduler(opt.threads);
     FrameTimings t;
     if (Status s = renderer.render(camera, scheduler, &t); !s.ok()) {

@@ -2,7 +2,10 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
+#include <chrono>
+#include <filesystem>
+
+#include <glm/geometric.hpp>
 
 #include "obscura/builtin_scenes.h"
 
@@ -91,6 +94,11 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!parseVec3(value, &v)) return a + ": expected x,y,z, got '" + value + "'";
             (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
             ++i;
+        } else if (a == "--scene" || a == "--camera") {
+            if (!hasValue) return need();
+            if (!parseInt(value, 0, 1 << 30, &n)) return a + ": expected a non-negative integer, got '" + value + "'";
+            (a == "--scene" ? out.gltfScene : out.gltfCamera) = int(n);
+            ++i;
         } else if (a == "--fov" || a == "--near" || a == "--far") {
             if (!hasValue) return need();
             if (!parseFloat(value, &f) || !(f > 0.0f)) return a + ": expected a positive number, got '" + value + "'";
@@ -119,7 +127,9 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
 }
 
 const char* commonOptionsHelp() {
-    return "  SCENE                 built-in scene name (see `obscura scenes`); default: default\n"
+    return "  SCENE                 a .gltf/.glb file or a built-in scene name (see `obscura scenes`); default: default\n"
+           "  --scene N             glTF scene index (default: the file's default scene)\n"
+           "  --camera N            use the N-th camera found in the glTF node hierarchy\n"
            "  -o, --output FILE     output image (.png, .jpg, .tif, .exr)\n"
            "  --width W --height H  image size in pixels, 1..16384 (default 1280x720)\n"
            "  --eye x,y,z --target x,y,z --up x,y,z\n"
@@ -131,24 +141,57 @@ const char* commonOptionsHelp() {
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n";
 }
 
-std::optional<Scene> loadScene(const CommonOptions& opt) {
-    std::optional<Scene> scene = makeBuiltinScene(opt.scene, opt.detail);
-    if (!scene) {
-        std::fprintf(stderr, "obscura: %s: not a built-in scene (run `obscura scenes` for the list)\n",
-                     opt.scene.c_str());
+int loadScene(const CommonOptions& opt, LoadedScene* out) {
+    const auto start = std::chrono::steady_clock::now();
+    if (isGltfPath(opt.scene) || std::filesystem::is_regular_file(opt.scene)) {
+        GltfLoadOptions lo;
+        lo.sceneIndex = opt.gltfScene;
+        GltfLoadResult r;
+        const Status s = loadGltf(opt.scene, lo, &r);
+        for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s: %s\n", opt.scene.c_str(), w.c_str());
+        if (!s.ok()) {
+            std::fprintf(stderr, "obscura: %s\n", s.message.c_str());
+            return kExitBadInput;
+        }
+        out->scene = std::move(r.scene);
+        out->cameras = std::move(r.cameras);
+        out->warnings = std::move(r.warnings);
+        out->numNodes = r.numNodes;
+        out->numTextures = r.numTextures;
+    } else {
+        std::optional<Scene> scene = makeBuiltinScene(opt.scene, opt.detail);
+        if (!scene) {
+            std::fprintf(stderr, "obscura: %s: not a file and not a built-in scene (run `obscura scenes` for the list)\n",
+                         opt.scene.c_str());
+            return kExitBadInput;
+        }
+        out->scene = std::move(*scene);
     }
-    return scene;
+    out->loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return kExitOk;
 }
 
-Camera resolveCamera(const Scene& scene, const CameraOverrides& o) {
-    Camera c = scene.defaultCamera ? *scene.defaultCamera : frameSphere(scene.bounds());
+bool resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) {
+    const BoundingSphere sphere = s.scene.bounds();
+    Camera c = s.scene.defaultCamera ? *s.scene.defaultCamera : frameSphere(sphere);
+    if (opt.gltfCamera >= 0) {
+        if (size_t(opt.gltfCamera) >= s.cameras.size()) {
+            std::fprintf(stderr, "obscura: --camera %d: the scene has %zu camera(s)\n", opt.gltfCamera, s.cameras.size());
+            return false;
+        }
+        c = s.cameras[size_t(opt.gltfCamera)].camera;
+        if (!(c.farPlane > c.nearPlane))  // infinite in the file: enclose the scene
+            c.farPlane = std::max(c.nearPlane * 2.0f, (glm::length(c.eye - sphere.center) + sphere.radius) * 1.01f);
+    }
+    const CameraOverrides& o = opt.camera;
     if (o.eye) c.eye = *o.eye;
     if (o.target) c.target = *o.target;
     if (o.up) c.up = *o.up;
     if (o.fov) c.fovYDegrees = *o.fov;
     if (o.nearPlane) c.nearPlane = *o.nearPlane;
     if (o.farPlane) c.farPlane = *o.farPlane;
-    return c;
+    *out = c;
+    return true;
 }
 
 std::string cameraFlags(const Camera& c) {

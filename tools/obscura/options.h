@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "obscura/frame_renderer.h"
+#include "obscura/gltf_loader.h"
 #include "obscura/scene.h"
 
 namespace obscura::cli {
@@ -17,7 +18,9 @@ struct CameraOverrides {
 };
 
 struct CommonOptions {
-    std::string scene = "default";
+    std::string scene = "default";  // built-in name or a .gltf/.glb path
+    int gltfScene = -1;             // --scene N
+    int gltfCamera = -1;            // --camera N
     std::string output;  // empty: command default
     int width = 1280, height = 720;
     unsigned threads = 0;  // 0: all hardware threads
@@ -36,11 +39,21 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
 //! Help text for the shared options.
 const char* commonOptionsHelp();
 
-//! Loads a built-in scene by name. Prints the error and returns nullopt on failure.
-std::optional<Scene> loadScene(const CommonOptions& opt);
+struct LoadedScene {
+    Scene scene;
+    std::vector<GltfCamera> cameras;
+    std::vector<std::string> warnings;
+    size_t numNodes = 0, numTextures = 0;
+    double loadMs = 0;
+};
 
-//! The scene's default camera (or the bounding-sphere view) with the overrides applied.
-Camera resolveCamera(const Scene& scene, const CameraOverrides& overrides);
+//! Loads a built-in scene or a glTF file; prints the error and returns the exit code (kExitOk on success).
+int loadScene(const CommonOptions& opt, LoadedScene* out);
+
+//! The chosen camera (--camera N, else the scene's default, else the
+//! bounding-sphere view) with the flag overrides applied. Returns false and
+//! prints an error if --camera names a camera the file does not have.
+bool resolveCamera(const LoadedScene& scene, const CommonOptions& opt, Camera* out);
 
 //! The camera as flags that reproduce it.
 std::string cameraFlags(const Camera& camera);

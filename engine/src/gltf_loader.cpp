@@ -1,0 +1,423 @@
+#include "obscura/gltf_loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <tiny_gltf.h>
+
+#include "gltf_accessor.h"
+
+namespace obscura {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// Extensions whose absence would make us render the file wrongly, but that we implement.
+bool extensionSupported(const std::string& name) { return name == "KHR_mesh_quantization"; }
+
+// Images are not decoded yet: record nothing, keep memory bounded (a 65536^2
+// declared PNG never reaches a decoder).
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+    return true;
+}
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+glm::mat4 nodeMatrix(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+        glm::mat4 m;
+        for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = float(n.matrix[size_t(i)]);  // column-major, like glTF
+        return m;
+    }
+    glm::mat4 m(1.0f);
+    if (n.translation.size() == 3)
+        m = glm::translate(m, glm::vec3(float(n.translation[0]), float(n.translation[1]), float(n.translation[2])));
+    if (n.rotation.size() == 4) {
+        const glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+        m = m * glm::mat4_cast(glm::normalize(q));
+    }
+    if (n.scale.size() == 3) m = glm::scale(m, glm::vec3(float(n.scale[0]), float(n.scale[1]), float(n.scale[2])));
+    return m;
+}
+
+// Area-weighted vertex normals over the triangles that share each vertex: a
+// vertex the file shares between faces is smoothed, one it duplicates stays split.
+std::vector<float> computeNormals(const std::vector<float>& pos, const std::vector<uint32_t>& idx) {
+    std::vector<glm::vec3> acc(pos.size() / 3, glm::vec3(0.0f));
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const glm::vec3 a(pos[3 * idx[t]], pos[3 * idx[t] + 1], pos[3 * idx[t] + 2]);
+        const glm::vec3 b(pos[3 * idx[t + 1]], pos[3 * idx[t + 1] + 1], pos[3 * idx[t + 1] + 2]);
+        const glm::vec3 c(pos[3 * idx[t + 2]], pos[3 * idx[t + 2] + 1], pos[3 * idx[t + 2] + 2]);
+        const glm::vec3 n = glm::cross(b - a, c - a);  // length = 2 x area
+        for (int k = 0; k < 3; ++k) acc[idx[t + size_t(k)]] += n;
+    }
+    std::vector<float> out(pos.size());
+    for (size_t v = 0; v < acc.size(); ++v) {
+        const float len = glm::length(acc[v]);
+        const glm::vec3 n = len > 0.0f && std::isfinite(len) ? acc[v] / len : glm::vec3(0, 1, 0);
+        out[3 * v] = n.x; out[3 * v + 1] = n.y; out[3 * v + 2] = n.z;
+    }
+    return out;
+}
+
+class Loader {
+public:
+    Loader(const std::string& path, const tinygltf::Model& model, GltfLoadResult* out)
+        : mPath(path), mModel(model), mOut(out) {}
+
+    Status run(int sceneIndex);
+
+private:
+    Status err(const std::string& what) const { return Status::error(StatusCode::kBadInput, mPath + ": " + what); }
+    void warn(const std::string& what) { mOut->warnings.push_back(what); }
+    Status buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, bool* skipped);
+    uint32_t material(int index);
+
+    const std::string& mPath;
+    const tinygltf::Model& mModel;
+    GltfLoadResult* mOut;
+    std::map<std::pair<int, int>, int> mPrimitiveMesh;  // (mesh, primitive) -> scene mesh, -1 = skipped
+    std::map<int, uint32_t> mMaterials;
+    size_t mTrianglePrimitives = 0;  // triangle-mode primitives met, valid or not
+    bool mWarnedLines = false, mWarnedTextures = false, mWarnedBlend = false, mWarnedSkins = false;
+    size_t mRepairedNormals = 0, mDroppedTriangles = 0;
+};
+
+uint32_t Loader::material(int index) {
+    auto it = mMaterials.find(index);
+    if (it != mMaterials.end()) return it->second;
+    Material m;
+    if (index >= 0 && size_t(index) < mModel.materials.size()) {
+        const tinygltf::Material& g = mModel.materials[size_t(index)];
+        const auto& f = g.pbrMetallicRoughness.baseColorFactor;
+        if (f.size() == 4) m.baseColor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(m.baseColor[c])) m.baseColor[c] = 1.0f;
+        m.baseColor = glm::clamp(m.baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
+        m.doubleSided = g.doubleSided;
+        if (g.pbrMetallicRoughness.baseColorTexture.index >= 0 && !mWarnedTextures) {
+            warn("materials[" + std::to_string(index) + "]: baseColorTexture is not applied yet (base colour factor only)");
+            mWarnedTextures = true;
+        }
+        if (g.alphaMode == "BLEND" && !mWarnedBlend) {
+            warn("materials[" + std::to_string(index) + "]: alphaMode BLEND is drawn opaque");
+            mWarnedBlend = true;
+        }
+    }
+    mOut->scene.materials.push_back(m);
+    const uint32_t id = uint32_t(mOut->scene.materials.size() - 1);
+    mMaterials[index] = id;
+    return id;
+}
+
+Status Loader::buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, bool* skipped) {
+    const auto key = std::make_pair(meshIndex, primIndex);
+    if (auto it = mPrimitiveMesh.find(key); it != mPrimitiveMesh.end()) {
+        *skipped = it->second < 0;
+        *meshOut = uint32_t(std::max(it->second, 0));
+        return Status::success();
+    }
+    const tinygltf::Primitive& p = mModel.meshes[size_t(meshIndex)].primitives[size_t(primIndex)];
+    const std::string where = "meshes[" + std::to_string(meshIndex) + "].primitives[" + std::to_string(primIndex) + "]";
+    *skipped = true;
+    mPrimitiveMesh[key] = -1;
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP && p.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        if (!mWarnedLines) warn(where + ": point and line primitives are skipped (mode " + std::to_string(p.mode) + ")");
+        mWarnedLines = true;
+        return Status::success();
+    }
+    ++mTrianglePrimitives;
+    auto posIt = p.attributes.find("POSITION");
+    if (posIt == p.attributes.end()) {
+        warn(where + ": no POSITION attribute; skipped");
+        return Status::success();
+    }
+    Mesh mesh;
+    if (Status s = gltf::readFloats(mModel, posIt->second, 3, &mesh.positions); !s.ok()) return err(where + ": " + s.message);
+    const size_t numVerts = mesh.positions.size() / 3;
+    std::vector<uint32_t> idx;
+    if (p.indices >= 0) {
+        if (Status s = gltf::readIndices(mModel, p.indices, &idx); !s.ok()) return err(where + ": " + s.message);
+    } else {
+        idx.resize(numVerts);
+        for (size_t i = 0; i < numVerts; ++i) idx[i] = uint32_t(i);
+    }
+    // Assemble a triangle list (glTF 2.0 3.7.2.1 for strip and fan vertex order).
+    std::vector<uint32_t>& tri = mesh.indices;
+    if (p.mode == TINYGLTF_MODE_TRIANGLES) {
+        tri.assign(idx.begin(), idx.begin() + ptrdiff_t(idx.size() / 3 * 3));
+    } else if (p.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (size_t i = 0; i + 2 < idx.size(); ++i) {
+            const size_t a = i, b = i + 1 + i % 2, c = i + 2 - i % 2;
+            tri.insert(tri.end(), {idx[a], idx[b], idx[c]});
+        }
+    } else {
+        for (size_t i = 1; i + 1 < idx.size(); ++i) tri.insert(tri.end(), {idx[0], idx[i], idx[i + 1]});
+    }
+    // Drop triangles with out-of-range indices or non-finite corners.
+    size_t kept = 0, dropped = 0;
+    auto vertexOk = [&](uint32_t v) {
+        return v < numVerts && std::isfinite(mesh.positions[3 * v]) && std::isfinite(mesh.positions[3 * v + 1]) &&
+               std::isfinite(mesh.positions[3 * v + 2]);
+    };
+    for (size_t t = 0; t + 2 < tri.size(); t += 3) {
+        if (vertexOk(tri[t]) && vertexOk(tri[t + 1]) && vertexOk(tri[t + 2])) {
+            std::copy(tri.begin() + ptrdiff_t(t), tri.begin() + ptrdiff_t(t + 3), tri.begin() + ptrdiff_t(kept));
+            kept += 3;
+        } else {
+            ++dropped;
+        }
+    }
+    tri.resize(kept);
+    if (dropped) {
+        warn(where + ": " + std::to_string(dropped) + " triangle(s) with out-of-range indices or non-finite positions dropped");
+        mDroppedTriangles += dropped;
+    }
+    if (tri.empty()) {
+        warn(where + ": no valid triangles; skipped");
+        return Status::success();
+    }
+    auto nIt = p.attributes.find("NORMAL");
+    std::vector<float> computed;
+    if (nIt != p.attributes.end()) {
+        if (Status s = gltf::readFloats(mModel, nIt->second, 3, &mesh.normals); !s.ok()) return err(where + ": " + s.message);
+        if (mesh.normals.size() != mesh.positions.size())
+            return err(where + ": NORMAL has " + std::to_string(mesh.normals.size() / 3) + " elements, POSITION " +
+                       std::to_string(numVerts));
+        for (size_t v = 0; v < numVerts; ++v) {
+            const glm::vec3 n(mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2]);
+            const float len = glm::length(n);
+            if (std::isfinite(len) && len > 1e-12f) continue;
+            if (computed.empty()) computed = computeNormals(mesh.positions, tri);
+            for (int c = 0; c < 3; ++c) mesh.normals[3 * v + size_t(c)] = computed[3 * v + size_t(c)];
+            ++mRepairedNormals;
+        }
+    } else {
+        mesh.normals = computeNormals(mesh.positions, tri);
+    }
+    if (mesh.numVertices() >= (1u << 31)) return err(where + ": too many vertices");
+    mOut->scene.meshes.push_back(std::move(mesh));
+    const int id = int(mOut->scene.meshes.size() - 1);
+    mPrimitiveMesh[key] = id;
+    *meshOut = uint32_t(id);
+    *skipped = false;
+    return Status::success();
+}
+
+Status Loader::run(int sceneIndex) {
+    const tinygltf::Model& m = mModel;
+    mOut->numNodes = m.nodes.size();
+    mOut->numTextures = m.textures.size();
+    std::vector<int> roots;
+    if (m.scenes.empty()) {
+        if (sceneIndex >= 0) return err("scene " + std::to_string(sceneIndex) + " requested, but the file has no scenes");
+        // No scene: render every root node (a node no other node lists as a child).
+        std::vector<bool> isChild(m.nodes.size(), false);
+        for (const auto& n : m.nodes)
+            for (int c : n.children)
+                if (c >= 0 && size_t(c) < m.nodes.size()) isChild[size_t(c)] = true;
+        for (size_t i = 0; i < m.nodes.size(); ++i)
+            if (!isChild[i]) roots.push_back(int(i));
+        warn("the file has no scenes; rendering its root nodes");
+    } else {
+        int s = sceneIndex >= 0 ? sceneIndex : (m.defaultScene >= 0 ? m.defaultScene : 0);
+        if (size_t(s) >= m.scenes.size())
+            return err("scenes[" + std::to_string(s) + "] does not exist (" + std::to_string(m.scenes.size()) + " scenes)");
+        roots = m.scenes[size_t(s)].nodes;
+        mOut->scene.name = m.scenes[size_t(s)].name;
+    }
+    // Iterative depth-first traversal: a cycle is an error, never a stack overflow.
+    struct Item {
+        int node;
+        glm::mat4 parent;
+        bool exit;
+    };
+    std::vector<Item> stack;
+    std::vector<uint8_t> onPath(m.nodes.size(), 0), visited(m.nodes.size(), 0);
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::mat4(1.0f), false});
+    while (!stack.empty()) {
+        const Item item = stack.back();
+        stack.pop_back();
+        const std::string where = "nodes[" + std::to_string(item.node) + "]";
+        if (item.node < 0 || size_t(item.node) >= m.nodes.size()) return err(where + " does not exist");
+        if (item.exit) {
+            onPath[size_t(item.node)] = 0;
+            continue;
+        }
+        if (onPath[size_t(item.node)]) return err(where + ": the node hierarchy has a cycle through this node");
+        if (visited[size_t(item.node)]) return err(where + ": node has more than one parent");
+        onPath[size_t(item.node)] = visited[size_t(item.node)] = 1;
+        const tinygltf::Node& n = m.nodes[size_t(item.node)];
+        const glm::mat4 world = item.parent * nodeMatrix(n);
+        if (!finite(world)) {
+            warn(where + ": non-finite transform; node and its children skipped");
+            onPath[size_t(item.node)] = 0;
+            continue;
+        }
+        if (n.skin >= 0 && !mWarnedSkins) {
+            warn(where + ": skins are drawn in their rest pose");
+            mWarnedSkins = true;
+        }
+        if (n.mesh >= 0) {
+            if (size_t(n.mesh) >= m.meshes.size()) return err(where + ": meshes[" + std::to_string(n.mesh) + "] does not exist");
+            if (m.meshes[size_t(n.mesh)].primitives.empty())
+                warn("meshes[" + std::to_string(n.mesh) + "] has no primitives (missing, or not an array)");
+            for (size_t p = 0; p < m.meshes[size_t(n.mesh)].primitives.size(); ++p) {
+                uint32_t meshId = 0;
+                bool skipped = true;
+                if (Status s = buildPrimitive(n.mesh, int(p), &meshId, &skipped); !s.ok()) return s;
+                if (skipped) continue;
+                mOut->scene.instances.push_back({meshId, material(m.meshes[size_t(n.mesh)].primitives[p].material), world});
+            }
+        }
+        if (n.camera >= 0 && size_t(n.camera) < m.cameras.size()) {
+            const tinygltf::Camera& c = m.cameras[size_t(n.camera)];
+            if (c.type == "perspective" && c.perspective.yfov > 0 && c.perspective.znear > 0) {
+                GltfCamera gc;
+                gc.name = c.name;
+                gc.camera.eye = glm::vec3(world[3]);
+                gc.camera.target = gc.camera.eye - glm::normalize(glm::vec3(world[2]));
+                gc.camera.up = glm::normalize(glm::vec3(world[1]));
+                gc.camera.fovYDegrees = float(c.perspective.yfov * 180.0 / 3.14159265358979);
+                gc.camera.nearPlane = float(c.perspective.znear);
+                gc.camera.farPlane = c.perspective.zfar > c.perspective.znear ? float(c.perspective.zfar) : 0.0f;  // 0: derive
+                mOut->cameras.push_back(gc);
+            } else {
+                warn("cameras[" + std::to_string(n.camera) + "]: only perspective cameras are supported");
+            }
+        }
+        stack.push_back({item.node, world, true});
+        for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back({*it, world, false});
+    }
+    if (mRepairedNormals) warn(std::to_string(mRepairedNormals) + " zero or non-finite normal(s) replaced by computed normals");
+    if (mOut->scene.instances.empty()) {
+        if (mTrianglePrimitives > 0)
+            return err("nothing to render: every triangle primitive of the scene was invalid (see the warnings)");
+        warn("nothing to render: the scene has no triangle primitives");
+    }
+    return Status::success();
+}
+
+// The names listed in "extensionsRequired", found in the raw text: tinygltf
+// fails on some of these files (Draco-compressed accessors have no bufferView)
+// before it reports what they require.
+std::vector<std::string> sniffRequiredExtensions(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (text.compare(0, 4, "glTF") == 0 && text.size() >= 20) {  // .glb: the JSON chunk follows the 12-byte header
+        uint32_t length = 0;
+        std::memcpy(&length, text.data() + 12, 4);
+        text = text.substr(20, std::min<size_t>(length, text.size() - 20));
+    }
+    std::vector<std::string> names;
+    const size_t key = text.find("\"extensionsRequired\"");
+    if (key == std::string::npos) return names;
+    const size_t open = text.find('[', key), close = text.find(']', key);
+    if (open == std::string::npos || close == std::string::npos || close < open) return names;
+    for (size_t q = text.find('"', open); q != std::string::npos && q < close; q = text.find('"', q + 1)) {
+        const size_t end = text.find('"', q + 1);
+        if (end == std::string::npos || end > close) break;
+        names.push_back(text.substr(q + 1, end - q - 1));
+        q = end;
+    }
+    return names;
+}
+
+// glTF 1.0: "asset.version" starts with "1." (the binary header says 1), or,
+// since 1.0 made "asset" optional, the top-level collections are JSON objects
+// (dictionaries keyed by id) rather than arrays. tinygltf may fail on such
+// files for other reasons first, so we look at the text before parsing.
+bool looksLikeGltf1(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::string text(size_t(1) << 20, '\0');  // the JSON head; collections open early
+    f.read(text.data(), std::streamsize(text.size()));
+    text.resize(size_t(f.gcount()));
+    if (text.compare(0, 4, "glTF") == 0 && text.size() >= 8) return text[4] == 1;  // binary header version
+    auto valueStart = [&](size_t key) {
+        const size_t colon = text.find(':', key);
+        return colon == std::string::npos ? colon : text.find_first_not_of(" \t\r\n", colon + 1);
+    };
+    const size_t asset = text.find("\"asset\"");
+    if (asset != std::string::npos) {
+        const size_t version = text.find("\"version\"", asset);
+        const size_t v = version == std::string::npos ? version : valueStart(version);
+        if (v != std::string::npos && text.compare(v, 3, "\"1.") == 0) return true;
+    }
+    for (const char* key : {"\"meshes\"", "\"accessors\"", "\"nodes\""}) {
+        const size_t k = text.find(key);
+        const size_t v = k == std::string::npos ? k : valueStart(k);
+        if (v != std::string::npos && text[v] == '{') return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+bool isGltfPath(const std::string& path) {
+    const std::string ext = lower(fs::path(path).extension().string());
+    return ext == ".gltf" || ext == ".glb";
+}
+
+Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoadResult* out) {
+    *out = GltfLoadResult{};
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return Status::error(StatusCode::kBadInput, path + ": no such file");
+    const auto size = fs::file_size(path, ec);
+    if (ec || size == 0) return Status::error(StatusCode::kBadInput, path + ": the file is empty");
+    if (looksLikeGltf1(path))
+        return Status::error(StatusCode::kUnsupported, path + ": glTF 1.0 is not supported (convert it to glTF 2.0)");
+
+    for (const std::string& ext : sniffRequiredExtensions(path))
+        if (!extensionSupported(ext))
+            return Status::error(StatusCode::kUnsupported,
+                                 path + ": extensionsRequired names " + ext + ", which Obscura does not support");
+
+    tinygltf::TinyGLTF parser;
+    parser.SetImageLoader(skipImage, nullptr);
+    tinygltf::Model model;
+    std::string error, warning;
+    const bool binary = lower(fs::path(path).extension().string()) == ".glb";
+    const bool ok = binary ? parser.LoadBinaryFromFile(&model, &error, &warning, path)
+                           : parser.LoadASCIIFromFile(&model, &error, &warning, path);
+    if (!warning.empty()) {
+        while (!warning.empty() && warning.back() == '\n') warning.pop_back();
+        out->warnings.push_back("tinygltf: " + warning);
+    }
+    if (!ok) {
+        while (!error.empty() && error.back() == '\n') error.pop_back();
+        return Status::error(StatusCode::kBadInput, path + ": " + (error.empty() ? "not a valid glTF file" : error));
+    }
+    if (!model.asset.version.empty() && model.asset.version[0] != '2')
+        return Status::error(StatusCode::kUnsupported,
+                             path + ": asset.version " + model.asset.version + " is not supported (glTF 2.0 only)");
+    for (const std::string& ext : model.extensionsRequired)
+        if (!extensionSupported(ext))
+            return Status::error(StatusCode::kUnsupported,
+                                 path + ": extensionsRequired names " + ext + ", which Obscura does not support");
+    Loader loader(path, model, out);
+    Status s = loader.run(options.sceneIndex);
+    if (out->scene.name.empty()) out->scene.name = fs::path(path).filename().string();
+    return s;
+}
+
+}  // namespace obscura

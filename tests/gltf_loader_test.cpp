@@ -1,0 +1,281 @@
+// glTF loading: hand-made files with known contents, hostile inputs, and the
+// whole glTF2 folder of Debian's assimp-testmodels against a table of outcomes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "obscura/frame_renderer.h"
+#include "obscura/gltf_loader.h"
+
+namespace obscura {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string base64(const std::vector<uint8_t>& data) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < data.size(); i += 3) {
+        const uint32_t b = uint32_t(data[i]) << 16 | (i + 1 < data.size() ? uint32_t(data[i + 1]) << 8 : 0u) |
+                           (i + 2 < data.size() ? uint32_t(data[i + 2]) : 0u);
+        out += k[(b >> 18) & 63];
+        out += k[(b >> 12) & 63];
+        out += i + 1 < data.size() ? k[(b >> 6) & 63] : '=';
+        out += i + 2 < data.size() ? k[b & 63] : '=';
+    }
+    return out;
+}
+
+template <class T>
+void append(std::vector<uint8_t>& buf, std::initializer_list<T> values) {
+    for (T v : values) {
+        uint8_t bytes[sizeof(T)];
+        std::memcpy(bytes, &v, sizeof(T));
+        buf.insert(buf.end(), bytes, bytes + sizeof(T));
+    }
+}
+
+class TempDir {
+public:
+    TempDir() : mPath(fs::temp_directory_path() / ("obscura-gltf-" + std::to_string(::getpid()))) {
+        fs::create_directories(mPath);
+    }
+    ~TempDir() { fs::remove_all(mPath); }
+    std::string write(const std::string& name, const std::string& text) const {
+        const fs::path p = mPath / name;
+        std::ofstream(p, std::ios::binary) << text;
+        return p.string();
+    }
+
+private:
+    fs::path mPath;
+};
+
+std::string embeddedBuffer(const std::vector<uint8_t>& buf) {
+    return R"({"byteLength": )" + std::to_string(buf.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+           base64(buf) + "\"}";
+}
+
+// Four vertices of a unit square as a strip 0,1,2,3, a strided interleaved
+// vertex buffer (position + 4 bytes of padding), no normals (computed).
+TEST(GltfLoader, StridedStripWithComputedNormals) {
+    std::vector<uint8_t> buf;
+    const float pos[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    for (auto& p : pos) {
+        append<float>(buf, {p[0], p[1], p[2]});
+        append<uint32_t>(buf, {0xDEADBEEFu});  // padding that a tight reader would misread
+    }
+    const std::string json = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0, "translation": [0, 0, -1]}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 5}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                     "min": [0,0,0], "max": [1,1,0]}],
+      "bufferViews": [{"buffer": 0, "byteLength": 64, "byteStride": 16}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    TempDir dir;
+    GltfLoadResult r;
+    ASSERT_TRUE(loadGltf(dir.write("strip.gltf", json), {}, &r).ok());
+    ASSERT_EQ(r.scene.meshes.size(), 1u);
+    const Mesh& m = r.scene.meshes[0];
+    ASSERT_EQ(m.positions.size(), 12u);
+    for (int v = 0; v < 4; ++v)
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(m.positions[size_t(3 * v + c)], pos[v][c]);
+    // Strip order (glTF 2.0 3.7.2.1): triangles (0,1,2) and (2,1,3)... as (i, i+1+i%2, i+2-i%2).
+    EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2}));
+    for (int v = 0; v < 4; ++v) EXPECT_NEAR(m.normals[size_t(3 * v + 2)], 1.0f, 1e-6f) << "CCW square faces +Z";
+    EXPECT_FLOAT_EQ(r.scene.instances[0].world[3][2], -1.0f);
+}
+
+// KHR_mesh_quantization: normalized UNSIGNED_BYTE positions, u8 indices of a
+// fan, a sparse accessor that moves one vertex, and a node matrix.
+TEST(GltfLoader, QuantizedSparseFan) {
+    std::vector<uint8_t> buf;
+    append<uint8_t>(buf, {0, 0, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0, 0, 255, 0, 0});  // 4 x (xyz + pad)
+    append<uint8_t>(buf, {0, 1, 2, 3});                                             // fan indices, offset 16
+    append<uint16_t>(buf, {2, 0});                                                  // sparse index 2 (+pad), offset 20
+    append<uint8_t>(buf, {51, 102, 0, 0});                                          // new value for vertex 2, offset 24
+    const std::string json = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_mesh_quantization"],
+      "extensionsRequired": ["KHR_mesh_quantization"], "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0, "matrix": [2,0,0,0, 0,2,0,0, 0,0,2,0, 1,2,3,1]}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "mode": 6}]}],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5121, "normalized": true, "count": 4, "type": "VEC3",
+         "sparse": {"count": 1, "indices": {"bufferView": 2, "componentType": 5123},
+                    "values": {"bufferView": 3}}},
+        {"bufferView": 1, "componentType": 5121, "count": 4, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 16, "byteStride": 4},
+                      {"buffer": 0, "byteOffset": 16, "byteLength": 4},
+                      {"buffer": 0, "byteOffset": 20, "byteLength": 2},
+                      {"buffer": 0, "byteOffset": 24, "byteLength": 3}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("quant.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    const Mesh& m = r.scene.meshes[0];
+    const float expected[4][3] = {{0, 0, 0}, {1, 0, 0}, {0.2f, 0.4f, 0}, {0, 1, 0}};
+    for (int v = 0; v < 4; ++v)
+        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(m.positions[size_t(3 * v + c)], expected[v][c]) << v << "," << c;
+    EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
+    EXPECT_FLOAT_EQ(r.scene.instances[0].world[0][0], 2.0f);
+    EXPECT_FLOAT_EQ(r.scene.instances[0].world[3][1], 2.0f);
+}
+
+std::string minimalBox(const std::string& extra, const std::string& nodeFields = "",
+                       const std::string& accessorCount = "3") {
+    std::vector<uint8_t> buf;
+    append<float>(buf, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    append<uint16_t>(buf, {0, 1, 2, 0});
+    return R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0)" + nodeFields + R"(}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min":[0,0,0], "max":[1,1,0]},
+                    {"bufferView": 1, "componentType": 5123, "count": )" + accessorCount + R"(, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+      "buffers": [)" + embeddedBuffer(buf) + "]" + extra + "}";
+}
+
+TEST(GltfLoader, HostileInputsGiveClearErrors) {
+    TempDir dir;
+    GltfLoadResult r;
+    auto expectError = [&](const std::string& name, const std::string& text, StatusCode code, const std::string& needle) {
+        const Status s = loadGltf(dir.write(name, text), {}, &r);
+        EXPECT_EQ(s.code, code) << name << ": " << s.message;
+        EXPECT_NE(s.message.find(needle), std::string::npos) << name << ": '" << s.message << "' lacks '" << needle << "'";
+        EXPECT_NE(s.message.find(name), std::string::npos) << "the message names the file";
+    };
+    ASSERT_TRUE(loadGltf(dir.write("ok.gltf", minimalBox("")), {}, &r).ok());
+    expectError("empty.gltf", "", StatusCode::kBadInput, "empty");
+    expectError("garbage.glb", "glTF\x02\0\0\0\xff\xff\xff\x7f", StatusCode::kBadInput, "");
+    const std::string good = minimalBox("");
+    expectError("truncated.gltf", good.substr(0, good.size() / 2), StatusCode::kBadInput, "");
+    expectError("huge-count.gltf", minimalBox("", "", "2147483648"), StatusCode::kBadInput, "accessors[1]");
+    expectError("draco.gltf", minimalBox(R"(, "extensionsRequired": ["KHR_draco_mesh_compression"])"),
+                StatusCode::kUnsupported, "KHR_draco_mesh_compression");
+    expectError("v1.gltf", R"({"asset": {"version": "1.0"}, "meshes": {}})", StatusCode::kUnsupported, "glTF 1.0");
+    // A buffer whose declared length lies: more than the data URI holds.
+    std::string lying = good;
+    const size_t lengthAt = lying.find("\"buffers\": [{\"byteLength\": ") + 27;
+    lying.insert(lengthAt, "99");  // 44 -> 9944 bytes declared
+    expectError("lying-buffer.gltf", lying, StatusCode::kBadInput, "");
+    // A cycle: node 0 is its own child.
+    std::string cycle = good;
+    cycle.replace(cycle.find("\"nodes\": [{\"mesh\": 0}]"), 22, "\"nodes\": [{\"mesh\": 0, \"children\": [0]}]");
+    expectError("cycle.gltf", cycle, StatusCode::kBadInput, "cycle");
+    // A NaN matrix (JSON has no NaN: a huge number overflows to infinity) is skipped with a warning.
+    const Status s = loadGltf(dir.write("inf.gltf", minimalBox("", R"(, "matrix": [1e999,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1])")), {}, &r);
+    EXPECT_FALSE(s.ok() && !r.scene.instances.empty()) << "a non-finite transform must not be drawn";
+    // A declared 65536 x 65536 texture is never decoded: loading stays small.
+    const std::string tex = minimalBox(R"(, "images": [{"uri": "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgABAAAAAQAACAYAAAAfFcSJAAAADUlEQVR4nGNgYGD4DwABBAEAwS2OUAAAAABJRU5ErkJggg=="}],
+        "textures": [{"source": 0}])");
+    EXPECT_TRUE(loadGltf(dir.write("big-texture.gltf", tex), {}, &r).ok());
+}
+
+// The glTF2 folder of assimp-testmodels: every file's outcome is in this table.
+enum class Outcome { kRenders, kRendersNothing, kRefused, kUnsupported };
+
+TEST(GltfLoader, AssimpTestModelsFolder) {
+    const fs::path root = "/usr/share/assimp/models/glTF2";
+    if (!fs::is_directory(root)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    const std::map<std::string, Outcome> table = {
+        {"2CylinderEngine-glTF-Binary/2CylinderEngine.glb", Outcome::kRenders},
+        {"BoxBadNormals-glTF-Binary/BoxBadNormals.glb", Outcome::kRenders},
+        {"BoxTexcoords-glTF/boxTexcoords.gltf", Outcome::kRenders},
+        {"BoxTextured-glTF-Binary/BoxTextured.glb", Outcome::kRenders},
+        {"BoxTextured-glTF-Embedded/BoxTextured.gltf", Outcome::kRenders},
+        {"BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf", Outcome::kRenders},
+        {"BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf", Outcome::kUnsupported},
+        {"BoxTextured-glTF/BoxTextured.gltf", Outcome::kRenders},
+        {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", Outcome::kRefused},
+        {"ClearCoat-glTF/ClearCoatTest.gltf", Outcome::kRenders},
+        {"IncorrectVertexArrays/Cube.gltf", Outcome::kRenders},
+        {"IndexOutOfRange/AllIndicesOutOfRange.gltf", Outcome::kRefused},
+        {"IndexOutOfRange/IndexOutOfRange.gltf", Outcome::kRenders},
+        {"MissingBin/BoxTextured.gltf", Outcome::kRefused},
+        {"RecursiveNodes/RecursiveNodes.gltf", Outcome::kRefused},
+        {"SchemaFailures/sceneWrongType.gltf", Outcome::kRefused},
+        {"TestNoRootNode/NoScene.gltf", Outcome::kRendersNothing},
+        {"TestNoRootNode/SceneWithoutNodes.gltf", Outcome::kRendersNothing},
+        {"cameras/Cameras.gltf", Outcome::kRenders},
+        {"draco/2CylinderEngine.gltf", Outcome::kUnsupported},
+        {"glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf", Outcome::kRenders},
+        {"issue_3269/texcoord_crash.gltf", Outcome::kRenders},
+        {"simple_skin/simple_skin.gltf", Outcome::kRenders},
+        {"textureTransform/TextureTransformTest.gltf", Outcome::kRenders},
+        {"wrongTypes/badArray.gltf", Outcome::kRendersNothing},  // "primitives" is an object
+        {"wrongTypes/badExtension.gltf", Outcome::kRenders},
+        {"wrongTypes/badNumber.gltf", Outcome::kRenders},
+        {"wrongTypes/badObject.gltf", Outcome::kRenders},
+        {"wrongTypes/badString.gltf", Outcome::kRenders},
+        {"wrongTypes/badUint.gltf", Outcome::kRenders},
+    };
+    size_t seen = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(root)) {
+        const std::string ext = entry.path().extension().string();
+        if (ext != ".gltf" && ext != ".glb") continue;
+        const std::string rel = fs::relative(entry.path(), root).string();
+        Outcome expected;
+        if (rel.rfind("glTF-Asset-Generator/Mesh_PrimitiveMode/", 0) == 0) {
+            const int n = std::stoi(rel.substr(rel.size() - 7, 2));  // Mesh_PrimitiveMode_NN.gltf
+            expected = (n <= 3 || (n >= 7 && n <= 10)) ? Outcome::kRendersNothing : Outcome::kRenders;
+        } else {
+            auto it = table.find(rel);
+            ASSERT_NE(it, table.end()) << rel << " is not in the table: add its expected outcome";
+            expected = it->second;
+        }
+        ++seen;
+        GltfLoadResult r;
+        const Status s = loadGltf(entry.path().string(), {}, &r);
+        switch (expected) {
+            case Outcome::kRefused:
+                EXPECT_EQ(s.code, StatusCode::kBadInput) << rel << ": " << s.message;
+                EXPECT_NE(s.message.find(entry.path().string()), std::string::npos) << "names the file";
+                break;
+            case Outcome::kUnsupported: EXPECT_EQ(s.code, StatusCode::kUnsupported) << rel << ": " << s.message; break;
+            case Outcome::kRendersNothing:
+                EXPECT_TRUE(s.ok()) << rel << ": " << s.message;
+                EXPECT_TRUE(r.scene.instances.empty()) << rel;
+                EXPECT_FALSE(r.warnings.empty()) << rel << " must warn that nothing is drawn";
+                break;
+            case Outcome::kRenders: {
+                ASSERT_TRUE(s.ok()) << rel << ": " << s.message;
+                EXPECT_FALSE(r.scene.instances.empty()) << rel;
+                FrameSettings fs;
+                fs.width = 48;
+                fs.height = 32;
+                FrameRenderer renderer(fs);
+                ASSERT_TRUE(renderer.setScene(r.scene).ok());
+                SerialScheduler sched;
+                ASSERT_TRUE(renderer.render(frameSphere(r.scene.bounds()), sched).ok()) << rel;
+                int covered = 0;
+                const auto v = renderer.gbuffer().view();
+                for (int i = 0; i < 48 * 32; ++i) covered += v.primId[i] != kNoPrimitive;
+                EXPECT_GT(covered, 20) << rel << " renders something in the default view";
+                break;
+            }
+        }
+    }
+    EXPECT_GE(seen, 46u);
+}
+
+TEST(GltfLoader, Gltf1FolderIsRefusedAsUnsupported) {
+    const fs::path root = "/usr/share/assimp/models/glTF";
+    if (!fs::is_directory(root)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    int n = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(root)) {
+        const std::string ext = entry.path().extension().string();
+        if (ext != ".gltf" && ext != ".glb") continue;
+        GltfLoadResult r;
+        const Status s = loadGltf(entry.path().string(), {}, &r);
+        EXPECT_EQ(s.code, StatusCode::kUnsupported) << entry.path() << ": " << s.message;
+        EXPECT_NE(s.message.find("glTF 1.0"), std::string::npos) << s.message;
+        ++n;
+    }
+    EXPECT_GE(n, 7);
+}
+
+}  // namespace
+}  // namespace obscura
