@@ -4,5 +4,6 @@ namespace obscura::cli {
 
 int runRender(int argc, char** argv);
 int runBench(int argc, char** argv);
+int runInfo(int argc, char** argv);
 
 }  // namespace obscura::cli

@@ -141,14 +141,15 @@ const char* commonOptionsHelp() {
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n";
 }
 
-int loadScene(const CommonOptions& opt, LoadedScene* out) {
+int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings) {
     const auto start = std::chrono::steady_clock::now();
     if (isGltfPath(opt.scene) || std::filesystem::is_regular_file(opt.scene)) {
         GltfLoadOptions lo;
         lo.sceneIndex = opt.gltfScene;
         GltfLoadResult r;
         const Status s = loadGltf(opt.scene, lo, &r);
-        for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s: %s\n", opt.scene.c_str(), w.c_str());
+        if (printWarnings)
+            for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s: %s\n", opt.scene.c_str(), w.c_str());
         if (!s.ok()) {
             std::fprintf(stderr, "obscura: %s\n", s.message.c_str());
             return kExitBadInput;

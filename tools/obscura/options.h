@@ -48,7 +48,7 @@ struct LoadedScene {
 };
 
 //! Loads a built-in scene or a glTF file; prints the error and returns the exit code (kExitOk on success).
-int loadScene(const CommonOptions& opt, LoadedScene* out);
+int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings = true);
 
 //! The chosen camera (--camera N, else the scene's default, else the
 //! bounding-sphere view) with the flag overrides applied. Returns false and
