@@ -1,4 +1,7 @@
 add_library(obscura_postfx STATIC
+  src/ao_kernel.cpp
+  src/ao_passes.cpp
+  src/ao_pipeline.cpp
   src/composite.cpp)
 target_include_directories(obscura_postfx PUBLIC include PRIVATE src)
 # Post-fx reads G-buffer planes only; it needs the rasterizer's public headers, not its internals.

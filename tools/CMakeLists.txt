@@ -3,6 +3,7 @@ add_executable(obscura
   obscura/options.cpp
   obscura/cmd_render.cpp
   obscura/cmd_bench.cpp
-  obscura/cmd_info.cpp)
+  obscura/cmd_info.cpp
+  obscura/cmd_kernel.cpp)
 target_link_libraries(obscura PRIVATE obscura_engine obscura_scenes)
 obscura_warnings(obscura)

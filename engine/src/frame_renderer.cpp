@@ -30,12 +30,14 @@ glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
 }
 
 FrameRenderer::FrameRenderer(const FrameSettings& settings)
-    : mSettings(settings), mRasterizer(RasterSettings{settings.simd}) {}
+    : mSettings(settings), mRasterizer(RasterSettings{settings.simd}), mAo(settings.simd) {}
 
 FrameRenderer::~FrameRenderer() = default;
 
 Status FrameRenderer::setScene(const Scene& scene) {
     mDraws.clear();
+    const float sceneRadius = scene.bounds().radius;
+    mAoRadius = mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.05f * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
     mDraws.reserve(scene.instances.size());
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& inst = scene.instances[i];
@@ -80,8 +82,17 @@ Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTi
     t.rasterMs = t.raster.rasterMs;
     t.gbufferMs = msSince(frameStart);
 
+    AoSettings ao = mSettings.ao;
+    ao.radius = mAoRadius;
+    const auto postStart = std::chrono::steady_clock::now();
+    s = mAo.run(mGBuffer.view(), AoCamera{frame.projection[0][0], frame.projection[1][1]}, ao, scheduler, &t.ao);
+    if (!s.ok()) return s;
+    t.postfxMs = msSince(postStart);
+
     const auto compositeStart = std::chrono::steady_clock::now();
-    composite(mGBuffer.view(), nullptr, 0, mSettings.composite, mImage.data(), w, scheduler);
+    const PlaneView aoPlane = mAo.ao();
+    composite(mGBuffer.view(), ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite, mImage.data(), w,
+              scheduler, mSettings.simd);
     t.compositeMs = msSince(compositeStart);
     t.frameMs = msSince(frameStart);
     if (timingsOut) *timingsOut = t;

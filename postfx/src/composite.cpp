@@ -1,4 +1,9 @@
-#include "obscura/composite.h"
+// Final shading, written once with Highway: albedo x (ambient x AO + direct
+// diffuse), sRGB in and out through tables (exact to the nearest code).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "composite.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
 
 #include <algorithm>
 #include <array>
@@ -6,36 +11,11 @@
 
 #include <glm/geometric.hpp>
 
-namespace obscura {
+#include "obscura/composite.h"
 
-float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float linearToSrgb(float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
-
-namespace {
-
-// 8-bit sRGB -> linear; built once, immutable afterwards.
-const std::array<float, 256>& decodeTable() {
-    static const std::array<float, 256> table = [] {
-        std::array<float, 256> t{};
-        for (int i = 0; i < 256; ++i) t[i] = srgbToLinear(float(i) / 255.0f);
-        return t;
-    }();
-    return table;
-}
-
-// Linear -> 8-bit sRGB through a 4096-entry table: exact to the nearest code
-// for every input, since 4096 steps are finer than sRGB's smallest code step.
-const std::array<uint8_t, 4097>& encodeTable() {
-    static const std::array<uint8_t, 4097> table = [] {
-        std::array<uint8_t, 4097> t{};
-        for (int i = 0; i <= 4096; ++i) t[i] = uint8_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
-        return t;
-    }();
-    return table;
-}
+#ifndef OBSCURA_COMPOSITE_SHARED
+#define OBSCURA_COMPOSITE_SHARED
+namespace obscura::detail {
 
 struct CompositeJob {
     const GBufferConstView* gb;
@@ -46,45 +26,154 @@ struct CompositeJob {
     uint32_t* out;
     int outStride;
     int rowsPerTask;
+    const float* decode;   // 256 entries: sRGB code -> linear
+    const int32_t* encode; // 4097 entries: linear * 4096 -> sRGB code
 };
 
-void compositeRows(void* ctx, uint32_t task) {
-    const CompositeJob& j = *static_cast<const CompositeJob*>(ctx);
-    const auto& dec = decodeTable();
-    const auto& enc = encodeTable();
+}  // namespace obscura::detail
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace obscura::detail {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+void CompositeRows(const CompositeJob& j, int y0, int y1) {
+    const hn::ScalableTag<float> df;
+    const hn::RebindToSigned<decltype(df)> di;
+    const hn::RebindToUnsigned<decltype(df)> du;
+    const size_t N = hn::Lanes(df);
     const GBufferConstView& gb = *j.gb;
-    const int y0 = int(task) * j.rowsPerTask, y1 = std::min(gb.height, y0 + j.rowsPerTask);
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const auto lx = hn::Set(df, j.light.x), ly = hn::Set(df, j.light.y), lz = hn::Set(df, j.light.z);
+    const auto scale = hn::Set(df, 4096.0f), half = hn::Set(df, 0.5f);
+    const auto mask8 = hn::Set(di, 0xFF);
+    const auto inv = hn::Set(df, 1.0f / 32767.0f);
     for (int y = y0; y < y1; ++y) {
-        for (int x = 0; x < gb.width; ++x) {
-            const size_t i = size_t(y) * gb.stride + x;
-            uint32_t& o = j.out[size_t(y) * j.outStride + x];
-            if (gb.primId[i] == kNoPrimitive) {
-                o = j.s->background;
-                continue;
+        const size_t rowStart = size_t(y) * size_t(gb.stride);
+        uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
+        const float* aoRow = j.ao ? j.ao + size_t(y) * size_t(j.aoStride) : nullptr;
+        int x = 0;
+        auto shade = [&](size_t count, auto loadU32, auto loadF32, auto store) {
+            (void)count;
+            const auto prim = loadU32(gb.primId + rowStart + size_t(x));
+            const auto covered = hn::RebindMask(df, hn::Ne(prim, hn::Set(du, kNoPrimitive)));
+            const auto ao = aoRow ? loadF32(aoRow + x) : one;
+            hn::Vec<decltype(du)> result;
+            if (j.s->aoOnly) {
+                const auto code = hn::GatherIndex(di, j.encode, hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
+                const auto g = hn::BitCast(du, code);
+                result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
+            } else {
+                const auto packed = hn::BitCast(di, loadU32(gb.normal + rowStart + size_t(x)));
+                auto u = hn::Mul(hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(packed))), inv);
+                auto v = hn::Mul(hn::ConvertTo(df, hn::ShiftRight<16>(packed)), inv);
+                const auto z = hn::Sub(hn::Sub(one, hn::Abs(u)), hn::Abs(v));
+                const auto lower = z < zero;
+                const auto su = hn::IfThenElse(u >= zero, one, hn::Neg(one)), sv = hn::IfThenElse(v >= zero, one, hn::Neg(one));
+                const auto fu = hn::Mul(hn::Sub(one, hn::Abs(v)), su), fv = hn::Mul(hn::Sub(one, hn::Abs(u)), sv);
+                u = hn::IfThenElse(lower, fu, u);
+                v = hn::IfThenElse(lower, fv, v);
+                const auto len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(u, u), hn::Mul(v, v)), hn::Mul(z, z)));
+                const auto ndl = hn::Div(hn::Add(hn::Add(hn::Mul(u, lx), hn::Mul(v, ly)), hn::Mul(z, lz)), hn::Max(len, hn::Set(df, 1e-20f)));
+                const auto diffuse = hn::Max(ndl, zero);
+                const auto albedo = hn::BitCast(di, loadU32(gb.albedo + rowStart + size_t(x)));
+                result = hn::Set(du, 0xFF000000u);
+                for (int c = 0; c < 3; ++c) {
+                    const auto lightC = hn::Add(hn::Mul(hn::Set(df, j.s->ambientColor[c]), ao), hn::Mul(hn::Set(df, j.s->lightColor[c]), diffuse));
+                    const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
+                    const auto lin = hn::Mul(hn::GatherIndex(df, j.decode, code), lightC);
+                    const auto idx = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(lin, one), scale), half))), hn::Zero(di)), hn::Set(di, 4096));
+                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, hn::GatherIndex(di, j.encode, idx)), 8 * c));
+                }
             }
-            const glm::vec3 n = decodeOctahedral(gb.normal[i]);
-            const float ao = j.ao ? j.ao[size_t(y) * j.aoStride + x] : 1.0f;
-            const float ndotl = std::max(0.0f, glm::dot(n, j.light));
-            const glm::vec3 light = j.s->ambientColor * ao + j.s->lightColor * ndotl;
-            const uint32_t a = gb.albedo[i];
-            uint32_t rgb = 0;
-            for (int c = 0; c < 3; ++c) {
-                const float lin = dec[(a >> (8 * c)) & 0xFF] * light[c];
-                const int code = int(std::min(lin, 1.0f) * 4096.0f + 0.5f);
-                rgb |= uint32_t(enc[std::clamp(code, 0, 4096)]) << (8 * c);
+            store(hn::IfThenElse(hn::RebindMask(du, covered), result, hn::Set(du, j.s->background)), out + x);
+        };
+        for (; x + int(N) <= gb.width; x += int(N)) {
+            shade(N, [&](const uint32_t* p) { return hn::LoadU(du, p); }, [&](const float* p) { return hn::LoadU(df, p); },
+                  [&](hn::Vec<decltype(du)> v, uint32_t* p) { hn::StoreU(v, du, p); });
+        }
+        // Tail: pad into a small buffer so the same vector code shades it.
+        if (x < gb.width) {
+            const int rest = gb.width - x;
+            alignas(64) uint32_t tp[64] = {}, tn[64] = {}, ta[64] = {}, to[64];
+            alignas(64) float tao[64];
+            for (int i = 0; i < int(N); ++i) {
+                tp[i] = i < rest ? gb.primId[rowStart + size_t(x + i)] : kNoPrimitive;
+                tn[i] = i < rest ? gb.normal[rowStart + size_t(x + i)] : 0u;
+                ta[i] = i < rest ? gb.albedo[rowStart + size_t(x + i)] : 0u;
+                tao[i] = (aoRow && i < rest) ? aoRow[x + i] : 1.0f;
             }
-            o = rgb | 0xFF000000u;
+            const int base = x;
+            auto pick = [&](const uint32_t* p) {
+                const uint32_t* src = p == gb.primId + rowStart + size_t(base) ? tp : p == gb.normal + rowStart + size_t(base) ? tn : ta;
+                return hn::Load(du, src);
+            };
+            shade(N, pick, [&](const float*) { return hn::Load(df, tao); }, [&](hn::Vec<decltype(du)> v, uint32_t*) { hn::Store(v, du, to); });
+            for (int i = 0; i < rest; ++i) out[x + i] = to[i];
         }
     }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace obscura::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "obscura/detail/simd_dispatch.h"
+
+namespace obscura {
+
+float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float linearToSrgb(float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+namespace detail {
+HWY_EXPORT(CompositeRows);
+}  // namespace detail
+
+namespace {
+
+// Built once, immutable afterwards.
+struct Tables {
+    std::array<float, 256> decode;
+    std::array<int32_t, 4097> encode;  // 4096 steps are finer than sRGB's smallest code step
+    Tables() {
+        for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbToLinear(float(i) / 255.0f);
+        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = int32_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
+    }
+};
+const Tables& tables() {
+    static const Tables t;
+    return t;
 }
 
 }  // namespace
 
 void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, const CompositeSettings& settings,
-               uint32_t* out, int outStride, Scheduler& scheduler) {
-    CompositeJob job{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16};
-    const uint32_t tasks = uint32_t((gbuffer.height + job.rowsPerTask - 1) / job.rowsPerTask);
-    scheduler.parallelFor(tasks, compositeRows, &job);
+               uint32_t* out, int outStride, Scheduler& scheduler, SimdTarget simd) {
+    const Tables& t = tables();
+    struct Ctx {
+        detail::CompositeJob job;
+        void (*fn)(const detail::CompositeJob&, int, int);
+    };
+    SimdTarget target = resolveSimdTarget(simd);
+    if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
+    Ctx ctx{{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16, t.decode.data(),
+             t.encode.data()},
+            detail::pickKernel(HWY_DISPATCH_TABLE(detail::CompositeRows), target)};
+    const uint32_t tasks = uint32_t((gbuffer.height + ctx.job.rowsPerTask - 1) / ctx.job.rowsPerTask);
+    scheduler.parallelFor(
+        tasks,
+        [](void* p, uint32_t task) {
+            const Ctx& c = *static_cast<const Ctx*>(p);
+            const int y0 = int(task) * c.job.rowsPerTask;
+            c.fn(c.job, y0, std::min(c.job.gb->height, y0 + c.job.rowsPerTask));
+        },
+        &ctx);
 }
 
 }  // namespace obscura
+#endif

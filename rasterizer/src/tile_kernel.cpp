@@ -253,7 +253,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "dispatch.h"
+#include "obscura/detail/simd_dispatch.h"
 
 namespace obscura::detail {
 HWY_EXPORT(RasterTris);

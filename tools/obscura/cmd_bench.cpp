@@ -63,6 +63,8 @@ int runBench(int argc, char** argv) {
     settings.width = opt.width;
     settings.height = opt.height;
     settings.simd = opt.simd;
+    settings.ao = opt.ao;
+    settings.composite.aoOnly = opt.aoOnly;
     FrameRenderer renderer(settings);
     if (Status s = renderer.setScene(*scene); !s.ok()) {
         std::fprintf(stderr, "obscura bench: %s\n", s.message.c_str());
@@ -72,7 +74,7 @@ int runBench(int argc, char** argv) {
     if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
     TbbScheduler scheduler(opt.threads);
 
-    std::vector<double> vertex, setup, raster, gbuffer, composite, frame;
+    std::vector<double> vertex, setup, raster, gbuffer, downsample, ao, blur, upsample, postfx, composite, frame;
     FrameTimings t;
     for (int i = 0; i < bench.warmup + bench.frames; ++i) {
         if (Status s = renderer.render(camera, scheduler, &t); !s.ok()) {
@@ -84,6 +86,11 @@ int runBench(int argc, char** argv) {
         setup.push_back(t.setupMs);
         raster.push_back(t.rasterMs);
         gbuffer.push_back(t.gbufferMs);
+        downsample.push_back(t.ao.downsampleMs);
+        ao.push_back(t.ao.aoMs);
+        blur.push_back(t.ao.blurMs);
+        upsample.push_back(t.ao.upsampleMs);
+        postfx.push_back(t.postfxMs);
         composite.push_back(t.compositeMs);
         frame.push_back(t.frameMs);
     }
@@ -97,9 +104,11 @@ int runBench(int argc, char** argv) {
         const char* name;
         const std::vector<double>* samples;
     };
-    const Row rows[] = {{"vertex", &vertex}, {"setup", &setup}, {"raster", &raster},
-                        {"gbuffer", &gbuffer}, {"composite", &composite}, {"frame", &frame}};
-    std::printf("%-10s %9s %9s %9s\n", "stage", "min_ms", "median_ms", "max_ms");
+    const Row rows[] = {{"vertex", &vertex},         {"setup", &setup},   {"raster", &raster},
+                        {"gbuffer", &gbuffer},       {"downsample", &downsample}, {"ao", &ao},
+                        {"blur", &blur},             {"upsample", &upsample},     {"postfx", &postfx},
+                        {"composite", &composite},   {"frame", &frame}};
+    std::printf("%-10s %9s %9s %9s\n", "stage", "min_ms", "median_ms", "max_ms");  // downsample..upsample: post-fx passes
     for (const Row& r : rows) {
         const Summary s = summarize(*r.samples);
         std::printf("%-10s %9.3f %9.3f %9.3f\n", r.name, s.min, s.median, s.max);

@@ -33,6 +33,8 @@ int runRender(int argc, char** argv) {
     settings.width = opt.width;
     settings.height = opt.height;
     settings.simd = opt.simd;
+    settings.ao = opt.ao;
+    settings.composite.aoOnly = opt.aoOnly;
     FrameRenderer renderer(settings);
     if (Status s = renderer.setScene(*scene); !s.ok()) {
         std::fprintf(stderr, "obscura render: %s: %s\n", opt.scene.c_str(), s.message.c_str());
@@ -59,9 +61,10 @@ int runRender(int argc, char** argv) {
                 opt.height, scene->name.c_str(), (unsigned long long)scene->numTriangles(), scheduler.concurrency(),
                 simdTargetName(resolveSimdTarget(opt.simd)));
     std::printf("camera: %s\n", cameraFlags(camera).c_str());
-    std::printf("timings (ms): load %.2f | vertex %.2f  setup+bin %.2f  raster %.2f  = gbuffer %.2f | composite %.2f"
-                " | frame %.2f | write %.2f\n",
-                loadMs, t.vertexMs, t.setupMs, t.rasterMs, t.gbufferMs, t.compositeMs, t.frameMs, writeMs);
+    std::printf("timings (ms): load %.2f | vertex %.2f  setup+bin %.2f  raster %.2f  = gbuffer %.2f | downsample %.2f"
+                "  ao %.2f  blur %.2f  upsample %.2f  = postfx %.2f | composite %.2f | frame %.2f | write %.2f\n",
+                loadMs, t.vertexMs, t.setupMs, t.rasterMs, t.gbufferMs, t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs,
+                t.ao.upsampleMs, t.postfxMs, t.compositeMs, t.frameMs, writeMs);
     return kExitOk;
 }
 

@@ -94,6 +94,60 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!parseVec3(value, &v)) return a + ": expected x,y,z, got '" + value + "'";
             (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
             ++i;
+        } else if (a == "--no-ao") {
+            out.ao.enabled = false;
+        } else if (a == "--blur-jitter") {
+            out.ao.blurJitter = true;
+        } else if (a == "--blur-importance") {
+            out.ao.blurImportance = true;
+        } else if (a == "--no-ao-flip") {
+            out.ao.flipKernel = false;
+        } else if (a == "--view" || a == "--ao-res" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
+                   a == "--aov") {
+            if (!hasValue) return need();
+            const std::string text = value;
+            ++i;
+            bool ok = true;
+            if (a == "--view") {
+                ok = text == "lit" || text == "ao";
+                out.aoOnly = text == "ao";
+            } else if (a == "--ao-res") {
+                ok = text == "full" || text == "half" || text == "quarter";
+                out.ao.resolution = text == "full" ? AoResolution::kFull : text == "half" ? AoResolution::kHalf : AoResolution::kQuarter;
+            } else if (a == "--ao-noise") {
+                ok = text == "tile4" || text == "ign" || text == "none";
+                out.ao.noise = text == "tile4" ? AoNoise::kTile4 : text == "ign" ? AoNoise::kIgn : AoNoise::kNone;
+            } else if (a == "--blur-mode") {
+                ok = text == "bilateral" || text == "discard" || text == "off";
+                out.ao.blurMode = text == "bilateral" ? AoBlurMode::kBilateral : text == "discard" ? AoBlurMode::kDiscard : AoBlurMode::kOff;
+            } else if (a == "--upsample") {
+                ok = text == "joint" || text == "bilinear" || text == "nearest";
+                out.ao.upsample = text == "joint" ? AoUpsample::kJoint : text == "bilinear" ? AoUpsample::kBilinear : AoUpsample::kNearest;
+            } else {
+                size_t pos = 0;
+                while (pos <= text.size()) {
+                    const size_t comma = text.find(',', pos);
+                    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+                    if (item != "depth" && item != "normal" && item != "albedo" && item != "ao" && item != "ao-raw" &&
+                        item != "ao-half")
+                        return "--aov: unknown pass '" + item + "' (depth, normal, albedo, ao, ao-raw, ao-half)";
+                    out.aovs.push_back(item);
+                    if (comma == std::string::npos) break;
+                    pos = comma + 1;
+                }
+            }
+            if (!ok) return a + ": unexpected value '" + text + "'";
+        } else if (a == "--ao-samples" || a == "--blur-taps" || a == "--blur-stride") {
+            if (!hasValue) return need();
+            if (!parseInt(value, 1, 64, &n)) return a + ": expected an integer, got '" + value + "'";
+            (a == "--ao-samples" ? out.ao.sampleCount : a == "--blur-taps" ? out.ao.blurTaps : out.ao.blurStride) = int(n);
+            ++i;
+            if (Status st = validateAoSettings(out.ao); !st.ok()) return a + ": " + st.message;
+        } else if (a == "--ao-radius" || a == "--ao-intensity" || a == "--ao-power" || a == "--ao-bias") {
+            if (!hasValue) return need();
+            if (!parseFloat(value, &f) || f < 0.0f) return a + ": expected a non-negative number, got '" + value + "'";
+            (a == "--ao-radius" ? out.ao.radius : a == "--ao-intensity" ? out.ao.intensity : a == "--ao-power" ? out.ao.power : out.ao.bias) = f;
+            ++i;
         } else if (a == "--scene" || a == "--camera") {
             if (!hasValue) return need();
             if (!parseInt(value, 0, 1 << 30, &n)) return a + ": expected a non-negative integer, got '" + value + "'";
@@ -138,7 +192,22 @@ const char* commonOptionsHelp() {
            "  --near N --far F      clip distances (world units)\n"
            "  --threads N           worker threads (default: all hardware threads)\n"
            "  --simd T              scalar | sse4 | avx2 | avx512 | best (default best)\n"
-           "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n";
+           "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
+           "ambient occlusion:\n"
+           "  --no-ao               disable SSAO\n"
+           "  --ao-res full|half|quarter   AO resolution (default half)\n"
+           "  --ao-samples N        kernel size: 4, 8, 12, 16, 24, 32, 64 (default 16)\n"
+           "  --ao-radius R         world units (default 5% of the scene's bounding radius)\n"
+           "  --ao-intensity I --ao-power P --ao-bias B   strength, contrast, bias (fraction of radius)\n"
+           "  --ao-noise tile4|ign|none     per-pixel kernel rotation (default tile4)\n"
+           "  --no-ao-flip          do not flip kernel offsets into the normal's hemisphere\n"
+           "  --blur-mode bilateral|discard|off   (default bilateral)\n"
+           "  --blur-taps K --blur-stride S       taps per direction (odd, default 9), pixels between taps (1-4, default 2)\n"
+           "  --blur-jitter --blur-importance     jittered / importance-sampled taps\n"
+           "  --upsample joint|bilinear|nearest   (default joint)\n"
+           "  --view lit|ao         final image or AO only\n"
+           "  --aov LIST            extra passes beside the image: depth,normal,albedo,ao,ao-raw,ao-half\n"
+           "                        (for -o DIR/NAME.png: DIR/NAME.P.exr, albedo as DIR/NAME.albedo.png)\n";
 }
 
 int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings) {
@@ -191,6 +260,10 @@ bool resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) 
     if (o.fov) c.fovYDegrees = *o.fov;
     if (o.nearPlane) c.nearPlane = *o.nearPlane;
     if (o.farPlane) c.farPlane = *o.farPlane;
+    if (!(c.nearPlane > 0.0f) || !(c.farPlane > c.nearPlane)) {
+        std::fprintf(stderr, "obscura: camera needs 0 < near < far (got --near %g --far %g)\n", c.nearPlane, c.farPlane);
+        return false;
+    }
     *out = c;
     return true;
 }

@@ -27,6 +27,9 @@ struct CommonOptions {
     SimdTarget simd = SimdTarget::kBest;
     float detail = 1.0f;
     CameraOverrides camera;
+    AoSettings ao;         // --ao-* / --blur-* / --upsample / --no-ao
+    bool aoOnly = false;   // --view ao
+    std::vector<std::string> aovs;  // --aov LIST
     bool help = false;
 };
 

@@ -7,6 +7,7 @@
 
 #include "obscura/gbuffer.h"
 #include "obscura/scheduler.h"
+#include "obscura/simd.h"
 
 namespace obscura {
 
@@ -15,12 +16,13 @@ struct CompositeSettings {
     glm::vec3 lightColor{0.85f, 0.82f, 0.78f};  //!< linear radiance scale of the direct term
     glm::vec3 ambientColor{0.45f, 0.47f, 0.52f};//!< linear ambient term, multiplied by AO
     uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels
+    bool aoOnly = false;                        //!< show AO as grey instead of the lit image
 };
 
 //! out[y * outStride + x] = shaded RGBA8 (R in the low byte). `ao` may be
 //! nullptr (AO = 1); otherwise full-resolution, gbuffer.width x height, stride aoStride.
 void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, const CompositeSettings& settings,
-               uint32_t* out, int outStride, Scheduler& scheduler);
+               uint32_t* out, int outStride, Scheduler& scheduler, SimdTarget simd = SimdTarget::kBest);
 
 //! sRGB transfer functions (IEC 61966-2-1), exact float formulas.
 float srgbToLinear(float c);

@@ -1,0 +1,96 @@
+#pragma once
+// Screen-space ambient occlusion, after Aras Pranckevičius, "Strided blur and
+// other tips for SSAO" (2009), and the comments on it:
+//   downsample -> AO with a flipped hemisphere kernel -> strided, depth- and
+//   normal-aware separable blur -> joint bilateral upsample.
+// Reads the G-buffer planes and the projection's focal lengths only.
+#include <cstdint>
+#include <memory>
+
+#include "obscura/gbuffer.h"
+#include "obscura/scheduler.h"
+#include "obscura/simd.h"
+#include "obscura/status.h"
+
+namespace obscura {
+
+enum class AoResolution : uint8_t { kFull = 1, kHalf = 2, kQuarter = 4 };
+enum class AoNoise : uint8_t {
+    kTile4,  //!< 4x4 tiled pattern of 16 kernel rotations (a stride-4 blur averages one full set)
+    kIgn,    //!< interleaved gradient noise (Jimenez 2014) picks one of 64 rotations per pixel
+    kNone,   //!< the same kernel everywhere (banding; for comparison)
+};
+enum class AoBlurMode : uint8_t {
+    kBilateral,  //!< Gaussian x depth similarity (to the local depth plane) x normal similarity
+    kDiscard,    //!< the article's: Gaussian, with taps failing a depth/normal test dropped
+    kOff,
+};
+enum class AoUpsample : uint8_t {
+    kJoint,     //!< bilinear x depth x normal weights, nearest-depth fallback (Kopf et al. 2007)
+    kBilinear,
+    kNearest,
+};
+
+struct AoSettings {
+    bool enabled = true;                           //!< false: AO = 1 everywhere, passes skipped
+    AoResolution resolution = AoResolution::kHalf; //!< AO buffer size relative to the G-buffer
+    int sampleCount = 16;       //!< kernel points inside the unit ball: 4, 8, 12, 16, 24, 32 or 64
+    float radius = 0.5f;        //!< world units: the kernel ball's radius around each point
+    float intensity = 1.0f;     //!< AO = 1 - intensity * occlusion, >= 0
+    float power = 1.0f;         //!< contrast: AO^power, > 0
+    float bias = 0.03f;         //!< fraction of radius a surface must be in front of a sample to occlude it
+    bool flipKernel = true;     //!< flip offsets that point away from the normal (the article's tip)
+    AoNoise noise = AoNoise::kTile4;
+    AoBlurMode blurMode = AoBlurMode::kBilateral;
+    int blurTaps = 9;           //!< taps per direction, odd, [1, 31]
+    int blurStride = 2;         //!< pixels between taps: 1 = ordinary blur; footprint (taps-1)*stride+1
+    bool blurJitter = false;    //!< offset the tap comb by a function of the pixel position (breaks the interleave)
+    bool blurImportance = false;//!< taps denser near the centre (weights readjusted to their spacing)
+    float blurDepthSigma = 0.02f; //!< relative depth difference (to the local plane) at which a tap's weight halves
+    float blurNormalPower = 8.0f; //!< normal weight = max(0, dot)^power (rounded to 1, 2, 4, 8 or 16)
+    AoUpsample upsample = AoUpsample::kJoint;
+};
+
+//! The projection's focal lengths: P[0][0] and P[1][1] of an OpenGL perspective matrix.
+struct AoCamera {
+    float focalX = 1.0f;
+    float focalY = 1.0f;
+};
+
+//! Wall time per pass, milliseconds.
+struct AoTimings {
+    double downsampleMs = 0, aoMs = 0, blurMs = 0, upsampleMs = 0;
+    double totalMs() const { return downsampleMs + aoMs + blurMs + upsampleMs; }
+};
+
+//! Read-only view of one float plane.
+struct PlaneView {
+    const float* data = nullptr;
+    int width = 0, height = 0, stride = 0;
+};
+
+//! Checks ranges; returns kInvalidArgument naming the field.
+Status validateAoSettings(const AoSettings& settings);
+
+class AoPipeline {
+public:
+    explicit AoPipeline(SimdTarget simd = SimdTarget::kBest);
+    ~AoPipeline();
+    AoPipeline(const AoPipeline&) = delete;
+    AoPipeline& operator=(const AoPipeline&) = delete;
+
+    //! Runs every pass. Scratch is sized to the G-buffer and reused (no
+    //! allocation for a frame of the same size and settings as the last).
+    Status run(const GBufferConstView& gbuffer, const AoCamera& camera, const AoSettings& settings,
+               Scheduler& scheduler, AoTimings* timings = nullptr);
+
+    PlaneView aoRaw() const;   //!< before blur, at AO resolution (1 = open)
+    PlaneView aoHalf() const;  //!< blurred, at AO resolution
+    PlaneView ao() const;      //!< final, G-buffer resolution
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace obscura

@@ -1,0 +1,476 @@
+// SSAO passes: written once with Highway, compiled for every target. The same
+// operations in the same order on every target keep the AO bit-identical
+// across SIMD widths (no MulAdd, no approximate reciprocals).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "ao_passes.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ao_passes.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace obscura::detail {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+
+inline float* row(float* plane, int stride, int y) { return plane + size_t(y) * size_t(stride); }
+
+// Octahedral decode (gbuffer.h) of packed snorm16 pairs, normalized.
+HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* ny, hn::Vec<DF>* nz) {
+    const DF df;
+    const auto one = hn::Set(df, 1.0f), zero = hn::Zero(df), inv = hn::Set(df, 1.0f / 32767.0f);
+    // Sign-extend each 16-bit half.
+    const auto lo = hn::ShiftRight<16>(hn::ShiftLeft<16>(packed));
+    const auto hi = hn::ShiftRight<16>(packed);
+    auto u = hn::Mul(hn::ConvertTo(df, lo), inv), v = hn::Mul(hn::ConvertTo(df, hi), inv);
+    const auto z = hn::Sub(hn::Sub(one, hn::Abs(u)), hn::Abs(v));
+    const auto lower = z < zero;
+    const auto su = hn::IfThenElse(u >= zero, one, hn::Neg(one)), sv = hn::IfThenElse(v >= zero, one, hn::Neg(one));
+    const auto fu = hn::Mul(hn::Sub(one, hn::Abs(v)), su), fv = hn::Mul(hn::Sub(one, hn::Abs(u)), sv);
+    u = hn::IfThenElse(lower, fu, u);
+    v = hn::IfThenElse(lower, fv, v);
+    const auto len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(u, u), hn::Mul(v, v)), hn::Mul(z, z)));
+    const auto invLen = hn::Div(one, hn::Max(len, hn::Set(df, 1e-20f)));
+    *nx = hn::Mul(u, invLen);
+    *ny = hn::Mul(v, invLen);
+    *nz = hn::Mul(z, invLen);
+}
+
+// Checkerboard min/max (depth-aware representative): on even (x + y) the
+// nearest covered full-resolution sample of the f x f block is kept, on odd the
+// farthest, so both sides of a silhouette survive in the low-resolution buffer.
+// Its normal comes with it. f = 1 copies.
+void Downsample(const AoFrame& f, int y0, int y1) {
+    const DF df;
+    const DI di;
+    const size_t N = hn::Lanes(df);
+    const auto zero = hn::Zero(df);
+    const auto fullWMax = hn::Set(di, f.fullW - 1);
+    for (int y = y0; y < y1; ++y) {
+        for (int x = 0; x < f.w; x += int(N)) {
+            const auto lx = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
+            const auto parity = hn::And(hn::Add(lx, hn::Set(di, y)), hn::Set(di, 1));
+            // factor 1: a single candidate, the choice does not matter.
+            const auto wantNearest = hn::RebindMask(df, hn::Eq(parity, hn::Zero(di)));
+            auto best = zero;
+            auto bestIndex = hn::Zero(di);
+            for (int j = 0; j < f.factor; ++j) {
+                const int fy = std::min(y * f.factor + j, f.fullH - 1);
+                for (int i = 0; i < f.factor; ++i) {
+                    const auto fx = hn::Min(hn::Add(hn::Mul(lx, hn::Set(di, f.factor)), hn::Set(di, i)), fullWMax);
+                    const auto idx = hn::Add(hn::Set(di, fy * f.fullStride), fx);
+                    const auto v = hn::GatherIndex(df, f.fullDepth, idx);
+                    const auto covered = v > zero;
+                    const auto better = hn::Or(hn::And(wantNearest, v < best), hn::AndNot(wantNearest, v > best));
+                    const auto take = hn::And(covered, hn::Or(best == zero, better));
+                    best = hn::IfThenElse(take, v, best);
+                    bestIndex = hn::IfThenElse(hn::RebindMask(di, take), idx, bestIndex);
+                }
+            }
+            // Lanes past the row end stay background: the blur reads them as taps.
+            best = hn::IfThenElseZero(hn::RebindMask(df, lx < hn::Set(di, f.w)), best);
+            hn::Store(best, df, row(f.depth, f.stride, y) + x);
+            const auto packed = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(f.fullNormal), bestIndex);
+            hn::Vec<DF> nx, ny, nz;
+            decodeNormals(packed, &nx, &ny, &nz);
+            const auto covered = best > zero;
+            hn::Store(hn::IfThenElseZero(covered, nx), df, row(f.nx, f.stride, y) + x);
+            hn::Store(hn::IfThenElseZero(covered, ny), df, row(f.ny, f.stride, y) + x);
+            hn::Store(hn::IfThenElseZero(covered, nz), df, row(f.nz, f.stride, y) + x);
+        }
+    }
+}
+
+// 4x4 ordered-dither (Bayer) order of the 16 tile rotations: neighbours get
+// rotations far apart, so a 4-wide blur sees evenly spread kernels.
+constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
+
+void Ao(const AoFrame& f, int y0, int y1) {
+    const DF df;
+    const DI di;
+    const size_t N = hn::Lanes(df);
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
+    const auto two = hn::Set(df, 2.0f), three = hn::Set(df, 3.0f);
+    const auto radius = hn::Set(df, f.radius), bias = hn::Set(df, f.biasWorld);
+    const auto lowW = hn::Set(df, float(f.w)), lowH = hn::Set(df, float(f.h));
+    const auto wMax = hn::Set(di, f.w), hMax = hn::Set(di, f.h), strideI = hn::Set(di, f.stride);
+    const auto tiny = hn::Set(df, 1e-6f);
+    for (int y = y0; y < y1; ++y) {
+        const float* d = row(f.depth, f.stride, y);
+        const float* nxr = row(f.nx, f.stride, y);
+        const float* nyr = row(f.ny, f.stride, y);
+        const float* nzr = row(f.nz, f.stride, y);
+        float* out = row(f.aoRaw, f.stride, y);
+        const float ndcY = 1.0f - (float(y) + 0.5f) * 2.0f / float(f.h);
+        for (int x = 0; x < f.w; x += int(N)) {
+            const auto depth = hn::Load(df, d + x);
+            const auto valid = depth > zero;
+            const auto xi = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
+            const auto ndcX = hn::Sub(hn::Div(hn::Mul(hn::Add(hn::ConvertTo(df, xi), half), two), lowW), one);
+            const auto px = hn::Mul(hn::Mul(ndcX, depth), hn::Set(df, f.invFocalX));
+            const auto py = hn::Mul(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, f.invFocalY));
+            const auto pz = hn::Neg(depth);
+            const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
+
+            // Kernel rotation about the view axis, per pixel.
+            hn::Vec<DI> rot;
+            if (f.noise == AoNoise::kTile4) {
+                const auto tx = hn::And(xi, hn::Set(di, 3));
+                const int ty = (y & 3) * 4;
+                alignas(64) int32_t idx[64];
+                hn::Store(tx, di, idx);
+                for (size_t l = 0; l < N; ++l) idx[l] = kBayer4[ty + idx[l]] * (kNumRotations / 16);
+                rot = hn::Load(di, idx);
+            } else if (f.noise == AoNoise::kIgn) {
+                // Jimenez 2014: fract(52.9829189 * fract(0.06711056 x + 0.00583715 y)).
+                const auto fx = hn::ConvertTo(df, xi);
+                const auto inner = hn::Add(hn::Mul(fx, hn::Set(df, 0.06711056f)), hn::Set(df, 0.00583715f * float(y)));
+                const auto fr = hn::Sub(inner, hn::Floor(inner));
+                const auto outer = hn::Mul(fr, hn::Set(df, 52.9829189f));
+                const auto ign = hn::Sub(outer, hn::Floor(outer));
+                rot = hn::And(hn::ConvertTo(di, hn::Mul(ign, hn::Set(df, float(kNumRotations)))), hn::Set(di, kNumRotations - 1));
+            } else {
+                rot = hn::Zero(di);
+            }
+            const auto c = hn::GatherIndex(df, f.rotCos, rot), s = hn::GatherIndex(df, f.rotSin, rot);
+
+            auto occlusion = zero, count = zero;
+            for (int k = 0; k < f.numSamples; ++k) {
+                const auto kx = hn::Set(df, f.kernel[3 * k]), ky = hn::Set(df, f.kernel[3 * k + 1]);
+                auto ox = hn::Sub(hn::Mul(c, kx), hn::Mul(s, ky));
+                auto oy = hn::Add(hn::Mul(s, kx), hn::Mul(c, ky));
+                auto oz = hn::Set(df, f.kernel[3 * k + 2]);
+                if (f.flip) {
+                    const auto dotn = hn::Add(hn::Add(hn::Mul(ox, nx), hn::Mul(oy, ny)), hn::Mul(oz, nz));
+                    const auto away = dotn < zero;
+                    ox = hn::IfThenElse(away, hn::Neg(ox), ox);
+                    oy = hn::IfThenElse(away, hn::Neg(oy), oy);
+                    oz = hn::IfThenElse(away, hn::Neg(oz), oz);
+                }
+                const auto sx = hn::Add(px, hn::Mul(radius, ox));
+                const auto sy = hn::Add(py, hn::Mul(radius, oy));
+                const auto sampleDepth = hn::Neg(hn::Add(pz, hn::Mul(radius, oz)));
+                const auto inFront = sampleDepth > tiny;
+                const auto invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
+                const auto u = hn::Mul(hn::Add(hn::Mul(hn::Mul(hn::Mul(sx, hn::Set(df, f.focalX)), invZ), half), half), lowW);
+                const auto v = hn::Mul(hn::Sub(half, hn::Mul(hn::Mul(hn::Mul(sy, hn::Set(df, f.focalY)), invZ), half)), lowH);
+                const auto iu = hn::ConvertTo(di, hn::Floor(hn::Min(hn::Max(u, hn::Set(df, -1.0f)), lowW)));
+                const auto iv = hn::ConvertTo(di, hn::Floor(hn::Min(hn::Max(v, hn::Set(df, -1.0f)), lowH)));
+                const auto insideI = hn::And(hn::And(iu > hn::Set(di, -1), iu < wMax), hn::And(iv > hn::Set(di, -1), iv < hMax));
+                const auto inside = hn::And(hn::RebindMask(df, insideI), hn::And(inFront, valid));
+                const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu));
+                const auto scene = hn::GatherIndex(df, f.depth, index);
+                // Occluded: a covered surface lies in front of the sample point (by more than the bias).
+                const auto occluded = hn::And(inside, hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias)));
+                // Range check (no halos): occluders far in front of the receiver fade out.
+                const auto gap = hn::Max(hn::Abs(hn::Sub(depth, scene)), tiny);
+                const auto t = hn::Min(hn::Div(radius, gap), one);
+                const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
+                occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
+                count = hn::Add(count, hn::IfThenElseZero(inside, one));
+            }
+            const auto frac = hn::Div(occlusion, hn::Max(count, one));
+            auto ao = hn::Min(hn::Max(hn::Sub(one, hn::Mul(hn::Set(df, f.intensity), frac)), zero), one);
+            ao = hn::IfThenElse(valid, ao, one);
+            hn::Store(ao, df, out + x);
+        }
+        if (f.power != 1.0f)
+            for (int x = 0; x < f.w; ++x) out[x] = std::pow(out[x], f.power);
+    }
+}
+
+// Weight of a tap: Gaussian (from the tap table) x depth similarity to the
+// local plane (the centre's depth plus its slope times the offset) x normal
+// similarity. Bilateral: 1 / (1 + t^2) with t the relative plane distance over
+// sigma, cut to 0 past t = 3, and dot^(2^n). Discard: 1 when t < 1 and dot > 0.9.
+template <class V>
+HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V slope, V offset, V dTap, V n0x, V n0y, V n0z, V nx, V ny,
+                       V nz) {
+    const DF df;
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const auto predicted = hn::Add(d0, hn::Mul(slope, offset));
+    const auto t = hn::Div(hn::Abs(hn::Sub(dTap, predicted)), hn::Max(hn::Mul(hn::Set(df, f.depthSigma), d0), hn::Set(df, 1e-12f)));
+    auto dotn = hn::Add(hn::Add(hn::Mul(n0x, nx), hn::Mul(n0y, ny)), hn::Mul(n0z, nz));
+    V w;
+    if (f.blurMode == AoBlurMode::kDiscard) {
+        const auto keep = hn::And(t < one, dotn > hn::Set(df, 0.9f));
+        w = hn::IfThenElseZero(keep, gauss);
+    } else {
+        dotn = hn::Max(dotn, zero);
+        for (int i = 0; i < f.normalSquarings; ++i) dotn = hn::Mul(dotn, dotn);
+        const auto wd = hn::IfThenElseZero(t < hn::Set(df, 3.0f), hn::Div(one, hn::Add(one, hn::Mul(t, t))));
+        w = hn::Mul(hn::Mul(gauss, wd), dotn);
+    }
+    return hn::IfThenElseZero(dTap > zero, w);  // background taps never count
+}
+
+// Per-pixel phase of the tap comb when jittering: a hash of the pixel position,
+// in [0, stride), so neighbouring pixels sample interleaved sets.
+HWY_INLINE int jitterPhase(int x, int y, int stride) {
+    uint32_t h = uint32_t(x) * 0x8DA6B343u ^ uint32_t(y) * 0xD8163841u;
+    h ^= h >> 15;
+    h *= 0x2C1B3C6Du;
+    h ^= h >> 12;
+    return int(h % uint32_t(stride)) - stride / 2;
+}
+
+void BlurH(const AoFrame& f, int y0, int y1) {
+    const DF df;
+    const DI di;
+    const size_t N = hn::Lanes(df);
+    const auto zero = hn::Zero(df);
+    for (int y = y0; y < y1; ++y) {
+        const float* d = row(f.depth, f.stride, y);
+        const float* nxr = row(f.nx, f.stride, y);
+        const float* nyr = row(f.ny, f.stride, y);
+        const float* nzr = row(f.nz, f.stride, y);
+        const float* in = row(f.aoRaw, f.stride, y);
+        float* out = row(f.aoTmp, f.stride, y);
+        if (f.blurMode == AoBlurMode::kOff) {
+            std::copy(in, in + f.w, out);
+            continue;
+        }
+        for (int x = 0; x < f.w; x += int(N)) {
+            const auto d0 = hn::Load(df, d + x);
+            const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
+            const auto slope = hn::IfThenElse(hn::Abs(dl) < hn::Abs(dr), dl, dr);
+            const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
+            auto sum = zero, wsum = zero;
+            alignas(64) int32_t phase[64];
+            if (f.blurJitter)
+                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
+            for (int k = 0; k < f.numTaps; ++k) {
+                const int o = f.tapOffset[k];
+                hn::Vec<DF> dT, nxT, nyT, nzT, aoT, off;
+                if (f.blurJitter && o != 0) {
+                    const auto idx = hn::Add(hn::Add(hn::Set(di, x + o), hn::Iota(di, 0)), hn::Load(di, phase));
+                    dT = hn::GatherIndex(df, d, idx);
+                    nxT = hn::GatherIndex(df, nxr, idx);
+                    nyT = hn::GatherIndex(df, nyr, idx);
+                    nzT = hn::GatherIndex(df, nzr, idx);
+                    aoT = hn::GatherIndex(df, in, idx);
+                    off = hn::ConvertTo(df, hn::Add(hn::Set(di, o), hn::Load(di, phase)));
+                } else {
+                    dT = hn::LoadU(df, d + x + o);
+                    nxT = hn::LoadU(df, nxr + x + o);
+                    nyT = hn::LoadU(df, nyr + x + o);
+                    nzT = hn::LoadU(df, nzr + x + o);
+                    aoT = hn::LoadU(df, in + x + o);
+                    off = hn::Set(df, float(o));
+                }
+                const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
+                sum = hn::Add(sum, hn::Mul(w, aoT));
+                wsum = hn::Add(wsum, w);
+            }
+            const auto centre = hn::Load(df, in + x);
+            const auto blurred = hn::IfThenElse(wsum > zero, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))), centre);
+            hn::Store(blurred, df, out + x);
+        }
+    }
+}
+
+void BlurV(const AoFrame& f, int y0, int y1) {
+    const DF df;
+    const DI di;
+    const size_t N = hn::Lanes(df);
+    const auto zero = hn::Zero(df);
+    for (int y = y0; y < y1; ++y) {
+        float* out = row(f.aoBlur, f.stride, y);
+        const float* in0 = row(f.aoTmp, f.stride, y);
+        if (f.blurMode == AoBlurMode::kOff) {
+            std::copy(in0, in0 + f.w, out);
+            continue;
+        }
+        const float* d = row(f.depth, f.stride, y);
+        const float* dUp = row(f.depth, f.stride, std::max(y - 1, 0));
+        const float* dDown = row(f.depth, f.stride, std::min(y + 1, f.h - 1));
+        const float* nxr = row(f.nx, f.stride, y);
+        const float* nyr = row(f.ny, f.stride, y);
+        const float* nzr = row(f.nz, f.stride, y);
+        for (int x = 0; x < f.w; x += int(N)) {
+            const auto d0 = hn::Load(df, d + x);
+            auto du = hn::Sub(d0, hn::Load(df, dUp + x)), dd = hn::Sub(hn::Load(df, dDown + x), d0);
+            if (y == 0) du = dd;
+            if (y == f.h - 1) dd = du;
+            const auto slope = hn::IfThenElse(hn::Abs(du) < hn::Abs(dd), du, dd);
+            const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
+            auto sum = zero, wsum = zero;
+            alignas(64) int32_t phase[64];
+            if (f.blurJitter)
+                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
+            for (int k = 0; k < f.numTaps; ++k) {
+                const int o = f.tapOffset[k];
+                if (f.blurJitter && o != 0) {
+                    // Per-lane rows: gather, and drop taps that leave the image.
+                    const auto ty = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
+                    const auto inside = hn::And(ty > hn::Set(di, -1), ty < hn::Set(di, f.h));
+                    const auto tyc = hn::Min(hn::Max(ty, hn::Zero(di)), hn::Set(di, f.h - 1));
+                    const auto idx = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
+                    const auto dT = hn::GatherIndex(df, f.depth, idx);
+                    auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
+                                       n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
+                                       hn::GatherIndex(df, f.nz, idx));
+                    w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
+                    sum = hn::Add(sum, hn::Mul(w, hn::GatherIndex(df, f.aoTmp, idx)));
+                    wsum = hn::Add(wsum, w);
+                    continue;
+                }
+                const int ty = y + o;
+                if (ty < 0 || ty >= f.h) continue;
+                const auto dT = hn::Load(df, row(f.depth, f.stride, ty) + x);
+                const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
+                                         hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
+                                         hn::Load(df, row(f.nz, f.stride, ty) + x));
+                sum = hn::Add(sum, hn::Mul(w, hn::Load(df, row(f.aoTmp, f.stride, ty) + x)));
+                wsum = hn::Add(wsum, w);
+            }
+            const auto centre = hn::Load(df, in0 + x);
+            const auto blurred = hn::IfThenElse(wsum > zero, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))), centre);
+            hn::Store(blurred, df, out + x);
+        }
+    }
+}
+
+// Joint bilateral upsampling (Kopf et al. 2007): the four nearest AO samples,
+// bilinear weights x depth similarity to the full-resolution pixel x normal
+// similarity (dot^8); when every weight vanishes, the sample nearest in depth
+// (the usual cause of upsampling halos is averaging across a silhouette).
+void Upsample(const AoFrame& f, int y0, int y1) {
+    const DF df;
+    const DI di;
+    const size_t N = hn::Lanes(df);
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
+    const auto inv = hn::Set(df, 1.0f / float(f.factor));
+    const auto wMax = hn::Set(di, f.w - 1);
+    for (int y = y0; y < y1; ++y) {
+        float* out = f.aoFull + size_t(y) * size_t(f.fullW);
+        const float* dRow = f.fullDepth + size_t(y) * size_t(f.fullStride);
+        const uint32_t* nRow = f.fullNormal + size_t(y) * size_t(f.fullStride);
+        if (f.factor == 1) {
+            const float* a = row(f.aoBlur, f.stride, y);
+            for (int x = 0; x < f.fullW; ++x) out[x] = dRow[x] > 0.0f ? a[x] : 1.0f;
+            continue;
+        }
+        const float v = (float(y) + 0.5f) / float(f.factor) - 0.5f;
+        const int yA = std::clamp(int(std::floor(v)), 0, f.h - 1), yB = std::min(yA + 1, f.h - 1);
+        const float fy = std::clamp(v - float(yA), 0.0f, 1.0f);
+        int x = 0;
+        for (; x + int(N) <= f.fullW; x += int(N)) {
+            const auto dFull = hn::LoadU(df, dRow + x);
+            const auto covered = dFull > zero;
+            const auto px = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
+            hn::Vec<DF> result;
+            if (f.upsample == AoUpsample::kNearest) {
+                const auto lx = hn::Min(hn::ShiftRightSame(px, f.factor == 4 ? 2 : 1), wMax);  // factor is 2 or 4 here
+                const auto ly = std::min(y / f.factor, f.h - 1);
+                result = hn::GatherIndex(df, f.aoBlur, hn::Add(hn::Set(di, ly * f.stride), lx));
+            } else {
+                const auto u = hn::Sub(hn::Mul(hn::Add(hn::ConvertTo(df, px), half), inv), half);
+                const auto uf = hn::Floor(u);
+                const auto xA = hn::Min(hn::Max(hn::ConvertTo(di, uf), hn::Zero(di)), wMax);
+                const auto xB = hn::Min(hn::Add(xA, hn::Set(di, 1)), wMax);
+                const auto fx = hn::Min(hn::Max(hn::Sub(u, hn::ConvertTo(df, xA)), zero), one);
+                hn::Vec<DF> nx, ny, nz;
+                decodeNormals(hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF>(), nRow + x)), &nx, &ny, &nz);
+                const hn::Vec<DI> idx[4] = {hn::Add(hn::Set(di, yA * f.stride), xA), hn::Add(hn::Set(di, yA * f.stride), xB),
+                                            hn::Add(hn::Set(di, yB * f.stride), xA), hn::Add(hn::Set(di, yB * f.stride), xB)};
+                const auto wy0 = hn::Set(df, 1.0f - fy), wy1 = hn::Set(df, fy);
+                const hn::Vec<DF> bw[4] = {hn::Mul(hn::Sub(one, fx), wy0), hn::Mul(fx, wy0), hn::Mul(hn::Sub(one, fx), wy1),
+                                           hn::Mul(fx, wy1)};
+                auto sum = zero, wsum = zero, bestGap = hn::Set(df, 3.0e38f), bestAo = one;
+                for (int k = 0; k < 4; ++k) {
+                    const auto dl = hn::GatherIndex(df, f.depth, idx[k]);
+                    const auto a = hn::GatherIndex(df, f.aoBlur, idx[k]);
+                    const auto lowCovered = dl > zero;
+                    auto w = hn::IfThenElseZero(lowCovered, bw[k]);
+                    if (f.upsample == AoUpsample::kJoint) {
+                        const auto gap = hn::Abs(hn::Sub(dl, dFull));
+                        const auto t = hn::Div(gap, hn::Max(hn::Mul(hn::Set(df, 0.02f), dFull), hn::Set(df, 1e-12f)));
+                        const auto wd = hn::IfThenElseZero(t < hn::Set(df, 3.0f), hn::Div(one, hn::Add(one, hn::Mul(t, t))));
+                        auto dotn = hn::Add(hn::Add(hn::Mul(nx, hn::GatherIndex(df, f.nx, idx[k])), hn::Mul(ny, hn::GatherIndex(df, f.ny, idx[k]))),
+                                            hn::Mul(nz, hn::GatherIndex(df, f.nz, idx[k])));
+                        dotn = hn::Max(dotn, zero);
+                        dotn = hn::Mul(dotn, dotn);
+                        dotn = hn::Mul(dotn, dotn);
+                        dotn = hn::Mul(dotn, dotn);
+                        w = hn::Mul(hn::Mul(w, wd), dotn);
+                        const auto closer = hn::And(lowCovered, gap < bestGap);
+                        bestGap = hn::IfThenElse(closer, gap, bestGap);
+                        bestAo = hn::IfThenElse(closer, a, bestAo);
+                    }
+                    sum = hn::Add(sum, hn::Mul(w, a));
+                    wsum = hn::Add(wsum, w);
+                }
+                const auto enough = wsum > hn::Set(df, 1e-4f);
+                result = hn::IfThenElse(enough, hn::Div(sum, hn::IfThenElse(enough, wsum, one)), bestAo);
+            }
+            hn::StoreU(hn::IfThenElse(covered, result, one), df, out + x);
+        }
+        // Tail: the same arithmetic, one pixel at a time.
+        for (; x < f.fullW; ++x) {
+            const float dFull = dRow[x];
+            if (!(dFull > 0.0f)) {
+                out[x] = 1.0f;
+                continue;
+            }
+            if (f.upsample == AoUpsample::kNearest) {
+                out[x] = row(f.aoBlur, f.stride, std::min(y / f.factor, f.h - 1))[std::min(x / f.factor, f.w - 1)];
+                continue;
+            }
+            const float u = (float(x) + 0.5f) * (1.0f / float(f.factor)) - 0.5f;
+            const int xA = std::clamp(int(std::floor(u)), 0, f.w - 1), xB = std::min(xA + 1, f.w - 1);
+            const float fx = std::clamp(u - float(xA), 0.0f, 1.0f);
+            const glm::vec3 n = decodeOctahedral(nRow[x]);
+            const int sx[4] = {xA, xB, xA, xB}, sy[4] = {yA, yA, yB, yB};
+            const float bw[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+            float sum = 0, wsum = 0, bestGap = 3.0e38f, bestAo = 1.0f;
+            for (int k = 0; k < 4; ++k) {
+                const float dl = row(f.depth, f.stride, sy[k])[sx[k]];
+                const float a = row(f.aoBlur, f.stride, sy[k])[sx[k]];
+                if (!(dl > 0.0f)) continue;
+                float w = bw[k];
+                if (f.upsample == AoUpsample::kJoint) {
+                    const float gap = std::fabs(dl - dFull);
+                    const float t = gap / std::max(0.02f * dFull, 1e-12f);
+                    float dotn = std::max(0.0f, n.x * row(f.nx, f.stride, sy[k])[sx[k]] + n.y * row(f.ny, f.stride, sy[k])[sx[k]] +
+                                                     n.z * row(f.nz, f.stride, sy[k])[sx[k]]);
+                    dotn *= dotn; dotn *= dotn; dotn *= dotn;
+                    w *= (t < 3.0f ? 1.0f / (1.0f + t * t) : 0.0f) * dotn;
+                    if (gap < bestGap) { bestGap = gap; bestAo = a; }
+                }
+                sum += w * a;
+                wsum += w;
+            }
+            out[x] = wsum > 1e-4f ? sum / wsum : bestAo;
+        }
+    }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace obscura::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "obscura/detail/simd_dispatch.h"
+
+namespace obscura::detail {
+HWY_EXPORT(Downsample);
+HWY_EXPORT(Ao);
+HWY_EXPORT(BlurH);
+HWY_EXPORT(BlurV);
+HWY_EXPORT(Upsample);
+
+AoKernels aoKernels(SimdTarget t) {
+    return {pickKernel(HWY_DISPATCH_TABLE(Downsample), t), pickKernel(HWY_DISPATCH_TABLE(Ao), t),
+            pickKernel(HWY_DISPATCH_TABLE(BlurH), t), pickKernel(HWY_DISPATCH_TABLE(BlurV), t),
+            pickKernel(HWY_DISPATCH_TABLE(Upsample), t)};
+}
+
+}  // namespace obscura::detail
+#endif

@@ -1,0 +1,60 @@
+#pragma once
+// The AO passes, compiled once per SIMD target (ao_passes.cpp). Each runs
+// over a band of rows [y0, y1) of its output; bands are independent.
+#include <cstdint>
+
+#include "obscura/ao.h"
+
+namespace obscura::detail {
+
+//! Low-resolution planes carry kMargin zero floats left and right of every row
+//! (background for the blur's taps) and a row length padded to kPad lanes.
+inline constexpr int kMargin = 64;
+inline constexpr int kPad = 16;
+inline constexpr int kMaxTaps = 31;
+inline constexpr int kNumRotations = 64;
+
+struct AoFrame {
+    // Full-resolution input.
+    int fullW, fullH, fullStride;
+    const float* fullDepth;
+    const uint32_t* fullNormal;
+    // AO resolution planes: pixel (x, y) at plane + y * stride + x (x may be
+    // in [-kMargin, w + kMargin)).
+    int w, h, stride, factor;
+    float *depth, *nx, *ny, *nz;
+    float *aoRaw, *aoTmp, *aoBlur;
+    float* aoFull;  // fullW x fullH, stride fullW
+    // Constants from the settings (makeConstants in ao_pipeline.cpp).
+    float focalX, focalY, invFocalX, invFocalY;
+    float radius, biasWorld, intensity, power;
+    int numSamples;
+    const float* kernel;  // xyz
+    bool flip;
+    AoNoise noise;
+    const float* rotCos;  // kNumRotations
+    const float* rotSin;
+    AoBlurMode blurMode;
+    int numTaps;
+    int tapOffset[kMaxTaps];  // pixels, relative to the centre, before jitter
+    float tapWeight[kMaxTaps];
+    int blurStride;
+    bool blurJitter;
+    float depthSigma;
+    int normalSquarings;  // normal weight = dot^(2^n)
+    AoUpsample upsample;
+};
+
+using AoRowsFn = void (*)(const AoFrame& f, int y0, int y1);
+
+struct AoKernels {
+    AoRowsFn downsample;  // full -> AO resolution depth and normal
+    AoRowsFn ao;          // -> aoRaw
+    AoRowsFn blurH;       // aoRaw -> aoTmp (or copy when blur is off)
+    AoRowsFn blurV;       // aoTmp -> aoBlur
+    AoRowsFn upsample;    // aoBlur -> aoFull, rows of the full-resolution image
+};
+
+AoKernels aoKernels(SimdTarget resolvedTarget);
+
+}  // namespace obscura::detail
