@@ -97,7 +97,8 @@ void Ao(const AoFrame& f, int y0, int y1) {
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
     const auto two = hn::Set(df, 2.0f), three = hn::Set(df, 3.0f);
-    const auto radius = hn::Set(df, f.radius), bias = hn::Set(df, f.biasWorld);
+    const auto radius = hn::Set(df, f.radius), biasWorld = hn::Set(df, f.biasWorld);
+    const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
     const auto lowW = hn::Set(df, float(f.w)), lowH = hn::Set(df, float(f.h));
     const auto wMax = hn::Set(di, f.w), hMax = hn::Set(di, f.h), strideI = hn::Set(di, f.stride);
     const auto tiny = hn::Set(df, 1e-6f);
@@ -139,6 +140,14 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 rot = hn::Zero(di);
             }
             const auto c = hn::GatherIndex(df, f.rotCos, rot), s = hn::GatherIndex(df, f.rotSin, rot);
+
+            // Slope-scaled bias: the depth buffer is read at the nearest pixel, so
+            // on a surface inclined to the view a sample can read the surface up to
+            // ~0.75 pixel away; the depth change over that distance must not count
+            // as occlusion (grazing floors otherwise self-occlude at small radii).
+            const auto tangent = hn::Sqrt(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)));
+            const auto slope = hn::Min(hn::Div(tangent, hn::Max(nz, hn::Set(df, 0.05f))), hn::Set(df, 20.0f));
+            const auto bias = hn::Add(biasWorld, hn::Mul(hn::Mul(slope, depth), pixelAngle));
 
             auto occlusion = zero, count = zero;
             for (int k = 0; k < f.numSamples; ++k) {
@@ -241,6 +250,8 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
             const auto slope = hn::IfThenElse(hn::Abs(dl) < hn::Abs(dr), dl, dr);
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
+            // Accumulated relative to the centre, so a constant image stays exactly constant.
+            const auto centre = hn::Load(df, in + x);
             auto sum = zero, wsum = zero;
             alignas(64) int32_t phase[64];
             if (f.blurJitter)
@@ -265,11 +276,10 @@ void BlurH(const AoFrame& f, int y0, int y1) {
                     off = hn::Set(df, float(o));
                 }
                 const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
-                sum = hn::Add(sum, hn::Mul(w, aoT));
+                sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT, centre)));
                 wsum = hn::Add(wsum, w);
             }
-            const auto centre = hn::Load(df, in + x);
-            const auto blurred = hn::IfThenElse(wsum > zero, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))), centre);
+            const auto blurred = hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))));
             hn::Store(blurred, df, out + x);
         }
     }
@@ -300,6 +310,7 @@ void BlurV(const AoFrame& f, int y0, int y1) {
             if (y == f.h - 1) dd = du;
             const auto slope = hn::IfThenElse(hn::Abs(du) < hn::Abs(dd), du, dd);
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
+            const auto centre = hn::Load(df, in0 + x);
             auto sum = zero, wsum = zero;
             alignas(64) int32_t phase[64];
             if (f.blurJitter)
@@ -317,7 +328,7 @@ void BlurV(const AoFrame& f, int y0, int y1) {
                                        n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
                                        hn::GatherIndex(df, f.nz, idx));
                     w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
-                    sum = hn::Add(sum, hn::Mul(w, hn::GatherIndex(df, f.aoTmp, idx)));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::GatherIndex(df, f.aoTmp, idx), centre)));
                     wsum = hn::Add(wsum, w);
                     continue;
                 }
@@ -327,11 +338,10 @@ void BlurV(const AoFrame& f, int y0, int y1) {
                 const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
                                          hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
                                          hn::Load(df, row(f.nz, f.stride, ty) + x));
-                sum = hn::Add(sum, hn::Mul(w, hn::Load(df, row(f.aoTmp, f.stride, ty) + x)));
+                sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, row(f.aoTmp, f.stride, ty) + x), centre)));
                 wsum = hn::Add(wsum, w);
             }
-            const auto centre = hn::Load(df, in0 + x);
-            const auto blurred = hn::IfThenElse(wsum > zero, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))), centre);
+            const auto blurred = hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))));
             hn::Store(blurred, df, out + x);
         }
     }
@@ -383,10 +393,22 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 const auto wy0 = hn::Set(df, 1.0f - fy), wy1 = hn::Set(df, fy);
                 const hn::Vec<DF> bw[4] = {hn::Mul(hn::Sub(one, fx), wy0), hn::Mul(fx, wy0), hn::Mul(hn::Sub(one, fx), wy1),
                                            hn::Mul(fx, wy1)};
-                auto sum = zero, wsum = zero, bestGap = hn::Set(df, 3.0e38f), bestAo = one;
+                // Reference: the covered sample nearest in depth (also the fallback);
+                // weights accumulate differences to it, so constants stay exact.
+                hn::Vec<DF> dls[4], as[4];
+                auto bestGap = hn::Set(df, 3.0e38f), bestAo = one;
                 for (int k = 0; k < 4; ++k) {
-                    const auto dl = hn::GatherIndex(df, f.depth, idx[k]);
-                    const auto a = hn::GatherIndex(df, f.aoBlur, idx[k]);
+                    dls[k] = hn::GatherIndex(df, f.depth, idx[k]);
+                    as[k] = hn::GatherIndex(df, f.aoBlur, idx[k]);
+                    const auto gap = hn::Abs(hn::Sub(dls[k], dFull));
+                    const auto closer = hn::And(dls[k] > zero, gap < bestGap);
+                    bestGap = hn::IfThenElse(closer, gap, bestGap);
+                    bestAo = hn::IfThenElse(closer, as[k], bestAo);
+                }
+                auto sum = zero, wsum = zero;
+                for (int k = 0; k < 4; ++k) {
+                    const auto dl = dls[k];
+                    const auto a = as[k];
                     const auto lowCovered = dl > zero;
                     auto w = hn::IfThenElseZero(lowCovered, bw[k]);
                     if (f.upsample == AoUpsample::kJoint) {
@@ -400,15 +422,12 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                         dotn = hn::Mul(dotn, dotn);
                         dotn = hn::Mul(dotn, dotn);
                         w = hn::Mul(hn::Mul(w, wd), dotn);
-                        const auto closer = hn::And(lowCovered, gap < bestGap);
-                        bestGap = hn::IfThenElse(closer, gap, bestGap);
-                        bestAo = hn::IfThenElse(closer, a, bestAo);
                     }
-                    sum = hn::Add(sum, hn::Mul(w, a));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(a, bestAo)));
                     wsum = hn::Add(wsum, w);
                 }
                 const auto enough = wsum > hn::Set(df, 1e-4f);
-                result = hn::IfThenElse(enough, hn::Div(sum, hn::IfThenElse(enough, wsum, one)), bestAo);
+                result = hn::IfThenElse(enough, hn::Add(bestAo, hn::Div(sum, hn::IfThenElse(enough, wsum, one))), bestAo);
             }
             hn::StoreU(hn::IfThenElse(covered, result, one), df, out + x);
         }
@@ -432,6 +451,14 @@ void Upsample(const AoFrame& f, int y0, int y1) {
             float sum = 0, wsum = 0, bestGap = 3.0e38f, bestAo = 1.0f;
             for (int k = 0; k < 4; ++k) {
                 const float dl = row(f.depth, f.stride, sy[k])[sx[k]];
+                const float gap = std::fabs(dl - dFull);
+                if (dl > 0.0f && gap < bestGap) {
+                    bestGap = gap;
+                    bestAo = row(f.aoBlur, f.stride, sy[k])[sx[k]];
+                }
+            }
+            for (int k = 0; k < 4; ++k) {
+                const float dl = row(f.depth, f.stride, sy[k])[sx[k]];
                 const float a = row(f.aoBlur, f.stride, sy[k])[sx[k]];
                 if (!(dl > 0.0f)) continue;
                 float w = bw[k];
@@ -442,12 +469,11 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                                                      n.z * row(f.nz, f.stride, sy[k])[sx[k]]);
                     dotn *= dotn; dotn *= dotn; dotn *= dotn;
                     w *= (t < 3.0f ? 1.0f / (1.0f + t * t) : 0.0f) * dotn;
-                    if (gap < bestGap) { bestGap = gap; bestAo = a; }
                 }
-                sum += w * a;
+                sum += w * (a - bestAo);
                 wsum += w;
             }
-            out[x] = wsum > 1e-4f ? sum / wsum : bestAo;
+            out[x] = wsum > 1e-4f ? bestAo + sum / wsum : bestAo;
         }
     }
 }
