@@ -1,5 +1,6 @@
 #include "obscura/image_io.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -7,6 +8,8 @@
 
 #include <unistd.h>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 namespace obscura {
@@ -82,6 +85,36 @@ Status writeFloat(const std::string& path, int width, int height, int channels, 
     OIIO::ImageSpec spec(width, height, channels, isFloatFormat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "Linear");
     return writeAtomically(path, spec, OIIO::TypeDesc::FLOAT, pixels, OIIO::stride_t(width) * channels * 4);
+}
+
+Status writeContactSheet(const std::string& path, const std::vector<SheetImage>& images, int columns) {
+    if (images.empty() || columns < 1) return Status::error(StatusCode::kInvalidArgument, path + ": no images");
+    int tileW = 0, tileH = 0;
+    for (const SheetImage& im : images) {
+        tileW = std::max(tileW, im.width);
+        tileH = std::max(tileH, im.height);
+    }
+    const int labelH = 28, pad = 8;
+    const int rows = (int(images.size()) + columns - 1) / columns;
+    const int sheetW = columns * (tileW + pad) + pad, sheetH = rows * (tileH + labelH + pad) + pad;
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(sheetW, sheetH, 4, OIIO::TypeDesc::UINT8));
+    const float background[4] = {0.12f, 0.12f, 0.13f, 1.0f};
+    OIIO::ImageBufAlgo::fill(sheet, background);
+    const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+    std::error_code ec;
+    const bool haveFont = fs::exists(font, ec);
+    const float white[4] = {1, 1, 1, 1};
+    for (size_t i = 0; i < images.size(); ++i) {
+        const SheetImage& im = images[i];
+        const int x = pad + int(i % size_t(columns)) * (tileW + pad);
+        const int y = pad + int(i / size_t(columns)) * (tileH + labelH + pad);
+        OIIO::ImageBuf tile(OIIO::ImageSpec(im.width, im.height, 4, OIIO::TypeDesc::UINT8), const_cast<uint32_t*>(im.pixels));
+        OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, tile);
+        if (haveFont) OIIO::ImageBufAlgo::render_text(sheet, x, y + im.height + 20, im.label, 16, font, white);
+    }
+    std::vector<uint32_t> pixels(size_t(sheetW) * size_t(sheetH));
+    sheet.get_pixels(OIIO::ROI(0, sheetW, 0, sheetH, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, pixels.data());
+    return writeRgba8(path, sheetW, sheetH, pixels.data(), sheetW);
 }
 
 }  // namespace obscura

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools libtbb-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  assimp-testmodels
+  assimp-testmodels fonts-dejavu-core
 )
 
 missing=()

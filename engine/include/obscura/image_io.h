@@ -4,6 +4,7 @@
 // write never leaves a half-written image and never replaces a good one.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "obscura/status.h"
 
@@ -15,5 +16,17 @@ Status writeRgba8(const std::string& path, int width, int height, const uint32_t
 
 //! Writes `channels` float channels per pixel (interleaved, row 0 at the top).
 Status writeFloat(const std::string& path, int width, int height, int channels, const float* pixels);
+
+//! One labelled tile of a contact sheet (RGBA8, R in the low byte, tightly packed).
+struct SheetImage {
+    const uint32_t* pixels;
+    int width, height;
+    std::string label;
+};
+
+//! Lays `images` out in a grid of `columns`, each with its label under it
+//! (DejaVu Sans through OpenImageIO's text rendering; unlabeled if the font is
+//! missing), and writes the sheet like writeRgba8.
+Status writeContactSheet(const std::string& path, const std::vector<SheetImage>& images, int columns);
 
 }  // namespace obscura
