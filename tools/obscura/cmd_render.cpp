@@ -1,7 +1,9 @@
 // `obscura render`: one frame of a scene to an image file.
 #include <cstdio>
 #include <chrono>
+#include <algorithm>
 #include <filesystem>
+#include <vector>
 
 #include "commands.h"
 #include "obscura/image_io.h"
@@ -52,6 +54,38 @@ int runRender(int argc, char** argv) {
     if (Status s = writeRgba8(opt.output, opt.width, opt.height, renderer.image().data(), opt.width); !s.ok()) {
         std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
         return kExitOutput;
+    }
+    // AOVs beside the image: DIR/NAME.P.exr (float passes) or DIR/NAME.albedo.png.
+    const std::filesystem::path base(opt.output);
+    const std::string stem = (base.parent_path() / base.stem()).string();
+    const GBufferConstView gb = renderer.gbuffer().view();
+    for (const std::string& aov : opt.aovs) {
+        Status s;
+        std::string path = stem + "." + aov + (aov == "albedo" ? ".png" : ".exr");
+        if (aov == "albedo") {
+            s = writeRgba8(path, gb.width, gb.height, gb.albedo, gb.stride);
+        } else if (aov == "depth") {
+            s = writeFloat(path, gb.width, gb.height, 1, gb.depth);
+        } else if (aov == "normal") {
+            std::vector<float> n(size_t(gb.width) * size_t(gb.height) * 3);
+            for (size_t i = 0; i < size_t(gb.width) * size_t(gb.height); ++i) {
+                const glm::vec3 v = gb.primId[i] == kNoPrimitive ? glm::vec3(0.0f) : decodeOctahedral(gb.normal[i]);
+                n[3 * i] = v.x; n[3 * i + 1] = v.y; n[3 * i + 2] = v.z;
+            }
+            s = writeFloat(path, gb.width, gb.height, 3, n.data());
+        } else {
+            const PlaneView p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
+            std::vector<float> packed(size_t(p.width) * size_t(p.height));
+            for (int y = 0; y < p.height; ++y)
+                std::copy(p.data + size_t(y) * size_t(p.stride), p.data + size_t(y) * size_t(p.stride) + size_t(p.width),
+                          packed.begin() + ptrdiff_t(size_t(y) * size_t(p.width)));
+            s = writeFloat(path, p.width, p.height, 1, packed.data());
+        }
+        if (!s.ok()) {
+            std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
+            return kExitOutput;
+        }
+        std::printf("wrote %s\n", path.c_str());
     }
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
 
