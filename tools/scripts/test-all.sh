@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Every test: install what is missing, build (Release, with tests), run CTest;
-# then the glTF loader tests again under AddressSanitizer + UBSan.
+# Every test: install what is missing; the glTF loader tests under AddressSanitizer
+# + UBSan (Debug); then everything (Release) under CTest.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
 jobs="$(nproc)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=ON >/dev/null
-cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs"
 
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DOBSCURA_SANITIZE=ON -DOBSCURA_BUILD_TOOLS=OFF >/dev/null
 cmake --build build-sanitize -j"$jobs" --target obscura_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ./build-sanitize/tests/obscura_tests --gtest_filter='GltfLoader.*'
+  ./build-sanitize/tests/obscura_tests --gtest_filter='GltfLoader.*' --gtest_brief=1
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=ON >/dev/null
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs"
