@@ -2,6 +2,7 @@ add_library(obscura_rasterizer STATIC
   src/rasterizer.cpp
   src/setup.cpp
   src/simd.cpp
+  src/texture_sample.cpp
   src/tile_kernel.cpp)
 target_include_directories(obscura_rasterizer PUBLIC include PRIVATE src)
 target_link_libraries(obscura_rasterizer PUBLIC glm::glm PRIVATE hwy::hwy)

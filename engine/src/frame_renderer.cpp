@@ -39,6 +39,27 @@ Status FrameRenderer::setScene(const Scene& scene) {
     const float sceneRadius = scene.bounds().radius;
     mAoRadius = mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.05f * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
     mDraws.reserve(scene.instances.size());
+    mTextureViews.assign(scene.textures.size(), TextureView{});
+    for (size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& t = scene.textures[i];
+        TextureView& v = mTextureViews[i];
+        v.texels = t.texels.data();
+        v.numLevels = int(std::min<size_t>(t.levelWidth.size(), TextureView::kMaxLevels));
+        for (int l = 0; l < v.numLevels; ++l) {
+            v.levelWidth[l] = t.levelWidth[size_t(l)];
+            v.levelHeight[l] = t.levelHeight[size_t(l)];
+            v.levelOffset[l] = t.levelOffset[size_t(l)];
+        }
+        auto wrap = [](Wrap w) {
+            return w == Wrap::kClampToEdge ? TextureWrap::kClampToEdge
+                   : w == Wrap::kMirroredRepeat ? TextureWrap::kMirroredRepeat : TextureWrap::kRepeat;
+        };
+        v.wrapS = wrap(t.wrapS);
+        v.wrapT = wrap(t.wrapT);
+        v.magNearest = t.magNearest;
+        v.minNearest = t.minNearest;
+        v.mipmapped = t.mipmapped;
+    }
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& inst = scene.instances[i];
         if (inst.mesh >= scene.meshes.size())
@@ -54,6 +75,12 @@ Status FrameRenderer::setScene(const Scene& scene) {
         d.world = inst.world;
         d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
         d.albedo = packAlbedo(material.baseColor);
+        d.alphaCutoff = material.alphaCutoff;
+        if (material.baseColorTexture >= 0 && size_t(material.baseColorTexture) < mTextureViews.size() &&
+            mesh.texcoords.size() == size_t(mesh.numVertices()) * 2) {
+            d.baseColorTexture = &mTextureViews[size_t(material.baseColorTexture)];
+            d.texcoords = mesh.texcoords.data();
+        }
         d.materialId = inst.material;
         mDraws.push_back(d);
     }

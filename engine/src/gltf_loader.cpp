@@ -30,9 +30,70 @@ std::string lower(std::string s) {
 // Extensions whose absence would make us render the file wrongly, but that we implement.
 bool extensionSupported(const std::string& name) { return name == "KHR_mesh_quantization"; }
 
-// Images are not decoded yet: record nothing, keep memory bounded (a 65536^2
-// declared PNG never reaches a decoder).
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+// Image budget: each image at most 16384 x 16384 and 64 Mpixel, all images of a
+// file at most 256 Mpixel (1 GiB decoded). The declared size is read from the
+// PNG or JPEG header before anything is decoded, so a 65536^2 header costs nothing.
+constexpr uint64_t kMaxImagePixels = uint64_t(64) << 20;
+constexpr uint64_t kMaxTotalImagePixels = uint64_t(256) << 20;
+
+struct ImageBudget {
+    uint64_t decodedPixels = 0;
+    std::vector<std::string> warnings;
+};
+
+bool headerSize(const unsigned char* b, int n, uint32_t* w, uint32_t* h) {
+    auto be32 = [&](int i) { return uint32_t(b[i]) << 24 | uint32_t(b[i + 1]) << 16 | uint32_t(b[i + 2]) << 8 | b[i + 3]; };
+    if (n >= 24 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') {
+        *w = be32(16);
+        *h = be32(20);
+        return true;
+    }
+    if (n >= 4 && b[0] == 0xFF && b[1] == 0xD8) {  // JPEG: find a start-of-frame segment
+        int i = 2;
+        while (i + 9 < n) {
+            if (b[i] != 0xFF) return false;
+            const int marker = b[i + 1];
+            const int len = int(b[i + 2]) << 8 | b[i + 3];
+            if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+                *h = uint32_t(b[i + 5]) << 8 | b[i + 6];
+                *w = uint32_t(b[i + 7]) << 8 | b[i + 8];
+                return true;
+            }
+            i += 2 + len;
+        }
+    }
+    return false;
+}
+
+// Returns true even when an image is refused (the file still loads, without
+// that texture, and says so): tinygltf would otherwise fail the whole file.
+bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int reqWidth,
+               int reqHeight, const unsigned char* bytes, int size, void* user) {
+    auto* budget = static_cast<ImageBudget*>(user);
+    const std::string where = "images[" + std::to_string(index) + "]";
+    uint32_t w = 0, h = 0;
+    if (!headerSize(bytes, size, &w, &h)) {
+        budget->warnings.push_back(where + ": not a PNG or JPEG image; texture ignored");
+        return true;
+    }
+    const uint64_t pixels = uint64_t(w) * h;
+    if (w == 0 || h == 0 || w > 16384 || h > 16384 || pixels > kMaxImagePixels ||
+        budget->decodedPixels + pixels > kMaxTotalImagePixels) {
+        budget->warnings.push_back(where + ": declared size " + std::to_string(w) + "x" + std::to_string(h) +
+                                   " exceeds the image budget (16384^2, 64 Mpixel each, 256 Mpixel per file); texture ignored");
+        return true;
+    }
+    budget->decodedPixels += pixels;
+    std::string e, wn;
+    // tinygltf's stb-based decoder, which converts to 4 channels by default.
+    const bool ok = tinygltf::LoadImageData(image, index, &e, &wn, reqWidth, reqHeight, bytes, size, nullptr);
+    (void)err;
+    (void)warn;
+    if (!ok || image->bits != 8 || image->component != 4) {
+        budget->warnings.push_back(where + ": could not be decoded" + (e.empty() ? "" : " (" + e + ")") + "; texture ignored");
+        image->image.clear();
+        image->width = image->height = 0;
+    }
     return true;
 }
 
@@ -92,16 +153,105 @@ private:
     void warn(const std::string& what) { mOut->warnings.push_back(what); }
     Status buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, bool* skipped);
     uint32_t material(int index);
+    int texture(int gltfTexture);
+    Status readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
 
     const std::string& mPath;
     const tinygltf::Model& mModel;
     GltfLoadResult* mOut;
     std::map<std::pair<int, int>, int> mPrimitiveMesh;  // (mesh, primitive) -> scene mesh, -1 = skipped
     std::map<int, uint32_t> mMaterials;
+    std::map<int, int> mTextures;  // glTF texture -> scene texture (-1: unusable)
     size_t mTrianglePrimitives = 0;  // triangle-mode primitives met, valid or not
-    bool mWarnedLines = false, mWarnedTextures = false, mWarnedBlend = false, mWarnedSkins = false;
+    bool mWarnedLines = false, mWarnedBlend = false, mWarnedSkins = false;
     size_t mRepairedNormals = 0, mDroppedTriangles = 0;
 };
+
+int Loader::texture(int index) {
+    if (index < 0) return -1;
+    if (auto it = mTextures.find(index); it != mTextures.end()) return it->second;
+    int id = -1;
+    const std::string where = "textures[" + std::to_string(index) + "]";
+    if (size_t(index) >= mModel.textures.size()) {
+        warn(where + " does not exist; texture ignored");
+    } else {
+        const tinygltf::Texture& t = mModel.textures[size_t(index)];
+        if (t.source < 0 || size_t(t.source) >= mModel.images.size()) {
+            warn(where + ": no image source; texture ignored");
+        } else {
+            const tinygltf::Image& img = mModel.images[size_t(t.source)];
+            if (img.width > 0 && img.height > 0 && img.image.size() == size_t(img.width) * size_t(img.height) * 4) {
+                std::vector<uint32_t> texels(size_t(img.width) * size_t(img.height));
+                std::memcpy(texels.data(), img.image.data(), img.image.size());
+                Texture tex = makeTexture(std::move(texels), img.width, img.height);
+                if (t.sampler >= 0 && size_t(t.sampler) < mModel.samplers.size()) {
+                    const tinygltf::Sampler& smp = mModel.samplers[size_t(t.sampler)];
+                    auto wrap = [](int w) {
+                        return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE ? Wrap::kClampToEdge
+                               : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Wrap::kMirroredRepeat : Wrap::kRepeat;
+                    };
+                    tex.wrapS = wrap(smp.wrapS);
+                    tex.wrapT = wrap(smp.wrapT);
+                    tex.magNearest = smp.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+                    tex.minNearest = smp.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ||
+                                     smp.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST ||
+                                     smp.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR;
+                    tex.mipmapped = !(smp.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ||
+                                      smp.minFilter == TINYGLTF_TEXTURE_FILTER_LINEAR);
+                }
+                mOut->scene.textures.push_back(std::move(tex));
+                id = int(mOut->scene.textures.size() - 1);
+            } else {
+                warn(where + ": image " + std::to_string(t.source) + " has no decoded pixels; texture ignored");
+            }
+        }
+    }
+    mTextures[index] = id;
+    return id;
+}
+
+// TEXCOORD_n of the material's base colour texture, with KHR_texture_transform
+// (offset, rotation, scale; texCoord override) baked in: a primitive has one material.
+Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh) {
+    if (p.material < 0 || size_t(p.material) >= mModel.materials.size()) return Status::success();
+    const tinygltf::TextureInfo& info = mModel.materials[size_t(p.material)].pbrMetallicRoughness.baseColorTexture;
+    if (info.index < 0) return Status::success();
+    int set = info.texCoord;
+    glm::mat3 xf(1.0f);
+    if (auto ext = info.extensions.find("KHR_texture_transform"); ext != info.extensions.end() && ext->second.IsObject()) {
+        const tinygltf::Value& v = ext->second;
+        auto num = [&](const tinygltf::Value& a, int i, double d) {
+            return a.IsArray() && a.ArrayLen() > size_t(i) && a.Get(i).IsNumber() ? a.Get(i).GetNumberAsDouble() : d;
+        };
+        const double ox = v.Has("offset") ? num(v.Get("offset"), 0, 0) : 0, oy = v.Has("offset") ? num(v.Get("offset"), 1, 0) : 0;
+        const double sx = v.Has("scale") ? num(v.Get("scale"), 0, 1) : 1, sy = v.Has("scale") ? num(v.Get("scale"), 1, 1) : 1;
+        const double r = v.Has("rotation") && v.Get("rotation").IsNumber() ? v.Get("rotation").GetNumberAsDouble() : 0;
+        if (v.Has("texCoord") && v.Get("texCoord").IsInt()) set = v.Get("texCoord").Get<int>();
+        // glTF: matrix = T * R * S with R = [cos sin; -sin cos] (column vectors, uv' = M uv).
+        const glm::mat3 T(1, 0, 0, 0, 1, 0, float(ox), float(oy), 1);
+        const glm::mat3 R(float(std::cos(r)), float(-std::sin(r)), 0, float(std::sin(r)), float(std::cos(r)), 0, 0, 0, 1);
+        const glm::mat3 S(float(sx), 0, 0, 0, float(sy), 0, 0, 0, 1);
+        xf = T * R * S;
+    }
+    auto it = p.attributes.find("TEXCOORD_" + std::to_string(set));
+    if (it == p.attributes.end()) {
+        warn(where + ": the material's texture needs TEXCOORD_" + std::to_string(set) + ", which is missing; untextured");
+        return Status::success();
+    }
+    std::vector<float> uv;
+    if (Status s = gltf::readFloats(mModel, it->second, 2, &uv); !s.ok()) return err(where + ": " + s.message);
+    if (uv.size() / 2 != mesh->numVertices()) {
+        warn(where + ": TEXCOORD_" + std::to_string(set) + " count differs from POSITION; untextured");
+        return Status::success();
+    }
+    for (size_t i = 0; i < uv.size(); i += 2) {
+        const glm::vec3 q = xf * glm::vec3(uv[i], uv[i + 1], 1.0f);
+        uv[i] = std::isfinite(q.x) ? q.x : 0.0f;
+        uv[i + 1] = std::isfinite(q.y) ? q.y : 0.0f;
+    }
+    mesh->texcoords = std::move(uv);
+    return Status::success();
+}
 
 uint32_t Loader::material(int index) {
     auto it = mMaterials.find(index);
@@ -115,10 +265,8 @@ uint32_t Loader::material(int index) {
             if (!std::isfinite(m.baseColor[c])) m.baseColor[c] = 1.0f;
         m.baseColor = glm::clamp(m.baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
         m.doubleSided = g.doubleSided;
-        if (g.pbrMetallicRoughness.baseColorTexture.index >= 0 && !mWarnedTextures) {
-            warn("materials[" + std::to_string(index) + "]: baseColorTexture is not applied yet (base colour factor only)");
-            mWarnedTextures = true;
-        }
+        m.baseColorTexture = texture(g.pbrMetallicRoughness.baseColorTexture.index);
+        if (g.alphaMode == "MASK") m.alphaCutoff = std::isfinite(g.alphaCutoff) ? float(g.alphaCutoff) : 0.5f;
         if (g.alphaMode == "BLEND" && !mWarnedBlend) {
             warn("materials[" + std::to_string(index) + "]: alphaMode BLEND is drawn opaque");
             mWarnedBlend = true;
@@ -215,6 +363,7 @@ Status Loader::buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, b
     } else {
         mesh.normals = computeNormals(mesh.positions, tri);
     }
+    if (Status s = readTexcoords(p, where, &mesh); !s.ok()) return s;
     if (mesh.numVertices() >= (1u << 31)) return err(where + ": too many vertices");
     mOut->scene.meshes.push_back(std::move(mesh));
     const int id = int(mOut->scene.meshes.size() - 1);
@@ -393,7 +542,8 @@ Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoa
                                  path + ": extensionsRequired names " + ext + ", which Obscura does not support");
 
     tinygltf::TinyGLTF parser;
-    parser.SetImageLoader(skipImage, nullptr);
+    ImageBudget budget;
+    parser.SetImageLoader(loadImage, &budget);
     tinygltf::Model model;
     std::string error, warning;
     const bool binary = lower(fs::path(path).extension().string()) == ".glb";
@@ -414,6 +564,7 @@ Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoa
         if (!extensionSupported(ext))
             return Status::error(StatusCode::kUnsupported,
                                  path + ": extensionsRequired names " + ext + ", which Obscura does not support");
+    for (const std::string& w : budget.warnings) out->warnings.push_back(w);
     Loader loader(path, model, out);
     Status s = loader.run(options.sceneIndex);
     if (out->scene.name.empty()) out->scene.name = fs::path(path).filename().string();

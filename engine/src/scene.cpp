@@ -45,6 +45,46 @@ BoundingSphere Scene::bounds() const {
     return s;
 }
 
+Texture makeTexture(std::vector<uint32_t> level0, int width, int height) {
+    Texture t;
+    auto decode = [](uint32_t c) { const float e = float(c) / 255.0f; return e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f); };
+    auto encode = [](float l) {
+        const float e = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+        return uint32_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
+    };
+    t.texels = std::move(level0);
+    t.levelOffset.push_back(0);
+    t.levelWidth.push_back(width);
+    t.levelHeight.push_back(height);
+    while ((width > 1 || height > 1) && t.levelWidth.size() < 16) {
+        const int w = std::max(1, width / 2), h = std::max(1, height / 2);
+        const uint32_t src = t.levelOffset.back();
+        const uint32_t dst = uint32_t(t.texels.size());
+        t.texels.resize(t.texels.size() + size_t(w) * size_t(h));
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                float acc[4] = {0, 0, 0, 0};
+                for (int j = 0; j < 2; ++j)
+                    for (int i = 0; i < 2; ++i) {
+                        const int sx = std::min(2 * x + i, width - 1), sy = std::min(2 * y + j, height - 1);
+                        const uint32_t c = t.texels[src + size_t(sy) * size_t(width) + size_t(sx)];
+                        for (int k = 0; k < 3; ++k) acc[k] += decode((c >> (8 * k)) & 0xFF);
+                        acc[3] += float(c >> 24);
+                    }
+                uint32_t out = 0;
+                for (int k = 0; k < 3; ++k) out |= encode(acc[k] * 0.25f) << (8 * k);
+                out |= uint32_t(std::lround(acc[3] * 0.25f)) << 24;
+                t.texels[dst + size_t(y) * size_t(w) + size_t(x)] = out;
+            }
+        t.levelOffset.push_back(dst);
+        t.levelWidth.push_back(w);
+        t.levelHeight.push_back(h);
+        width = w;
+        height = h;
+    }
+    return t;
+}
+
 Camera frameSphere(const BoundingSphere& sphere) {
     Camera c;
     const float radius = sphere.radius > 0.0f ? sphere.radius : 1.0f;

@@ -37,6 +37,8 @@ bool finite(const glm::mat4& m) {
 
 struct DrawInfo {
     bool valid = false;
+    bool textured = false;
+    detail::DrawShading shading{};
     uint32_t firstVertex = 0;   // into the post-transform vertex array
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
     glm::mat4 clipFromObject{1.0f};
@@ -98,7 +100,8 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
         const glm::vec4 p(d.positions[3 * v], d.positions[3 * v + 1], d.positions[3 * v + 2], 1.0f);
         glm::vec3 n(0.0f);
         if (d.normals) n = info.viewNormalFromObject * glm::vec3(d.normals[3 * v], d.normals[3 * v + 1], d.normals[3 * v + 2]);
-        detail::processVertex(info.clipFromObject * p, n, viewport, &vertices[info.firstVertex + v]);
+        const glm::vec2 uv = info.textured ? glm::vec2(d.texcoords[2 * v], d.texcoords[2 * v + 1]) : glm::vec2(0.0f);
+        detail::processVertex(info.clipFromObject * p, n, uv, viewport, &vertices[info.firstVertex + v]);
     }
 }
 
@@ -110,6 +113,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     chunk.tris.clear();
     chunk.rejected = 0;
     const PostVertex* base = vertices.data() + info.firstVertex;
+    const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
     for (uint32_t tri = r.begin; tri < r.end; ++tri) {
         const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
         if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
@@ -117,8 +121,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             continue;
         }
         if (d.normals) {
-            detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, info.firstPrim + tri, d.albedo, viewport,
-                                  chunk.tris);
+            detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, info.firstPrim + tri, d.albedo, shading,
+                                  viewport, chunk.tris);
         } else {
             // Flat shading: the face normal, CCW front, in view space.
             const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
@@ -127,7 +131,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
             PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
             for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-            detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, viewport, chunk.tris);
+            detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, shading, viewport, chunk.tris);
         }
     }
 
@@ -225,6 +229,22 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         numPrims += d.numIndices / 3;  // primitive ids stay stable even for rejected draws
         if (!info.valid) {
             ++stats.rejectedDraws;
+            continue;
+        }
+        info.textured = d.baseColorTexture && d.texcoords && d.baseColorTexture->texels && d.baseColorTexture->numLevels > 0 &&
+                        d.baseColorTexture->numLevels <= TextureView::kMaxLevels;
+        if (info.textured) {
+            info.shading.texture = d.baseColorTexture;
+            for (int c = 0; c < 3; ++c) {
+                // The albedo factor is sRGB-encoded; the texture multiplies in linear space.
+                const float e = float((d.albedo >> (8 * c)) & 0xFF) / 255.0f;
+                info.shading.factor[c] = e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);
+            }
+            info.shading.factor[3] = float(d.albedo >> 24) / 255.0f;
+        }
+        info.shading.alphaCutoff = d.alphaCutoff;
+        if (!info.textured && d.alphaCutoff >= 0.0f && float(d.albedo >> 24) / 255.0f < d.alphaCutoff) {
+            info.valid = false;  // alpha-masked away entirely
             continue;
         }
         const glm::mat4 viewFromObject = frame.view * d.world;

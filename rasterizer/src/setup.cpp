@@ -53,6 +53,7 @@ inline ClipVertex intersect(const ClipVertex& in, float dIn, const ClipVertex& o
     ClipVertex r;
     r.pos = in.pos + t * (out.pos - in.pos);
     r.normal = in.normal + t * (out.normal - in.normal);
+    r.uv = in.uv + t * (out.uv - in.uv);
     return r;
 }
 
@@ -91,6 +92,7 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     s.Y = int32_t(std::nearbyint(sy * float(kSubpixelScale)));
     s.invW = invW;
     s.nOverW = v.normal * invW;
+    s.uvOverW = v.uv * invW;
     return s;
 }
 
@@ -104,7 +106,7 @@ inline Plane makePlane(double f0, double f1, double f2, double dx1, double dy1, 
 }
 
 void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull, uint32_t primId, uint32_t albedo,
-                  const ViewportParams& vp, SetupSink& sink) {
+                  const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
     // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
     int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
     if (area == 0) return;
@@ -158,6 +160,24 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     if (backFacing) {  // double-sided back faces get the flipped normal
         for (Plane* p : {&t.nx, &t.ny, &t.nz}) *p = {-p->a, -p->b, -p->c};
     }
+    t.shading = shading;
+    t.lod = 0.0f;
+    if (shading) {
+        t.u = makePlane(a.uvOverW.x, b.uvOverW.x, c.uvOverW.x, dx1, dy1, dx2, dy2, invArea);
+        t.v = makePlane(a.uvOverW.y, b.uvOverW.y, c.uvOverW.y, dx1, dy1, dx2, dy2, invArea);
+        // One mip level per triangle: half log2 of texels per pixel, from the
+        // uv and screen areas (perspective variation inside a triangle ignored).
+        const TextureView& tex = *shading->texture;
+        const double u0 = a.uvOverW.x / a.invW, v0 = a.uvOverW.y / a.invW;
+        const double du1 = b.uvOverW.x / b.invW - u0, dv1 = b.uvOverW.y / b.invW - v0;
+        const double du2 = c.uvOverW.x / c.invW - u0, dv2 = c.uvOverW.y / c.invW - v0;
+        const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
+        const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
+        const double lod = texArea > 0 && pixArea > 0 ? 0.5 * std::log2(texArea / pixArea) : 0.0;
+        t.lod = float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
+    } else {
+        t.u = t.v = Plane{0, 0, 0};
+    }
     t.primId = primId;
     t.albedo = albedo;
     t.small = (maxXf - minXf < kBlock * kSubpixelScale && maxYf - minYf < kBlock * kSubpixelScale) ? 1u : 0u;
@@ -175,9 +195,11 @@ ViewportParams makeViewport(int width, int height) {
     return vp;
 }
 
-void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const ViewportParams& vp, PostVertex* out) {
+void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const glm::vec2& uv, const ViewportParams& vp,
+                   PostVertex* out) {
     out->clip.pos = clipPos;
     out->clip.normal = viewNormal;
+    out->clip.uv = uv;
     out->outcode = frustumOutcode(clipPos);
     out->needsClip = needsClip(clipPos, vp) ? 1u : 0u;
     if (!out->needsClip) out->screen = project(out->clip, vp);
@@ -189,10 +211,11 @@ void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal) {
 }
 
 void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull,
-                   uint32_t primId, uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
+                   uint32_t primId, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp,
+                   SetupSink& sink) {
     if (v0.outcode & v1.outcode & v2.outcode) return;  // all outside one frustum plane
     if (!(v0.needsClip | v1.needsClip | v2.needsClip)) {
-        emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, vp, sink);
+        emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, shading, vp, sink);
         return;
     }
     ClipVertex poly[16] = {v0.clip, v1.clip, v2.clip};
@@ -200,7 +223,7 @@ void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex&
     if (n < 3) return;
     ScreenVertex s[16];
     for (int i = 0; i < n; ++i) s[i] = project(poly[i], vp);
-    for (int i = 1; i + 1 < n; ++i) emitTriangle(s[0], s[i], s[i + 1], cull, primId, albedo, vp, sink);
+    for (int i = 1; i + 1 < n; ++i) emitTriangle(s[0], s[i], s[i + 1], cull, primId, albedo, shading, vp, sink);
 }
 
 }  // namespace obscura::detail

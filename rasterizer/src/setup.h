@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -20,6 +21,13 @@ struct Plane {
     float a, b, c;
 };
 
+//! Per-draw texturing state, owned by the rasterizer for the frame.
+struct DrawShading {
+    const TextureView* texture;  //!< never null in a DrawShading
+    float factor[4];             //!< base colour factor, linear RGBA
+    float alphaCutoff;           //!< < 0: alpha ignored
+};
+
 struct SetupTri {
     int32_t edgeA[3];   //!< edge i: E = A*px + B*py + q >= 0 inside (see fixed_point.h)
     int32_t edgeB[3];
@@ -28,6 +36,9 @@ struct SetupTri {
     float x0, y0;       //!< vertex 0 in pixels (snapped)
     Plane invW;         //!< 1/w: the depth key and the perspective divisor
     Plane nx, ny, nz;   //!< view-space normal divided by w (negated for back faces)
+    Plane u, v;         //!< texture coordinates divided by w (textured draws)
+    const DrawShading* shading;  //!< nullptr: constant albedo
+    float lod;          //!< mip level for the whole triangle (textured draws)
     uint32_t primId;
     uint32_t albedo;
     uint32_t small;       //!< 1: unclipped extent < 8 pixels per axis, so |A|, |B| < 2^11
@@ -36,12 +47,14 @@ struct SetupTri {
 struct ClipVertex {
     glm::vec4 pos;     //!< clip space
     glm::vec3 normal;  //!< view space
+    glm::vec2 uv;
 };
 
 struct ScreenVertex {
     int32_t X, Y;       //!< snapped, 24.8 fixed point
     float invW;
     glm::vec3 nOverW;
+    glm::vec2 uvOverW;
 };
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.
@@ -63,13 +76,15 @@ ViewportParams makeViewport(int width, int height);
 using SetupSink = std::vector<SetupTri>;
 
 //! Classifies and (when no clipping is needed) projects and snaps one vertex.
-void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const ViewportParams& vp, PostVertex* out);
+void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const glm::vec2& uv, const ViewportParams& vp,
+                   PostVertex* out);
 
 //! Replaces the vertex normal (flat shading) and its projected copy.
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal);
 
 //! Clips, culls and sets up one triangle; appends 0..8 triangles to `sink`.
 void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull,
-                   uint32_t primId, uint32_t albedo, const ViewportParams& vp, SetupSink& sink);
+                   uint32_t primId, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp,
+                   SetupSink& sink);
 
 }  // namespace obscura::detail

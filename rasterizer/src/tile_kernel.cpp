@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "texture_sample.h"
 #include "tile_kernel.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -73,15 +74,16 @@ HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int
 
     // Loop-invariant parts, hoisted out of the row loop. The evaluation order of
     // each plane stays (c + a*dx) + b*dy on every target.
-    const Plane* planes[4] = {&t.invW, &t.nx, &t.ny, &t.nz};
-    VF colPart[4][kMaxCols];
+    const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, &t.u, &t.v};
+    const int numPlanes = t.shading ? 6 : 4;
+    VF colPart[6][kMaxCols];
     VI edge[3][kMaxCols];
     VI edgeStepY[3];
     for (size_t col = 0; col < numCols; ++col) {
         const size_t c = col * N;
         const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
         const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
-        for (int p = 0; p < 4; ++p)
+        for (int p = 0; p < numPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
             for (int k = 0; k < edges.numEdges; ++k) {
@@ -113,11 +115,32 @@ HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int
                 pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
             }
             if (hn::AllFalse(df, pass)) continue;
+            auto albedo = albedoV;
+            if (t.shading) {
+                // Textured fragments: perspective-correct uv in SIMD, then a scalar
+                // sample per passing lane; alpha masking can still reject them.
+                const auto w = hn::Div(hn::Set(df, 1.0f), z);
+                alignas(64) float us[kMaxLanes], vs[kMaxLanes];
+                alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
+                hn::Store(hn::Mul(eval(4), w), df, us);
+                hn::Store(hn::Mul(eval(5), w), df, vs);
+                hn::Store(hn::IfThenElseZero(hn::RebindMask(du, pass), hn::Set(du, 1u)), du, alive);
+                for (size_t l = 0; l < N; ++l) {
+                    texel[l] = 0;
+                    if (!alive[l]) continue;
+                    float alpha = 1.0f;
+                    texel[l] = sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha);
+                    if (t.shading->alphaCutoff >= 0.0f && alpha < t.shading->alphaCutoff) alive[l] = 0;
+                }
+                pass = hn::RebindMask(df, hn::Ne(hn::Load(du, alive), hn::Zero(du)));
+                if (hn::AllFalse(df, pass)) continue;
+                albedo = hn::Load(du, texel);
+            }
             const auto passU = hn::RebindMask(du, pass);
             hn::Store(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
             // Masked stores: no load of the old attributes (the tile is this task's alone).
             hn::BlendedStore(primIdV, passU, du, tile.primId + rowOffset + c);
-            hn::BlendedStore(albedoV, passU, du, tile.albedo + rowOffset + c);
+            hn::BlendedStore(albedo, passU, du, tile.albedo + rowOffset + c);
             hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + rowOffset + c);
         }
         if constexpr (kTestEdges) {

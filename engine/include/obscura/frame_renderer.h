@@ -61,6 +61,7 @@ private:
     float mAoRadius = 1.0f;
     std::vector<uint32_t> mImage;
     std::vector<DrawCall> mDraws;
+    std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
 };
 
 }  // namespace obscura

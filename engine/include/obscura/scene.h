@@ -14,6 +14,7 @@ namespace obscura {
 struct Mesh {
     std::vector<float> positions;   //!< xyz per vertex
     std::vector<float> normals;     //!< xyz per vertex, or empty (flat shading)
+    std::vector<float> texcoords;   //!< uv per vertex for the material's texture (transform applied), or empty
     std::vector<uint32_t> indices;  //!< three per triangle
     uint32_t numVertices() const { return uint32_t(positions.size() / 3); }
     uint32_t numTriangles() const { return uint32_t(indices.size() / 3); }
@@ -22,7 +23,23 @@ struct Mesh {
 struct Material {
     glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};  //!< linear RGB, alpha
     bool doubleSided = false;                     //!< no culling; back faces get flipped normals
+    int baseColorTexture = -1;                    //!< index into Scene::textures, -1 = none
+    float alphaCutoff = -1.0f;                    //!< alphaMode MASK: discard below it; < 0 = opaque
 };
+
+enum class Wrap : uint8_t { kRepeat, kClampToEdge, kMirroredRepeat };
+
+//! RGBA8 texture (RGB sRGB-encoded, A linear, R in the low byte) with its mip chain.
+struct Texture {
+    std::vector<uint32_t> texels;       //!< all levels, level 0 first
+    std::vector<uint32_t> levelOffset;  //!< first texel of each level
+    std::vector<int> levelWidth, levelHeight;
+    Wrap wrapS = Wrap::kRepeat, wrapT = Wrap::kRepeat;
+    bool magNearest = false, minNearest = false, mipmapped = true;
+};
+
+//! Builds the mip chain of a level-0 image (box filter in linear space).
+Texture makeTexture(std::vector<uint32_t> level0, int width, int height);
 
 struct Instance {
     uint32_t mesh = 0;
@@ -49,6 +66,7 @@ struct Scene {
     std::string name;
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
+    std::vector<Texture> textures;
     std::vector<Instance> instances;
     std::optional<Camera> defaultCamera;  //!< the scene's preferred view, if it has one
 

@@ -30,6 +30,7 @@
 #include "obscura/scheduler.h"
 #include "obscura/simd.h"
 #include "obscura/status.h"
+#include "obscura/texture.h"
 
 namespace obscura {
 
@@ -48,8 +49,11 @@ struct DrawCall {
     uint32_t numIndices = 0;           //!< multiple of 3
     glm::mat4 world{1.0f};             //!< object -> world
     CullMode cull = CullMode::kBack;
-    uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 written to the G-buffer (RGB sRGB-encoded)
+    uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 written to the G-buffer (RGB sRGB-encoded); the texture's factor
     uint32_t materialId = 0;           //!< carried for the caller; the rasterizer does not read it
+    const float* texcoords = nullptr;  //!< uv per vertex (texture space, transforms applied); needed for a texture
+    const TextureView* baseColorTexture = nullptr;  //!< multiplied (in linear space) by albedo; nullptr = none
+    float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
 };
 
 struct RasterFrame {

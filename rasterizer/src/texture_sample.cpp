@@ -1,0 +1,83 @@
+#include "texture_sample.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace obscura::detail {
+namespace {
+
+float srgbDecode(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float srgbEncode(float c) { return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f; }
+
+// Built once, immutable afterwards.
+struct Tables {
+    std::array<float, 256> decode;
+    std::array<uint8_t, 4097> encode;
+    Tables() {
+        for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbDecode(float(i) / 255.0f);
+        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = uint8_t(std::lround(srgbEncode(float(i) / 4096.0f) * 255.0f));
+    }
+};
+const Tables& tables() {
+    static const Tables t;
+    return t;
+}
+
+int wrap(int i, int n, TextureWrap mode) {
+    switch (mode) {
+        case TextureWrap::kClampToEdge: return std::clamp(i, 0, n - 1);
+        case TextureWrap::kMirroredRepeat: {
+            const int period = 2 * n;
+            int m = i % period;
+            if (m < 0) m += period;
+            return m < n ? m : period - 1 - m;
+        }
+        default: {
+            int m = i % n;
+            return m < 0 ? m + n : m;
+        }
+    }
+}
+
+// Non-finite or huge coordinates must not overflow the integer texel maths.
+float sane(float x) { return std::isfinite(x) ? std::clamp(x, -1.0e6f, 1.0e6f) : 0.0f; }
+
+}  // namespace
+
+uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, float* alpha) {
+    const TextureView& t = *s.texture;
+    const Tables& tab = tables();
+    const int level = t.mipmapped ? std::clamp(int(lod + 0.5f), 0, t.numLevels - 1) : 0;
+    const bool nearest = (lod > 0.0f && level > 0) ? t.minNearest : (lod <= 0.0f ? t.magNearest : t.minNearest);
+    const int w = t.levelWidth[level], h = t.levelHeight[level];
+    const uint32_t* texels = t.texels + t.levelOffset[level];
+    const float x = sane(u) * float(w) - 0.5f, y = sane(v) * float(h) - 0.5f;
+    float rgba[4] = {0, 0, 0, 0};
+    auto accumulate = [&](int ix, int iy, float weight) {
+        const uint32_t texel = texels[size_t(wrap(iy, h, t.wrapT)) * size_t(w) + size_t(wrap(ix, w, t.wrapS))];
+        for (int c = 0; c < 3; ++c) rgba[c] += weight * tab.decode[(texel >> (8 * c)) & 0xFF];
+        rgba[3] += weight * float(texel >> 24) * (1.0f / 255.0f);
+    };
+    if (nearest) {
+        accumulate(int(std::floor(x + 0.5f)), int(std::floor(y + 0.5f)), 1.0f);
+    } else {
+        const float fx0 = std::floor(x), fy0 = std::floor(y);
+        const int x0 = int(fx0), y0 = int(fy0);
+        const float fx = x - fx0, fy = y - fy0;
+        accumulate(x0, y0, (1 - fx) * (1 - fy));
+        accumulate(x0 + 1, y0, fx * (1 - fy));
+        accumulate(x0, y0 + 1, (1 - fx) * fy);
+        accumulate(x0 + 1, y0 + 1, fx * fy);
+    }
+    uint32_t out = 0;
+    for (int c = 0; c < 3; ++c) {
+        const float lin = std::clamp(rgba[c] * s.factor[c], 0.0f, 1.0f);
+        out |= uint32_t(tab.encode[size_t(lin * 4096.0f + 0.5f)]) << (8 * c);
+    }
+    const float a = std::clamp(rgba[3] * s.factor[3], 0.0f, 1.0f);
+    *alpha = a;
+    return out | (uint32_t(std::lround(a * 255.0f)) << 24);
+}
+
+}  // namespace obscura::detail

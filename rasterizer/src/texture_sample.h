@@ -1,0 +1,15 @@
+#pragma once
+// Scalar texture sampling for textured fragments: deterministic (table-driven
+// sRGB conversion, fixed evaluation order), identical on every SIMD target.
+#include <cstdint>
+
+#include "setup.h"
+
+namespace obscura::detail {
+
+//! Samples s.texture at (u, v) on mip level `lod` (rounded), bilinear in linear
+//! space unless the sampler asks for nearest, multiplies by the factor and
+//! returns RGBA8 (RGB sRGB-encoded). *alpha gets the linear alpha.
+uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, float* alpha);
+
+}  // namespace obscura::detail
