@@ -386,20 +386,29 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 const auto xA = hn::Min(hn::Max(hn::ConvertTo(di, uf), hn::Zero(di)), wMax);
                 const auto xB = hn::Min(hn::Add(xA, hn::Set(di, 1)), wMax);
                 const auto fx = hn::Min(hn::Max(hn::Sub(u, hn::ConvertTo(df, xA)), zero), one);
-                hn::Vec<DF> nx, ny, nz;
-                decodeNormals(hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF>(), nRow + x)), &nx, &ny, &nz);
                 const hn::Vec<DI> idx[4] = {hn::Add(hn::Set(di, yA * f.stride), xA), hn::Add(hn::Set(di, yA * f.stride), xB),
                                             hn::Add(hn::Set(di, yB * f.stride), xA), hn::Add(hn::Set(di, yB * f.stride), xB)};
+                hn::Vec<DF> as[4];
+                for (int k = 0; k < 4; ++k) as[k] = hn::GatherIndex(df, f.aoBlur, idx[k]);
+                // Exact shortcut: when the four samples agree, every weighting gives
+                // that value (the sum is taken relative to one of them). Open areas
+                // (AO exactly 1) skip the depth and normal gathers.
+                const auto agree = hn::And(hn::And(hn::Eq(as[0], as[1]), hn::Eq(as[0], as[2])), hn::Eq(as[0], as[3]));
+                if (hn::AllTrue(df, agree)) {
+                    hn::StoreU(hn::IfThenElse(covered, as[0], one), df, out + x);
+                    continue;
+                }
+                hn::Vec<DF> nx, ny, nz;
+                decodeNormals(hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF>(), nRow + x)), &nx, &ny, &nz);
                 const auto wy0 = hn::Set(df, 1.0f - fy), wy1 = hn::Set(df, fy);
                 const hn::Vec<DF> bw[4] = {hn::Mul(hn::Sub(one, fx), wy0), hn::Mul(fx, wy0), hn::Mul(hn::Sub(one, fx), wy1),
                                            hn::Mul(fx, wy1)};
                 // Reference: the covered sample nearest in depth (also the fallback);
                 // weights accumulate differences to it, so constants stay exact.
-                hn::Vec<DF> dls[4], as[4];
+                hn::Vec<DF> dls[4];
                 auto bestGap = hn::Set(df, 3.0e38f), bestAo = one;
                 for (int k = 0; k < 4; ++k) {
                     dls[k] = hn::GatherIndex(df, f.depth, idx[k]);
-                    as[k] = hn::GatherIndex(df, f.aoBlur, idx[k]);
                     const auto gap = hn::Abs(hn::Sub(dls[k], dFull));
                     const auto closer = hn::And(dls[k] > zero, gap < bestGap);
                     bestGap = hn::IfThenElse(closer, gap, bestGap);
