@@ -9,6 +9,7 @@
 #include "obscura/image_io.h"
 #include "obscura/tbb_scheduler.h"
 #include "options.h"
+#include "progress.h"
 
 namespace obscura::cli {
 
@@ -27,7 +28,10 @@ int runRender(int argc, char** argv) {
         return kExitOk;
     }
     LoadedScene loaded;
-    if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
+    {
+        ProgressTicker progress("loading " + opt.scene);
+        if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
+    }
     const Scene* scene = &loaded.scene;
     const double loadMs = loaded.loadMs;
 
@@ -46,7 +50,12 @@ int runRender(int argc, char** argv) {
     if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
     TbbScheduler scheduler(opt.threads);
     FrameTimings t;
-    if (Status s = renderer.render(camera, scheduler, &t); !s.ok()) {
+    Status renderStatus;
+    {
+        ProgressTicker progress("rendering");
+        renderStatus = renderer.render(camera, scheduler, &t);
+    }
+    if (Status s = renderStatus; !s.ok()) {
         std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
         return kExitUsage;
     }
