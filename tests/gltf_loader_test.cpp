@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include "obscura/frame_renderer.h"
@@ -151,6 +152,12 @@ TEST(GltfLoader, HostileInputsGiveClearErrors) {
     expectError("empty.gltf", "", StatusCode::kBadInput, "empty");
     expectError("garbage.glb", "glTF\x02\0\0\0\xff\xff\xff\x7f", StatusCode::kBadInput, "");
     const std::string good = minimalBox("");
+    // A real .glb cut in half.
+    {
+        std::ifstream in("/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", std::ios::binary);
+        const std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        if (!glb.empty()) expectError("half.glb", glb.substr(0, glb.size() / 2), StatusCode::kBadInput, "");
+    }
     expectError("truncated.gltf", good.substr(0, good.size() / 2), StatusCode::kBadInput, "");
     expectError("huge-count.gltf", minimalBox("", "", "2147483648"), StatusCode::kBadInput, "accessors[1]");
     expectError("draco.gltf", minimalBox(R"(, "extensionsRequired": ["KHR_draco_mesh_compression"])"),

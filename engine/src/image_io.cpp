@@ -1,6 +1,7 @@
 #include "obscura/image_io.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -60,6 +61,21 @@ Status writeAtomically(const std::string& path, const OIIO::ImageSpec& spec, OII
 
 Status writeRgba8(const std::string& path, int width, int height, const uint32_t* pixels, int stride) {
     const std::string ext = extensionOf(path);
+    if (ext == ".exr") {
+        // EXR holds linear float: decode the sRGB codes (alpha is already linear).
+        std::vector<float> linear(size_t(width) * size_t(height) * 4);
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const uint32_t p = pixels[size_t(y) * size_t(stride) + size_t(x)];
+                float* o = &linear[(size_t(y) * size_t(width) + size_t(x)) * 4];
+                for (int c = 0; c < 3; ++c) {
+                    const float e = float((p >> (8 * c)) & 0xFF) / 255.0f;
+                    o[c] = e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);
+                }
+                o[3] = float(p >> 24) / 255.0f;
+            }
+        return writeFloat(path, width, height, 4, linear.data());
+    }
     const bool dropAlpha = ext == ".jpg" || ext == ".jpeg";
     const int channels = dropAlpha ? 3 : 4;
     std::vector<uint8_t> packed;
