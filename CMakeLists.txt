@@ -24,6 +24,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(hwy CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 of pixel data (--hash, goldens)
 find_package(PkgConfig REQUIRED)
 # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
 # directory and fails at generate time without libopencv-dev; the .pc file is clean.

@@ -8,5 +8,5 @@ add_library(obscura_engine STATIC
 target_include_directories(obscura_engine PUBLIC include PRIVATE src)
 target_link_libraries(obscura_engine
   PUBLIC obscura_rasterizer obscura_postfx glm::glm
-  PRIVATE TBB::tbb PkgConfig::OIIO TinyGLTF::TinyGLTF)
+  PRIVATE TBB::tbb PkgConfig::OIIO TinyGLTF::TinyGLTF OpenSSL::Crypto)
 obscura_warnings(obscura_engine)

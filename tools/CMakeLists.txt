@@ -5,6 +5,7 @@ add_executable(obscura
   obscura/cmd_bench.cpp
   obscura/cmd_info.cpp
   obscura/cmd_kernel.cpp
-  obscura/cmd_gallery.cpp)
+  obscura/cmd_gallery.cpp
+  obscura/cmd_diff.cpp)
 target_link_libraries(obscura PRIVATE obscura_engine obscura_scenes)
 obscura_warnings(obscura)

@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include <openssl/evp.h>
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
@@ -131,6 +133,64 @@ Status writeContactSheet(const std::string& path, const std::vector<SheetImage>&
     std::vector<uint32_t> pixels(size_t(sheetW) * size_t(sheetH));
     sheet.get_pixels(OIIO::ROI(0, sheetW, 0, sheetH, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, pixels.data());
     return writeRgba8(path, sheetW, sheetH, pixels.data(), sheetW);
+}
+
+std::string pixelHash(int width, int height, const std::string& format, const void* data, size_t rowBytes,
+                      size_t strideBytes) {
+    EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+    EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+    const std::string header = std::to_string(width) + "x" + std::to_string(height) + " " + format + "\n";
+    EVP_DigestUpdate(ctx, header.data(), header.size());
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (int y = 0; y < height; ++y) EVP_DigestUpdate(ctx, bytes + size_t(y) * strideBytes, rowBytes);
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int len = 0;
+    EVP_DigestFinal_ex(ctx, digest, &len);
+    EVP_MD_CTX_free(ctx);
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < len; ++i) {
+        out += hex[digest[i] >> 4];
+        out += hex[digest[i] & 15];
+    }
+    return out;
+}
+
+Status diffImages(const std::string& a, const std::string& b, const std::string& heatmapPath, ImageDiff* out) {
+    OIIO::ImageBuf A(a), B(b);
+    if (!A.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return Status::error(StatusCode::kBadInput, a + ": " + A.geterror());
+    if (!B.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return Status::error(StatusCode::kBadInput, b + ": " + B.geterror());
+    const OIIO::ImageSpec &sa = A.spec(), &sb = B.spec();
+    if (sa.width != sb.width || sa.height != sb.height || sa.nchannels != sb.nchannels)
+        return Status::error(StatusCode::kBadInput, a + " is " + std::to_string(sa.width) + "x" + std::to_string(sa.height) + "x" +
+                                                        std::to_string(sa.nchannels) + ", " + b + " is " +
+                                                        std::to_string(sb.width) + "x" + std::to_string(sb.height) + "x" +
+                                                        std::to_string(sb.nchannels));
+    const auto r = OIIO::ImageBufAlgo::compare(A, B, 0.0f, 0.0f);
+    out->width = sa.width;
+    out->height = sa.height;
+    out->channels = sa.nchannels;
+    out->maxError = r.maxerror;
+    out->meanError = r.meanerror;
+    out->psnr = r.PSNR;
+    out->differingPixels = uint64_t(r.nfail + r.nwarn);
+    if (!heatmapPath.empty()) {
+        OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(A, B);
+        OIIO::ImageBuf worst = OIIO::ImageBufAlgo::maxchan(diff);
+        const float scale = r.maxerror > 0 ? float(1.0 / r.maxerror) : 0.0f;
+        worst = OIIO::ImageBufAlgo::mul(worst, scale);
+        OIIO::ImageBuf heat = OIIO::ImageBufAlgo::color_map(worst, 0, "inferno");
+        std::vector<float> rgb(size_t(sa.width) * size_t(sa.height) * 3);
+        heat.get_pixels(OIIO::ROI(0, sa.width, 0, sa.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, rgb.data());
+        std::vector<uint32_t> rgba(size_t(sa.width) * size_t(sa.height));
+        for (size_t i = 0; i < rgba.size(); ++i) {
+            uint32_t p = 0xFF000000u;
+            for (int c = 0; c < 3; ++c) p |= uint32_t(std::lround(std::clamp(rgb[3 * i + size_t(c)], 0.0f, 1.0f) * 255.0f)) << (8 * c);
+            rgba[i] = p;
+        }
+        if (Status s = writeRgba8(heatmapPath, sa.width, sa.height, rgba.data(), sa.width); !s.ok()) return s;
+    }
+    return Status::success();
 }
 
 }  // namespace obscura

@@ -13,6 +13,20 @@
 
 namespace obscura::cli {
 
+// "WxH FORMAT SHA256" of one pass, over the pixels as the renderer holds them.
+std::string aovHash(const FrameRenderer& r, const std::string& aov) {
+    const GBufferConstView gb = r.gbuffer().view();
+    auto line = [](int w, int h, const std::string& format, const void* data, size_t rowBytes, size_t stride) {
+        return std::to_string(w) + "x" + std::to_string(h) + " " + format + " " + pixelHash(w, h, format, data, rowBytes, stride);
+    };
+    const size_t gbStride = size_t(gb.stride) * 4;
+    if (aov == "depth") return line(gb.width, gb.height, "f32", gb.depth, size_t(gb.width) * 4, gbStride);
+    if (aov == "normal") return line(gb.width, gb.height, "oct-snorm16x2", gb.normal, size_t(gb.width) * 4, gbStride);
+    if (aov == "albedo") return line(gb.width, gb.height, "rgba8-srgb", gb.albedo, size_t(gb.width) * 4, gbStride);
+    const PlaneView p = aov == "ao" ? r.ao().ao() : aov == "ao-raw" ? r.ao().aoRaw() : r.ao().aoHalf();
+    return line(p.width, p.height, "f32", p.data, size_t(p.width) * 4, size_t(p.stride) * 4);
+}
+
 int runRender(int argc, char** argv) {
     CommonOptions opt;
     opt.output = "obscura.png";
@@ -68,6 +82,11 @@ int runRender(int argc, char** argv) {
     const std::filesystem::path base(opt.output);
     const std::string stem = (base.parent_path() / base.stem()).string();
     const GBufferConstView gb = renderer.gbuffer().view();
+    std::vector<std::string> hashes;
+    if (opt.hash)
+        hashes.push_back("hash image " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + " rgba8-srgb " +
+                         pixelHash(opt.width, opt.height, "rgba8-srgb", renderer.image().data(), size_t(opt.width) * 4,
+                                   size_t(opt.width) * 4));
     for (const std::string& aov : opt.aovs) {
         Status s;
         std::string path = stem + "." + aov + (aov == "albedo" ? ".png" : ".exr");
@@ -95,6 +114,7 @@ int runRender(int argc, char** argv) {
             return kExitOutput;
         }
         std::printf("wrote %s\n", path.c_str());
+        if (opt.hash) hashes.push_back("hash " + aov + " " + aovHash(renderer, aov));
     }
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
 
@@ -104,6 +124,7 @@ int runRender(int argc, char** argv) {
                 opt.height, scene->name.c_str(), (unsigned long long)scene->numTriangles(), scheduler.concurrency(),
                 simdTargetName(resolveSimdTarget(opt.simd)));
     std::printf("camera: %s\n", cameraFlags(camera).c_str());
+    for (const std::string& h : hashes) std::printf("%s\n", h.c_str());
     std::printf("timings (ms): load %.2f | vertex %.2f  setup+bin %.2f  raster %.2f  = gbuffer %.2f | downsample %.2f"
                 "  ao %.2f  blur %.2f  upsample %.2f  = postfx %.2f | composite %.2f | frame %.2f | write %.2f\n",
                 loadMs, t.vertexMs, t.setupMs, t.rasterMs, t.gbufferMs, t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs,

@@ -14,6 +14,7 @@ void usage(FILE* f) {
                  "commands:\n"
                  "  render   render one frame to an image file\n"
                  "  bench    time every stage over many frames\n"
+                 "  diff     compare two images (errors, PSNR, heat map)\n"
                  "  info     describe a scene (a .gltf/.glb file or a built-in name)\n"
                  "  gallery  render the SSAO article's figure sequence and a contact sheet\n"
                  "  kernel   generate SSAO sample kernels\n"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(cmd, "render")) return runRender(argc, argv);
     if (!std::strcmp(cmd, "bench")) return runBench(argc, argv);
     if (!std::strcmp(cmd, "info")) return runInfo(argc, argv);
+    if (!std::strcmp(cmd, "diff")) return runDiff(argc, argv);
     if (!std::strcmp(cmd, "kernel")) return runKernel(argc, argv);
     if (!std::strcmp(cmd, "gallery")) return runGallery(argc, argv);
     if (!std::strcmp(cmd, "scenes")) return listScenes();

@@ -94,6 +94,8 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!parseVec3(value, &v)) return a + ": expected x,y,z, got '" + value + "'";
             (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
             ++i;
+        } else if (a == "--hash") {
+            out.hash = true;
         } else if (a == "--no-ao") {
             out.ao.enabled = false;
         } else if (a == "--blur-jitter") {
@@ -206,6 +208,7 @@ const char* commonOptionsHelp() {
            "  --blur-jitter --blur-importance     jittered / importance-sampled taps\n"
            "  --upsample joint|bilinear|nearest   (default joint)\n"
            "  --view lit|ao         final image or AO only\n"
+           "  --hash                print a SHA-256 of each output's pixel data (with its size and format)\n"
            "  --aov LIST            extra passes beside the image: depth,normal,albedo,ao,ao-raw,ao-half\n"
            "                        (for -o DIR/NAME.png: DIR/NAME.P.exr, albedo as DIR/NAME.albedo.png)\n";
 }

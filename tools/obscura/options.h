@@ -30,6 +30,7 @@ struct CommonOptions {
     AoSettings ao;         // --ao-* / --blur-* / --upsample / --no-ao
     bool aoOnly = false;   // --view ao
     std::vector<std::string> aovs;  // --aov LIST
+    bool hash = false;     // --hash
     bool help = false;
 };
 
