@@ -5,7 +5,8 @@ add_executable(obscura_tests
   raster_shading_test.cpp
   gltf_loader_test.cpp
   ao_test.cpp
-  texture_test.cpp)
+  texture_test.cpp
+  determinism_test.cpp)
 target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_scenes GTest::gtest_main hwy::hwy)
 # White-box tests of the post-fx passes read their internal header.
 target_include_directories(obscura_tests PRIVATE ${PROJECT_SOURCE_DIR}/postfx/src)
@@ -18,4 +19,10 @@ if(TARGET obscura)
 add_test(NAME cli_render_default
   COMMAND ${CMAKE_COMMAND} -DOBSCURA=$<TARGET_FILE:obscura> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
+endif()
+
+# Golden images: pixel hashes of every entry in tests/golden/entries.txt.
+if(TARGET obscura)
+  add_test(NAME golden_hashes
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
 endif()

@@ -316,8 +316,10 @@ TEST(AoRobustness, NoNanOrInfForAnyGBuffer) {
 TEST(AoSimd, EveryTargetMatchesScalarBitForBit) {
     SerialScheduler sched;
     AoPipeline scalar(SimdTarget::kScalar);
-    const GBuffer gb = randomGBuffer(131, 67, 42);
-    const GBuffer corner = cornerScene(131, 67);
+    // 141 = 8*16 + 13 = 17*8 + 5 = 35*4 + 1: every vector width leaves a different
+    // tail, so a tail handled differently from the body shows up.
+    const GBuffer gb = randomGBuffer(141, 67, 42);
+    const GBuffer corner = cornerScene(141, 67);
     for (SimdTarget t : {SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
         if (!simdTargetSupported(t)) continue;
         AoPipeline simd(t);

@@ -370,9 +370,11 @@ void Upsample(const AoFrame& f, int y0, int y1) {
         const float v = (float(y) + 0.5f) / float(f.factor) - 0.5f;
         const int yA = std::clamp(int(std::floor(v)), 0, f.h - 1), yB = std::min(yA + 1, f.h - 1);
         const float fy = std::clamp(v - float(yA), 0.0f, 1.0f);
-        int x = 0;
-        for (; x + int(N) <= f.fullW; x += int(N)) {
-            const auto dFull = hn::LoadU(df, dRow + x);
+        // One vector body for every pixel: the last, partial vector runs on
+        // zero-padded copies (depth 0 reads as background), so no pixel's result
+        // depends on the vector width.
+        auto shade = [&](int x, const float* dSrc, const uint32_t* nSrc, float* dst) {
+            const auto dFull = hn::LoadU(df, dSrc);
             const auto covered = dFull > zero;
             const auto px = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
             hn::Vec<DF> result;
@@ -395,11 +397,11 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 // (AO exactly 1) skip the depth and normal gathers.
                 const auto agree = hn::And(hn::And(hn::Eq(as[0], as[1]), hn::Eq(as[0], as[2])), hn::Eq(as[0], as[3]));
                 if (hn::AllTrue(df, agree)) {
-                    hn::StoreU(hn::IfThenElse(covered, as[0], one), df, out + x);
-                    continue;
+                    hn::StoreU(hn::IfThenElse(covered, as[0], one), df, dst);
+                    return;
                 }
                 hn::Vec<DF> nx, ny, nz;
-                decodeNormals(hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF>(), nRow + x)), &nx, &ny, &nz);
+                decodeNormals(hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF>(), nSrc)), &nx, &ny, &nz);
                 const auto wy0 = hn::Set(df, 1.0f - fy), wy1 = hn::Set(df, fy);
                 const hn::Vec<DF> bw[4] = {hn::Mul(hn::Sub(one, fx), wy0), hn::Mul(fx, wy0), hn::Mul(hn::Sub(one, fx), wy1),
                                            hn::Mul(fx, wy1)};
@@ -438,51 +440,18 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 const auto enough = wsum > hn::Set(df, 1e-4f);
                 result = hn::IfThenElse(enough, hn::Add(bestAo, hn::Div(sum, hn::IfThenElse(enough, wsum, one))), bestAo);
             }
-            hn::StoreU(hn::IfThenElse(covered, result, one), df, out + x);
-        }
-        // Tail: the same arithmetic, one pixel at a time.
-        for (; x < f.fullW; ++x) {
-            const float dFull = dRow[x];
-            if (!(dFull > 0.0f)) {
-                out[x] = 1.0f;
-                continue;
-            }
-            if (f.upsample == AoUpsample::kNearest) {
-                out[x] = row(f.aoBlur, f.stride, std::min(y / f.factor, f.h - 1))[std::min(x / f.factor, f.w - 1)];
-                continue;
-            }
-            const float u = (float(x) + 0.5f) * (1.0f / float(f.factor)) - 0.5f;
-            const int xA = std::clamp(int(std::floor(u)), 0, f.w - 1), xB = std::min(xA + 1, f.w - 1);
-            const float fx = std::clamp(u - float(xA), 0.0f, 1.0f);
-            const glm::vec3 n = decodeOctahedral(nRow[x]);
-            const int sx[4] = {xA, xB, xA, xB}, sy[4] = {yA, yA, yB, yB};
-            const float bw[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
-            float sum = 0, wsum = 0, bestGap = 3.0e38f, bestAo = 1.0f;
-            for (int k = 0; k < 4; ++k) {
-                const float dl = row(f.depth, f.stride, sy[k])[sx[k]];
-                const float gap = std::fabs(dl - dFull);
-                if (dl > 0.0f && gap < bestGap) {
-                    bestGap = gap;
-                    bestAo = row(f.aoBlur, f.stride, sy[k])[sx[k]];
-                }
-            }
-            for (int k = 0; k < 4; ++k) {
-                const float dl = row(f.depth, f.stride, sy[k])[sx[k]];
-                const float a = row(f.aoBlur, f.stride, sy[k])[sx[k]];
-                if (!(dl > 0.0f)) continue;
-                float w = bw[k];
-                if (f.upsample == AoUpsample::kJoint) {
-                    const float gap = std::fabs(dl - dFull);
-                    const float t = gap / std::max(0.02f * dFull, 1e-12f);
-                    float dotn = std::max(0.0f, n.x * row(f.nx, f.stride, sy[k])[sx[k]] + n.y * row(f.ny, f.stride, sy[k])[sx[k]] +
-                                                     n.z * row(f.nz, f.stride, sy[k])[sx[k]]);
-                    dotn *= dotn; dotn *= dotn; dotn *= dotn;
-                    w *= (t < 3.0f ? 1.0f / (1.0f + t * t) : 0.0f) * dotn;
-                }
-                sum += w * (a - bestAo);
-                wsum += w;
-            }
-            out[x] = wsum > 1e-4f ? bestAo + sum / wsum : bestAo;
+            hn::StoreU(hn::IfThenElse(covered, result, one), df, dst);
+        };
+        int x = 0;
+        for (; x + int(N) <= f.fullW; x += int(N)) shade(x, dRow + x, nRow + x, out + x);
+        if (x < f.fullW) {
+            alignas(64) float dPad[64] = {}, oPad[64];
+            alignas(64) uint32_t nPad[64] = {};
+            const int rest = f.fullW - x;
+            std::copy(dRow + x, dRow + x + rest, dPad);
+            std::copy(nRow + x, nRow + x + rest, nPad);
+            shade(x, dPad, nPad, oPad);
+            std::copy(oPad, oPad + rest, out + x);
         }
     }
 }

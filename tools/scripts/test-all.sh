@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Every test: install what is missing; the glTF loader tests under AddressSanitizer
-# + UBSan (Debug); then everything (Release) under CTest.
+# + UBSan (Debug); the golden pixel hashes from a clang++ Release and a g++ Debug
+# build (the manifest comes from g++ Release, so this checks compilers and build
+# types agree bit for bit); then everything (g++ Release) under CTest.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
@@ -10,6 +12,14 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DOBSCURA_SANITIZE=ON -DOB
 cmake --build build-sanitize -j"$jobs" --target obscura_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ./build-sanitize/tests/obscura_tests --gtest_filter='GltfLoader.*' --gtest_brief=1
+
+CXX=clang++ cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=OFF >/dev/null
+cmake --build build-clang -j"$jobs" --target obscura
+bash tests/golden/check.sh ./build-clang/tools/obscura build-clang/golden-out
+
+cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DOBSCURA_BUILD_TESTS=OFF >/dev/null
+cmake --build build-debug -j"$jobs" --target obscura
+bash tests/golden/check.sh ./build-debug/tools/obscura build-debug/golden-out
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=ON >/dev/null
 cmake --build build -j"$jobs"

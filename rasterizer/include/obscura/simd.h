@@ -19,7 +19,9 @@ bool parseSimdTarget(std::string_view text, SimdTarget* out);
 const char* simdTargetName(SimdTarget target);
 //! Whether this CPU can run `target` (kBest and kScalar: always).
 bool simdTargetSupported(SimdTarget target);
-//! The concrete target kBest resolves to on this CPU.
+//! The concrete target kBest resolves to on this CPU: the best supported one,
+//! or the one named by the environment variable OBSCURA_SIMD (scalar, sse4,
+//! avx2, avx512) when it is set and supported.
 SimdTarget resolveSimdTarget(SimdTarget target);
 
 }  // namespace obscura

@@ -1,0 +1,80 @@
+// The determinism promise: identical pixels (hashed) for every thread count and
+// SIMD target, for built-in scenes and a real glTF file, AO included.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "obscura/builtin_scenes.h"
+#include "obscura/frame_renderer.h"
+#include "obscura/gltf_loader.h"
+#include "obscura/image_io.h"
+#include "obscura/tbb_scheduler.h"
+
+namespace obscura {
+namespace {
+
+std::map<std::string, std::string> renderHashes(const Scene& scene, const Camera& cam, unsigned threads, SimdTarget simd,
+                                                const AoSettings& ao) {
+    FrameSettings s;
+    s.width = 141;  // a different tail for 4-, 8- and 16-lane vectors
+    s.height = 117;
+    s.simd = simd;
+    s.ao = ao;
+    FrameRenderer r(s);
+    EXPECT_TRUE(r.setScene(scene).ok());
+    TbbScheduler sched(threads);
+    EXPECT_TRUE(r.render(cam, sched).ok());
+    const GBufferConstView gb = r.gbuffer().view();
+    const size_t row = size_t(gb.width) * 4, stride = size_t(gb.stride) * 4;
+    std::map<std::string, std::string> h;
+    h["image"] = pixelHash(s.width, s.height, "rgba8", r.image().data(), row, row);
+    h["depth"] = pixelHash(gb.width, gb.height, "f32", gb.depth, row, stride);
+    h["normal"] = pixelHash(gb.width, gb.height, "oct", gb.normal, row, stride);
+    h["albedo"] = pixelHash(gb.width, gb.height, "rgba8", gb.albedo, row, stride);
+    h["primId"] = pixelHash(gb.width, gb.height, "u32", gb.primId, row, stride);
+    for (auto [name, p] : {std::pair{"ao", r.ao().ao()}, std::pair{"ao-raw", r.ao().aoRaw()}, std::pair{"ao-half", r.ao().aoHalf()}})
+        h[name] = pixelHash(p.width, p.height, "f32", p.data, size_t(p.width) * 4, size_t(p.stride) * 4);
+    return h;
+}
+
+TEST(Determinism, SameHashesForEveryThreadCountAndSimdTarget) {
+    struct Case {
+        std::string name;
+        Scene scene;
+        Camera camera;
+    };
+    std::vector<Case> cases;
+    for (const char* name : {"default", "sphere-plane"}) {
+        Scene s = *makeBuiltinScene(name, 0.2f);
+        const Camera c = *s.defaultCamera;
+        cases.push_back({name, std::move(s), c});
+    }
+    const std::string engine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    if (std::filesystem::exists(engine)) {
+        GltfLoadResult r;
+        ASSERT_TRUE(loadGltf(engine, {}, &r).ok());
+        const Camera c = frameSphere(r.scene.bounds());
+        cases.push_back({"2CylinderEngine", std::move(r.scene), c});
+    }
+    AoSettings jittered;  // a second AO configuration exercising the other code paths
+    jittered.resolution = AoResolution::kQuarter;
+    jittered.noise = AoNoise::kIgn;
+    jittered.blurJitter = true;
+    jittered.blurStride = 3;
+    for (const Case& c : cases) {
+        for (const AoSettings& ao : {AoSettings{}, jittered}) {
+            const auto reference = renderHashes(c.scene, c.camera, 1, SimdTarget::kScalar, ao);
+            for (unsigned threads : {1u, 2u, 3u, 8u})
+                for (SimdTarget t : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+                    if (!simdTargetSupported(t)) continue;
+                    EXPECT_EQ(renderHashes(c.scene, c.camera, threads, t, ao), reference)
+                        << c.name << ", " << threads << " threads, " << simdTargetName(t);
+                }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace obscura
