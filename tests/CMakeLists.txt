@@ -26,3 +26,11 @@ if(TARGET obscura)
   add_test(NAME golden_hashes
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
 endif()
+
+# Zero-allocation test: its own executable (it replaces malloc), not under sanitizers.
+if(NOT OBSCURA_SANITIZE)
+  add_executable(obscura_alloc_test alloc_test.cpp)
+  target_link_libraries(obscura_alloc_test PRIVATE obscura_engine obscura_scenes GTest::gtest_main)
+  obscura_warnings(obscura_alloc_test)
+  gtest_discover_tests(obscura_alloc_test DISCOVERY_TIMEOUT 60)
+endif()

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <thread>
 
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
@@ -73,6 +74,24 @@ TEST(Determinism, SameHashesForEveryThreadCountAndSimdTarget) {
                         << c.name << ", " << threads << " threads, " << simdTargetName(t);
                 }
         }
+    }
+}
+
+// No global mutable state: two renderers on two threads render what each renders alone.
+TEST(Determinism, TwoRenderersOnTwoThreads) {
+    const Scene a = *makeBuiltinScene("default", 0.2f), b = *makeBuiltinScene("sphere-plane", 1.0f);
+    AoSettings quarter;
+    quarter.resolution = AoResolution::kQuarter;
+    const auto refA = renderHashes(a, *a.defaultCamera, 1, SimdTarget::kBest, AoSettings{});
+    const auto refB = renderHashes(b, *b.defaultCamera, 1, SimdTarget::kScalar, quarter);
+    std::vector<std::map<std::string, std::string>> gotA(10), gotB(10);
+    std::thread ta([&] { for (auto& h : gotA) h = renderHashes(a, *a.defaultCamera, 1, SimdTarget::kBest, AoSettings{}); });
+    std::thread tb([&] { for (auto& h : gotB) h = renderHashes(b, *b.defaultCamera, 1, SimdTarget::kScalar, quarter); });
+    ta.join();
+    tb.join();
+    for (int i = 0; i < 10; ++i) {
+        EXPECT_EQ(gotA[size_t(i)], refA) << "frame " << i;
+        EXPECT_EQ(gotB[size_t(i)], refB) << "frame " << i;
     }
 }
 

@@ -33,21 +33,21 @@ void makeTaps(const AoSettings& s, AoFrame& f) {
     const float reach = float(halfTaps * s.blurStride);
     const float sigma = std::max(1.0f, reach) * 0.5f;
     f.numTaps = k;
-    std::vector<float> pos(static_cast<size_t>(k));
+    float pos[detail::kMaxTaps];  // on the stack: run() allocates nothing per frame
     for (int i = 0; i < k; ++i) {
         if (s.blurImportance && halfTaps > 0) {
             const float t = float(i - halfTaps) / float(halfTaps);
-            pos[size_t(i)] = std::round(t * std::fabs(t) * reach);
+            pos[i] = std::round(t * std::fabs(t) * reach);
         } else {
-            pos[size_t(i)] = float((i - halfTaps) * s.blurStride);
+            pos[i] = float((i - halfTaps) * s.blurStride);
         }
     }
     for (int i = 0; i < k; ++i) {
-        const float p = pos[size_t(i)];
+        const float p = pos[i];
         float spacing = 1.0f;
         if (s.blurImportance && k > 1) {
-            const float lo = i > 0 ? pos[size_t(i - 1)] : p - (pos[1] - pos[0]);
-            const float hi = i + 1 < k ? pos[size_t(i + 1)] : p + (pos[size_t(k - 1)] - pos[size_t(k - 2)]);
+            const float lo = i > 0 ? pos[i - 1] : p - (pos[1] - pos[0]);
+            const float hi = i + 1 < k ? pos[i + 1] : p + (pos[k - 1] - pos[k - 2]);
             spacing = std::max(0.5f * (hi - lo), 1.0f);
         }
         f.tapOffset[i] = int(p);

@@ -1,0 +1,107 @@
+// Steady-state frames allocate nothing: every allocation of the process goes
+// through the counting functions below (operator new and the malloc family,
+// forwarded to glibc's implementation). Its own executable: sanitizers replace
+// malloc too, and the counters must not see other tests.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "obscura/builtin_scenes.h"
+#include "obscura/frame_renderer.h"
+#include "obscura/tbb_scheduler.h"
+#include "thread_pool.h"
+
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+void __libc_free(void*);
+}
+
+namespace {
+std::atomic<uint64_t> gAllocations{0};
+std::atomic<bool> gCounting{false};
+inline void count() {
+    if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(size_t n) { count(); return __libc_malloc(n); }
+void* calloc(size_t a, size_t b) { count(); return __libc_calloc(a, b); }
+void* realloc(void* p, size_t n) { count(); return __libc_realloc(p, n); }
+void free(void* p) { __libc_free(p); }
+void* memalign(size_t a, size_t n) { count(); return __libc_memalign(a, n); }
+void* aligned_alloc(size_t a, size_t n) { count(); return __libc_memalign(a, n); }
+int posix_memalign(void** out, size_t a, size_t n) {
+    count();
+    *out = __libc_memalign(a, n);
+    return *out ? 0 : ENOMEM;
+}
+}
+void* operator new(size_t n) {
+    count();
+    if (void* p = __libc_malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+
+namespace obscura {
+namespace {
+
+Camera orbit(const Camera& base, int frame) {
+    Camera c = base;
+    const float a = 0.02f * float(frame);
+    const glm::vec3 d = base.eye - base.target;
+    c.eye = base.target + glm::vec3(d.x * std::cos(a) - d.z * std::sin(a), d.y, d.x * std::sin(a) + d.z * std::cos(a));
+    return c;
+}
+
+TEST(Allocation, SteadyStateFramesAllocateNothing) {
+    const Scene scene = *makeBuiltinScene("default", 0.25f);
+    FrameSettings s;
+    s.width = 320;
+    s.height = 180;
+    FrameRenderer renderer(s);
+    ASSERT_TRUE(renderer.setScene(scene).ok());
+    test::ThreadPool pool(1);  // the caller plus one worker
+    // First pass over the camera path: scratch grows to its largest size.
+    for (int f = 0; f < 100; ++f) ASSERT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), pool).ok());
+    gAllocations = 0;
+    gCounting = true;
+    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), pool);
+    gCounting = false;
+    EXPECT_EQ(gAllocations.load(), 0u) << "allocations in 100 steady-state frames of a moving camera";
+    // The counter works: a vector that grows allocates.
+    gCounting = true;
+    std::vector<int> v(1000);
+    gCounting = false;
+    EXPECT_GT(gAllocations.load(), 0u);
+}
+
+TEST(Allocation, TbbSchedulerSteadyState) {
+    const Scene scene = *makeBuiltinScene("default", 0.25f);
+    FrameSettings s;
+    s.width = 320;
+    s.height = 180;
+    FrameRenderer renderer(s);
+    ASSERT_TRUE(renderer.setScene(scene).ok());
+    TbbScheduler tbb(2);
+    for (int f = 0; f < 100; ++f) ASSERT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), tbb).ok());
+    gAllocations = 0;
+    gCounting = true;
+    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), tbb);
+    gCounting = false;
+    EXPECT_EQ(gAllocations.load(), 0u) << "oneTBB's task arena allocates nothing per parallel_for in steady state either";
+}
+
+}  // namespace
+}  // namespace obscura
