@@ -57,6 +57,24 @@ void makeTaps(const AoSettings& s, AoFrame& f) {
 
 }  // namespace
 
+AoSettings aoPreset(AoPreset preset) {
+    AoSettings s;
+    switch (preset) {
+        case AoPreset::kQuality:
+            s.sampleCount = 32;
+            s.blurTaps = 11;
+            break;
+        case AoPreset::kBalanced: break;
+        case AoPreset::kLow:
+            s.resolution = AoResolution::kQuarter;
+            s.sampleCount = 8;
+            s.blurTaps = 7;
+            s.blurStride = 3;
+            break;
+    }
+    return s;
+}
+
 Status validateAoSettings(const AoSettings& s) {
     if (!builtinAoKernel(s.sampleCount).xyz) return invalid("sampleCount", "must be 4, 8, 12, 16, 24, 32 or 64");
     if (!(s.radius > 0.0f) || !std::isfinite(s.radius)) return invalid("radius", "must be a positive number");

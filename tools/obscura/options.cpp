@@ -104,6 +104,16 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             out.ao.blurImportance = true;
         } else if (a == "--no-ao-flip") {
             out.ao.flipKernel = false;
+        } else if (a == "--preset") {
+            if (!hasValue) return need();
+            const std::string text = value;
+            ++i;
+            const AoSettings p = aoPreset(text == "quality" ? AoPreset::kQuality : text == "low" ? AoPreset::kLow : AoPreset::kBalanced);
+            if (text != "quality" && text != "balanced" && text != "low") return "--preset: expected quality, balanced or low";
+            out.ao.resolution = p.resolution;
+            out.ao.sampleCount = p.sampleCount;
+            out.ao.blurTaps = p.blurTaps;
+            out.ao.blurStride = p.blurStride;
         } else if (a == "--view" || a == "--ao-res" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
                    a == "--aov") {
             if (!hasValue) return need();
@@ -197,6 +207,7 @@ const char* commonOptionsHelp() {
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"
+           "  --preset quality|balanced|low   AO resolution, samples, blur taps and stride (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
            "  --ao-samples N        kernel size: 4, 8, 12, 16, 24, 32, 64 (default 16)\n"
            "  --ao-radius R         world units (default 5% of the scene's bounding radius)\n"

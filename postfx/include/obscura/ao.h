@@ -51,6 +51,14 @@ struct AoSettings {
     AoUpsample upsample = AoUpsample::kJoint;
 };
 
+//! Presets for weaker machines (they set resolution, samples, blur taps and stride;
+//! everything else keeps its default):
+//!   kQuality:  half resolution, 32 samples, 11 taps, stride 2
+//!   kBalanced: half resolution, 16 samples,  9 taps, stride 2 (the defaults)
+//!   kLow:      quarter resolution, 8 samples, 7 taps, stride 3
+enum class AoPreset : uint8_t { kQuality, kBalanced, kLow };
+AoSettings aoPreset(AoPreset preset);
+
 //! The projection's focal lengths: P[0][0] and P[1][1] of an OpenGL perspective matrix.
 struct AoCamera {
     float focalX = 1.0f;
