@@ -4,6 +4,11 @@ project(Obscura VERSION 0.1.0 LANGUAGES CXX)
 option(OBSCURA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBSCURA_BUILD_TOOLS "Build the obscura CLI and benchmarks" ON)
 option(OBSCURA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OBSCURA_CORE_ONLY "Build only the rasterizer and post-fx libraries (needs GLM and Highway only)" OFF)
+if(OBSCURA_CORE_ONLY)
+  set(OBSCURA_BUILD_TOOLS OFF)
+  set(OBSCURA_BUILD_TESTS OFF)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,13 +27,15 @@ endif()
 
 find_package(glm CONFIG REQUIRED)
 find_package(hwy CONFIG REQUIRED)
-find_package(TBB CONFIG REQUIRED)
-find_package(TinyGLTF CONFIG REQUIRED)
-find_package(OpenSSL REQUIRED)  # SHA-256 of pixel data (--hash, goldens)
-find_package(PkgConfig REQUIRED)
-# Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
-# directory and fails at generate time without libopencv-dev; the .pc file is clean.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+if(NOT OBSCURA_CORE_ONLY)
+  find_package(TBB CONFIG REQUIRED)
+  find_package(TinyGLTF CONFIG REQUIRED)
+  find_package(OpenSSL REQUIRED)  # SHA-256 of pixel data (--hash, goldens)
+  find_package(PkgConfig REQUIRED)
+  # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
+  # directory and fails at generate time without libopencv-dev; the .pc file is clean.
+  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
+endif()
 
 # Warnings for our own targets only.
 function(obscura_warnings target)
@@ -38,8 +45,38 @@ endfunction()
 
 add_subdirectory(rasterizer)
 add_subdirectory(postfx)
-add_subdirectory(scenes)
-add_subdirectory(engine)
+if(NOT OBSCURA_CORE_ONLY)
+  add_subdirectory(engine)
+  add_subdirectory(scenes)
+endif()
+
+# Consumers: add_subdirectory(obscura) gives Obscura::*; `cmake --install` plus
+# find_package(Obscura) gives the same targets.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(OBSCURA_EXPORTED obscura_rasterizer obscura_postfx)
+if(NOT OBSCURA_CORE_ONLY)
+  list(APPEND OBSCURA_EXPORTED obscura_engine)
+endif()
+foreach(lib IN LISTS OBSCURA_EXPORTED)
+  string(REPLACE "obscura_" "" short ${lib})
+  add_library(Obscura::${short} ALIAS ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
+endforeach()
+install(TARGETS ${OBSCURA_EXPORTED} EXPORT ObscuraTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY rasterizer/include/ postfx/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(NOT OBSCURA_CORE_ONLY)
+  install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+install(EXPORT ObscuraTargets NAMESPACE Obscura:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
+set(OBSCURA_CONFIG_CORE_ONLY ${OBSCURA_CORE_ONLY})
+configure_package_config_file(cmake/ObscuraConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
+
 if(OBSCURA_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

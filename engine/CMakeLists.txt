@@ -5,7 +5,7 @@ add_library(obscura_engine STATIC
   src/image_io.cpp
   src/scene.cpp
   src/tbb_scheduler.cpp)
-target_include_directories(obscura_engine PUBLIC include PRIVATE src)
+target_include_directories(obscura_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)
 target_link_libraries(obscura_engine
   PUBLIC obscura_rasterizer obscura_postfx glm::glm
   PRIVATE TBB::tbb PkgConfig::OIIO TinyGLTF::TinyGLTF OpenSSL::Crypto)

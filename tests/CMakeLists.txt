@@ -34,3 +34,9 @@ if(NOT OBSCURA_SANITIZE)
   obscura_warnings(obscura_alloc_test)
   gtest_discover_tests(obscura_alloc_test DISCOVERY_TIMEOUT 60)
 endif()
+
+# A consumer project against the installed package and via add_subdirectory; the core alone.
+add_test(NAME consumer_project
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+set_tests_properties(consumer_project PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

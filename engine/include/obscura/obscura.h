@@ -1,0 +1,16 @@
+#pragma once
+// Umbrella header: the whole public API of Obscura.
+#include "obscura/ao.h"
+#include "obscura/ao_kernel.h"
+#include "obscura/composite.h"
+#include "obscura/frame_renderer.h"
+#include "obscura/gbuffer.h"
+#include "obscura/gltf_loader.h"
+#include "obscura/image_io.h"
+#include "obscura/rasterizer.h"
+#include "obscura/scene.h"
+#include "obscura/scheduler.h"
+#include "obscura/simd.h"
+#include "obscura/status.h"
+#include "obscura/tbb_scheduler.h"
+#include "obscura/texture.h"
