@@ -35,7 +35,7 @@ FrameRenderer::FrameRenderer(const FrameSettings& settings)
 FrameRenderer::~FrameRenderer() = default;
 
 Status FrameRenderer::setScene(const Scene& scene) {
-    mDraws.clear();
+    mScene = &scene;
     const float sceneRadius = scene.bounds().radius;
     mAoRadius = mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.05f * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
     mDraws.reserve(scene.instances.size());
@@ -60,10 +60,23 @@ Status FrameRenderer::setScene(const Scene& scene) {
         v.minNearest = t.minNearest;
         v.mipmapped = t.mipmapped;
     }
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Instance& inst = scene.instances[i];
-        if (inst.mesh >= scene.meshes.size())
-            return Status::error(StatusCode::kBadInput, "instance " + std::to_string(i) + " names a missing mesh");
+    uint32_t rejected = 0;
+    if (Status s = buildDraws(scene.instances.data(), uint32_t(scene.instances.size()), &rejected); !s.ok()) return s;
+    if (rejected) return Status::error(StatusCode::kBadInput, std::to_string(rejected) + " instance(s) name a missing mesh");
+    return Status::success();
+}
+
+Status FrameRenderer::buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected) {
+    mDraws.clear();
+    *rejected = 0;
+    if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
+    const Scene& scene = *mScene;
+    for (uint32_t i = 0; i < numDraws; ++i) {
+        const Instance& inst = draws[i];
+        if (inst.mesh >= scene.meshes.size()) {
+            ++*rejected;
+            continue;
+        }
         const Mesh& mesh = scene.meshes[inst.mesh];
         const Material material = inst.material < scene.materials.size() ? scene.materials[inst.material] : Material{};
         DrawCall d;
@@ -87,15 +100,33 @@ Status FrameRenderer::setScene(const Scene& scene) {
     return Status::success();
 }
 
+Status FrameRenderer::resize(int width, int height) {
+    if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize)
+        return Status::error(StatusCode::kInvalidArgument, "resize: size must be within 1..16384");
+    mSettings.width = width;
+    mSettings.height = height;
+    return Status::success();
+}
+
 Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timingsOut) {
+    if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
+    return renderDraws(camera, mScene->instances.data(), uint32_t(mScene->instances.size()), scheduler, timingsOut);
+}
+
+Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
+                                  FrameTimings* timingsOut, const RgbaTarget* target) {
     const int w = mSettings.width, h = mSettings.height;
+    if (target && (!target->pixels || target->stride < w))
+        return Status::error(StatusCode::kInvalidArgument, "RgbaTarget: null pixels or stride < width");
+    uint32_t rejected = 0;
+    if (Status b = buildDraws(draws, numDraws, &rejected); !b.ok()) return b;
     if (!(camera.nearPlane > 0.0f) || !(camera.farPlane > camera.nearPlane) || !(camera.fovYDegrees > 0.0f) ||
         !(camera.fovYDegrees < 180.0f))
         return Status::error(StatusCode::kInvalidArgument, "camera needs 0 < near < far and 0 < fov < 180");
     const auto frameStart = std::chrono::steady_clock::now();
     FrameTimings t;
     if (mGBuffer.width() != w || mGBuffer.height() != h) mGBuffer.resize(w, h);
-    mImage.resize(size_t(w) * h);
+    if (!target) mImage.resize(size_t(w) * h);
 
     RasterFrame frame;
     frame.draws = mDraws.data();
@@ -118,10 +149,11 @@ Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTi
 
     const auto compositeStart = std::chrono::steady_clock::now();
     const PlaneView aoPlane = mAo.ao();
-    composite(mGBuffer.view(), ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite, mImage.data(), w,
-              scheduler, mSettings.simd);
+    composite(mGBuffer.view(), ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite,
+              target ? target->pixels : mImage.data(), target ? target->stride : w, scheduler, mSettings.simd);
     t.compositeMs = msSince(compositeStart);
     t.frameMs = msSince(frameStart);
+    t.rejectedDraws = rejected + t.raster.rejectedDraws;
     if (timingsOut) *timingsOut = t;
     return Status::success();
 }

@@ -31,6 +31,14 @@ struct FrameTimings {
     double compositeMs = 0;
     double frameMs = 0;      //!< the whole frame
     RasterStats raster;
+    uint32_t rejectedDraws = 0;  //!< draws naming a missing mesh, plus the rasterizer's rejections
+};
+
+//! A caller-owned final image: settings.width x settings.height RGBA8 (sRGB,
+//! R in the low byte), `stride` pixels between rows.
+struct RgbaTarget {
+    uint32_t* pixels = nullptr;
+    int stride = 0;
 };
 
 glm::mat4 viewMatrix(const Camera& camera);
@@ -41,9 +49,22 @@ public:
     explicit FrameRenderer(const FrameSettings& settings);
     ~FrameRenderer();
 
-    //! Builds the draw list; `scene` must outlive the renderer's use of it.
+    //! Uploads a scene: its meshes, materials and textures are used by every
+    //! later frame and must outlive the renderer's use of them (they are borrowed,
+    //! not copied). Its instances are the default draw list.
     Status setScene(const Scene& scene);
+    //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
+    Status resize(int width, int height);
+    //! Renders the scene's own instances.
     Status render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings = nullptr);
+    //! Renders a per-frame draw list (mesh, material, world transform) over the
+    //! uploaded scene, as a game does. Draws naming a missing mesh or with a
+    //! non-finite transform are skipped and counted in timings->rejectedDraws;
+    //! the frame still completes. With `target`, the final image goes to the
+    //! caller's buffer instead of image(). No allocation once the draw list and
+    //! sizes have been seen before.
+    Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
+                       FrameTimings* timings = nullptr, const RgbaTarget* target = nullptr);
 
     const GBuffer& gbuffer() const { return mGBuffer; }
     //! RGBA8 sRGB, width x height, R in the low byte.
@@ -60,6 +81,9 @@ private:
     GBuffer mGBuffer;
     float mAoRadius = 1.0f;
     std::vector<uint32_t> mImage;
+    Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
+
+    const Scene* mScene = nullptr;
     std::vector<DrawCall> mDraws;
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
 };

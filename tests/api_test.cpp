@@ -1,0 +1,92 @@
+// The embedding API: a per-frame draw list over an uploaded scene, resize,
+// caller-owned output, bad draws rejected while the frame completes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "obscura/builtin_scenes.h"
+#include "obscura/frame_renderer.h"
+#include "obscura/image_io.h"
+#include "thread_pool.h"
+
+namespace obscura {
+namespace {
+
+std::string imageHash(const std::vector<uint32_t>& image, int w, int h) {
+    return pixelHash(w, h, "rgba8", image.data(), size_t(w) * 4, size_t(w) * 4);
+}
+
+TEST(Api, DrawListMatchesTheSceneWithTheSameInstances) {
+    const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
+    const Camera cam = *scene.defaultCamera;
+    // The same scene with the ball moved, as a scene of its own...
+    Scene moved = scene;
+    moved.instances[1].world = glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0.0f, -0.5f));
+    FrameSettings s;
+    s.width = 96;
+    s.height = 64;
+    FrameRenderer a(s), b(s);
+    ASSERT_TRUE(a.setScene(moved).ok());
+    test::ThreadPool pool(1);
+    ASSERT_TRUE(a.render(cam, pool).ok());
+    // ...and as a per-frame draw list over the original upload.
+    ASSERT_TRUE(b.setScene(scene).ok());
+    ASSERT_TRUE(b.render(cam, pool).ok());
+    const std::string before = imageHash(b.image(), 96, 64);
+    ASSERT_TRUE(b.renderDraws(cam, moved.instances.data(), uint32_t(moved.instances.size()), pool).ok());
+    EXPECT_EQ(imageHash(b.image(), 96, 64), imageHash(a.image(), 96, 64));
+    EXPECT_NE(imageHash(b.image(), 96, 64), before) << "moving the ball changes the image";
+}
+
+TEST(Api, ResizeAndCallerOwnedImage) {
+    const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
+    FrameSettings s;
+    s.width = 64;
+    s.height = 48;
+    FrameRenderer r(s);
+    ASSERT_TRUE(r.setScene(scene).ok());
+    SerialScheduler serial;
+    ASSERT_TRUE(r.render(*scene.defaultCamera, serial).ok());
+    EXPECT_EQ(r.image().size(), 64u * 48u);
+    ASSERT_TRUE(r.resize(100, 30).ok());
+    EXPECT_EQ(r.resize(0, 30).code, StatusCode::kInvalidArgument);
+    ASSERT_TRUE(r.render(*scene.defaultCamera, serial).ok());
+    EXPECT_EQ(r.gbuffer().width(), 100);
+    EXPECT_EQ(r.image().size(), 100u * 30u);
+    const std::vector<uint32_t> own = r.image();
+    // The caller's buffer with padding between rows gets the same pixels.
+    std::vector<uint32_t> mine(size_t(128) * 30, 0xDEADBEEFu);
+    const RgbaTarget target{mine.data(), 128};
+    ASSERT_TRUE(r.renderDraws(*scene.defaultCamera, scene.instances.data(), uint32_t(scene.instances.size()), serial, nullptr,
+                              &target).ok());
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 128; ++x)
+            ASSERT_EQ(mine[size_t(y) * 128 + x], x < 100 ? own[size_t(y) * 100 + x] : 0xDEADBEEFu) << x << "," << y;
+}
+
+TEST(Api, BadDrawsAreRejectedAndTheFrameCompletes) {
+    const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
+    FrameSettings s;
+    s.width = 64;
+    s.height = 48;
+    FrameRenderer r(s);
+    ASSERT_TRUE(r.setScene(scene).ok());
+    std::vector<Instance> draws = scene.instances;
+    draws.push_back({99, 0, glm::mat4(1.0f)});  // no such mesh
+    Instance nan = scene.instances[1];
+    nan.world[3][0] = std::nanf("");
+    draws.push_back(nan);
+    SerialScheduler serial;
+    FrameTimings t;
+    ASSERT_TRUE(r.renderDraws(*scene.defaultCamera, draws.data(), uint32_t(draws.size()), serial, &t).ok());
+    EXPECT_EQ(t.rejectedDraws, 2u);
+    FrameRenderer clean(s);
+    ASSERT_TRUE(clean.setScene(scene).ok());
+    ASSERT_TRUE(clean.render(*scene.defaultCamera, serial).ok());
+    EXPECT_EQ(imageHash(r.image(), 64, 48), imageHash(clean.image(), 64, 48)) << "the good draws render as without the bad ones";
+}
+
+}  // namespace
+}  // namespace obscura
