@@ -78,6 +78,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake ${CMAKE_CURRENT_BI
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 
 if(OBSCURA_BUILD_TOOLS)
+  find_package(SDL2 CONFIG QUIET)  # optional: `obscura view`
   add_subdirectory(tools)
 endif()
 if(OBSCURA_BUILD_TESTS)

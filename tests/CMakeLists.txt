@@ -41,3 +41,10 @@ add_test(NAME consumer_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
 set_tests_properties(consumer_project PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The SDL2 viewer under Xvfb: its window, read back, equals the CLI render.
+find_program(XVFB_RUN xvfb-run)
+if(TARGET obscura AND SDL2_FOUND AND XVFB_RUN)
+  add_test(NAME view_under_xvfb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/view-out)
+endif()

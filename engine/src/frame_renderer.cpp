@@ -108,6 +108,16 @@ Status FrameRenderer::resize(int width, int height) {
     return Status::success();
 }
 
+Status FrameRenderer::setAoSettings(const AoSettings& ao) {
+    AoSettings check = ao;
+    if (check.radius == 0.0f) check.radius = 1.0f;
+    if (Status s = validateAoSettings(check); !s.ok()) return s;
+    mSettings.ao = ao;
+    const float sceneRadius = mScene ? mScene->bounds().radius : 1.0f;
+    mAoRadius = ao.radius > 0.0f ? ao.radius : 0.05f * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
+    return Status::success();
+}
+
 Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timingsOut) {
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
     return renderDraws(camera, mScene->instances.data(), uint32_t(mScene->instances.size()), scheduler, timingsOut);

@@ -8,5 +8,6 @@ int runInfo(int argc, char** argv);
 int runKernel(int argc, char** argv);
 int runGallery(int argc, char** argv);
 int runDiff(int argc, char** argv);
+int runView(int argc, char** argv);  // only when built with SDL2
 
 }  // namespace obscura::cli

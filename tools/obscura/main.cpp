@@ -18,7 +18,11 @@ void usage(FILE* f) {
                  "  info     describe a scene (a .gltf/.glb file or a built-in name)\n"
                  "  gallery  render the SSAO article's figure sequence and a contact sheet\n"
                  "  kernel   generate SSAO sample kernels\n"
-                 "  scenes   list the built-in scenes\n\n"
+                 "  scenes   list the built-in scenes\n"
+#ifdef OBSCURA_HAVE_VIEWER
+                 "  view     live window with an orbit camera (SDL2)\n"
+#endif
+                 "\n"
                  "`obscura COMMAND --help` describes each command.\n"
                  "exit status: 0 success, 2 bad usage, 3 bad input, 4 output error\n");
 }
@@ -48,6 +52,14 @@ int main(int argc, char** argv) {
     if (!std::strcmp(cmd, "kernel")) return runKernel(argc, argv);
     if (!std::strcmp(cmd, "gallery")) return runGallery(argc, argv);
     if (!std::strcmp(cmd, "scenes")) return listScenes();
+#ifdef OBSCURA_HAVE_VIEWER
+    if (!std::strcmp(cmd, "view")) return runView(argc, argv);
+#else
+    if (!std::strcmp(cmd, "view")) {
+        std::fprintf(stderr, "obscura: this build has no viewer (SDL2 was not found at configure time)\n");
+        return kExitUsage;
+    }
+#endif
     std::fprintf(stderr, "obscura: unknown command '%s'\n", cmd);
     usage(stderr);
     return kExitUsage;

@@ -55,6 +55,9 @@ public:
     Status setScene(const Scene& scene);
     //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
     Status resize(int width, int height);
+    //! Changes AO (radius 0 = 5% of the scene's bounding radius) or lighting for the next frames.
+    Status setAoSettings(const AoSettings& ao);
+    void setCompositeSettings(const CompositeSettings& composite) { mSettings.composite = composite; }
     //! Renders the scene's own instances.
     Status render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings = nullptr);
     //! Renders a per-frame draw list (mesh, material, world transform) over the
