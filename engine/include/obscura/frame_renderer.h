@@ -91,4 +91,7 @@ private:
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
 };
 
+//! The embedding API's name for it.
+using Renderer = FrameRenderer;
+
 }  // namespace obscura
