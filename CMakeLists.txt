@@ -35,6 +35,7 @@ if(NOT OBSCURA_CORE_ONLY)
   # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
   # directory and fails at generate time without libopencv-dev; the .pc file is clean.
   pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
+  find_package(embree 3 CONFIG QUIET)  # optional: ray-traced reference AO
 endif()
 
 # Warnings for our own targets only.
@@ -71,6 +72,7 @@ if(NOT OBSCURA_CORE_ONLY)
 endif()
 install(EXPORT ObscuraTargets NAMESPACE Obscura:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 set(OBSCURA_CONFIG_CORE_ONLY ${OBSCURA_CORE_ONLY})
+set(OBSCURA_CONFIG_HAVE_EMBREE ${embree_FOUND})
 configure_package_config_file(cmake/ObscuraConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfigVersion.cmake COMPATIBILITY SameMinorVersion)
