@@ -1,4 +1,5 @@
 add_library(obscura_engine STATIC
+  src/ao_metrics.cpp
   src/frame_renderer.cpp
   src/gltf_accessor.cpp
   src/gltf_loader.cpp

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "obscura/image_io.h"
+#include "obscura/reference_ao.h"
 #include "obscura/tbb_scheduler.h"
 #include "options.h"
 #include "progress.h"
@@ -73,8 +74,36 @@ int runRender(int argc, char** argv) {
         std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
         return kExitUsage;
     }
+    // Reference AO replaces SSAO in the image and the "ao" pass.
+    std::vector<float> referenceAo;
+    std::vector<uint32_t> referenceImage;
+    if (opt.aoReference) {
+        if (!referenceAoAvailable()) {
+            std::fprintf(stderr, "obscura render: --ao reference needs Embree 3 (libembree-dev); this build has none\n");
+            return kExitUsage;
+        }
+        ProgressTicker progress("tracing reference AO");
+        const auto refStart = std::chrono::steady_clock::now();
+        ReferenceAoTracer tracer;
+        if (Status s = tracer.build(loaded.scene); !s.ok()) {
+            std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
+            return kExitUsage;
+        }
+        ReferenceAoSettings rs;
+        rs.radius = renderer.aoRadius();
+        rs.rays = opt.referenceRays;
+        referenceAo.resize(size_t(opt.width) * size_t(opt.height));
+        (void)tracer.renderImage(renderer.gbuffer().view(), camera, rs, referenceAo.data(), scheduler);
+        referenceImage.resize(referenceAo.size());
+        CompositeSettings cs = settings.composite;
+        composite(renderer.gbuffer().view(), referenceAo.data(), opt.width, cs, referenceImage.data(), opt.width, scheduler,
+                  opt.simd);
+        std::printf("reference AO: %d rays per pixel, radius %g, %.1f ms\n", rs.rays, rs.radius,
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - refStart).count());
+    }
+    const uint32_t* finalImage = opt.aoReference ? referenceImage.data() : renderer.image().data();
     const auto writeStart = std::chrono::steady_clock::now();
-    if (Status s = writeRgba8(opt.output, opt.width, opt.height, renderer.image().data(), opt.width); !s.ok()) {
+    if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width); !s.ok()) {
         std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
         return kExitOutput;
     }
@@ -85,7 +114,7 @@ int runRender(int argc, char** argv) {
     std::vector<std::string> hashes;
     if (opt.hash)
         hashes.push_back("hash image " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + " rgba8-srgb " +
-                         pixelHash(opt.width, opt.height, "rgba8-srgb", renderer.image().data(), size_t(opt.width) * 4,
+                         pixelHash(opt.width, opt.height, "rgba8-srgb", finalImage, size_t(opt.width) * 4,
                                    size_t(opt.width) * 4));
     for (const std::string& aov : opt.aovs) {
         Status s;
@@ -102,7 +131,8 @@ int runRender(int argc, char** argv) {
             }
             s = writeFloat(path, gb.width, gb.height, 3, n.data());
         } else {
-            const PlaneView p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
+            PlaneView p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
+            if (aov == "ao" && opt.aoReference) p = {referenceAo.data(), opt.width, opt.height, opt.width};
             std::vector<float> packed(size_t(p.width) * size_t(p.height));
             for (int y = 0; y < p.height; ++y)
                 std::copy(p.data + size_t(y) * size_t(p.stride), p.data + size_t(y) * size_t(p.stride) + size_t(p.width),
@@ -114,7 +144,13 @@ int runRender(int argc, char** argv) {
             return kExitOutput;
         }
         std::printf("wrote %s\n", path.c_str());
-        if (opt.hash) hashes.push_back("hash " + aov + " " + aovHash(renderer, aov));
+        if (opt.hash)
+            hashes.push_back("hash " + aov + " " +
+                             (aov == "ao" && opt.aoReference
+                                  ? std::to_string(opt.width) + "x" + std::to_string(opt.height) + " f32 " +
+                                        pixelHash(opt.width, opt.height, "f32", referenceAo.data(), size_t(opt.width) * 4,
+                                                  size_t(opt.width) * 4)
+                                  : aovHash(renderer, aov)));
     }
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
 

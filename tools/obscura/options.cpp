@@ -94,6 +94,17 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!parseVec3(value, &v)) return a + ": expected x,y,z, got '" + value + "'";
             (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
             ++i;
+        } else if (a == "--ao") {
+            if (!hasValue) return need();
+            const std::string text = value;
+            ++i;
+            if (text != "ssao" && text != "reference") return "--ao: expected ssao or reference";
+            out.aoReference = text == "reference";
+        } else if (a == "--ao-reference-rays") {
+            if (!hasValue) return need();
+            if (!parseInt(value, 1, 65536, &n)) return a + ": expected 1..65536";
+            out.referenceRays = int(n);
+            ++i;
         } else if (a == "--hash") {
             out.hash = true;
         } else if (a == "--no-ao") {
@@ -207,6 +218,8 @@ const char* commonOptionsHelp() {
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"
+           "  --ao ssao|reference   reference: ray-traced ground truth (Embree) instead of SSAO\n"
+           "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
            "  --preset quality|balanced|low   AO resolution, samples, blur taps and stride (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
            "  --ao-samples N        kernel size: 4, 8, 12, 16, 24, 32, 64 (default 16)\n"

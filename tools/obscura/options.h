@@ -31,6 +31,8 @@ struct CommonOptions {
     bool aoOnly = false;   // --view ao
     std::vector<std::string> aovs;  // --aov LIST
     bool hash = false;     // --hash
+    bool aoReference = false;  // --ao reference
+    int referenceRays = 256;   // --ao-reference-rays
     bool help = false;
 };
 
