@@ -279,7 +279,9 @@ void BlurH(const AoFrame& f, int y0, int y1) {
                 sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT, centre)));
                 wsum = hn::Add(wsum, w);
             }
-            const auto blurred = hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))));
+            // Clamped: the centre-relative sum can round a hair outside [0, 1].
+            const auto blurred = hn::Min(hn::Max(hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f)))), zero),
+                                         hn::Set(df, 1.0f));
             hn::Store(blurred, df, out + x);
         }
     }
@@ -341,7 +343,9 @@ void BlurV(const AoFrame& f, int y0, int y1) {
                 sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, row(f.aoTmp, f.stride, ty) + x), centre)));
                 wsum = hn::Add(wsum, w);
             }
-            const auto blurred = hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f))));
+            // Clamped: the centre-relative sum can round a hair outside [0, 1].
+            const auto blurred = hn::Min(hn::Max(hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f)))), zero),
+                                         hn::Set(df, 1.0f));
             hn::Store(blurred, df, out + x);
         }
     }
@@ -439,6 +443,7 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 }
                 const auto enough = wsum > hn::Set(df, 1e-4f);
                 result = hn::IfThenElse(enough, hn::Add(bestAo, hn::Div(sum, hn::IfThenElse(enough, wsum, one))), bestAo);
+                result = hn::Min(hn::Max(result, zero), one);
             }
             hn::StoreU(hn::IfThenElse(covered, result, one), df, dst);
         };
