@@ -153,7 +153,8 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     AoSettings ao = mSettings.ao;
     ao.radius = mAoRadius;
     const auto postStart = std::chrono::steady_clock::now();
-    s = mAo.run(mGBuffer.view(), AoCamera{frame.projection[0][0], frame.projection[1][1]}, ao, scheduler, &t.ao);
+    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], &frame.view[0][0], &frame.projection[0][0]};
+    s = mAo.run(mGBuffer.view(), aoCamera, ao, scheduler, &t.ao);
     if (!s.ok()) return s;
     t.postfxMs = msSince(postStart);
 

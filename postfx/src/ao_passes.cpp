@@ -126,12 +126,19 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 const int ty = (y & 3) * 4;
                 alignas(64) int32_t idx[64];
                 hn::Store(tx, di, idx);
-                for (size_t l = 0; l < N; ++l) idx[l] = kBayer4[ty + idx[l]] * (kNumRotations / 16);
+                // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
+                // and the quarter-step offset interleaves a second set of 16 between them.
+                const uint32_t shift = f.frameIndex * 7u, sub = (f.frameIndex >> 4) & 3u;
+                for (size_t l = 0; l < N; ++l)
+                    idx[l] = int32_t(((uint32_t(kBayer4[ty + idx[l]]) + shift) & 15u) * (kNumRotations / 16) + sub);
                 rot = hn::Load(di, idx);
             } else if (f.noise == AoNoise::kIgn) {
                 // Jimenez 2014: fract(52.9829189 * fract(0.06711056 x + 0.00583715 y)).
                 const auto fx = hn::ConvertTo(df, xi);
-                const auto inner = hn::Add(hn::Mul(fx, hn::Set(df, 0.06711056f)), hn::Set(df, 0.00583715f * float(y)));
+                // Jimenez's per-frame variant: offset the pixel position by 5.588238 per frame.
+                const float frameOffset = 5.588238f * float(f.frameIndex & 63u);
+                const auto inner = hn::Add(hn::Mul(hn::Add(fx, hn::Set(df, frameOffset)), hn::Set(df, 0.06711056f)),
+                                           hn::Set(df, 0.00583715f * (float(y) + frameOffset)));
                 const auto fr = hn::Sub(inner, hn::Floor(inner));
                 const auto outer = hn::Mul(fr, hn::Set(df, 52.9829189f));
                 const auto ign = hn::Sub(outer, hn::Floor(outer));

@@ -43,6 +43,7 @@ struct AoFrame {
     float depthSigma;
     int normalSquarings;  // normal weight = dot^(2^n)
     AoUpsample upsample;
+    uint32_t frameIndex;  // rotates the kernel per frame (temporal accumulation)
 };
 
 using AoRowsFn = void (*)(const AoFrame& f, int y0, int y1);

@@ -4,6 +4,11 @@
 #include <string>
 #include <vector>
 
+#include <cstring>
+
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
 #include <hwy/aligned_allocator.h>
 
 #include "ao_passes.h"
@@ -89,7 +94,23 @@ Status validateAoSettings(const AoSettings& s) {
     return Status::success();
 }
 
+// Temporal accumulation (after the article's comments: "temporal feedback in the
+// filtering"): each full-resolution pixel is reprojected into the previous frame
+// through its depth; the history is kept when the previous depth there matches the
+// reprojected depth and the normals agree, and the new frame is averaged in with
+// weight 1/n (n capped), so a static view converges to the mean of n rotations.
+struct TemporalState {
+    std::vector<float> history, next;   // accumulated AO, previous and current frame
+    std::vector<float> depth;           // linear depth of the history's frame
+    std::vector<uint32_t> normal;       // packed normals of the history's frame
+    std::vector<uint16_t> count, nextCount;
+    glm::mat4 prevViewProj{1.0f};
+    bool valid = false;
+};
+
 struct AoPipeline::Impl {
+    TemporalState temporal;
+    uint32_t frameIndex = 0;
     detail::AoKernels kernels{};
     float rotCos[detail::kNumRotations], rotSin[detail::kNumRotations];
     hwy::AlignedFreeUniquePtr<float[]> lowPlanes;  // depth, nx, ny, nz, aoRaw, aoTmp, aoBlur
@@ -99,6 +120,7 @@ struct AoPipeline::Impl {
     AoFrame frame{};
     int bandRows = 8;
     bool haveOutput = false;
+    bool lastTemporal = false;
 };
 
 AoPipeline::AoPipeline(SimdTarget simd) : mImpl(std::make_unique<Impl>()) {
@@ -179,6 +201,7 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     f.depthSigma = s.blurDepthSigma;
     f.normalSquarings = int(std::lround(std::log2(std::clamp(s.blurNormalPower, 1.0f, 16.0f))));
     f.upsample = s.upsample;
+    f.frameIndex = s.temporal ? m.frameIndex++ : 0;
     makeTaps(s, f);
 
     struct Job {
@@ -217,10 +240,107 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
         t0 = std::chrono::steady_clock::now();
         runPass(m.kernels.upsample, f.fullH);
         t.upsampleMs = msSince(t0);
+        if (s.temporal) {
+            t0 = std::chrono::steady_clock::now();
+            accumulate(gb, camera, s, scheduler);
+            t.temporalMs = msSince(t0);
+        }
     }
+    m.lastTemporal = s.enabled && s.temporal;
     m.haveOutput = true;
     if (timingsOut) *timingsOut = t;
     return Status::success();
+}
+
+void AoPipeline::accumulate(const GBufferConstView& gb, const AoCamera& camera, const AoSettings& s, Scheduler& scheduler) {
+    Impl& m = *mImpl;
+    TemporalState& ts = m.temporal;
+    const size_t n = size_t(gb.width) * size_t(gb.height);
+    if (ts.history.size() != n) {
+        ts.history.assign(n, 1.0f);
+        ts.next.assign(n, 1.0f);
+        ts.depth.assign(n, 0.0f);
+        ts.normal.assign(n, 0u);
+        ts.count.assign(n, 0);
+        ts.nextCount.assign(n, 0);
+        ts.valid = false;
+    }
+    glm::mat4 view(1.0f), proj(1.0f);
+    const bool haveMatrices = camera.view && camera.projection;
+    if (haveMatrices) {
+        std::memcpy(&view[0][0], camera.view, sizeof(view));
+        std::memcpy(&proj[0][0], camera.projection, sizeof(proj));
+    }
+    struct Job {
+        const GBufferConstView* gb;
+        const AoSettings* s;
+        TemporalState* ts;
+        const float* current;
+        glm::mat4 worldFromView, prevViewProj;
+        float invFx, invFy;
+        bool reproject;
+    };
+    Job job{&gb, &s, &ts, m.frame.aoFull, glm::inverse(view), ts.prevViewProj, 1.0f / camera.focalX, 1.0f / camera.focalY,
+            ts.valid && haveMatrices};
+    scheduler.parallelFor(
+        uint32_t(gb.height),
+        [](void* ctx, uint32_t yy) {
+            const Job& j = *static_cast<const Job*>(ctx);
+            const GBufferConstView& g = *j.gb;
+            TemporalState& t = *j.ts;
+            const int y = int(yy), W = g.width, H = g.height;
+            for (int x = 0; x < W; ++x) {
+                const size_t gi = size_t(y) * size_t(g.stride) + size_t(x), oi = size_t(y) * size_t(W) + size_t(x);
+                const float d = g.depth[gi], cur = j.current[oi];
+                uint16_t count = 1;
+                float ao = cur;
+                if (d > 0.0f && j.reproject) {
+                    const float ndcX = 2.0f * (float(x) + 0.5f) / float(W) - 1.0f, ndcY = 1.0f - 2.0f * (float(y) + 0.5f) / float(H);
+                    const glm::vec4 world = j.worldFromView * glm::vec4(ndcX * d * j.invFx, ndcY * d * j.invFy, -d, 1.0f);
+                    const glm::vec4 prev = j.prevViewProj * world;
+                    if (prev.w > 1e-6f) {
+                        const float px = (prev.x / prev.w * 0.5f + 0.5f) * float(W), py = (0.5f - prev.y / prev.w * 0.5f) * float(H);
+                        const int ix = int(std::floor(px)), iy = int(std::floor(py));
+                        if (ix >= 0 && iy >= 0 && ix < W && iy < H) {
+                            const size_t hi = size_t(iy) * size_t(W) + size_t(ix);
+                            const float hd = t.depth[hi];
+                            const glm::vec3 n0 = decodeOctahedral(g.normal[gi]), n1 = decodeOctahedral(t.normal[hi]);
+                            if (hd > 0.0f && std::fabs(hd - prev.w) < j.s->temporalDepthTolerance * prev.w &&
+                                glm::dot(n0, n1) > 0.9f && t.count[hi] > 0) {
+                                count = uint16_t(std::min<int>(t.count[hi] + 1, std::max(1, j.s->temporalMaxFrames)));
+                                // Neighbourhood clamp (as in temporal anti-aliasing): the history may not
+                                // leave the range of this frame's 3x3 neighbourhood. SSAO is view-dependent,
+                                // so without it a moving camera drags old occlusion along (seen as streaks
+                                // on the floor of an orbit sequence).
+                                float lo = cur, hiv = cur;
+                                for (int dy = -1; dy <= 1; ++dy)
+                                    for (int dx = -1; dx <= 1; ++dx) {
+                                        const int sx = std::clamp(x + dx, 0, W - 1), sy = std::clamp(y + dy, 0, H - 1);
+                                        if (!(g.depth[size_t(sy) * size_t(g.stride) + size_t(sx)] > 0.0f)) continue;
+                                        const float v = j.current[size_t(sy) * size_t(W) + size_t(sx)];
+                                        lo = std::min(lo, v);
+                                        hiv = std::max(hiv, v);
+                                    }
+                                const float history = std::clamp(t.history[hi], lo, hiv);
+                                ao = history + (cur - history) / float(count);
+                            }
+                        }
+                    }
+                }
+                t.next[oi] = d > 0.0f ? ao : 1.0f;
+                t.nextCount[oi] = d > 0.0f ? count : 0;
+            }
+        },
+        &job);
+    // The new frame becomes the history (depth and normals copied: the G-buffer is the caller's).
+    ts.history.swap(ts.next);
+    ts.count.swap(ts.nextCount);
+    for (int y = 0; y < gb.height; ++y) {
+        std::memcpy(ts.depth.data() + size_t(y) * size_t(gb.width), gb.depth + size_t(y) * size_t(gb.stride), size_t(gb.width) * 4);
+        std::memcpy(ts.normal.data() + size_t(y) * size_t(gb.width), gb.normal + size_t(y) * size_t(gb.stride), size_t(gb.width) * 4);
+    }
+    ts.prevViewProj = proj * view;
+    ts.valid = haveMatrices;
 }
 
 PlaneView AoPipeline::aoRaw() const {
@@ -233,7 +353,10 @@ PlaneView AoPipeline::aoHalf() const {
 }
 PlaneView AoPipeline::ao() const {
     const AoFrame& f = mImpl->frame;
+    if (mImpl->temporal.valid && mImpl->lastTemporal) return {mImpl->temporal.history.data(), f.fullW, f.fullH, f.fullW};
     return {f.aoFull, f.fullW, f.fullH, f.fullW};
 }
+
+void AoPipeline::resetHistory() { mImpl->temporal.valid = false; }
 
 }  // namespace obscura

@@ -2,10 +2,15 @@
 #include <cstdio>
 #include <chrono>
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <string>
 #include <filesystem>
 #include <vector>
 
 #include "commands.h"
+#include <glm/trigonometric.hpp>
+
 #include "obscura/image_io.h"
 #include "obscura/reference_ao.h"
 #include "obscura/tbb_scheduler.h"
@@ -31,14 +36,35 @@ std::string aovHash(const FrameRenderer& r, const std::string& aov) {
 int runRender(int argc, char** argv) {
     CommonOptions opt;
     opt.output = "obscura.png";
-    const std::string err = parseCommon(argc, argv, 2, opt);
+    const std::string err = parseCommon(
+        argc, argv, 2, opt,
+        [](int ac, char** av, int i, void* ctx) -> int {
+            const std::string a = av[i];
+            if (a != "--frames" && a != "--orbit-step") return 0;
+            if (i + 1 >= ac) return -1;
+            char* end = nullptr;
+            if (a == "--orbit-step") {
+                const float deg = std::strtof(av[i + 1], &end);
+                if (*end != '\0' || !std::isfinite(deg)) return -1;
+                static_cast<CommonOptions*>(ctx)->orbitStep = deg;
+                return 2;
+            }
+            const long n = std::strtol(av[i + 1], &end, 10);
+            if (*end != '\0' || n < 1 || n > 4096) return -1;
+            static_cast<CommonOptions*>(ctx)->frames = int(n);
+            return 2;
+        },
+        &opt);
     if (!err.empty()) {
         std::fprintf(stderr, "obscura render: %s\n", err.c_str());
         return kExitUsage;
     }
     if (opt.help) {
-        std::printf("usage: obscura render [SCENE] [-o FILE] [options]\n\n"
-                    "Renders one frame and writes it to FILE (default obscura.png).\n\n%s",
+        std::printf("usage: obscura render [SCENE] [-o FILE] [options] [--frames N]\n\n"
+                    "Renders one frame and writes it to FILE (default obscura.png). --frames N renders N\n"
+                    "frames of the same view with temporal AO accumulation and writes the last; with\n"
+                    "--orbit-step DEG the eye turns about the target each frame and every frame is written\n"
+                    "as NAME.fNNN.EXT (to look for ghosting).\n\n%s",
                     commonOptionsHelp());
         return kExitOk;
     }
@@ -55,6 +81,7 @@ int runRender(int argc, char** argv) {
     settings.height = opt.height;
     settings.simd = opt.simd;
     settings.ao = opt.ao;
+    if (opt.frames > 1) settings.ao.temporal = true;  // --frames N: accumulate over a static camera
     settings.composite.aoOnly = opt.aoOnly;
     FrameRenderer renderer(settings);
     if (Status s = renderer.setScene(*scene); !s.ok()) {
@@ -68,7 +95,26 @@ int runRender(int argc, char** argv) {
     Status renderStatus;
     {
         ProgressTicker progress("rendering");
-        renderStatus = renderer.render(camera, scheduler, &t);
+        const Camera base = camera;
+        for (int f = 0; f < opt.frames && renderStatus.ok(); ++f) {
+            if (opt.orbitStep != 0.0f) {
+                // Orbit sequence: every frame is written, to look for ghosting.
+                const float a = glm::radians(opt.orbitStep * float(f));
+                const glm::vec3 d = base.eye - base.target;
+                camera.eye = base.target + glm::vec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
+            }
+            renderStatus = renderer.render(camera, scheduler, &t);
+            if (renderStatus.ok() && opt.orbitStep != 0.0f) {
+                const std::filesystem::path out(opt.output);
+                char suffix[32];
+                std::snprintf(suffix, sizeof suffix, ".f%03d", f);
+                const std::string path = ((out.parent_path() / out.stem()).string() + suffix) + out.extension().string();
+                if (Status w = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width); !w.ok()) {
+                    std::fprintf(stderr, "obscura render: %s\n", w.message.c_str());
+                    return kExitOutput;
+                }
+            }
+        }
     }
     if (Status s = renderStatus; !s.ok()) {
         std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());

@@ -109,6 +109,8 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             out.hash = true;
         } else if (a == "--no-ao") {
             out.ao.enabled = false;
+        } else if (a == "--ao-temporal") {
+            out.ao.temporal = true;
         } else if (a == "--blur-jitter") {
             out.ao.blurJitter = true;
         } else if (a == "--blur-importance") {
@@ -231,6 +233,7 @@ const char* commonOptionsHelp() {
            "  --blur-taps K --blur-stride S       taps per direction (odd, default 9), pixels between taps (1-4, default 2)\n"
            "  --blur-jitter --blur-importance     jittered / importance-sampled taps\n"
            "  --upsample joint|bilinear|nearest   (default joint)\n"
+           "  --ao-temporal         accumulate AO over frames (kernel rotated per frame, history reprojected)\n"
            "  --view lit|ao         final image or AO only\n"
            "  --hash                print a SHA-256 of each output's pixel data (with its size and format)\n"
            "  --aov LIST            extra passes beside the image: depth,normal,albedo,ao,ao-raw,ao-half\n"

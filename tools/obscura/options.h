@@ -33,6 +33,8 @@ struct CommonOptions {
     bool hash = false;     // --hash
     bool aoReference = false;  // --ao reference
     int referenceRays = 256;   // --ao-reference-rays
+    int frames = 1;            // render --frames N (temporal accumulation)
+    float orbitStep = 0.0f;    // render --orbit-step DEG: turn the eye about the target each frame, write every frame
     bool help = false;
 };
 

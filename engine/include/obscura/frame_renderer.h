@@ -58,6 +58,8 @@ public:
     //! Changes AO (radius 0 = 5% of the scene's bounding radius) or lighting for the next frames.
     Status setAoSettings(const AoSettings& ao);
     void setCompositeSettings(const CompositeSettings& composite) { mSettings.composite = composite; }
+    //! Forgets the temporal AO history (call after a camera cut).
+    void resetTemporalHistory() { mAo.resetHistory(); }
     //! Renders the scene's own instances.
     Status render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings = nullptr);
     //! Renders a per-frame draw list (mesh, material, world transform) over the

@@ -49,6 +49,9 @@ struct AoSettings {
     float blurDepthSigma = 0.02f; //!< relative depth difference (to the local plane) at which a tap's weight halves
     float blurNormalPower = 8.0f; //!< normal weight = max(0, dot)^power (rounded to 1, 2, 4, 8 or 16)
     AoUpsample upsample = AoUpsample::kJoint;
+    bool temporal = false;      //!< accumulate over frames: rotate the kernel per frame, reproject the history
+    int temporalMaxFrames = 16; //!< history length cap: a static pixel averages up to this many frames
+    float temporalDepthTolerance = 0.02f;  //!< relative depth mismatch that rejects the history (disocclusion)
 };
 
 //! Presets for weaker machines (they set resolution, samples, blur taps and stride;
@@ -63,12 +66,16 @@ AoSettings aoPreset(AoPreset preset);
 struct AoCamera {
     float focalX = 1.0f;
     float focalY = 1.0f;
+    //! For temporal accumulation only: world -> view and view -> clip of this
+    //! frame (column-major 4x4, glm layout). Null: no reprojection possible.
+    const float* view = nullptr;
+    const float* projection = nullptr;
 };
 
 //! Wall time per pass, milliseconds.
 struct AoTimings {
-    double downsampleMs = 0, aoMs = 0, blurMs = 0, upsampleMs = 0;
-    double totalMs() const { return downsampleMs + aoMs + blurMs + upsampleMs; }
+    double downsampleMs = 0, aoMs = 0, blurMs = 0, upsampleMs = 0, temporalMs = 0;
+    double totalMs() const { return downsampleMs + aoMs + blurMs + upsampleMs + temporalMs; }
 };
 
 //! Read-only view of one float plane.
@@ -94,9 +101,12 @@ public:
 
     PlaneView aoRaw() const;   //!< before blur, at AO resolution (1 = open)
     PlaneView aoHalf() const;  //!< blurred, at AO resolution
-    PlaneView ao() const;      //!< final, G-buffer resolution
+    PlaneView ao() const;      //!< final, G-buffer resolution (accumulated when settings.temporal)
+    //! Forgets the temporal history (e.g. after a camera cut).
+    void resetHistory();
 
 private:
+    void accumulate(const GBufferConstView& gbuffer, const AoCamera& camera, const AoSettings& settings, Scheduler& scheduler);
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };
