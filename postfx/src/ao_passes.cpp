@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "ao_passes.h"
+#include "octahedral-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace obscura::detail {
@@ -21,25 +22,8 @@ using DI = hn::RebindToSigned<DF>;
 
 inline float* row(float* plane, int stride, int y) { return plane + size_t(y) * size_t(stride); }
 
-// Octahedral decode (gbuffer.h) of packed snorm16 pairs, normalized.
 HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* ny, hn::Vec<DF>* nz) {
-    const DF df;
-    const auto one = hn::Set(df, 1.0f), zero = hn::Zero(df), inv = hn::Set(df, 1.0f / 32767.0f);
-    // Sign-extend each 16-bit half.
-    const auto lo = hn::ShiftRight<16>(hn::ShiftLeft<16>(packed));
-    const auto hi = hn::ShiftRight<16>(packed);
-    auto u = hn::Mul(hn::ConvertTo(df, lo), inv), v = hn::Mul(hn::ConvertTo(df, hi), inv);
-    const auto z = hn::Sub(hn::Sub(one, hn::Abs(u)), hn::Abs(v));
-    const auto lower = z < zero;
-    const auto su = hn::IfThenElse(u >= zero, one, hn::Neg(one)), sv = hn::IfThenElse(v >= zero, one, hn::Neg(one));
-    const auto fu = hn::Mul(hn::Sub(one, hn::Abs(v)), su), fv = hn::Mul(hn::Sub(one, hn::Abs(u)), sv);
-    u = hn::IfThenElse(lower, fu, u);
-    v = hn::IfThenElse(lower, fv, v);
-    const auto len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(u, u), hn::Mul(v, v)), hn::Mul(z, z)));
-    const auto invLen = hn::Div(one, hn::Max(len, hn::Set(df, 1e-20f)));
-    *nx = hn::Mul(u, invLen);
-    *ny = hn::Mul(v, invLen);
-    *nz = hn::Mul(z, invLen);
+    decodeOctahedralNormals(DF(), packed, nx, ny, nz);
 }
 
 // Checkerboard min/max (depth-aware representative): on even (x + y) the

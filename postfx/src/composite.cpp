@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "obscura/composite.h"
+#include "octahedral-inl.h"
 
 #ifndef OBSCURA_COMPOSITE_SHARED
 #define OBSCURA_COMPOSITE_SHARED
@@ -48,7 +49,6 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
     const auto lx = hn::Set(df, j.light.x), ly = hn::Set(df, j.light.y), lz = hn::Set(df, j.light.z);
     const auto scale = hn::Set(df, 4096.0f), half = hn::Set(df, 0.5f);
     const auto mask8 = hn::Set(di, 0xFF);
-    const auto inv = hn::Set(df, 1.0f / 32767.0f);
     for (int y = y0; y < y1; ++y) {
         const size_t rowStart = size_t(y) * size_t(gb.stride);
         uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
@@ -65,17 +65,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 const auto g = hn::BitCast(du, code);
                 result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
             } else {
-                const auto packed = hn::BitCast(di, loadU32(gb.normal + rowStart + size_t(x)));
-                auto u = hn::Mul(hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(packed))), inv);
-                auto v = hn::Mul(hn::ConvertTo(df, hn::ShiftRight<16>(packed)), inv);
-                const auto z = hn::Sub(hn::Sub(one, hn::Abs(u)), hn::Abs(v));
-                const auto lower = z < zero;
-                const auto su = hn::IfThenElse(u >= zero, one, hn::Neg(one)), sv = hn::IfThenElse(v >= zero, one, hn::Neg(one));
-                const auto fu = hn::Mul(hn::Sub(one, hn::Abs(v)), su), fv = hn::Mul(hn::Sub(one, hn::Abs(u)), sv);
-                u = hn::IfThenElse(lower, fu, u);
-                v = hn::IfThenElse(lower, fv, v);
-                const auto len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(u, u), hn::Mul(v, v)), hn::Mul(z, z)));
-                const auto ndl = hn::Div(hn::Add(hn::Add(hn::Mul(u, lx), hn::Mul(v, ly)), hn::Mul(z, lz)), hn::Max(len, hn::Set(df, 1e-20f)));
+                hn::Vec<decltype(df)> nx, ny, nz;
+                decodeOctahedralNormals(df, hn::BitCast(di, loadU32(gb.normal + rowStart + size_t(x))), &nx, &ny, &nz);
+                const auto ndl = hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz));
                 const auto diffuse = hn::Max(ndl, zero);
                 const auto albedo = hn::BitCast(di, loadU32(gb.albedo + rowStart + size_t(x)));
                 result = hn::Set(du, 0xFF000000u);
