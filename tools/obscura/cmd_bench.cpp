@@ -59,13 +59,7 @@ int runBench(int argc, char** argv) {
     LoadedScene loaded;
     if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
     const Scene* scene = &loaded.scene;
-    FrameSettings settings;
-    settings.width = opt.width;
-    settings.height = opt.height;
-    settings.simd = opt.simd;
-    settings.ao = opt.ao;
-    settings.composite.aoOnly = opt.aoOnly;
-    FrameRenderer renderer(settings);
+    FrameRenderer renderer(frameSettings(opt));
     if (Status s = renderer.setScene(*scene); !s.ok()) {
         std::fprintf(stderr, "obscura bench: %s\n", s.message.c_str());
         return kExitBadInput;

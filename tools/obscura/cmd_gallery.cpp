@@ -64,11 +64,7 @@ int runGallery(int argc, char** argv) {
     std::vector<std::vector<uint32_t>> images;
     std::vector<SheetImage> sheet;
     for (const Figure& fig : figures) {
-        FrameSettings settings;
-        settings.width = opt.width;
-        settings.height = opt.height;
-        settings.simd = opt.simd;
-        settings.ao = opt.ao;
+        FrameSettings settings = frameSettings(opt);
         settings.ao.sampleCount = 8;
         settings.ao.power = opt.ao.power == 1.0f ? 2.0f : opt.ao.power;  // "increased contrast"
         settings.ao.noise = AoNoise::kTile4;

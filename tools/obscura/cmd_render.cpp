@@ -76,13 +76,8 @@ int runRender(int argc, char** argv) {
     const Scene* scene = &loaded.scene;
     const double loadMs = loaded.loadMs;
 
-    FrameSettings settings;
-    settings.width = opt.width;
-    settings.height = opt.height;
-    settings.simd = opt.simd;
-    settings.ao = opt.ao;
+    FrameSettings settings = frameSettings(opt);
     if (opt.frames > 1) settings.ao.temporal = true;  // --frames N: accumulate over a static camera
-    settings.composite.aoOnly = opt.aoOnly;
     FrameRenderer renderer(settings);
     if (Status s = renderer.setScene(*scene); !s.ok()) {
         std::fprintf(stderr, "obscura render: %s: %s\n", opt.scene.c_str(), s.message.c_str());

@@ -97,12 +97,7 @@ int runView(int argc, char** argv) {
         return kExitFailure;
     }
 
-    FrameSettings settings;
-    settings.width = opt.width;
-    settings.height = opt.height;
-    settings.simd = opt.simd;
-    settings.ao = opt.ao;
-    settings.composite.aoOnly = opt.aoOnly;
+    const FrameSettings settings = frameSettings(opt);
     FrameRenderer renderer(settings);
     if (Status s = renderer.setScene(loaded.scene); !s.ok()) {
         std::fprintf(stderr, "obscura view: %s\n", s.message.c_str());

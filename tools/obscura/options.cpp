@@ -298,6 +298,16 @@ bool resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) 
     return true;
 }
 
+FrameSettings frameSettings(const CommonOptions& opt) {
+    FrameSettings settings;
+    settings.width = opt.width;
+    settings.height = opt.height;
+    settings.simd = opt.simd;
+    settings.ao = opt.ao;
+    settings.composite.aoOnly = opt.aoOnly;
+    return settings;
+}
+
 std::string cameraFlags(const Camera& c) {
     char buf[512];
     std::snprintf(buf, sizeof buf, "--eye %.9g,%.9g,%.9g --target %.9g,%.9g,%.9g --up %.9g,%.9g,%.9g --fov %.9g --near %.9g --far %.9g",

@@ -63,6 +63,9 @@ int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings = t
 //! prints an error if --camera names a camera the file does not have.
 bool resolveCamera(const LoadedScene& scene, const CommonOptions& opt, Camera* out);
 
+//! The renderer settings the shared options describe (size, SIMD target, AO, view).
+FrameSettings frameSettings(const CommonOptions& opt);
+
 //! The camera as flags that reproduce it.
 std::string cameraFlags(const Camera& camera);
 
