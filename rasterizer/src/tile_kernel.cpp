@@ -58,9 +58,9 @@ HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
 
 // Depth test, then attribute writes, for a window of 8 x rows pixels at
 // tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
-template <bool kTestEdges>
-HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int ly, int rows, EdgeRows edges,
-                            TileBuffer tile) {
+template <bool kTestEdges, bool kTrackWinners>
+HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
+                            EdgeRows edges, TileBuffer tile) {
     const DI di;
     const DF df;
     const DU du;
@@ -95,6 +95,9 @@ HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int
     if constexpr (kTestEdges) {
         for (int k = 0; k < edges.numEdges; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k]);
     }
+    const auto seqV = hn::Set(du, seq);
+    const bool alphaTested = t.shading && t.shading->alphaCutoff >= 0.0f;
+    const bool direct = t.small != 0;
     const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
 
     for (int r = 0; r < rows; ++r) {
@@ -115,33 +118,48 @@ HWY_INLINE void shadeWindow(const SetupTri& t, int tileX, int tileY, int lx, int
                 pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
             }
             if (hn::AllFalse(df, pass)) continue;
-            auto albedo = albedoV;
-            if (t.shading) {
-                // Textured fragments: perspective-correct uv in SIMD, then a scalar
-                // sample per passing lane; alpha masking can still reject them.
+            if (alphaTested) {
+                // Alpha-masked texture: the mask decides coverage, so it is sampled here.
                 const auto w = hn::Div(hn::Set(df, 1.0f), z);
                 alignas(64) float us[kMaxLanes], vs[kMaxLanes];
-                alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
+                alignas(64) uint32_t alive[kMaxLanes];
                 hn::Store(hn::Mul(eval(4), w), df, us);
                 hn::Store(hn::Mul(eval(5), w), df, vs);
                 hn::Store(hn::IfThenElseZero(hn::RebindMask(du, pass), hn::Set(du, 1u)), du, alive);
                 for (size_t l = 0; l < N; ++l) {
-                    texel[l] = 0;
                     if (!alive[l]) continue;
                     float alpha = 1.0f;
-                    texel[l] = sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha);
-                    if (t.shading->alphaCutoff >= 0.0f && alpha < t.shading->alphaCutoff) alive[l] = 0;
+                    (void)sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha);
+                    if (alpha < t.shading->alphaCutoff) alive[l] = 0;
                 }
                 pass = hn::RebindMask(df, hn::Ne(hn::Load(du, alive), hn::Zero(du)));
                 if (hn::AllFalse(df, pass)) continue;
-                albedo = hn::Load(du, texel);
             }
             const auto passU = hn::RebindMask(du, pass);
             hn::Store(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
-            // Masked stores: no load of the old attributes (the tile is this task's alone).
-            hn::BlendedStore(primIdV, passU, du, tile.primId + rowOffset + c);
-            hn::BlendedStore(albedo, passU, du, tile.albedo + rowOffset + c);
-            hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + rowOffset + c);
+            if constexpr (kTrackWinners) hn::BlendedStore(seqV, passU, du, tile.winner + rowOffset + c);
+            if (!kTrackWinners || direct) {
+                // Small triangles are shaded right away: re-scanning their windows in the
+                // shading pass costs more than their rare overdraw. A later winner over
+                // these pixels writes its own attributes, in either pass.
+                auto albedo = albedoV;
+                if (t.shading) {
+                    const auto w = hn::Div(hn::Set(df, 1.0f), z);
+                    alignas(64) float us[kMaxLanes], vs[kMaxLanes];
+                    alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
+                    hn::Store(hn::Mul(eval(4), w), df, us);
+                    hn::Store(hn::Mul(eval(5), w), df, vs);
+                    hn::Store(hn::IfThenElseZero(passU, hn::Set(du, 1u)), du, alive);
+                    for (size_t l = 0; l < N; ++l) {
+                        float alpha = 1.0f;
+                        texel[l] = alive[l] ? sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha) : 0u;
+                    }
+                    albedo = hn::Load(du, texel);
+                }
+                hn::BlendedStore(primIdV, passU, du, tile.primId + rowOffset + c);
+                hn::BlendedStore(albedo, passU, du, tile.albedo + rowOffset + c);
+                hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + rowOffset + c);
+            }
         }
         if constexpr (kTestEdges) {
             for (int k = 0; k < edges.numEdges; ++k)
@@ -163,17 +181,19 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
     }
 }
 
-void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, int tileX, int tileY,
-                TileBuffer tile) {
+template <bool kTrackWinners>
+void RasterTrisT(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
+                 TileBuffer tile) {
     constexpr uint32_t kPrefetchDistance = 4;  // set-up data is cold: written by set-up, read once per tile
     for (uint32_t i = 0; i < count; ++i) {
         if (i + kPrefetchDistance < count) {
-            const char* next = reinterpret_cast<const char*>(&tris[list[i + kPrefetchDistance]]);
+            const char* next = reinterpret_cast<const char*>(&tris[list[i + kPrefetchDistance] & kBinIndexMask]);
             hwy::Prefetch(next);
             hwy::Prefetch(next + 64);
             hwy::Prefetch(next + 128);
         }
-        const SetupTri& t = tris[list[i]];
+        const SetupTri& t = tris[list[i] & kBinIndexMask];
+        const uint32_t seq = seqBase + i;
         const int x0 = std::max(t.minX, tileX), x1 = std::min(t.maxX, tileX + kTile - 1);
         const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
         if (x0 > x1 || y0 > y1) continue;
@@ -189,7 +209,7 @@ void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, int 
                 for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
                 EdgeRows edges;
                 prepareEdges(t, v, all, &edges);
-                shadeWindow<true>(t, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                shadeWindow<true, kTrackWinners>(t, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
             }
             continue;
         }
@@ -223,10 +243,75 @@ void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, int 
                 const int lx = bx * kBlock, rows = rowLast - rowFirst + 1;
                 if (partial) {
                     prepareEdges(t, v, crosses, &edges);
-                    shadeWindow<true>(t, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindow<true, kTrackWinners>(t, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 } else {
                     edges.numEdges = 0;
-                    shadeWindow<false>(t, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindow<false, kTrackWinners>(t, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                }
+            }
+        }
+    }
+}
+
+void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, bool trackWinners,
+                int tileX, int tileY, TileBuffer tile) {
+    if (trackWinners) {
+        RasterTrisT<true>(tris, list, count, seqBase, tileX, tileY, tile);
+    } else {
+        RasterTrisT<false>(tris, list, count, seqBase, tileX, tileY, tile);
+    }
+}
+
+// Shading pass: each triangle scans the block-aligned 8-wide windows of its
+// bounding box in the tile and shades the lanes it won in the visibility pass,
+// with the same per-pixel plane evaluation as a direct write would use.
+void ShadeTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
+               TileBuffer tile) {
+    const DF df;
+    const DI di;
+    const DU du;
+    constexpr size_t kMaxLanes = 8;
+    const size_t N = hn::Lanes(df);
+    const auto iotaI = hn::Iota(di, 0);
+    for (uint32_t i = 0; i < count; ++i) {
+        if (!(list[i] & kDeferredShading)) continue;  // small: shaded by the visibility pass
+        const SetupTri& t = tris[list[i] & kBinIndexMask];
+        const auto seqV = hn::Set(du, seqBase + i);
+        const int x0 = std::max(t.minX, tileX), x1 = std::min(t.maxX, tileX + kTile - 1);
+        const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
+        if (x0 > x1 || y0 > y1) continue;
+        const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
+        const int wx0 = (x0 - tileX) & ~(kBlock - 1);
+        for (int py = y0; py <= y1; ++py) {
+            const auto dy = hn::Set(df, (float(py) + 0.5f) - t.y0);
+            const size_t rowOffset = size_t(py - tileY) * kTile;
+            for (int lx = wx0; lx <= x1 - tileX; lx += kBlock) {
+                for (size_t c = 0; c < kMaxLanes; c += N) {
+                    const size_t off = rowOffset + size_t(lx) + c;
+                    const auto won = hn::Eq(hn::Load(du, tile.winner + off), seqV);
+                    if (hn::AllFalse(du, won)) continue;
+                    const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
+                    const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
+                    auto eval = [&](const Plane& p) {
+                        return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
+                    };
+                    auto albedo = albedoV;
+                    if (t.shading) {
+                        const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
+                        alignas(64) float us[kMaxLanes], vs[kMaxLanes];
+                        alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
+                        hn::Store(hn::Mul(eval(t.u), w), df, us);
+                        hn::Store(hn::Mul(eval(t.v), w), df, vs);
+                        hn::Store(hn::IfThenElseZero(won, hn::Set(du, 1u)), du, alive);
+                        for (size_t l = 0; l < N; ++l) {
+                            float alpha = 1.0f;
+                            texel[l] = alive[l] ? sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha) : 0u;
+                        }
+                        albedo = hn::Load(du, texel);
+                    }
+                    hn::BlendedStore(primIdV, won, du, tile.primId + off);
+                    hn::BlendedStore(albedo, won, du, tile.albedo + off);
+                    hn::BlendedStore(encodeNormal(eval(t.nx), eval(t.ny), eval(t.nz)), won, du, tile.normal + off);
                 }
             }
         }
@@ -249,25 +334,28 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
             hn::StoreU(hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one))), df, out + x);
         }
         for (; x < width; ++x) out[x] = invW[x] > 0.0f ? 1.0f / invW[x] : 0.0f;
-        // Normal and albedo are not cleared per tile: uncovered pixels are zeroed here.
+        // Only invW and the winners are cleared per tile: uncovered pixels get their
+        // background values here.
         const uint32_t* ids = tile.primId + size_t(y) * kTile;
         const uint32_t* nIn = tile.normal + size_t(y) * kTile;
         const uint32_t* aIn = tile.albedo + size_t(y) * kTile;
         uint32_t* nOut = normal + size_t(y) * stride;
         uint32_t* aOut = albedo + size_t(y) * stride;
         const auto none = hn::Set(du, kNoPrimitive);
+        uint32_t* pOut = primId + size_t(y) * stride;
         x = 0;
         for (; x + int(N) <= width; x += int(N)) {
-            const auto covered = hn::Ne(hn::Load(du, ids + x), none);
+            const auto covered = hn::RebindMask(du, hn::Load(df, invW + x) > zero);
+            hn::StoreU(hn::IfThenElse(covered, hn::Load(du, ids + x), none), du, pOut + x);
             hn::StoreU(hn::IfThenElseZero(covered, hn::Load(du, nIn + x)), du, nOut + x);
             hn::StoreU(hn::IfThenElseZero(covered, hn::Load(du, aIn + x)), du, aOut + x);
         }
         for (; x < width; ++x) {
-            const bool covered = ids[x] != kNoPrimitive;
+            const bool covered = invW[x] > 0.0f;
+            pOut[x] = covered ? ids[x] : kNoPrimitive;
             nOut[x] = covered ? nIn[x] : 0u;
             aOut[x] = covered ? aIn[x] : 0u;
         }
-        std::memcpy(primId + size_t(y) * stride, ids, size_t(width) * sizeof(uint32_t));
     }
 }
 
@@ -280,10 +368,12 @@ HWY_AFTER_NAMESPACE();
 
 namespace obscura::detail {
 HWY_EXPORT(RasterTris);
+HWY_EXPORT(ShadeTris);
 HWY_EXPORT(ResolveTile);
 
 TileKernels tileKernels(SimdTarget target) {
-    return {pickKernel(HWY_DISPATCH_TABLE(RasterTris), target), pickKernel(HWY_DISPATCH_TABLE(ResolveTile), target)};
+    return {pickKernel(HWY_DISPATCH_TABLE(RasterTris), target), pickKernel(HWY_DISPATCH_TABLE(ShadeTris), target),
+            pickKernel(HWY_DISPATCH_TABLE(ResolveTile), target)};
 }
 
 }  // namespace obscura::detail

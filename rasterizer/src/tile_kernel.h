@@ -12,23 +12,39 @@ namespace obscura::detail {
 //! rasterization time, in SIMD), so the copy-out needs no triangle look-ups.
 struct TileBuffer {
     float* invW;        //!< depth key, 0 = empty
-    uint32_t* primId;   //!< kNoPrimitive = empty
+    uint32_t* winner;   //!< position in the tile's triangle sequence of the frontmost fragment
+    uint32_t* primId;   //!< written for covered pixels only (by the shading pass)
     uint32_t* normal;   //!< octahedral snorm16 x 2
     uint32_t* albedo;
 };
 
-//! Rasterizes tris[list[i]] for i in [0, count) into the tile whose top-left
-//! pixel is (tileX, tileY), in list order.
-using RasterTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, int tileX, int tileY,
-                              TileBuffer tile);
+//! Bin entries: the triangle's index in its chunk, plus this bit when the
+//! shading pass must shade it (triangles >= 8 px; small ones are shaded by the
+//! visibility pass), so the shading pass skips small ones without loading them.
+inline constexpr uint32_t kDeferredShading = 0x80000000u;
+inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;
+
+//! Visibility pass: rasterizes tris[list[i]], i in [0, count), into the tile whose
+//! top-left pixel is (tileX, tileY), in list order, keeping depth and the winner's
+//! sequence number seqBase + i. Alpha-masked textured fragments are tested here.
+//! trackWinners = false (no triangle of the tile needs the shading pass): no
+//! winner is written.
+using RasterTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase,
+                              bool trackWinners, int tileX, int tileY, TileBuffer tile);
+
+//! Shading pass: for the same sequence, writes primId, albedo and normal of the
+//! pixels each triangle won, so overdrawn fragments are never shaded.
+using ShadeTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX,
+                             int tileY, TileBuffer tile);
 
 //! Copies the tile's first `width` x `height` pixels into the G-buffer
-//! (depth = 1 / invW, 0 where empty).
+//! (depth = 1 / invW; where empty: depth 0, no primitive, zero normal and albedo).
 using ResolveTileFn = void (*)(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId,
                                uint32_t* normal, uint32_t* albedo, size_t stride);
 
 struct TileKernels {
     RasterTrisFn rasterTris;
+    ShadeTrisFn shadeTris;
     ResolveTileFn resolveTile;
 };
 
