@@ -51,6 +51,7 @@ struct Range {
 
 struct Chunk {
     std::vector<SetupTri> tris;
+    std::vector<detail::SetupTex> texs;
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
     std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
     uint32_t rejected = 0;
@@ -111,7 +112,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     const DrawInfo& info = draws[r.draw];
     Chunk& chunk = chunks[chunkIndex];
     chunk.tris.clear();
+    chunk.texs.clear();
     chunk.rejected = 0;
+    detail::SetupSink sink{chunk.tris, chunk.texs};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
     for (uint32_t tri = r.begin; tri < r.end; ++tri) {
@@ -122,7 +125,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
         if (d.normals) {
             detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, info.firstPrim + tri, d.albedo, shading,
-                                  viewport, chunk.tris);
+                                  viewport, sink);
         } else {
             // Flat shading: the face normal, CCW front, in view space.
             const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
@@ -131,7 +134,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
             PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
             for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-            detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, shading, viewport, chunk.tris);
+            detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, shading, viewport, sink);
         }
     }
 
@@ -199,7 +202,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
         const Chunk& chunk = chunks[c];
         const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
         if (begin == end) continue;
-        kernels.rasterTris(chunk.tris.data(), chunk.bins.data() + begin, end - begin, seq, anyDeferred, tileX, tileY, buf);
+        kernels.rasterTris(chunk.tris.data(), chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, anyDeferred, tileX, tileY, buf);
         seq += end - begin;
     }
     if (anyDeferred) {
@@ -208,7 +211,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
             const Chunk& chunk = chunks[c];
             const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
             if (begin == end) continue;
-            kernels.shadeTris(chunk.tris.data(), chunk.bins.data() + begin, end - begin, seq, tileX, tileY, buf);
+            kernels.shadeTris(chunk.tris.data(), chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, tileX, tileY, buf);
             seq += end - begin;
         }
     }

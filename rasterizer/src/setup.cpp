@@ -127,7 +127,7 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     const int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
     const int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
     if (minX > maxX || minY > maxY) return;
-    // Filled in a local and pushed: emplace_back() would first zero all 136 bytes (measured: a third of set-up).
+    // Filled in a local and pushed: emplace_back() would first zero all of it (measured: a third of set-up).
     SetupTri t;
     const ScreenVertex* v[3] = {&a, &b, &c};
     for (int e = 0; e < 3; ++e) {
@@ -145,7 +145,7 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
         t.edgeB[e] = int32_t(B);
         t.edgeQ[e] = K >> kSubpixelBits;  // arithmetic shift = floor division
     }
-    t.minX = minX; t.minY = minY; t.maxX = maxX; t.maxY = maxY;
+    t.minX = int16_t(minX); t.minY = int16_t(minY); t.maxX = int16_t(maxX); t.maxY = int16_t(maxY);
 
     const double s = 1.0 / kSubpixelScale;
     const double x0 = a.X * s, y0 = a.Y * s;
@@ -160,11 +160,12 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     if (backFacing) {  // double-sided back faces get the flipped normal
         for (Plane* p : {&t.nx, &t.ny, &t.nz}) *p = {-p->a, -p->b, -p->c};
     }
-    t.shading = shading;
-    t.lod = 0.0f;
+    t.tex = kNoTexture;
     if (shading) {
-        t.u = makePlane(a.uvOverW.x, b.uvOverW.x, c.uvOverW.x, dx1, dy1, dx2, dy2, invArea);
-        t.v = makePlane(a.uvOverW.y, b.uvOverW.y, c.uvOverW.y, dx1, dy1, dx2, dy2, invArea);
+        SetupTex x;
+        x.shading = shading;
+        x.u = makePlane(a.uvOverW.x, b.uvOverW.x, c.uvOverW.x, dx1, dy1, dx2, dy2, invArea);
+        x.v = makePlane(a.uvOverW.y, b.uvOverW.y, c.uvOverW.y, dx1, dy1, dx2, dy2, invArea);
         // One mip level per triangle: half log2 of texels per pixel, from the
         // uv and screen areas (perspective variation inside a triangle ignored).
         const TextureView& tex = *shading->texture;
@@ -174,14 +175,14 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
         const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
         const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
         const double lod = texArea > 0 && pixArea > 0 ? 0.5 * std::log2(texArea / pixArea) : 0.0;
-        t.lod = float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
-    } else {
-        t.u = t.v = Plane{0, 0, 0};
+        x.lod = float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
+        t.tex = uint32_t(sink.texs.size());
+        sink.texs.push_back(x);
     }
     t.primId = primId;
     t.albedo = albedo;
     t.small = (maxXf - minXf < kBlock * kSubpixelScale && maxYf - minYf < kBlock * kSubpixelScale) ? 1u : 0u;
-    sink.push_back(t);
+    sink.tris.push_back(t);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
 // Depth test, then attribute writes, for a window of 8 x rows pixels at
 // tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
 template <bool kTestEdges, bool kTrackWinners>
-HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
+HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             EdgeRows edges, TileBuffer tile) {
     const DI di;
     const DF df;
@@ -74,8 +74,8 @@ HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tile
 
     // Loop-invariant parts, hoisted out of the row loop. The evaluation order of
     // each plane stays (c + a*dx) + b*dy on every target.
-    const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, &t.u, &t.v};
-    const int numPlanes = t.shading ? 6 : 4;
+    const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, x ? &x->u : &t.invW, x ? &x->v : &t.invW};
+    const int numPlanes = x ? 6 : 4;
     VF colPart[6][kMaxCols];
     VI edge[3][kMaxCols];
     VI edgeStepY[3];
@@ -96,7 +96,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tile
         for (int k = 0; k < edges.numEdges; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k]);
     }
     const auto seqV = hn::Set(du, seq);
-    const bool alphaTested = t.shading && t.shading->alphaCutoff >= 0.0f;
+    const bool alphaTested = x && x->shading->alphaCutoff >= 0.0f;
     const bool direct = t.small != 0;
     const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
 
@@ -129,8 +129,8 @@ HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tile
                 for (size_t l = 0; l < N; ++l) {
                     if (!alive[l]) continue;
                     float alpha = 1.0f;
-                    (void)sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha);
-                    if (alpha < t.shading->alphaCutoff) alive[l] = 0;
+                    (void)sampleBaseColor(*x->shading, us[l], vs[l], x->lod, &alpha);
+                    if (alpha < x->shading->alphaCutoff) alive[l] = 0;
                 }
                 pass = hn::RebindMask(df, hn::Ne(hn::Load(du, alive), hn::Zero(du)));
                 if (hn::AllFalse(df, pass)) continue;
@@ -143,7 +143,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tile
                 // shading pass costs more than their rare overdraw. A later winner over
                 // these pixels writes its own attributes, in either pass.
                 auto albedo = albedoV;
-                if (t.shading) {
+                if (x) {
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
                     alignas(64) float us[kMaxLanes], vs[kMaxLanes];
                     alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
@@ -152,7 +152,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, uint32_t seq, int tileX, int tile
                     hn::Store(hn::IfThenElseZero(passU, hn::Set(du, 1u)), du, alive);
                     for (size_t l = 0; l < N; ++l) {
                         float alpha = 1.0f;
-                        texel[l] = alive[l] ? sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha) : 0u;
+                        texel[l] = alive[l] ? sampleBaseColor(*x->shading, us[l], vs[l], x->lod, &alpha) : 0u;
                     }
                     albedo = hn::Load(du, texel);
                 }
@@ -182,7 +182,7 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
 }
 
 template <bool kTrackWinners>
-void RasterTrisT(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
+void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
                  TileBuffer tile) {
     constexpr uint32_t kPrefetchDistance = 4;  // set-up data is cold: written by set-up, read once per tile
     for (uint32_t i = 0; i < count; ++i) {
@@ -193,9 +193,10 @@ void RasterTrisT(const SetupTri* tris, const uint32_t* list, uint32_t count, uin
             hwy::Prefetch(next + 128);
         }
         const SetupTri& t = tris[list[i] & kBinIndexMask];
+        const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
         const uint32_t seq = seqBase + i;
-        const int x0 = std::max(t.minX, tileX), x1 = std::min(t.maxX, tileX + kTile - 1);
-        const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
+        const int x0 = std::max(int(t.minX), tileX), x1 = std::min(int(t.maxX), tileX + kTile - 1);
+        const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
         if (x0 > x1 || y0 > y1) continue;
 
         if (t.small) {
@@ -209,7 +210,7 @@ void RasterTrisT(const SetupTri* tris, const uint32_t* list, uint32_t count, uin
                 for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
                 EdgeRows edges;
                 prepareEdges(t, v, all, &edges);
-                shadeWindow<true, kTrackWinners>(t, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                shadeWindow<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
             }
             continue;
         }
@@ -243,29 +244,29 @@ void RasterTrisT(const SetupTri* tris, const uint32_t* list, uint32_t count, uin
                 const int lx = bx * kBlock, rows = rowLast - rowFirst + 1;
                 if (partial) {
                     prepareEdges(t, v, crosses, &edges);
-                    shadeWindow<true, kTrackWinners>(t, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindow<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 } else {
                     edges.numEdges = 0;
-                    shadeWindow<false, kTrackWinners>(t, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindow<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 }
             }
         }
     }
 }
 
-void RasterTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, bool trackWinners,
-                int tileX, int tileY, TileBuffer tile) {
+void RasterTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase,
+                bool trackWinners, int tileX, int tileY, TileBuffer tile) {
     if (trackWinners) {
-        RasterTrisT<true>(tris, list, count, seqBase, tileX, tileY, tile);
+        RasterTrisT<true>(tris, texs, list, count, seqBase, tileX, tileY, tile);
     } else {
-        RasterTrisT<false>(tris, list, count, seqBase, tileX, tileY, tile);
+        RasterTrisT<false>(tris, texs, list, count, seqBase, tileX, tileY, tile);
     }
 }
 
 // Shading pass: each triangle scans the block-aligned 8-wide windows of its
 // bounding box in the tile and shades the lanes it won in the visibility pass,
 // with the same per-pixel plane evaluation as a direct write would use.
-void ShadeTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
+void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
                TileBuffer tile) {
     const DF df;
     const DI di;
@@ -276,9 +277,10 @@ void ShadeTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint3
     for (uint32_t i = 0; i < count; ++i) {
         if (!(list[i] & kDeferredShading)) continue;  // small: shaded by the visibility pass
         const SetupTri& t = tris[list[i] & kBinIndexMask];
+        const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
         const auto seqV = hn::Set(du, seqBase + i);
-        const int x0 = std::max(t.minX, tileX), x1 = std::min(t.maxX, tileX + kTile - 1);
-        const int y0 = std::max(t.minY, tileY), y1 = std::min(t.maxY, tileY + kTile - 1);
+        const int x0 = std::max(int(t.minX), tileX), x1 = std::min(int(t.maxX), tileX + kTile - 1);
+        const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
         if (x0 > x1 || y0 > y1) continue;
         const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
         const int wx0 = (x0 - tileX) & ~(kBlock - 1);
@@ -296,16 +298,16 @@ void ShadeTris(const SetupTri* tris, const uint32_t* list, uint32_t count, uint3
                         return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
                     };
                     auto albedo = albedoV;
-                    if (t.shading) {
+                    if (x) {
                         const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
                         alignas(64) float us[kMaxLanes], vs[kMaxLanes];
                         alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
-                        hn::Store(hn::Mul(eval(t.u), w), df, us);
-                        hn::Store(hn::Mul(eval(t.v), w), df, vs);
+                        hn::Store(hn::Mul(eval(x->u), w), df, us);
+                        hn::Store(hn::Mul(eval(x->v), w), df, vs);
                         hn::Store(hn::IfThenElseZero(won, hn::Set(du, 1u)), du, alive);
                         for (size_t l = 0; l < N; ++l) {
                             float alpha = 1.0f;
-                            texel[l] = alive[l] ? sampleBaseColor(*t.shading, us[l], vs[l], t.lod, &alpha) : 0u;
+                            texel[l] = alive[l] ? sampleBaseColor(*x->shading, us[l], vs[l], x->lod, &alpha) : 0u;
                         }
                         albedo = hn::Load(du, texel);
                     }

@@ -29,12 +29,12 @@ inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;
 //! sequence number seqBase + i. Alpha-masked textured fragments are tested here.
 //! trackWinners = false (no triangle of the tile needs the shading pass): no
 //! winner is written.
-using RasterTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase,
+using RasterTrisFn = void (*)(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase,
                               bool trackWinners, int tileX, int tileY, TileBuffer tile);
 
 //! Shading pass: for the same sequence, writes primId, albedo and normal of the
 //! pixels each triangle won, so overdrawn fragments are never shaded.
-using ShadeTrisFn = void (*)(const SetupTri* tris, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX,
+using ShadeTrisFn = void (*)(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX,
                              int tileY, TileBuffer tile);
 
 //! Copies the tile's first `width` x `height` pixels into the G-buffer
