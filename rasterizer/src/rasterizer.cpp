@@ -1,6 +1,8 @@
 #include "obscura/rasterizer.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -76,9 +78,13 @@ struct Rasterizer::Impl {
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileOrder;
     std::vector<uint32_t> tileLoad;
-    hwy::AlignedFreeUniquePtr<float[]> tileInvW;
-    hwy::AlignedFreeUniquePtr<uint32_t[]> tileAttributes;  // winner, primId, normal, albedo planes per tile
-    size_t tileCapacity = 0;
+    // Tile scratch: one 80 KB buffer (invW + winner, primId, normal, albedo planes)
+    // per concurrently running tile task, taken from a free mask and given back,
+    // so it stays in the worker's cache instead of streaming a frame-sized
+    // scratch through memory. Which buffer a tile gets never changes its pixels.
+    hwy::AlignedFreeUniquePtr<uint32_t[]> scratch;
+    uint32_t numScratch = 0;
+    std::atomic<uint64_t> freeScratch{0};
 
     void transformVertices(uint32_t task);
     void setupChunk(uint32_t chunk);
@@ -178,9 +184,16 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
     const uint32_t tile = tileOrder[order];
     const int tileX = int(tile % uint32_t(tilesX)) * kTile, tileY = int(tile / uint32_t(tilesX)) * kTile;
     constexpr size_t kPixels = size_t(kTile) * kTile;
-    float* invW = tileInvW.get() + size_t(tile) * kPixels;
-    uint32_t* planes = tileAttributes.get() + size_t(tile) * kPixels * 4;
-    const detail::TileBuffer buf{invW, planes, planes + kPixels, planes + 2 * kPixels, planes + 3 * kPixels};
+    uint32_t slot = 0;
+    for (;;) {  // at most concurrency() tasks run at once, so a slot is free (spin only if a scheduler lies)
+        uint64_t mask = freeScratch.load(std::memory_order_acquire);
+        if (mask == 0) continue;
+        slot = uint32_t(std::countr_zero(mask));
+        if (freeScratch.compare_exchange_weak(mask, mask & ~(uint64_t(1) << slot), std::memory_order_acq_rel)) break;
+    }
+    uint32_t* base = scratch.get() + size_t(slot) * kPixels * 5;
+    const detail::TileBuffer buf{reinterpret_cast<float*>(base), base + kPixels, base + 2 * kPixels, base + 3 * kPixels,
+                                 base + 4 * kPixels};
     std::fill(buf.invW, buf.invW + kPixels, 0.0f);
     // Visibility first, then shading of the winners only, so overdrawn fragments
     // cost a depth test, not a normal encode (fill rate 1.9x on layered scenes).
@@ -219,6 +232,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
     kernels.resolveTile(buf, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
                         target.albedo + origin, size_t(target.stride));
+    freeScratch.fetch_or(uint64_t(1) << slot, std::memory_order_release);
 }
 
 Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
@@ -310,16 +324,17 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
 
     // Raster + resolve, heaviest tiles first (load balance only; results do not depend on order).
     t0 = std::chrono::steady_clock::now();
-    const size_t tilePixels = size_t(numTiles) * kTile * kTile;
-    if (m.tileCapacity < tilePixels) {
-        m.tileInvW = hwy::AllocateAligned<float>(tilePixels);
-        m.tileAttributes = hwy::AllocateAligned<uint32_t>(tilePixels * 4);
-        // Normal and albedo are not cleared per frame (the copy-out masks them with
-        // primId), but they must be real pages: masked loads from never-written
-        // memory took ~60 ms per 1080p frame here (microcode assists on the zero page).
-        std::fill(m.tileAttributes.get(), m.tileAttributes.get() + tilePixels * 4, 0u);
-        m.tileCapacity = tilePixels;
+    const uint32_t slots = std::min<uint32_t>(64, std::max<uint32_t>(1, scheduler.concurrency()));
+    if (m.numScratch < slots) {
+        const size_t n = size_t(slots) * kTile * kTile * 5;
+        m.scratch = hwy::AllocateAligned<uint32_t>(n);
+        // Attributes are not cleared per tile (the copy-out masks them by invW), but
+        // the pages must be real: masked loads from never-written memory took ~60 ms
+        // per 1080p frame here (microcode assists on the zero page).
+        std::fill(m.scratch.get(), m.scratch.get() + n, 0u);
+        m.numScratch = slots;
     }
+    m.freeScratch.store(slots == 64 ? ~uint64_t(0) : (uint64_t(1) << slots) - 1);
     m.tileLoad.assign(numTiles, 0);
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
         const Chunk& chunk = m.chunks[c];
