@@ -4,16 +4,21 @@
 cd "$(dirname "$0")/../.."
 O=${1:-/tmp/obscura-ao-sweep}; mkdir -p "$O"
 W=320; H=180
-for scene in default sphere-plane; do
-  ./build/tools/obscura render $scene --width $W --height $H --ao reference --ao-reference-rays 256 -o $O/$scene.ref.png --aov ao,depth >/dev/null 2>&1
+SCENES=(default sphere-plane /usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb)
+label() { basename "$1" .glb; }
+for scene in "${SCENES[@]}"; do
+  [ -e "$scene" ] || [[ "$scene" != /* ]] || continue
+  ./build/tools/obscura render $scene --width $W --height $H --ao reference --ao-reference-rays 256 -o $O/$(label $scene).ref.png --aov ao,depth >/dev/null 2>&1
 done
 run() { # name args...
   local name=$1; shift
-  for scene in default sphere-plane; do
-    ./build/tools/obscura render $scene --width $W --height $H -o $O/$scene.$name.png --aov ao "$@" >/dev/null 2>&1
+  for scene in "${SCENES[@]}"; do
+    [ -e "$scene" ] || [[ "$scene" != /* ]] || continue
+    local l; l=$(label $scene)
+    ./build/tools/obscura render $scene --width $W --height $H -o $O/$l.$name.png --aov ao "$@" >/dev/null 2>&1
     ms=$(./build/tools/obscura bench $scene --width 1920 --height 1080 --frames 5 --warmup 1 "$@" 2>/dev/null | awk '$1=="postfx" {print $3}')
-    m=$(./build/tools/obscura diff --ao $O/$scene.$name.ao.exr $O/$scene.ref.ao.exr --mask $O/$scene.ref.depth.exr | tail -1)
-    echo "$scene | $name | $m | postfx1080_ms=$ms"
+    m=$(./build/tools/obscura diff --ao $O/$l.$name.ao.exr $O/$l.ref.ao.exr --mask $O/$l.ref.depth.exr | tail -1)
+    echo "$l | $name | $m | postfx1080_ms=$ms"
   done
 }
 run default
