@@ -84,7 +84,8 @@ void Ao(const AoFrame& f, int y0, int y1) {
     const auto radius = hn::Set(df, f.radius), biasWorld = hn::Set(df, f.biasWorld);
     const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
     const auto lowW = hn::Set(df, float(f.w)), lowH = hn::Set(df, float(f.h));
-    const auto wMax = hn::Set(di, f.w), hMax = hn::Set(di, f.h), strideI = hn::Set(di, f.stride);
+    const auto strideI = hn::Set(di, f.stride);
+    const auto signBit = hn::BitCast(df, hn::Set(di, int32_t(0x80000000u)));
     const auto tiny = hn::Set(df, 1e-6f);
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
@@ -100,7 +101,6 @@ void Ao(const AoFrame& f, int y0, int y1) {
             const auto ndcX = hn::Sub(hn::Div(hn::Mul(hn::Add(hn::ConvertTo(df, xi), half), two), lowW), one);
             const auto px = hn::Mul(hn::Mul(ndcX, depth), hn::Set(df, f.invFocalX));
             const auto py = hn::Mul(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, f.invFocalY));
-            const auto pz = hn::Neg(depth);
             const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
 
             // Kernel rotation about the view axis, per pixel.
@@ -148,22 +148,26 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 auto oz = hn::Set(df, f.kernel[3 * k + 2]);
                 if (f.flip) {
                     const auto dotn = hn::Add(hn::Add(hn::Mul(ox, nx), hn::Mul(oy, ny)), hn::Mul(oz, nz));
-                    const auto away = dotn < zero;
-                    ox = hn::IfThenElse(away, hn::Neg(ox), ox);
-                    oy = hn::IfThenElse(away, hn::Neg(oy), oy);
-                    oz = hn::IfThenElse(away, hn::Neg(oz), oz);
+                    // Negation by flipping the sign bit where dot < 0: the same values as
+                    // IfThenElse(away, Neg(o), o), in fewer operations.
+                    const auto flipBits = hn::And(hn::VecFromMask(df, dotn < zero), signBit);
+                    ox = hn::Xor(ox, flipBits);
+                    oy = hn::Xor(oy, flipBits);
+                    oz = hn::Xor(oz, flipBits);
                 }
                 const auto sx = hn::Add(px, hn::Mul(radius, ox));
                 const auto sy = hn::Add(py, hn::Mul(radius, oy));
-                const auto sampleDepth = hn::Neg(hn::Add(pz, hn::Mul(radius, oz)));
+                // depth - r*oz is exactly -(-depth + r*oz): rounding is symmetric in sign.
+                const auto sampleDepth = hn::Sub(depth, hn::Mul(radius, oz));
                 const auto inFront = sampleDepth > tiny;
                 const auto invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
                 const auto u = hn::Mul(hn::Add(hn::Mul(hn::Mul(hn::Mul(sx, hn::Set(df, f.focalX)), invZ), half), half), lowW);
                 const auto v = hn::Mul(hn::Sub(half, hn::Mul(hn::Mul(hn::Mul(sy, hn::Set(df, f.focalY)), invZ), half)), lowH);
-                const auto iu = hn::ConvertTo(di, hn::Floor(hn::Min(hn::Max(u, hn::Set(df, -1.0f)), lowW)));
-                const auto iv = hn::ConvertTo(di, hn::Floor(hn::Min(hn::Max(v, hn::Set(df, -1.0f)), lowH)));
-                const auto insideI = hn::And(hn::And(iu > hn::Set(di, -1), iu < wMax), hn::And(iv > hn::Set(di, -1), iv < hMax));
-                const auto inside = hn::And(hn::RebindMask(df, insideI), hn::And(inFront, valid));
+                // floor(u) in [0, w) exactly when 0 <= u < w (w is an integer; NaN fails both),
+                // and for those u truncation is floor.
+                const auto onScreen = hn::And(hn::And(u >= zero, u < lowW), hn::And(v >= zero, v < lowH));
+                const auto iu = hn::ConvertTo(di, u), iv = hn::ConvertTo(di, v);
+                const auto inside = hn::And(onScreen, hn::And(inFront, valid));
                 const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu));
                 const auto scene = hn::GatherIndex(df, f.depth, index);
                 // Occluded: a covered surface lies in front of the sample point (by more than the bias).
