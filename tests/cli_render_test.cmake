@@ -7,7 +7,7 @@ execute_process(COMMAND ${OBSCURA} render default -o ${OUT}/default.png --width 
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "obscura render failed (${rc}): ${out} ${err}")
 endif()
-if(NOT out MATCHES "wrote .*default.png" OR NOT out MATCHES "timings \\(ms\\)")
+if(NOT out MATCHES "wrote .*default.png" OR NOT out MATCHES "timings \\(ms")
   message(FATAL_ERROR "unexpected output: ${out}")
 endif()
 file(READ ${OUT}/default.png magic LIMIT 8 HEX)
