@@ -36,8 +36,8 @@ FrameRenderer::~FrameRenderer() = default;
 
 Status FrameRenderer::setScene(const Scene& scene) {
     mScene = &scene;
-    const float sceneRadius = scene.bounds().radius;
-    mAoRadius = mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.05f * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
+    const float sceneRadius = scene.bounds().radius;  // one pass over the vertices, at upload
+    mSceneRadius = sceneRadius > 0.0f ? sceneRadius : 1.0f;
     mDraws.reserve(scene.instances.size());
     mTextureViews.assign(scene.textures.size(), TextureView{});
     for (size_t i = 0; i < scene.textures.size(); ++i) {
@@ -113,8 +113,6 @@ Status FrameRenderer::setAoSettings(const AoSettings& ao) {
     if (check.radius == 0.0f) check.radius = 1.0f;
     if (Status s = validateAoSettings(check); !s.ok()) return s;
     mSettings.ao = ao;
-    const float sceneRadius = mScene ? mScene->bounds().radius : 1.0f;
-    mAoRadius = ao.radius > 0.0f ? ao.radius : 0.05f * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
     return Status::success();
 }
 
@@ -151,7 +149,7 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     t.gbufferMs = msSince(frameStart);
 
     AoSettings ao = mSettings.ao;
-    ao.radius = mAoRadius;
+    ao.radius = aoRadius();
     const auto postStart = std::chrono::steady_clock::now();
     const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], &frame.view[0][0], &frame.projection[0][0]};
     s = mAo.run(mGBuffer.view(), aoCamera, ao, scheduler, &t.ao);

@@ -58,6 +58,31 @@ HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
 
 // Depth test, then attribute writes, for a window of 8 x rows pixels at
 // tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
+// Base colour texture lookups for the active lanes: scalar, so every target gets
+// the same bits. Returns the texels; with `alphaPass`, also the lanes whose
+// alpha reaches the cutoff.
+HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Mask<DU> active,
+                                   hn::Mask<DU>* alphaPass = nullptr) {
+    const DF df;
+    const DU du;
+    constexpr size_t kMaxLanes = 8;
+    const size_t N = hn::Lanes(du);
+    alignas(64) float us[kMaxLanes], vs[kMaxLanes];
+    alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
+    hn::Store(u, df, us);
+    hn::Store(v, df, vs);
+    hn::Store(hn::IfThenElseZero(active, hn::Set(du, 1u)), du, alive);
+    for (size_t l = 0; l < N; ++l) {
+        texel[l] = 0;
+        if (!alive[l]) continue;
+        float alpha = 1.0f;
+        texel[l] = sampleBaseColor(*x.shading, us[l], vs[l], x.lod, &alpha);
+        if (alpha < x.shading->alphaCutoff) alive[l] = 0;
+    }
+    if (alphaPass) *alphaPass = hn::Ne(hn::Load(du, alive), hn::Zero(du));
+    return hn::Load(du, texel);
+}
+
 template <bool kTestEdges, bool kTrackWinners>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             EdgeRows edges, TileBuffer tile) {
@@ -121,18 +146,9 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             if (alphaTested) {
                 // Alpha-masked texture: the mask decides coverage, so it is sampled here.
                 const auto w = hn::Div(hn::Set(df, 1.0f), z);
-                alignas(64) float us[kMaxLanes], vs[kMaxLanes];
-                alignas(64) uint32_t alive[kMaxLanes];
-                hn::Store(hn::Mul(eval(4), w), df, us);
-                hn::Store(hn::Mul(eval(5), w), df, vs);
-                hn::Store(hn::IfThenElseZero(hn::RebindMask(du, pass), hn::Set(du, 1u)), du, alive);
-                for (size_t l = 0; l < N; ++l) {
-                    if (!alive[l]) continue;
-                    float alpha = 1.0f;
-                    (void)sampleBaseColor(*x->shading, us[l], vs[l], x->lod, &alpha);
-                    if (alpha < x->shading->alphaCutoff) alive[l] = 0;
-                }
-                pass = hn::RebindMask(df, hn::Ne(hn::Load(du, alive), hn::Zero(du)));
+                hn::Mask<DU> alphaPass;
+                (void)sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), hn::RebindMask(du, pass), &alphaPass);
+                pass = hn::RebindMask(df, alphaPass);
                 if (hn::AllFalse(df, pass)) continue;
             }
             const auto passU = hn::RebindMask(du, pass);
@@ -145,16 +161,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 auto albedo = albedoV;
                 if (x) {
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
-                    alignas(64) float us[kMaxLanes], vs[kMaxLanes];
-                    alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
-                    hn::Store(hn::Mul(eval(4), w), df, us);
-                    hn::Store(hn::Mul(eval(5), w), df, vs);
-                    hn::Store(hn::IfThenElseZero(passU, hn::Set(du, 1u)), du, alive);
-                    for (size_t l = 0; l < N; ++l) {
-                        float alpha = 1.0f;
-                        texel[l] = alive[l] ? sampleBaseColor(*x->shading, us[l], vs[l], x->lod, &alpha) : 0u;
-                    }
-                    albedo = hn::Load(du, texel);
+                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
                 }
                 hn::BlendedStore(primIdV, passU, du, tile.primId + rowOffset + c);
                 hn::BlendedStore(albedo, passU, du, tile.albedo + rowOffset + c);
@@ -300,16 +307,7 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
                     auto albedo = albedoV;
                     if (x) {
                         const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
-                        alignas(64) float us[kMaxLanes], vs[kMaxLanes];
-                        alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
-                        hn::Store(hn::Mul(eval(x->u), w), df, us);
-                        hn::Store(hn::Mul(eval(x->v), w), df, vs);
-                        hn::Store(hn::IfThenElseZero(won, hn::Set(du, 1u)), du, alive);
-                        for (size_t l = 0; l < N; ++l) {
-                            float alpha = 1.0f;
-                            texel[l] = alive[l] ? sampleBaseColor(*x->shading, us[l], vs[l], x->lod, &alpha) : 0u;
-                        }
-                        albedo = hn::Load(du, texel);
+                        albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), won);
                     }
                     hn::BlendedStore(primIdV, won, du, tile.primId + off);
                     hn::BlendedStore(albedo, won, du, tile.albedo + off);

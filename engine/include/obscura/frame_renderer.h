@@ -76,7 +76,7 @@ public:
     const std::vector<uint32_t>& image() const { return mImage; }
     const AoPipeline& ao() const { return mAo; }
     //! The AO radius used (resolves ao.radius = 0 against the scene bounds).
-    float aoRadius() const { return mAoRadius; }
+    float aoRadius() const { return mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.05f * mSceneRadius; }
     const FrameSettings& settings() const { return mSettings; }
 
 private:
@@ -84,7 +84,7 @@ private:
     Rasterizer mRasterizer;
     AoPipeline mAo;
     GBuffer mGBuffer;
-    float mAoRadius = 1.0f;
+    float mSceneRadius = 1.0f;  // bounding radius of the uploaded scene
     std::vector<uint32_t> mImage;
     Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
 
