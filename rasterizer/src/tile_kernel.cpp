@@ -22,11 +22,13 @@ using DI = hn::CappedTag<int32_t, 8>;
 using DF = hn::CappedTag<float, 8>;
 using DU = hn::CappedTag<uint32_t, 8>;
 
+// The three edges of a window, always all three so the loops unroll into
+// registers: an edge that does not cross the window is replaced by the
+// constant 0 (A = B = 0), which never fails the inside test.
 struct EdgeRows {
     int32_t rowStart[3];  // edge value at (window x, current row)
+    int32_t stepX[3];
     int32_t stepY[3];
-    int numEdges;         // edges that cross the window; accepted edges are dropped
-    int edgeIndex[3];
 };
 
 // Octahedral encoding (gbuffer.h) of an unnormalized normal: the L1
@@ -83,15 +85,16 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
     return hn::Load(du, texel);
 }
 
-template <bool kTestEdges, bool kTrackWinners>
+template <bool kTestEdges, bool kTrackWinners, bool kTextured>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
-                            EdgeRows edges, TileBuffer tile) {
+                            const EdgeRows& edges, TileBuffer tile) {
     const DI di;
     const DF df;
     const DU du;
     using VF = hn::Vec<DF>;
     using VI = hn::Vec<DI>;
     constexpr size_t kMaxLanes = 8, kMaxCols = 8;  // 8 lanes: 1, 2 or 8 (HWY_SCALAR) vectors per row
+    constexpr int kPlanes = kTextured ? 6 : 4;
     const size_t N = hn::Lanes(di);
     const size_t numCols = kMaxLanes / N;
     const auto zeroI = hn::Zero(di);
@@ -99,31 +102,32 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
 
     // Loop-invariant parts, hoisted out of the row loop. The evaluation order of
     // each plane stays (c + a*dx) + b*dy on every target.
-    const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, x ? &x->u : &t.invW, x ? &x->v : &t.invW};
-    const int numPlanes = x ? 6 : 4;
-    VF colPart[6][kMaxCols];
+    const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, kTextured ? &x->u : &t.invW, kTextured ? &x->v : &t.invW};
+    VF colPart[kPlanes][kMaxCols];
     VI edge[3][kMaxCols];
-    VI edgeStepY[3];
     for (size_t col = 0; col < numCols; ++col) {
         const size_t c = col * N;
         const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
         const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
-        for (int p = 0; p < numPlanes; ++p)
+        for (int p = 0; p < kPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
-            for (int k = 0; k < edges.numEdges; ++k) {
-                const int32_t A = t.edgeA[edges.edgeIndex[k]];
+            for (int k = 0; k < 3; ++k) {
+                const int32_t A = edges.stepX[k];
                 edge[k][col] = hn::Add(hn::Set(di, edges.rowStart[k] + A * int32_t(c)), hn::Mul(hn::Set(di, A), iotaI));
             }
         }
     }
+    VI edgeStepY[3];
     if constexpr (kTestEdges) {
-        for (int k = 0; k < edges.numEdges; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k]);
+        for (int k = 0; k < 3; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k]);
     }
     const auto seqV = hn::Set(du, seq);
-    const bool alphaTested = x && x->shading->alphaCutoff >= 0.0f;
+    const bool alphaTested = kTextured && x->shading->alphaCutoff >= 0.0f;
     const bool direct = t.small != 0;
     const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
+    VF planeB[kPlanes];
+    for (int p = 0; p < kPlanes; ++p) planeB[p] = hn::Set(df, planes[p]->b);
 
     for (int r = 0; r < rows; ++r) {
         const int py = tileY + ly + r;
@@ -132,14 +136,13 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         const size_t rowOffset = size_t(ly + r) * kTile + size_t(lx);
         for (size_t col = 0; col < numCols; ++col) {
             const size_t c = col * N;
-            auto eval = [&](int p) { return hn::Add(colPart[p][col], hn::Mul(hn::Set(df, planes[p]->b), dy)); };
+            auto eval = [&](int p) { return hn::Add(colPart[p][col], hn::Mul(planeB[p], dy)); };
             const auto z = eval(0);
             float* depthPtr = tile.invW + rowOffset + c;
             const auto oldZ = hn::Load(df, depthPtr);
             auto pass = z > oldZ;
             if constexpr (kTestEdges) {
-                auto any = zeroI;
-                for (int k = 0; k < edges.numEdges; ++k) any = hn::Or(any, edge[k][col]);
+                const auto any = hn::Or(hn::Or(edge[0][col], edge[1][col]), edge[2][col]);
                 pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
             }
             if (hn::AllFalse(df, pass)) continue;
@@ -159,7 +162,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 // shading pass costs more than their rare overdraw. A later winner over
                 // these pixels writes its own attributes, in either pass.
                 auto albedo = albedoV;
-                if (x) {
+                if constexpr (kTextured) {
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
                     albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
                 }
@@ -169,22 +172,29 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             }
         }
         if constexpr (kTestEdges) {
-            for (int k = 0; k < edges.numEdges; ++k)
+            for (int k = 0; k < 3; ++k)
                 for (size_t col = 0; col < numCols; ++col) edge[k][col] = hn::Add(edge[k][col], edgeStepY[k]);
         }
+    }
+}
+
+template <bool kTestEdges, bool kTrackWinners>
+HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
+                               const EdgeRows& edges, TileBuffer tile) {
+    if (x) {
+        shadeWindow<kTestEdges, kTrackWinners, true>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+    } else {
+        shadeWindow<kTestEdges, kTrackWinners, false>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     }
 }
 
 // Edge values are int64 at the window origin; for edges crossing the window
 // they are < 2^29 in magnitude (fixed_point.h), so the narrowing is exact.
 inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bool* test, EdgeRows* out) {
-    out->numEdges = 0;
     for (int e = 0; e < 3; ++e) {
-        if (!test[e]) continue;
-        const int k = out->numEdges++;
-        out->edgeIndex[k] = e;
-        out->rowStart[k] = int32_t(originValue[e]);
-        out->stepY[k] = t.edgeB[e];
+        out->rowStart[e] = test[e] ? int32_t(originValue[e]) : 0;
+        out->stepX[e] = test[e] ? t.edgeA[e] : 0;
+        out->stepY[e] = test[e] ? t.edgeB[e] : 0;
     }
 }
 
@@ -217,7 +227,7 @@ void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* lis
                 for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
                 EdgeRows edges;
                 prepareEdges(t, v, all, &edges);
-                shadeWindow<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
             }
             continue;
         }
@@ -247,14 +257,13 @@ void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* lis
                     partial = partial || crosses[e];
                 }
                 if (rejected) continue;
-                EdgeRows edges;
+                EdgeRows edges{};
                 const int lx = bx * kBlock, rows = rowLast - rowFirst + 1;
                 if (partial) {
                     prepareEdges(t, v, crosses, &edges);
-                    shadeWindow<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 } else {
-                    edges.numEdges = 0;
-                    shadeWindow<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    shadeWindowAny<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                 }
             }
         }
