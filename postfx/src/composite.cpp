@@ -70,11 +70,16 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 const auto ndl = hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz));
                 const auto diffuse = hn::Max(ndl, zero);
                 const auto albedo = hn::BitCast(di, loadU32(gb.albedo + rowStart + size_t(x)));
+                // Untextured surfaces give runs of one albedo: decode it once
+                // (the same table entry, so the same bits) instead of gathering.
+                const uint32_t first = uint32_t(hn::GetLane(albedo));
+                const bool uniform = hn::AllTrue(di, hn::Eq(albedo, hn::Set(di, int32_t(first))));
                 result = hn::Set(du, 0xFF000000u);
                 for (int c = 0; c < 3; ++c) {
                     const auto lightC = hn::Add(hn::Mul(hn::Set(df, j.s->ambientColor[c]), ao), hn::Mul(hn::Set(df, j.s->lightColor[c]), diffuse));
                     const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
-                    const auto lin = hn::Mul(hn::GatherIndex(df, j.decode, code), lightC);
+                    const auto decoded = uniform ? hn::Set(df, j.decode[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, j.decode, code);
+                    const auto lin = hn::Mul(decoded, lightC);
                     const auto idx = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(lin, one), scale), half))), hn::Zero(di)), hn::Set(di, 4096));
                     result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, hn::GatherIndex(di, j.encode, idx)), 8 * c));
                 }
