@@ -16,11 +16,36 @@ namespace obscura::detail {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Eight-lane rows: one 8x8 block row per vector on AVX2/AVX-512, two vectors
-// on 128-bit targets. A tile row is 64 floats, so rows of a block are strided.
-using DI = hn::CappedTag<int32_t, 8>;
-using DF = hn::CappedTag<float, 8>;
-using DU = hn::CappedTag<uint32_t, 8>;
+// Tile planes are block-linear: each 8x8 block is 64 consecutive pixels, row
+// by row, so a vector of up to 16 lanes covers whole block rows (two rows on
+// AVX-512, one on AVX2, half a row on 128-bit targets) with one aligned load.
+using DI = hn::CappedTag<int32_t, 16>;
+using DF = hn::CappedTag<float, 16>;
+using DU = hn::CappedTag<uint32_t, 16>;
+
+constexpr size_t kBlockPixels = size_t(kBlock) * kBlock;
+
+//! Offset of tile-local pixel (lx, ly) in a block-linear tile plane.
+HWY_INLINE size_t tileOffset(int lx, int ly) {
+    return size_t((ly / kBlock) * kBlocksPerTile + lx / kBlock) * kBlockPixels + size_t(ly % kBlock) * kBlock + size_t(lx % kBlock);
+}
+
+//! Where each lane sits in its block: column (0..7) and row within the group
+//! of block rows one vector covers (lanes / 8 rows when a vector holds >= 8).
+struct LaneLayout {
+    size_t lanes;         // N
+    int rowsPerVector;    // R = max(1, N / 8)
+    size_t vectorsPerRow; // max(1, 8 / N)
+    hn::Vec<DI> col, row;
+    LaneLayout() : lanes(hn::Lanes(DI())) {
+        const DI di;
+        rowsPerVector = lanes >= size_t(kBlock) ? int(lanes) / kBlock : 1;
+        vectorsPerRow = lanes >= size_t(kBlock) ? 1 : size_t(kBlock) / lanes;
+        const auto iota = hn::Iota(di, 0);
+        col = lanes >= size_t(kBlock) ? hn::And(iota, hn::Set(di, kBlock - 1)) : iota;
+        row = lanes >= size_t(kBlock) ? hn::ShiftRight<3>(iota) : hn::Zero(di);
+    }
+};
 
 // The three edges of a window, always all three so the loops unroll into
 // registers: an edge that does not cross the window is replaced by the
@@ -67,7 +92,7 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
                                    hn::Mask<DU>* alphaPass = nullptr) {
     const DF df;
     const DU du;
-    constexpr size_t kMaxLanes = 8;
+    constexpr size_t kMaxLanes = 16;
     const size_t N = hn::Lanes(du);
     alignas(64) float us[kMaxLanes], vs[kMaxLanes];
     alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
@@ -85,6 +110,11 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
     return hn::Load(du, texel);
 }
 
+// Depth test, then attribute writes, for the pixels of rows [ly, ly + rows)
+// of the block column at tile-local lx (a multiple of 8); the rows may span two
+// blocks (small triangles). Vectors cover groups of whole block rows aligned to
+// the group size, so lanes of rows outside the range are masked off.
+// kTestEdges = false: the window is inside the triangle.
 template <bool kTestEdges, bool kTrackWinners, bool kTextured>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             const EdgeRows& edges, TileBuffer tile) {
@@ -93,34 +123,36 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     const DU du;
     using VF = hn::Vec<DF>;
     using VI = hn::Vec<DI>;
-    constexpr size_t kMaxLanes = 8, kMaxCols = 8;  // 8 lanes: 1, 2 or 8 (HWY_SCALAR) vectors per row
+    constexpr size_t kMaxCols = 8;  // vectors per block row: 1 (>= 8 lanes), 2 (4 lanes) or 8 (HWY_SCALAR)
     constexpr int kPlanes = kTextured ? 6 : 4;
-    const size_t N = hn::Lanes(di);
-    const size_t numCols = kMaxLanes / N;
+    const LaneLayout L;
+    const size_t N = L.lanes;
+    const int R = L.rowsPerVector;
     const auto zeroI = hn::Zero(di);
-    const auto iotaI = hn::Iota(di, 0);
+    const int firstGroup = ly & ~(R - 1), lastRow = ly + rows - 1;
 
     // Loop-invariant parts, hoisted out of the row loop. The evaluation order of
     // each plane stays (c + a*dx) + b*dy on every target.
     const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, kTextured ? &x->u : &t.invW, kTextured ? &x->v : &t.invW};
     VF colPart[kPlanes][kMaxCols];
     VI edge[3][kMaxCols];
-    for (size_t col = 0; col < numCols; ++col) {
-        const size_t c = col * N;
-        const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
+    for (size_t col = 0; col < L.vectorsPerRow; ++col) {
+        const auto laneCol = hn::Add(L.col, hn::Set(di, int32_t(col * N)));
+        const auto px = hn::Add(hn::Set(di, tileX + lx), laneCol);
         const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
         for (int p = 0; p < kPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
-            for (int k = 0; k < 3; ++k) {
-                const int32_t A = edges.stepX[k];
-                edge[k][col] = hn::Add(hn::Set(di, edges.rowStart[k] + A * int32_t(c)), hn::Mul(hn::Set(di, A), iotaI));
-            }
+            // Values at the first group's rows: the origin is (lx, ly).
+            const auto laneRow = hn::Add(L.row, hn::Set(di, firstGroup - ly));
+            for (int k = 0; k < 3; ++k)
+                edge[k][col] = hn::Add(hn::Add(hn::Set(di, edges.rowStart[k]), hn::Mul(hn::Set(di, edges.stepX[k]), laneCol)),
+                                       hn::Mul(hn::Set(di, edges.stepY[k]), laneRow));
         }
     }
     VI edgeStepY[3];
     if constexpr (kTestEdges) {
-        for (int k = 0; k < 3; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k]);
+        for (int k = 0; k < 3; ++k) edgeStepY[k] = hn::Set(di, edges.stepY[k] * R);
     }
     const auto seqV = hn::Set(du, seq);
     const bool alphaTested = kTextured && x->shading->alphaCutoff >= 0.0f;
@@ -129,18 +161,20 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     VF planeB[kPlanes];
     for (int p = 0; p < kPlanes; ++p) planeB[p] = hn::Set(df, planes[p]->b);
 
-    for (int r = 0; r < rows; ++r) {
-        const int py = tileY + ly + r;
-        const float dyScalar = (float(py) + 0.5f) - t.y0;
-        const auto dy = hn::Set(df, dyScalar);
-        const size_t rowOffset = size_t(ly + r) * kTile + size_t(lx);
-        for (size_t col = 0; col < numCols; ++col) {
-            const size_t c = col * N;
+    for (int gy = firstGroup; gy <= lastRow; gy += R) {
+        const auto laneY = hn::Add(L.row, hn::Set(di, gy));
+        const auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, hn::Add(laneY, hn::Set(di, tileY))), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
+        // Lanes of rows outside [ly, lastRow] (only when a vector spans rows).
+        const auto rowsValid = hn::RebindMask(df, hn::And(laneY > hn::Set(di, ly - 1), laneY < hn::Set(di, lastRow + 1)));
+        const size_t groupOffset = tileOffset(lx, gy);
+        for (size_t col = 0; col < L.vectorsPerRow; ++col) {
+            const size_t off = groupOffset + col * N;
             auto eval = [&](int p) { return hn::Add(colPart[p][col], hn::Mul(planeB[p], dy)); };
             const auto z = eval(0);
-            float* depthPtr = tile.invW + rowOffset + c;
+            float* depthPtr = tile.invW + off;
             const auto oldZ = hn::Load(df, depthPtr);
             auto pass = z > oldZ;
+            if (R > 1) pass = hn::And(pass, rowsValid);
             if constexpr (kTestEdges) {
                 const auto any = hn::Or(hn::Or(edge[0][col], edge[1][col]), edge[2][col]);
                 pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
@@ -156,7 +190,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             }
             const auto passU = hn::RebindMask(du, pass);
             hn::Store(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
-            if constexpr (kTrackWinners) hn::BlendedStore(seqV, passU, du, tile.winner + rowOffset + c);
+            if constexpr (kTrackWinners) hn::BlendedStore(seqV, passU, du, tile.winner + off);
             if (!kTrackWinners || direct) {
                 // Small triangles are shaded right away: re-scanning their windows in the
                 // shading pass costs more than their rare overdraw. A later winner over
@@ -166,14 +200,14 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
                     albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
                 }
-                hn::BlendedStore(primIdV, passU, du, tile.primId + rowOffset + c);
-                hn::BlendedStore(albedo, passU, du, tile.albedo + rowOffset + c);
-                hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + rowOffset + c);
+                hn::BlendedStore(primIdV, passU, du, tile.primId + off);
+                hn::BlendedStore(albedo, passU, du, tile.albedo + off);
+                hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + off);
             }
         }
         if constexpr (kTestEdges) {
             for (int k = 0; k < 3; ++k)
-                for (size_t col = 0; col < numCols; ++col) edge[k][col] = hn::Add(edge[k][col], edgeStepY[k]);
+                for (size_t col = 0; col < L.vectorsPerRow; ++col) edge[k][col] = hn::Add(edge[k][col], edgeStepY[k]);
         }
     }
 }
@@ -287,9 +321,9 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
     const DF df;
     const DI di;
     const DU du;
-    constexpr size_t kMaxLanes = 8;
-    const size_t N = hn::Lanes(df);
-    const auto iotaI = hn::Iota(di, 0);
+    const LaneLayout L;
+    const size_t N = L.lanes;
+    const int R = L.rowsPerVector;
     for (uint32_t i = 0; i < count; ++i) {
         if (!(list[i] & kDeferredShading)) continue;  // small: shaded by the visibility pass
         const SetupTri& t = tris[list[i] & kBinIndexMask];
@@ -300,15 +334,18 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
         if (x0 > x1 || y0 > y1) continue;
         const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
         const int wx0 = (x0 - tileX) & ~(kBlock - 1);
-        for (int py = y0; py <= y1; ++py) {
-            const auto dy = hn::Set(df, (float(py) + 0.5f) - t.y0);
-            const size_t rowOffset = size_t(py - tileY) * kTile;
+        // Only this triangle's pixels hold its sequence number, so lanes of rows
+        // outside [y0, y1] never match and need no mask.
+        for (int gy = (y0 - tileY) & ~(R - 1); gy <= y1 - tileY; gy += R) {
+            const auto laneY = hn::Add(L.row, hn::Set(di, tileY + gy));
+            const auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, laneY), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
             for (int lx = wx0; lx <= x1 - tileX; lx += kBlock) {
-                for (size_t c = 0; c < kMaxLanes; c += N) {
-                    const size_t off = rowOffset + size_t(lx) + c;
+                const size_t groupOffset = tileOffset(lx, gy);
+                for (size_t col = 0; col < L.vectorsPerRow; ++col) {
+                    const size_t off = groupOffset + col * N;
                     const auto won = hn::Eq(hn::Load(du, tile.winner + off), seqV);
                     if (hn::AllFalse(du, won)) continue;
-                    const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(c)), iotaI);
+                    const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(col * N)), L.col);
                     const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
                     auto eval = [&](const Plane& p) {
                         return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
@@ -327,43 +364,42 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
     }
 }
 
+// Copies block rows out to the G-buffer's linear rows, eight pixels at a time.
 void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId, uint32_t* normal,
                  uint32_t* albedo, size_t stride) {
-    const DF df;
-    const DU du;
+    const hn::CappedTag<float, 8> df;
+    const hn::CappedTag<uint32_t, 8> du;
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const auto none = hn::Set(du, kNoPrimitive);
     for (int y = 0; y < height; ++y) {
-        const float* invW = tile.invW + size_t(y) * kTile;
-        float* out = depth + size_t(y) * stride;
-        int x = 0;
-        for (; x + int(N) <= width; x += int(N)) {
-            const auto v = hn::Load(df, invW + x);
-            const auto covered = v > zero;
-            hn::StoreU(hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one))), df, out + x);
-        }
-        for (; x < width; ++x) out[x] = invW[x] > 0.0f ? 1.0f / invW[x] : 0.0f;
-        // Only invW and the winners are cleared per tile: uncovered pixels get their
-        // background values here.
-        const uint32_t* ids = tile.primId + size_t(y) * kTile;
-        const uint32_t* nIn = tile.normal + size_t(y) * kTile;
-        const uint32_t* aIn = tile.albedo + size_t(y) * kTile;
+        float* dOut = depth + size_t(y) * stride;
+        uint32_t* pOut = primId + size_t(y) * stride;
         uint32_t* nOut = normal + size_t(y) * stride;
         uint32_t* aOut = albedo + size_t(y) * stride;
-        const auto none = hn::Set(du, kNoPrimitive);
-        uint32_t* pOut = primId + size_t(y) * stride;
-        x = 0;
-        for (; x + int(N) <= width; x += int(N)) {
-            const auto covered = hn::RebindMask(du, hn::Load(df, invW + x) > zero);
-            hn::StoreU(hn::IfThenElse(covered, hn::Load(du, ids + x), none), du, pOut + x);
-            hn::StoreU(hn::IfThenElseZero(covered, hn::Load(du, nIn + x)), du, nOut + x);
-            hn::StoreU(hn::IfThenElseZero(covered, hn::Load(du, aIn + x)), du, aOut + x);
+        int x = 0;
+        // Only invW and the winners are cleared per tile: uncovered pixels get their
+        // background values here.
+        for (; x + kBlock <= width; x += kBlock) {
+            const size_t src = tileOffset(x, y);
+            for (size_t c = 0; c < size_t(kBlock); c += N) {
+                const auto v = hn::Load(df, tile.invW + src + c);
+                const auto covered = v > zero;
+                const auto coveredU = hn::RebindMask(du, covered);
+                hn::StoreU(hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one))), df, dOut + x + c);
+                hn::StoreU(hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src + c), none), du, pOut + x + c);
+                hn::StoreU(hn::IfThenElseZero(coveredU, hn::Load(du, tile.normal + src + c)), du, nOut + x + c);
+                hn::StoreU(hn::IfThenElseZero(coveredU, hn::Load(du, tile.albedo + src + c)), du, aOut + x + c);
+            }
         }
         for (; x < width; ++x) {
-            const bool covered = invW[x] > 0.0f;
-            pOut[x] = covered ? ids[x] : kNoPrimitive;
-            nOut[x] = covered ? nIn[x] : 0u;
-            aOut[x] = covered ? aIn[x] : 0u;
+            const size_t src = tileOffset(x, y);
+            const float v = tile.invW[src];
+            const bool covered = v > 0.0f;
+            dOut[x] = covered ? 1.0f / v : 0.0f;
+            pOut[x] = covered ? tile.primId[src] : kNoPrimitive;
+            nOut[x] = covered ? tile.normal[src] : 0u;
+            aOut[x] = covered ? tile.albedo[src] : 0u;
         }
     }
 }

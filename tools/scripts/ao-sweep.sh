@@ -3,7 +3,7 @@
 # "scene | setting | AODIFF metrics | post-fx ms at 1080p" lines (docs/ao-sweep.md).
 cd "$(dirname "$0")/../.."
 O=${1:-/tmp/obscura-ao-sweep}; mkdir -p "$O"
-W=320; H=180
+W=1280; H=720  # the CLI default size: the resolution the goal is judged at
 SCENES=(default sphere-plane /usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb)
 label() { basename "$1" .glb; }
 for scene in "${SCENES[@]}"; do
