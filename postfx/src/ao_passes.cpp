@@ -43,24 +43,42 @@ void Downsample(const AoFrame& f, int y0, int y1) {
             // factor 1: a single candidate, the choice does not matter.
             const auto wantNearest = hn::RebindMask(df, hn::Eq(parity, hn::Zero(di)));
             auto best = zero;
-            auto bestIndex = hn::Zero(di);
-            for (int j = 0; j < f.factor; ++j) {
-                const int fy = std::min(y * f.factor + j, f.fullH - 1);
-                for (int i = 0; i < f.factor; ++i) {
-                    const auto fx = hn::Min(hn::Add(hn::Mul(lx, hn::Set(di, f.factor)), hn::Set(di, i)), fullWMax);
-                    const auto idx = hn::Add(hn::Set(di, fy * f.fullStride), fx);
-                    const auto v = hn::GatherIndex(df, f.fullDepth, idx);
-                    const auto covered = v > zero;
-                    const auto better = hn::Or(hn::And(wantNearest, v < best), hn::AndNot(wantNearest, v > best));
-                    const auto take = hn::And(covered, hn::Or(best == zero, better));
-                    best = hn::IfThenElse(take, v, best);
-                    bestIndex = hn::IfThenElse(hn::RebindMask(di, take), idx, bestIndex);
+            hn::Vec<DI> packed;
+            // The same choice, in the same candidate order, as the loop below.
+            auto consider = [&](hn::Vec<DF> v) {
+                const auto better = hn::Or(hn::And(wantNearest, v < best), hn::AndNot(wantNearest, v > best));
+                const auto take = hn::And(v > zero, hn::Or(best == zero, better));
+                best = hn::IfThenElse(take, v, best);
+                return take;
+            };
+            if (f.factor == 2 && 2 * (x + int(N)) <= f.fullW) {
+                // Factor 2 without gathers: the even and odd columns of each full row.
+                packed = hn::Zero(di);
+                for (int j = 0; j < 2; ++j) {
+                    const size_t rowStart = size_t(std::min(y * 2 + j, f.fullH - 1)) * size_t(f.fullStride) + size_t(2 * x);
+                    hn::Vec<DF> even, odd;
+                    hn::Vec<DI> nEven, nOdd;
+                    hn::LoadInterleaved2(df, f.fullDepth + rowStart, even, odd);
+                    hn::LoadInterleaved2(di, reinterpret_cast<const int32_t*>(f.fullNormal) + rowStart, nEven, nOdd);
+                    packed = hn::IfThenElse(hn::RebindMask(di, consider(even)), nEven, packed);
+                    packed = hn::IfThenElse(hn::RebindMask(di, consider(odd)), nOdd, packed);
                 }
+            } else {
+                auto bestIndex = hn::Zero(di);
+                for (int j = 0; j < f.factor; ++j) {
+                    const int fy = std::min(y * f.factor + j, f.fullH - 1);
+                    for (int i = 0; i < f.factor; ++i) {
+                        const auto fx = hn::Min(hn::Add(hn::Mul(lx, hn::Set(di, f.factor)), hn::Set(di, i)), fullWMax);
+                        const auto idx = hn::Add(hn::Set(di, fy * f.fullStride), fx);
+                        const auto take = consider(hn::GatherIndex(df, f.fullDepth, idx));
+                        bestIndex = hn::IfThenElse(hn::RebindMask(di, take), idx, bestIndex);
+                    }
+                }
+                packed = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(f.fullNormal), bestIndex);
             }
             // Lanes past the row end stay background: the blur reads them as taps.
             best = hn::IfThenElseZero(hn::RebindMask(df, lx < hn::Set(di, f.w)), best);
             hn::Store(best, df, row(f.depth, f.stride, y) + x);
-            const auto packed = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(f.fullNormal), bestIndex);
             hn::Vec<DF> nx, ny, nz;
             decodeNormals(packed, &nx, &ny, &nz);
             const auto covered = best > zero;
