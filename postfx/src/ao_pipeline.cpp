@@ -66,15 +66,16 @@ AoSettings aoPreset(AoPreset preset) {
     AoSettings s;
     switch (preset) {
         case AoPreset::kQuality:
-            s.sampleCount = 32;
-            s.blurTaps = 11;
+            // More samples at half resolution buy nothing measurable (32: fit RMSE
+            // 0.0555 vs 0.0554); the resolution is what lowers the error.
+            s.resolution = AoResolution::kFull;
             break;
         case AoPreset::kBalanced: break;
         case AoPreset::kLow:
-            s.resolution = AoResolution::kQuarter;
+            // Quarter resolution is worse (0.066) and, since the factor-2 passes
+            // lost their gathers, not cheaper than this.
             s.sampleCount = 8;
             s.blurTaps = 7;
-            s.blurStride = 3;
             break;
     }
     return s;

@@ -222,7 +222,7 @@ const char* commonOptionsHelp() {
            "  --no-ao               disable SSAO\n"
            "  --ao ssao|reference   reference: ray-traced ground truth (Embree) instead of SSAO\n"
            "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
-           "  --preset quality|balanced|low   AO resolution, samples, blur taps and stride (later flags override)\n"
+           "  --preset quality|balanced|low   AO resolution, samples and blur taps (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
            "  --ao-samples N        kernel size: 4, 8, 12, 16, 24, 32, 64 (default 16)\n"
            "  --ao-radius R         world units (default 5% of the scene's bounding radius)\n"

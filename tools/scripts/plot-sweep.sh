@@ -26,11 +26,14 @@ while IFS='|' read -r scene name metrics cost; do
   ms=$(echo "$cost" | awk -F= '{print $2}')
   x=$(awk -v v="$ms" -v m="$xmax" -v L=$L -v W=$W -v R=$R 'BEGIN{printf "%d", L+v/m*(W-L-R)}')
   y=$(awk -v v="$f" -v a="$ymin" -v b="$ymax" -v T=$T -v H=$H -v B=$B 'BEGIN{printf "%d", (H-B)-(v-a)/(b-a)*(H-B-T)}')
-  color=0.8,0.2,0.1; [ "$scene" = "sphere-plane" ] && color=0.1,0.3,0.8
+  color=0.1,0.55,0.2  # assimp-testmodels files
+  [ "$scene" = "default" ] && color=0.8,0.2,0.1
+  [ "$scene" = "sphere-plane" ] && color=0.1,0.3,0.8
   args+=(--box:color=$color:fill=1 $((x-4)),$((y-4)),$((x+4)),$((y+4)))
   args+=(--text:x=$((x+7)):y=$((y+4)):size=11:font=$font:color=$color "$name")
 done < "$in"
 args+=(--text:x=$((W-260)):y=80:size=16:font=$font:color=0.8,0.2,0.1 "default (room)")
 args+=(--text:x=$((W-260)):y=104:size=16:font=$font:color=0.1,0.3,0.8 "sphere-plane")
+args+=(--text:x=$((W-260)):y=128:size=16:font=$font:color=0.1,0.55,0.2 "glTF files (assimp)")
 oiiotool "${args[@]}" -o "$out"
 echo "wrote $out"

@@ -54,11 +54,11 @@ struct AoSettings {
     float temporalDepthTolerance = 0.02f;  //!< relative depth mismatch that rejects the history (disocclusion)
 };
 
-//! Presets for weaker machines (they set resolution, samples, blur taps and stride;
-//! everything else keeps its default):
-//!   kQuality:  half resolution, 32 samples, 11 taps, stride 2
-//!   kBalanced: half resolution, 16 samples,  9 taps, stride 2 (the defaults)
-//!   kLow:      quarter resolution, 8 samples, 7 taps, stride 3
+//! Presets from the error-against-cost front of docs/ao-sweep.md (they set
+//! resolution, samples and blur taps; everything else keeps its default):
+//!   kQuality:  full resolution, 16 samples, 9 taps (fit RMSE 0.049 on the room, ~4x the cost)
+//!   kBalanced: half resolution, 16 samples, 9 taps (the defaults)
+//!   kLow:      half resolution,  8 samples, 7 taps (~25% cheaper, the same error at 720p)
 enum class AoPreset : uint8_t { kQuality, kBalanced, kLow };
 AoSettings aoPreset(AoPreset preset);
 
