@@ -93,62 +93,97 @@ void Downsample(const AoFrame& f, int y0, int y1) {
 // rotations far apart, so a 4-wide blur sees evenly spread kernels.
 constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 
+// Projection without per-sample constants: with pixel units folded into the
+// offsets, u = W/2 + (xs + ox') / z and v = H/2 - (ys + oy') / z, where
+// xs = (x + 0.5 - W/2) * depth, ys = (H/2 - y - 0.5) * depth and the kernel
+// offset is scaled by radius * focal * W/2 (x) and radius * focal * H/2 (y),
+// which is the view-space projection of P + radius * offset rearranged.
+// The flip test uses the normal divided by the same scales, so its sign is
+// that of dot(offset, normal).
 void Ao(const AoFrame& f, int y0, int y1) {
     const DF df;
     const DI di;
     const size_t N = hn::Lanes(df);
-    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto two = hn::Set(df, 2.0f), three = hn::Set(df, 3.0f);
     const auto radius = hn::Set(df, f.radius), biasWorld = hn::Set(df, f.biasWorld);
     const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
     const auto lowW = hn::Set(df, float(f.w)), lowH = hn::Set(df, float(f.h));
+    const auto halfW = hn::Set(df, 0.5f * float(f.w)), halfH = hn::Set(df, 0.5f * float(f.h));
+    const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
+    const auto invScaleX = hn::Set(df, 1.0f / scaleX), invScaleY = hn::Set(df, 1.0f / scaleY), invRadius = hn::Set(df, 1.0f / f.radius);
     const auto strideI = hn::Set(di, f.stride);
     const auto signBit = hn::BitCast(df, hn::Set(di, int32_t(0x80000000u)));
     const auto tiny = hn::Set(df, 1e-6f);
+    // Per sample: the scaled depth offset, and for the 4x4 tile the rotated,
+    // scaled x and y offsets of the four rotations of a row, repeated over the
+    // lanes (the tile's period along x is 4, so every vector of a row sees the
+    // same lane pattern from phase x & 3).
+    constexpr int kLaneTable = 20;  // 16 lanes + 3 phases, padded
+    alignas(64) float offZ[kMaxAoSamples];
+    alignas(64) float laneX[kMaxAoSamples][kLaneTable], laneY[kMaxAoSamples][kLaneTable];
+    for (int k = 0; k < f.numSamples; ++k) offZ[k] = f.radius * f.kernel[3 * k + 2];
+    const bool tiled = f.noise == AoNoise::kTile4;
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
         const float* nxr = row(f.nx, f.stride, y);
         const float* nyr = row(f.ny, f.stride, y);
         const float* nzr = row(f.nz, f.stride, y);
         float* out = row(f.aoRaw, f.stride, y);
-        const float ndcY = 1.0f - (float(y) + 0.5f) * 2.0f / float(f.h);
+        const auto rowScale = hn::Set(df, 0.5f * float(f.h) - (float(y) + 0.5f));
+        if (tiled) {
+            // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
+            // and the quarter-step offset interleaves a second set of 16 between them.
+            const uint32_t shift = f.frameIndex * 7u, sub = (f.frameIndex >> 4) & 3u;
+            float c[4], sn[4];
+            for (int p = 0; p < 4; ++p) {
+                const int rot = int(((uint32_t(kBayer4[(y & 3) * 4 + p]) + shift) & 15u) * (kNumRotations / 16) + sub);
+                c[p] = f.rotCos[rot];
+                sn[p] = f.rotSin[rot];
+            }
+            for (int k = 0; k < f.numSamples; ++k) {
+                const float kx = f.kernel[3 * k], ky = f.kernel[3 * k + 1];
+                for (int j = 0; j < kLaneTable; ++j) {
+                    const int p = j & 3;
+                    laneX[k][j] = (c[p] * scaleX) * kx - (sn[p] * scaleX) * ky;
+                    laneY[k][j] = (sn[p] * scaleY) * kx + (c[p] * scaleY) * ky;
+                }
+            }
+        }
         for (int x = 0; x < f.w; x += int(N)) {
             const auto depth = hn::Load(df, d + x);
             const auto valid = depth > zero;
             const auto xi = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
-            const auto ndcX = hn::Sub(hn::Div(hn::Mul(hn::Add(hn::ConvertTo(df, xi), half), two), lowW), one);
-            const auto px = hn::Mul(hn::Mul(ndcX, depth), hn::Set(df, f.invFocalX));
-            const auto py = hn::Mul(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, f.invFocalY));
+            const auto xs = hn::Mul(hn::Sub(hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f)), halfW), depth);
+            const auto ys = hn::Mul(rowScale, depth);
             const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
+            const auto snx = hn::Mul(nx, invScaleX), sny = hn::Mul(ny, invScaleY), snz = hn::Mul(nz, invRadius);
 
-            // Kernel rotation about the view axis, per pixel.
-            hn::Vec<DI> rot;
-            if (f.noise == AoNoise::kTile4) {
-                const auto tx = hn::And(xi, hn::Set(di, 3));
-                const int ty = (y & 3) * 4;
-                alignas(64) int32_t idx[64];
-                hn::Store(tx, di, idx);
-                // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
-                // and the quarter-step offset interleaves a second set of 16 between them.
-                const uint32_t shift = f.frameIndex * 7u, sub = (f.frameIndex >> 4) & 3u;
-                for (size_t l = 0; l < N; ++l)
-                    idx[l] = int32_t(((uint32_t(kBayer4[ty + idx[l]]) + shift) & 15u) * (kNumRotations / 16) + sub);
-                rot = hn::Load(di, idx);
-            } else if (f.noise == AoNoise::kIgn) {
-                // Jimenez 2014: fract(52.9829189 * fract(0.06711056 x + 0.00583715 y)).
-                const auto fx = hn::ConvertTo(df, xi);
-                // Jimenez's per-frame variant: offset the pixel position by 5.588238 per frame.
-                const float frameOffset = 5.588238f * float(f.frameIndex & 63u);
-                const auto inner = hn::Add(hn::Mul(hn::Add(fx, hn::Set(df, frameOffset)), hn::Set(df, 0.06711056f)),
-                                           hn::Set(df, 0.00583715f * (float(y) + frameOffset)));
-                const auto fr = hn::Sub(inner, hn::Floor(inner));
-                const auto outer = hn::Mul(fr, hn::Set(df, 52.9829189f));
-                const auto ign = hn::Sub(outer, hn::Floor(outer));
-                rot = hn::And(hn::ConvertTo(di, hn::Mul(ign, hn::Set(df, float(kNumRotations)))), hn::Set(di, kNumRotations - 1));
-            } else {
-                rot = hn::Zero(di);
+            // Kernel rotation about the view axis, per pixel, for the noise kinds
+            // that are not periodic along the row.
+            hn::Vec<DF> cX = zero, sX = zero, cY = zero, sY = zero;
+            if (!tiled) {
+                hn::Vec<DI> rot;
+                if (f.noise == AoNoise::kIgn) {
+                    // Jimenez 2014: fract(52.9829189 * fract(0.06711056 x + 0.00583715 y)).
+                    const auto fx = hn::ConvertTo(df, xi);
+                    // Jimenez's per-frame variant: offset the pixel position by 5.588238 per frame.
+                    const float frameOffset = 5.588238f * float(f.frameIndex & 63u);
+                    const auto inner = hn::Add(hn::Mul(hn::Add(fx, hn::Set(df, frameOffset)), hn::Set(df, 0.06711056f)),
+                                               hn::Set(df, 0.00583715f * (float(y) + frameOffset)));
+                    const auto fr = hn::Sub(inner, hn::Floor(inner));
+                    const auto outer = hn::Mul(fr, hn::Set(df, 52.9829189f));
+                    const auto ign = hn::Sub(outer, hn::Floor(outer));
+                    rot = hn::And(hn::ConvertTo(di, hn::Mul(ign, hn::Set(df, float(kNumRotations)))), hn::Set(di, kNumRotations - 1));
+                } else {
+                    rot = hn::Zero(di);
+                }
+                const auto c = hn::GatherIndex(df, f.rotCos, rot), s = hn::GatherIndex(df, f.rotSin, rot);
+                cX = hn::Mul(c, hn::Set(df, scaleX));
+                sX = hn::Mul(s, hn::Set(df, scaleX));
+                cY = hn::Mul(c, hn::Set(df, scaleY));
+                sY = hn::Mul(s, hn::Set(df, scaleY));
             }
-            const auto c = hn::GatherIndex(df, f.rotCos, rot), s = hn::GatherIndex(df, f.rotSin, rot);
 
             // Slope-scaled bias: the depth buffer is read at the nearest pixel, so
             // on a surface inclined to the view a sample can read the surface up to
@@ -160,12 +195,18 @@ void Ao(const AoFrame& f, int y0, int y1) {
 
             auto occlusion = zero, count = zero;
             for (int k = 0; k < f.numSamples; ++k) {
-                const auto kx = hn::Set(df, f.kernel[3 * k]), ky = hn::Set(df, f.kernel[3 * k + 1]);
-                auto ox = hn::Sub(hn::Mul(c, kx), hn::Mul(s, ky));
-                auto oy = hn::Add(hn::Mul(s, kx), hn::Mul(c, ky));
-                auto oz = hn::Set(df, f.kernel[3 * k + 2]);
+                hn::Vec<DF> ox, oy;
+                if (tiled) {
+                    ox = hn::LoadU(df, laneX[k] + (x & 3));
+                    oy = hn::LoadU(df, laneY[k] + (x & 3));
+                } else {
+                    const auto kx = hn::Set(df, f.kernel[3 * k]), ky = hn::Set(df, f.kernel[3 * k + 1]);
+                    ox = hn::Sub(hn::Mul(cX, kx), hn::Mul(sX, ky));
+                    oy = hn::Add(hn::Mul(sY, kx), hn::Mul(cY, ky));
+                }
+                auto oz = hn::Set(df, offZ[k]);
                 if (f.flip) {
-                    const auto dotn = hn::Add(hn::Add(hn::Mul(ox, nx), hn::Mul(oy, ny)), hn::Mul(oz, nz));
+                    const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
                     // Negation by flipping the sign bit where dot < 0: the same values as
                     // IfThenElse(away, Neg(o), o), in fewer operations.
                     const auto flipBits = hn::And(hn::VecFromMask(df, dotn < zero), signBit);
@@ -173,14 +214,12 @@ void Ao(const AoFrame& f, int y0, int y1) {
                     oy = hn::Xor(oy, flipBits);
                     oz = hn::Xor(oz, flipBits);
                 }
-                const auto sx = hn::Add(px, hn::Mul(radius, ox));
-                const auto sy = hn::Add(py, hn::Mul(radius, oy));
-                // depth - r*oz is exactly -(-depth + r*oz): rounding is symmetric in sign.
-                const auto sampleDepth = hn::Sub(depth, hn::Mul(radius, oz));
+                // depth - oz is exactly -(-depth + oz): rounding is symmetric in sign.
+                const auto sampleDepth = hn::Sub(depth, oz);
                 const auto inFront = sampleDepth > tiny;
                 const auto invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
-                const auto u = hn::Mul(hn::Add(hn::Mul(hn::Mul(hn::Mul(sx, hn::Set(df, f.focalX)), invZ), half), half), lowW);
-                const auto v = hn::Mul(hn::Sub(half, hn::Mul(hn::Mul(hn::Mul(sy, hn::Set(df, f.focalY)), invZ), half)), lowH);
+                const auto u = hn::Add(halfW, hn::Mul(hn::Add(xs, ox), invZ));
+                const auto v = hn::Sub(halfH, hn::Mul(hn::Add(ys, oy), invZ));
                 // floor(u) in [0, w) exactly when 0 <= u < w (w is an integer; NaN fails both),
                 // and for those u truncation is floor.
                 const auto onScreen = hn::And(hn::And(u >= zero, u < lowW), hn::And(v >= zero, v < lowH));

@@ -13,6 +13,7 @@ inline constexpr int kMargin = 64;
 inline constexpr int kPad = 16;
 inline constexpr int kMaxTaps = 31;
 inline constexpr int kNumRotations = 64;
+inline constexpr int kMaxAoSamples = 64;  // the largest built-in kernel
 
 struct AoFrame {
     // Full-resolution input.
