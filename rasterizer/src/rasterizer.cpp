@@ -174,7 +174,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // Reuse tileLoad-free cursor: the start offsets themselves, restored after filling.
     for (uint32_t local = 0; local < chunk.tris.size(); ++local)
         forEachTile(chunk.tris[local], [&](uint32_t tile) {
-            chunk.bins[chunk.tileStart[tile]++] = local | (chunk.tris[local].small ? 0u : detail::kDeferredShading);
+            chunk.bins[chunk.tileStart[tile]++] = local | ((chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading);
         });
     for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
     chunk.tileStart[0] = 0;
@@ -197,7 +197,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
     std::fill(buf.invW, buf.invW + kPixels, 0.0f);
     // Visibility first, then shading of the winners only, so overdrawn fragments
     // cost a depth test, not a normal encode (fill rate 1.9x on layered scenes).
-    // Small triangles are shaded at raster time; tiles with only small triangles
+    // Triangles under 32 pixels are shaded at raster time; tiles with only those
     // skip the winner tracking and the shading pass altogether.
     bool anyDeferred = false;
     for (uint32_t c = 0; c < triangleTasks.size() && !anyDeferred; ++c) {

@@ -181,7 +181,8 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     }
     t.primId = primId;
     t.albedo = albedo;
-    t.small = (maxXf - minXf < kBlock * kSubpixelScale && maxYf - minYf < kBlock * kSubpixelScale) ? 1u : 0u;
+    auto under = [&](int pixels) { return maxXf - minXf < pixels * kSubpixelScale && maxYf - minYf < pixels * kSubpixelScale; };
+    t.flags = (under(kBlock) ? kSmallTriangle : 0u) | (under(kDirectShadingPixels) ? kDirectShading : 0u);
     sink.tris.push_back(t);
 }
 

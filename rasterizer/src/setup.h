@@ -43,8 +43,20 @@ struct SetupTri {
     uint32_t primId;
     uint32_t albedo;
     uint32_t tex;       //!< index of its SetupTex in the chunk, kNoTexture for constant albedo
-    uint32_t small;     //!< 1: unclipped extent < 8 pixels per axis, so |A|, |B| < 2^11
+    uint32_t flags;     //!< kSmallTriangle | kDirectShading
 };
+
+//! Unclipped extent < 8 pixels per axis (so |A|, |B| < 2^11): one block-aligned
+//! window per block column, no block classification.
+inline constexpr uint32_t kSmallTriangle = 1u;
+//! Unclipped extent < kDirectShadingPixels per axis: shaded by the visibility
+//! pass as its fragments pass the depth test, not by the shading pass. Measured
+//! on the default scene at 1080p, 2 threads (raster stage, back to back): threshold
+//! 8 px 12.5 ms, 32 px 10.55 ms, every triangle 10.3 ms; but every triangle
+//! costs the fill scene (8 full-screen layers) 5.2 -> 8.9 ms, and 32 px leaves it
+//! unchanged: overdraw of big triangles is what the shading pass saves.
+inline constexpr uint32_t kDirectShading = 2u;
+inline constexpr int kDirectShadingPixels = 32;
 
 inline constexpr uint32_t kNoTexture = 0xFFFFFFFFu;
 

@@ -156,7 +156,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     }
     const auto seqV = hn::Set(du, seq);
     const bool alphaTested = kTextured && x->shading->alphaCutoff >= 0.0f;
-    const bool direct = t.small != 0;
+    const bool direct = (t.flags & kDirectShading) != 0;
     const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
     VF planeB[kPlanes];
     for (int p = 0; p < kPlanes; ++p) planeB[p] = hn::Set(df, planes[p]->b);
@@ -192,8 +192,8 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             hn::Store(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
             if constexpr (kTrackWinners) hn::BlendedStore(seqV, passU, du, tile.winner + off);
             if (!kTrackWinners || direct) {
-                // Small triangles are shaded right away: re-scanning their windows in the
-                // shading pass costs more than their rare overdraw. A later winner over
+                // Triangles under 32 px are shaded right away: re-scanning their windows in
+                // the shading pass costs more than their overdraw. A later winner over
                 // these pixels writes its own attributes, in either pass.
                 auto albedo = albedoV;
                 if constexpr (kTextured) {
@@ -250,7 +250,7 @@ void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* lis
         const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
         if (x0 > x1 || y0 > y1) continue;
 
-        if (t.small) {
+        if (t.flags & kSmallTriangle) {
             // Small-triangle path: one or two block-aligned 8-wide windows over the
             // bounding box rows, no block classification. Aligned windows keep every
             // load the exact size and address of an earlier store (store forwarding).
@@ -325,7 +325,7 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
     const size_t N = L.lanes;
     const int R = L.rowsPerVector;
     for (uint32_t i = 0; i < count; ++i) {
-        if (!(list[i] & kDeferredShading)) continue;  // small: shaded by the visibility pass
+        if (!(list[i] & kDeferredShading)) continue;  // shaded by the visibility pass
         const SetupTri& t = tris[list[i] & kBinIndexMask];
         const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
         const auto seqV = hn::Set(du, seqBase + i);

@@ -19,8 +19,8 @@ struct TileBuffer {
 };
 
 //! Bin entries: the triangle's index in its chunk, plus this bit when the
-//! shading pass must shade it (triangles >= 8 px; small ones are shaded by the
-//! visibility pass), so the shading pass skips small ones without loading them.
+//! shading pass must shade it (triangles >= 32 px; smaller ones are shaded by the
+//! visibility pass, setup.h), so the shading pass skips those without loading them.
 inline constexpr uint32_t kDeferredShading = 0x80000000u;
 inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;
 
