@@ -19,6 +19,11 @@
 // value lies within 14 * (|A| + |B|) < 14 * 2^25 < 2^29 of zero, so the SIMD
 // kernel evaluates those edges exactly in int32. Edges that do not cross a block
 // are resolved per block in int64 and skipped by the kernel.
+// Small triangles (unclipped extent < kSmallTrianglePixels = S per axis) skip
+// the block classification: all three edges are evaluated in int32 over
+// block-aligned windows of their bounding box, i.e. within S + 8 pixels of a
+// vertex, where |A|, |B| < 256 * S and the reduced value is within |A| + |B|
+// of zero, so |E| < 2 * 256 * S * (S + 9) (S = 32: < 2^20).
 //
 // So: every viewport from 1x1 to 16384x16384 is exact, and every vertex within
 // the guard band snaps exactly; nothing depends on the tile size.
@@ -37,5 +42,8 @@ static_assert(int64_t(16384 + kGuardBandPixels) * kSubpixelScale < (int64_t(1) <
               "snapped coordinates must stay below 2^23");
 static_assert(int64_t(14) * (int64_t(1) << 25) < (int64_t(1) << 31),
               "partial-block edge values must fit int32");
+inline constexpr int kSmallTrianglePixels = 32;
+static_assert(int64_t(2) * kSubpixelScale * kSmallTrianglePixels * (kSmallTrianglePixels + 9) < (int64_t(1) << 31),
+              "small-triangle edge values must fit int32");
 
 }  // namespace obscura::detail

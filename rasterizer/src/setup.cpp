@@ -182,7 +182,7 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     t.primId = primId;
     t.albedo = albedo;
     auto under = [&](int pixels) { return maxXf - minXf < pixels * kSubpixelScale && maxYf - minYf < pixels * kSubpixelScale; };
-    t.flags = (under(kBlock) ? kSmallTriangle : 0u) | (under(kDirectShadingPixels) ? kDirectShading : 0u);
+    t.flags = (under(kSmallTrianglePixels) ? kSmallTriangle : 0u) | (under(kDirectShadingPixels) ? kDirectShading : 0u);
     sink.tris.push_back(t);
 }
 

@@ -46,8 +46,11 @@ struct SetupTri {
     uint32_t flags;     //!< kSmallTriangle | kDirectShading
 };
 
-//! Unclipped extent < 8 pixels per axis (so |A|, |B| < 2^11): one block-aligned
-//! window per block column, no block classification.
+//! Unclipped extent < kSmallTrianglePixels (fixed_point.h) per axis: the
+//! block-aligned windows of the bounding box are evaluated without block
+//! classification. Measured on the default scene at 1080p, 2 threads (raster
+//! stage, back to back): 8 px 10.5 ms, 16 px 9.6 ms, 32 px 9.2 ms; the
+//! tiny-triangles scene is unchanged (16.4 ms).
 inline constexpr uint32_t kSmallTriangle = 1u;
 //! Unclipped extent < kDirectShadingPixels per axis: shaded by the visibility
 //! pass as its fragments pass the depth test, not by the shading pass. Measured

@@ -251,7 +251,7 @@ void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* lis
         if (x0 > x1 || y0 > y1) continue;
 
         if (t.flags & kSmallTriangle) {
-            // Small-triangle path: one or two block-aligned 8-wide windows over the
+            // Small-triangle path: the block-aligned 8-wide windows over the
             // bounding box rows, no block classification. Aligned windows keep every
             // load the exact size and address of an earlier store (store forwarding).
             const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
