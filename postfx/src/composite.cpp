@@ -54,6 +54,12 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
         const float* aoRow = j.ao ? j.ao + size_t(y) * size_t(j.aoStride) : nullptr;
         int x = 0;
+        // Flat, evenly lit runs give one code for the whole vector: looked up once
+        // (the same table entry, so the same bits); gathers are the pass's cost.
+        auto encode = [&](hn::Vec<decltype(di)> idx) {
+            const int32_t first = hn::GetLane(idx);
+            return hn::AllTrue(di, hn::Eq(idx, hn::Set(di, first))) ? hn::Set(di, j.encode[first]) : hn::GatherIndex(di, j.encode, idx);
+        };
         auto shade = [&](size_t count, auto loadU32, auto loadF32, auto store) {
             (void)count;
             const auto prim = loadU32(gb.primId + rowStart + size_t(x));
@@ -61,7 +67,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             const auto ao = aoRow ? loadF32(aoRow + x) : one;
             hn::Vec<decltype(du)> result;
             if (j.s->aoOnly) {
-                const auto code = hn::GatherIndex(di, j.encode, hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
+                const auto code = encode(hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
                 const auto g = hn::BitCast(du, code);
                 result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
             } else {
@@ -81,7 +87,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                     const auto decoded = uniform ? hn::Set(df, j.decode[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, j.decode, code);
                     const auto lin = hn::Mul(decoded, lightC);
                     const auto idx = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(lin, one), scale), half))), hn::Zero(di)), hn::Set(di, 4096));
-                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, hn::GatherIndex(di, j.encode, idx)), 8 * c));
+                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, encode(idx)), 8 * c));
                 }
             }
             store(hn::IfThenElse(hn::RebindMask(du, covered), result, hn::Set(du, j.s->background)), out + x);
