@@ -33,6 +33,9 @@ struct DrawShading {
 //! fields out (168 -> 128 bytes) measured, back to back at 1080p on 2 threads:
 //! tiny-triangles set-up 20.6 -> 19.3 ms and raster 24.4 -> 21.9 ms.
 struct SetupTri {
+    //! Leaves every field uninitialized: set-up writes each one straight into the
+    //! chunk's vector (emplace_back), with neither a zeroing pass nor a copy.
+    SetupTri() {}  // NOLINT(modernize-use-equals-default): "= default" would zero on value-initialization
     int32_t edgeA[3];   //!< edge i: E = A*px + B*py + q >= 0 inside (see fixed_point.h)
     int32_t edgeB[3];
     int64_t edgeQ[3];
