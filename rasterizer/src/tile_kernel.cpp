@@ -69,13 +69,15 @@ HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
     const auto valid = l1 > zero;
     const auto inv = hn::Div(one, hn::IfThenElse(valid, l1, one));
     auto u = hn::Mul(nx, inv), v = hn::Mul(ny, inv);
-    const auto signU = hn::IfThenElse(u >= zero, one, hn::Neg(one));
-    const auto signV = hn::IfThenElse(v >= zero, one, hn::Neg(one));
-    const auto foldU = hn::Mul(hn::Sub(one, hn::Abs(v)), signU);
-    const auto foldV = hn::Mul(hn::Sub(one, hn::Abs(u)), signV);
     const auto lower = nz < zero;
-    u = hn::IfThenElse(lower, foldU, u);
-    v = hn::IfThenElse(lower, foldV, v);
+    if (!hn::AllFalse(df, lower)) {  // visible surfaces mostly face the camera (nz >= 0): no fold
+        const auto signU = hn::IfThenElse(u >= zero, one, hn::Neg(one));
+        const auto signV = hn::IfThenElse(v >= zero, one, hn::Neg(one));
+        const auto foldU = hn::Mul(hn::Sub(one, hn::Abs(v)), signU);
+        const auto foldV = hn::Mul(hn::Sub(one, hn::Abs(u)), signV);
+        u = hn::IfThenElse(lower, foldU, u);
+        v = hn::IfThenElse(lower, foldV, v);
+    }
     const auto scale = hn::Set(df, 32767.0f), half = hn::Set(df, 0.5f);
     const auto qu = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(u, hn::Neg(one)), one), scale), half)));
     const auto qv = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(v, hn::Neg(one)), one), scale), half)));
