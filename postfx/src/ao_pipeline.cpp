@@ -14,6 +14,7 @@
 #include "ao_passes.h"
 #include "obscura/ao.h"
 #include "obscura/ao_kernel.h"
+#include "obscura/detail/large_alloc.h"
 
 namespace obscura {
 namespace {
@@ -114,10 +115,9 @@ struct AoPipeline::Impl {
     uint32_t frameIndex = 0;
     detail::AoKernels kernels{};
     float rotCos[detail::kNumRotations], rotSin[detail::kNumRotations];
-    hwy::AlignedFreeUniquePtr<float[]> lowPlanes;  // depth, nx, ny, nz, aoRaw, aoTmp, aoBlur
-    size_t lowCapacity = 0;
+    std::vector<float, detail::LargeAllocator<float>> lowPlanes;  // depth, nx, ny, nz, aoRaw, aoTmp, aoBlur
     uint64_t lowLayout = 0;  // stride and height the margins were cleared for
-    std::vector<float> full;
+    std::vector<float, detail::LargeAllocator<float>> full;
     AoFrame frame{};
     int bandRows = 8;
     bool haveOutput = false;
@@ -157,9 +157,8 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     f.h = (gb.height + factor - 1) / factor;
     f.stride = detail::kMargin + (f.w + detail::kPad - 1) / detail::kPad * detail::kPad + detail::kMargin;
     const size_t planeSize = size_t(f.stride) * size_t(f.h);
-    if (m.lowCapacity < planeSize * 7) {
-        m.lowPlanes = hwy::AllocateAligned<float>(planeSize * 7);
-        m.lowCapacity = planeSize * 7;
+    if (m.lowPlanes.size() < planeSize * 7) {
+        m.lowPlanes.resize(planeSize * 7);
         m.lowLayout = 0;
     }
     // Margins must read as background (depth 0). The passes never store into
@@ -167,10 +166,10 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     // layout is enough.
     const uint64_t layout = (uint64_t(f.stride) << 32) | uint64_t(f.h);
     if (m.lowLayout != layout) {
-        std::fill(m.lowPlanes.get(), m.lowPlanes.get() + planeSize * 7, 0.0f);
+        std::fill(m.lowPlanes.data(), m.lowPlanes.data() + planeSize * 7, 0.0f);
         m.lowLayout = layout;
     }
-    float* base = m.lowPlanes.get() + detail::kMargin;
+    float* base = m.lowPlanes.data() + detail::kMargin;
     f.depth = base;
     f.nx = base + planeSize;
     f.ny = base + 2 * planeSize;

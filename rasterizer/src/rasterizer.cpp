@@ -49,10 +49,13 @@ struct DrawInfo {
 
 struct Range {
     uint32_t draw, begin, end;
+    uint32_t arena;  // triangle tasks: first slot of the chunk's slice of the set-up arena
 };
 
 struct Chunk {
-    std::vector<SetupTri> tris;
+    const SetupTri* tris = nullptr;  // numTris set-up triangles, in the arena or in overflow
+    uint32_t numTris = 0;
+    std::vector<SetupTri> overflow;  // only when clipping emits more triangles than came in
     std::vector<detail::SetupTex> texs;
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
     std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
@@ -74,7 +77,8 @@ struct Rasterizer::Impl {
     std::vector<DrawInfo> draws;
     std::vector<Range> vertexTasks;
     std::vector<Range> triangleTasks;
-    std::vector<PostVertex> vertices;
+    std::vector<PostVertex, detail::LargeAllocator<PostVertex>> vertices;
+    std::vector<SetupTri, detail::LargeAllocator<SetupTri>> triArena;  // one slot per input triangle
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileOrder;
     std::vector<uint32_t> tileLoad;
@@ -117,10 +121,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
     Chunk& chunk = chunks[chunkIndex];
-    chunk.tris.clear();
     chunk.texs.clear();
     chunk.rejected = 0;
-    detail::SetupSink sink{chunk.tris, chunk.texs};
+    detail::SetupSink sink{triArena.data() + r.arena, r.end - r.begin, &chunk.overflow, &chunk.texs};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
     for (uint32_t tri = r.begin; tri < r.end; ++tri) {
@@ -143,6 +146,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, shading, viewport, sink);
         }
     }
+
+    chunk.tris = sink.data();
+    chunk.numTris = sink.count;
 
     // Binning: counting sort by tile keeps each tile's list in submission order.
     const uint32_t numTiles = uint32_t(tilesX * tilesY);
@@ -168,11 +174,11 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
-    for (const SetupTri& t : chunk.tris) forEachTile(t, [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
+    for (uint32_t local = 0; local < chunk.numTris; ++local) forEachTile(chunk.tris[local], [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
     for (uint32_t i = 0; i < numTiles; ++i) chunk.tileStart[i + 1] += chunk.tileStart[i];
     chunk.bins.resize(chunk.tileStart[numTiles]);
     // Reuse tileLoad-free cursor: the start offsets themselves, restored after filling.
-    for (uint32_t local = 0; local < chunk.tris.size(); ++local)
+    for (uint32_t local = 0; local < chunk.numTris; ++local)
         forEachTile(chunk.tris[local], [&](uint32_t tile) {
             chunk.bins[chunk.tileStart[tile]++] = local | ((chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading);
         });
@@ -215,7 +221,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
         const Chunk& chunk = chunks[c];
         const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
         if (begin == end) continue;
-        kernels.rasterTris(chunk.tris.data(), chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, anyDeferred, tileX, tileY, buf);
+        kernels.rasterTris(chunk.tris, chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, anyDeferred, tileX, tileY, buf);
         seq += end - begin;
     }
     if (anyDeferred) {
@@ -224,7 +230,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
             const Chunk& chunk = chunks[c];
             const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
             if (begin == end) continue;
-            kernels.shadeTris(chunk.tris.data(), chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, tileX, tileY, buf);
+            kernels.shadeTris(chunk.tris, chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, tileX, tileY, buf);
             seq += end - begin;
         }
     }
@@ -296,7 +302,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
         for (uint32_t v = 0; v < d.numVertices; v += kVerticesPerTask)
-            m.vertexTasks.push_back({i, v, std::min(d.numVertices, v + kVerticesPerTask)});
+            m.vertexTasks.push_back({i, v, std::min(d.numVertices, v + kVerticesPerTask), 0});
         numVertices += d.numVertices;
         totalTris += d.numIndices / 3;
     }
@@ -312,11 +318,17 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     t0 = std::chrono::steady_clock::now();
     const uint32_t perChunk = std::max<uint32_t>(kMinTrianglesPerChunk, uint32_t((totalTris + kMaxChunks - 1) / kMaxChunks));
     m.triangleTasks.clear();
+    uint32_t arenaSize = 0;
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
         if (!m.draws[i].valid) continue;
         const uint32_t tris = frame.draws[i].numIndices / 3;
-        for (uint32_t b = 0; b < tris; b += perChunk) m.triangleTasks.push_back({i, b, std::min(tris, b + perChunk)});
+        for (uint32_t b = 0; b < tris; b += perChunk) {
+            const uint32_t e = std::min(tris, b + perChunk);
+            m.triangleTasks.push_back({i, b, e, arenaSize});
+            arenaSize += e - b;
+        }
     }
+    if (m.triArena.size() < arenaSize) m.triArena.resize(arenaSize);  // no zeroing: SetupTri() is empty
     if (m.chunks.size() < m.triangleTasks.size()) m.chunks.resize(m.triangleTasks.size());
     scheduler.parallelFor(uint32_t(m.triangleTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); }, &m);
@@ -338,7 +350,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     m.tileLoad.assign(numTiles, 0);
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
         const Chunk& chunk = m.chunks[c];
-        stats.trianglesSetUp += chunk.tris.size();
+        stats.trianglesSetUp += chunk.numTris;
         stats.binEntries += chunk.bins.size();
         stats.rejectedTriangles += chunk.rejected;
         for (uint32_t t = 0; t < numTiles; ++t) m.tileLoad[t] += chunk.tileStart[t + 1] - chunk.tileStart[t];

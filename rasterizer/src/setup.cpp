@@ -127,10 +127,10 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
     const int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
     const int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
     if (minX > maxX || minY > maxY) return;
-    // Written in place: SetupTri's constructor initializes nothing. Filling a local
+    // Written in place (SetupTri's constructor initializes nothing). Filling a local
     // and copying it in stalled on store forwarding (the copy's wide loads read the
     // local's narrow stores): a quarter of set-up on the tiny-triangles scene.
-    SetupTri& t = sink.tris.emplace_back();
+    SetupTri& t = sink.push();
     const ScreenVertex* v[3] = {&a, &b, &c};
     for (int e = 0; e < 3; ++e) {
         // Edge e runs from vertex e+1 to e+2 and faces vertex e.
@@ -178,8 +178,8 @@ void emitTriangle(ScreenVertex a, ScreenVertex b, ScreenVertex c, CullMode cull,
         const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
         const double lod = texArea > 0 && pixArea > 0 ? 0.5 * std::log2(texArea / pixArea) : 0.0;
         x.lod = float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
-        t.tex = uint32_t(sink.texs.size());
-        sink.texs.push_back(x);
+        t.tex = uint32_t(sink.texs->size());
+        sink.texs->push_back(x);
     }
     t.primId = primId;
     t.albedo = albedo;

@@ -101,10 +101,25 @@ struct ViewportParams {
 
 ViewportParams makeViewport(int width, int height);
 
-//! Set-up triangles of one chunk (and their texturing data); capacity is kept across frames.
+//! Where set-up writes one chunk's triangles: its slice of the frame's arena
+//! (one huge-page allocation for every chunk: a first frame faults in a few
+//! pages instead of thousands), then, if clipping emits more triangles than the
+//! chunk had (the slice holds one per input triangle), the chunk's own vector,
+//! into which the slice is moved first so the triangles stay contiguous.
 struct SetupSink {
-    std::vector<SetupTri>& tris;
-    std::vector<SetupTex>& texs;
+    SetupTri* slice;
+    uint32_t capacity;
+    std::vector<SetupTri>* overflow;  //!< capacity kept across frames
+    std::vector<SetupTex>* texs;      //!< capacity kept across frames
+    uint32_t count = 0;
+
+    SetupTri& push() {
+        if (count < capacity) return slice[count++];
+        if (count == capacity) overflow->assign(slice, slice + count);
+        ++count;
+        return overflow->emplace_back();
+    }
+    const SetupTri* data() const { return count <= capacity ? slice : overflow->data(); }
 };
 
 //! Classifies and (when no clipping is needed) projects and snaps one vertex.

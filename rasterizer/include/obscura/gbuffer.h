@@ -9,6 +9,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "obscura/detail/large_alloc.h"
+
 namespace obscura {
 
 //! primId value of a pixel no triangle covers.
@@ -72,8 +74,8 @@ public:
 
 private:
     int mWidth = 0, mHeight = 0;
-    std::vector<float> mDepth;
-    std::vector<uint32_t> mNormal, mAlbedo, mPrimId;
+    std::vector<float, detail::LargeAllocator<float>> mDepth;
+    std::vector<uint32_t, detail::LargeAllocator<uint32_t>> mNormal, mAlbedo, mPrimId;
 };
 
 // Octahedral normal encoding (Cigolle et al. 2014, "A Survey of Efficient
