@@ -88,6 +88,9 @@ struct ScreenVertex {
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.
 struct PostVertex {
+    //! Initializes nothing: the vertex stage writes every field it reads back, and
+    //! a zeroing resize would touch the whole array on one thread first.
+    PostVertex() {}  // NOLINT(modernize-use-equals-default)
     ClipVertex clip;
     ScreenVertex screen;  //!< valid when needsClip == 0
     uint32_t outcode;     //!< bit per frustum plane the vertex is outside of
