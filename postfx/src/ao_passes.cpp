@@ -108,8 +108,18 @@ void Ao(const AoFrame& f, int y0, int y1) {
     const auto two = hn::Set(df, 2.0f), three = hn::Set(df, 3.0f);
     const auto radius = hn::Set(df, f.radius), biasWorld = hn::Set(df, f.biasWorld);
     const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
-    const auto lowW = hn::Set(df, float(f.w)), lowH = hn::Set(df, float(f.h));
-    const auto halfW = hn::Set(df, 0.5f * float(f.w)), halfH = hn::Set(df, 0.5f * float(f.h));
+    // Pixel coordinates less half a pixel, so that rounding to nearest picks the
+    // pixel the sample falls in (exact integers, where the two could differ, pick
+    // by round-half-even); rounding by adding 1.5 * 2^23 and reading the bits
+    // (exact for |x| < 2^22), cheaper than a checked float-to-int conversion.
+    const auto halfW = hn::Set(df, 0.5f * float(f.w));
+    const auto originU = hn::Set(df, 0.5f * float(f.w) - 0.5f), originV = hn::Set(df, 0.5f * float(f.h) - 0.5f);
+    const auto lowU = hn::Set(df, -0.5f), highU = hn::Set(df, float(f.w) - 0.5f), highV = hn::Set(df, float(f.h) - 0.5f);
+    const auto magic = hn::Set(df, 12582912.0f);
+    constexpr int32_t kMagicBits = 0x4B400000;
+    const auto indexBias = hn::Set(di, int32_t(uint32_t(0) - uint32_t(kMagicBits) * (uint32_t(f.stride) + 1u)));
+    const int numSamples = f.numSamples;
+    const bool flip = f.flip;
     const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
     const auto invScaleX = hn::Set(df, 1.0f / scaleX), invScaleY = hn::Set(df, 1.0f / scaleY), invRadius = hn::Set(df, 1.0f / f.radius);
     const auto strideI = hn::Set(di, f.stride);
@@ -194,7 +204,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
             const auto bias = hn::Add(biasWorld, hn::Mul(hn::Mul(slope, depth), pixelAngle));
 
             auto occlusion = zero, count = zero;
-            for (int k = 0; k < f.numSamples; ++k) {
+            for (int k = 0; k < numSamples; ++k) {
                 hn::Vec<DF> ox, oy;
                 if (tiled) {
                     ox = hn::LoadU(df, laneX[k] + (x & 3));
@@ -205,7 +215,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
                     oy = hn::Add(hn::Mul(sY, kx), hn::Mul(cY, ky));
                 }
                 auto oz = hn::Set(df, offZ[k]);
-                if (f.flip) {
+                if (flip) {
                     const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
                     // Negation by flipping the sign bit where dot < 0: the same values as
                     // IfThenElse(away, Neg(o), o), in fewer operations.
@@ -218,14 +228,13 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 const auto sampleDepth = hn::Sub(depth, oz);
                 const auto inFront = sampleDepth > tiny;
                 const auto invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
-                const auto u = hn::Add(halfW, hn::Mul(hn::Add(xs, ox), invZ));
-                const auto v = hn::Sub(halfH, hn::Mul(hn::Add(ys, oy), invZ));
-                // floor(u) in [0, w) exactly when 0 <= u < w (w is an integer; NaN fails both),
-                // and for those u truncation is floor.
-                const auto onScreen = hn::And(hn::And(u >= zero, u < lowW), hn::And(v >= zero, v < lowH));
-                const auto iu = hn::ConvertTo(di, u), iv = hn::ConvertTo(di, v);
+                const auto u = hn::Add(originU, hn::Mul(hn::Add(xs, ox), invZ));
+                const auto v = hn::Sub(originV, hn::Mul(hn::Add(ys, oy), invZ));
+                // The rounded pixel lies in [0, w) x [0, h) exactly when these hold (NaN fails them).
+                const auto onScreen = hn::And(hn::And(u >= lowU, u < highU), hn::And(v >= lowU, v < highV));
+                const auto iu = hn::BitCast(di, hn::Add(u, magic)), iv = hn::BitCast(di, hn::Add(v, magic));
                 const auto inside = hn::And(onScreen, hn::And(inFront, valid));
-                const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu));
+                const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Add(hn::Mul(iv, strideI), iu), indexBias));
                 const auto scene = hn::GatherIndex(df, f.depth, index);
                 // Occluded: a covered surface lies in front of the sample point (by more than the bias).
                 const auto occluded = hn::And(inside, hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias)));
