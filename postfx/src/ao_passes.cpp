@@ -110,14 +110,16 @@ void Ao(const AoFrame& f, int y0, int y1) {
     const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
     // Pixel coordinates less half a pixel, so that rounding to nearest picks the
     // pixel the sample falls in (exact integers, where the two could differ, pick
-    // by round-half-even); rounding by adding 1.5 * 2^23 and reading the bits
-    // (exact for |x| < 2^22), cheaper than a checked float-to-int conversion.
+    // by round-half-even). Rounding by adding 1.5 * 2^23 and subtracting its bits
+    // is exact for |x| < 2^22 and, beyond, monotonic in x, so "0 <= k < w" as an
+    // unsigned compare also rejects huge, infinite and NaN coordinates. Cheaper
+    // than two checked float-to-int conversions and four float compares.
+    const hn::RebindToUnsigned<DF> du;
     const auto halfW = hn::Set(df, 0.5f * float(f.w));
     const auto originU = hn::Set(df, 0.5f * float(f.w) - 0.5f), originV = hn::Set(df, 0.5f * float(f.h) - 0.5f);
-    const auto lowU = hn::Set(df, -0.5f), highU = hn::Set(df, float(f.w) - 0.5f), highV = hn::Set(df, float(f.h) - 0.5f);
     const auto magic = hn::Set(df, 12582912.0f);
-    constexpr int32_t kMagicBits = 0x4B400000;
-    const auto indexBias = hn::Set(di, int32_t(uint32_t(0) - uint32_t(kMagicBits) * (uint32_t(f.stride) + 1u)));
+    const auto magicBits = hn::Set(di, 0x4B400000);
+    const auto widthU = hn::Set(du, uint32_t(f.w)), heightU = hn::Set(du, uint32_t(f.h));
     const int numSamples = f.numSamples;
     const bool flip = f.flip;
     const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
@@ -217,9 +219,9 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 auto oz = hn::Set(df, offZ[k]);
                 if (flip) {
                     const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
-                    // Negation by flipping the sign bit where dot < 0: the same values as
-                    // IfThenElse(away, Neg(o), o), in fewer operations.
-                    const auto flipBits = hn::And(hn::VecFromMask(df, dotn < zero), signBit);
+                    // Negation by copying the dot product's sign bit onto the offset: the
+                    // same values as IfThenElse(dot < 0, Neg(o), o), in fewer operations.
+                    const auto flipBits = hn::And(dotn, signBit);  // -0 flips too: harmless
                     ox = hn::Xor(ox, flipBits);
                     oy = hn::Xor(oy, flipBits);
                     oz = hn::Xor(oz, flipBits);
@@ -230,11 +232,11 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 const auto invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
                 const auto u = hn::Add(originU, hn::Mul(hn::Add(xs, ox), invZ));
                 const auto v = hn::Sub(originV, hn::Mul(hn::Add(ys, oy), invZ));
-                // The rounded pixel lies in [0, w) x [0, h) exactly when these hold (NaN fails them).
-                const auto onScreen = hn::And(hn::And(u >= lowU, u < highU), hn::And(v >= lowU, v < highV));
-                const auto iu = hn::BitCast(di, hn::Add(u, magic)), iv = hn::BitCast(di, hn::Add(v, magic));
-                const auto inside = hn::And(onScreen, hn::And(inFront, valid));
-                const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Add(hn::Mul(iv, strideI), iu), indexBias));
+                const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
+                const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
+                const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
+                const auto inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
+                const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu));
                 const auto scene = hn::GatherIndex(df, f.depth, index);
                 // Occluded: a covered surface lies in front of the sample point (by more than the bias).
                 const auto occluded = hn::And(inside, hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias)));
