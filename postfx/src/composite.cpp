@@ -39,6 +39,15 @@ namespace obscura::detail {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// ConvertTo for floats that hold integers of magnitude below 2^22 (results of
+// Floor on bounded values): adding 1.5 * 2^23 puts the integer in the low
+// mantissa bits exactly. The same values, without ConvertTo's overflow fix-up.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> integralToInt(D d, hn::Vec<D> x) {
+    const hn::RebindToSigned<D> di;
+    return hn::Sub(hn::BitCast(di, hn::Add(x, hn::Set(d, 12582912.0f))), hn::Set(di, 0x4B400000));
+}
+
 void CompositeRows(const CompositeJob& j, int y0, int y1) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
@@ -67,7 +76,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             const auto ao = aoRow ? loadF32(aoRow + x) : one;
             hn::Vec<decltype(du)> result;
             if (j.s->aoOnly) {
-                const auto code = encode(hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
+                const auto code = encode(hn::Min(hn::Max(integralToInt(df, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
                 const auto g = hn::BitCast(du, code);
                 result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
             } else {
@@ -86,7 +95,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                     const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
                     const auto decoded = uniform ? hn::Set(df, j.decode[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, j.decode, code);
                     const auto lin = hn::Mul(decoded, lightC);
-                    const auto idx = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(lin, one), scale), half))), hn::Zero(di)), hn::Set(di, 4096));
+                    const auto idx = hn::Min(hn::Max(integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(lin, one), scale), half))), hn::Zero(di)), hn::Set(di, 4096));
                     result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, encode(idx)), 8 * c));
                 }
             }

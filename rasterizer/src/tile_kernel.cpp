@@ -56,13 +56,21 @@ struct EdgeRows {
     int32_t stepY[3];
 };
 
+// ConvertTo for floats that hold integers of magnitude below 2^22 (results of
+// Floor on bounded values): adding 1.5 * 2^23 puts the integer in the low
+// mantissa bits exactly. The same values, without ConvertTo's overflow fix-up.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> integralToInt(D d, hn::Vec<D> x) {
+    const hn::RebindToSigned<D> di;
+    return hn::Sub(hn::BitCast(di, hn::Add(x, hn::Set(d, 12582912.0f))), hn::Set(di, 0x4B400000));
+}
+
 // Octahedral encoding (gbuffer.h) of an unnormalized normal: the L1
 // normalization makes the length irrelevant. Rounding is floor(x + 0.5) on
 // every target (NearestInt's emulated path rounds differently in rare ties).
 template <class V>
 HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
     const DF df;
-    const DI di;
     const DU du;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto l1 = hn::Add(hn::Add(hn::Abs(nx), hn::Abs(ny)), hn::Abs(nz));
@@ -79,8 +87,8 @@ HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
         v = hn::IfThenElse(lower, foldV, v);
     }
     const auto scale = hn::Set(df, 32767.0f), half = hn::Set(df, 0.5f);
-    const auto qu = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(u, hn::Neg(one)), one), scale), half)));
-    const auto qv = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(v, hn::Neg(one)), one), scale), half)));
+    const auto qu = integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(u, hn::Neg(one)), one), scale), half)));
+    const auto qv = integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(v, hn::Neg(one)), one), scale), half)));
     const auto packed = hn::Or(hn::And(hn::BitCast(du, qu), hn::Set(du, 0xFFFFu)), hn::ShiftLeft<16>(hn::BitCast(du, qv)));
     return hn::IfThenElseZero(hn::RebindMask(du, valid), packed);
 }
