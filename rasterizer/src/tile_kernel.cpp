@@ -27,7 +27,9 @@ constexpr size_t kBlockPixels = size_t(kBlock) * kBlock;
 
 //! Offset of tile-local pixel (lx, ly) in a block-linear tile plane.
 HWY_INLINE size_t tileOffset(int lx, int ly) {
-    return size_t((ly / kBlock) * kBlocksPerTile + lx / kBlock) * kBlockPixels + size_t(ly % kBlock) * kBlock + size_t(lx % kBlock);
+    // Unsigned: lx, ly >= 0, and signed / and % would cost a sign fix-up each.
+    const uint32_t x = uint32_t(lx), y = uint32_t(ly), b = uint32_t(kBlock);
+    return size_t((y / b) * uint32_t(kBlocksPerTile) + x / b) * kBlockPixels + size_t(y % b) * b + size_t(x % b);
 }
 
 //! Where each lane sits in its block: column (0..7) and row within the group
