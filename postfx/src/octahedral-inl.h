@@ -27,10 +27,12 @@ HWY_INLINE void decodeOctahedralNormals(DF df, hwy::HWY_NAMESPACE::Vec<hwy::HWY_
     auto u = hn::Mul(hn::ConvertTo(df, lo), inv), v = hn::Mul(hn::ConvertTo(df, hi), inv);
     const auto z = hn::Sub(hn::Sub(one, hn::Abs(u)), hn::Abs(v));
     const auto lower = z < zero;
-    const auto su = hn::IfThenElse(u >= zero, one, hn::Neg(one)), sv = hn::IfThenElse(v >= zero, one, hn::Neg(one));
-    const auto fu = hn::Mul(hn::Sub(one, hn::Abs(v)), su), fv = hn::Mul(hn::Sub(one, hn::Abs(u)), sv);
-    u = hn::IfThenElse(lower, fu, u);
-    v = hn::IfThenElse(lower, fv, v);
+    if (!hn::AllFalse(df, lower)) {  // normals facing away from the camera are rare: usually no fold
+        const auto su = hn::IfThenElse(u >= zero, one, hn::Neg(one)), sv = hn::IfThenElse(v >= zero, one, hn::Neg(one));
+        const auto fu = hn::Mul(hn::Sub(one, hn::Abs(v)), su), fv = hn::Mul(hn::Sub(one, hn::Abs(u)), sv);
+        u = hn::IfThenElse(lower, fu, u);
+        v = hn::IfThenElse(lower, fv, v);
+    }
     const auto len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(u, u), hn::Mul(v, v)), hn::Mul(z, z)));
     const auto invLen = hn::Div(one, hn::Max(len, hn::Set(df, 1e-20f)));
     *nx = hn::Mul(u, invLen);
