@@ -275,7 +275,12 @@ HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V slope, V offset, V dTa
         w = hn::IfThenElseZero(keep, gauss);
     } else {
         dotn = hn::Max(dotn, zero);
-        for (int i = 0; i < f.normalSquarings; ++i) dotn = hn::Mul(dotn, dotn);
+        // Unrolled (n <= 4, power 1 to 16): a counted loop here costs more than the multiplies.
+        const int n = f.normalSquarings;
+        if (n > 0) dotn = hn::Mul(dotn, dotn);
+        if (n > 1) dotn = hn::Mul(dotn, dotn);
+        if (n > 2) dotn = hn::Mul(dotn, dotn);
+        if (n > 3) dotn = hn::Mul(dotn, dotn);
         const auto wd = hn::IfThenElseZero(t < hn::Set(df, 3.0f), hn::Div(one, hn::Add(one, hn::Mul(t, t))));
         w = hn::Mul(hn::Mul(gauss, wd), dotn);
     }
@@ -291,6 +296,34 @@ HWY_INLINE int jitterPhase(int x, int y, int stride) {
     h ^= h >> 12;
     return int(h % uint32_t(stride)) - stride / 2;
 }
+
+// The taps of one output row that fall inside the image, with their row
+// pointers resolved, so the pixel loop reads no frame fields and tests no bounds.
+struct TapRows {
+    int count = 0;
+    const float *depth[kMaxTaps], *nx[kMaxTaps], *ny[kMaxTaps], *nz[kMaxTaps], *ao[kMaxTaps];
+    float offset[kMaxTaps], weight[kMaxTaps];
+
+    // shiftX: horizontal taps (pointers offset along the row); otherwise vertical.
+    void build(const AoFrame& f, const float* aoPlane, int y, bool shiftX) {
+        count = 0;
+        for (int k = 0; k < f.numTaps; ++k) {
+            const int o = f.tapOffset[k];
+            const int ty = shiftX ? y : y + o;
+            if (ty < 0 || ty >= f.h) continue;
+            const ptrdiff_t dx = shiftX ? o : 0;
+            const size_t r = size_t(ty) * size_t(f.stride);
+            depth[count] = f.depth + r + dx;
+            nx[count] = f.nx + r + dx;
+            ny[count] = f.ny + r + dx;
+            nz[count] = f.nz + r + dx;
+            ao[count] = aoPlane + r + dx;
+            offset[count] = float(o);
+            weight[count] = f.tapWeight[k];
+            ++count;
+        }
+    }
+};
 
 void BlurH(const AoFrame& f, int y0, int y1) {
     const DF df;
@@ -308,6 +341,8 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             std::copy(in, in + f.w, out);
             continue;
         }
+        TapRows taps;
+        taps.build(f, f.aoRaw, y, /*shiftX=*/true);
         for (int x = 0; x < f.w; x += int(N)) {
             const auto d0 = hn::Load(df, d + x);
             const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
@@ -316,31 +351,40 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             // Accumulated relative to the centre, so a constant image stays exactly constant.
             const auto centre = hn::Load(df, in + x);
             auto sum = zero, wsum = zero;
-            alignas(64) int32_t phase[64];
-            if (f.blurJitter)
-                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
-            for (int k = 0; k < f.numTaps; ++k) {
-                const int o = f.tapOffset[k];
-                hn::Vec<DF> dT, nxT, nyT, nzT, aoT, off;
-                if (f.blurJitter && o != 0) {
-                    const auto idx = hn::Add(hn::Add(hn::Set(di, x + o), hn::Iota(di, 0)), hn::Load(di, phase));
-                    dT = hn::GatherIndex(df, d, idx);
-                    nxT = hn::GatherIndex(df, nxr, idx);
-                    nyT = hn::GatherIndex(df, nyr, idx);
-                    nzT = hn::GatherIndex(df, nzr, idx);
-                    aoT = hn::GatherIndex(df, in, idx);
-                    off = hn::ConvertTo(df, hn::Add(hn::Set(di, o), hn::Load(di, phase)));
-                } else {
-                    dT = hn::LoadU(df, d + x + o);
-                    nxT = hn::LoadU(df, nxr + x + o);
-                    nyT = hn::LoadU(df, nyr + x + o);
-                    nzT = hn::LoadU(df, nzr + x + o);
-                    aoT = hn::LoadU(df, in + x + o);
-                    off = hn::Set(df, float(o));
+            if (!f.blurJitter) {
+                for (int k = 0; k < taps.count; ++k) {
+                    const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, slope, hn::Set(df, taps.offset[k]),
+                                             hn::LoadU(df, taps.depth[k] + x), n0x, n0y, n0z, hn::LoadU(df, taps.nx[k] + x),
+                                             hn::LoadU(df, taps.ny[k] + x), hn::LoadU(df, taps.nz[k] + x));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::LoadU(df, taps.ao[k] + x), centre)));
+                    wsum = hn::Add(wsum, w);
                 }
-                const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
-                sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT, centre)));
-                wsum = hn::Add(wsum, w);
+            } else {
+                alignas(64) int32_t phase[64];
+                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
+                for (int k = 0; k < f.numTaps; ++k) {
+                    const int o = f.tapOffset[k];
+                    hn::Vec<DF> dT, nxT, nyT, nzT, aoT, off;
+                    if (o != 0) {
+                        const auto idx = hn::Add(hn::Add(hn::Set(di, x + o), hn::Iota(di, 0)), hn::Load(di, phase));
+                        dT = hn::GatherIndex(df, d, idx);
+                        nxT = hn::GatherIndex(df, nxr, idx);
+                        nyT = hn::GatherIndex(df, nyr, idx);
+                        nzT = hn::GatherIndex(df, nzr, idx);
+                        aoT = hn::GatherIndex(df, in, idx);
+                        off = hn::ConvertTo(df, hn::Add(hn::Set(di, o), hn::Load(di, phase)));
+                    } else {
+                        dT = hn::LoadU(df, d + x + o);
+                        nxT = hn::LoadU(df, nxr + x + o);
+                        nyT = hn::LoadU(df, nyr + x + o);
+                        nzT = hn::LoadU(df, nzr + x + o);
+                        aoT = hn::LoadU(df, in + x + o);
+                        off = hn::Set(df, float(o));
+                    }
+                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT, centre)));
+                    wsum = hn::Add(wsum, w);
+                }
             }
             // Clamped: the centre-relative sum can round a hair outside [0, 1].
             const auto blurred = hn::Min(hn::Max(hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f)))), zero),
@@ -368,6 +412,8 @@ void BlurV(const AoFrame& f, int y0, int y1) {
         const float* nxr = row(f.nx, f.stride, y);
         const float* nyr = row(f.ny, f.stride, y);
         const float* nzr = row(f.nz, f.stride, y);
+        TapRows taps;
+        taps.build(f, f.aoTmp, y, /*shiftX=*/false);
         for (int x = 0; x < f.w; x += int(N)) {
             const auto d0 = hn::Load(df, d + x);
             auto du = hn::Sub(d0, hn::Load(df, dUp + x)), dd = hn::Sub(hn::Load(df, dDown + x), d0);
@@ -377,34 +423,43 @@ void BlurV(const AoFrame& f, int y0, int y1) {
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
             const auto centre = hn::Load(df, in0 + x);
             auto sum = zero, wsum = zero;
-            alignas(64) int32_t phase[64];
-            if (f.blurJitter)
-                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
-            for (int k = 0; k < f.numTaps; ++k) {
-                const int o = f.tapOffset[k];
-                if (f.blurJitter && o != 0) {
-                    // Per-lane rows: gather, and drop taps that leave the image.
-                    const auto ty = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
-                    const auto inside = hn::And(ty > hn::Set(di, -1), ty < hn::Set(di, f.h));
-                    const auto tyc = hn::Min(hn::Max(ty, hn::Zero(di)), hn::Set(di, f.h - 1));
-                    const auto idx = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
-                    const auto dT = hn::GatherIndex(df, f.depth, idx);
-                    auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
-                                       n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
-                                       hn::GatherIndex(df, f.nz, idx));
-                    w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::GatherIndex(df, f.aoTmp, idx), centre)));
+            if (!f.blurJitter) {
+                for (int k = 0; k < taps.count; ++k) {
+                    const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, slope, hn::Set(df, taps.offset[k]),
+                                             hn::Load(df, taps.depth[k] + x), n0x, n0y, n0z, hn::Load(df, taps.nx[k] + x),
+                                             hn::Load(df, taps.ny[k] + x), hn::Load(df, taps.nz[k] + x));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, taps.ao[k] + x), centre)));
                     wsum = hn::Add(wsum, w);
-                    continue;
                 }
-                const int ty = y + o;
-                if (ty < 0 || ty >= f.h) continue;
-                const auto dT = hn::Load(df, row(f.depth, f.stride, ty) + x);
-                const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
-                                         hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
-                                         hn::Load(df, row(f.nz, f.stride, ty) + x));
-                sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, row(f.aoTmp, f.stride, ty) + x), centre)));
-                wsum = hn::Add(wsum, w);
+            } else {
+                alignas(64) int32_t phase[64];
+                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
+                for (int k = 0; k < f.numTaps; ++k) {
+                    const int o = f.tapOffset[k];
+                    if (o != 0) {
+                        // Per-lane rows: gather, and drop taps that leave the image.
+                        const auto ty = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
+                        const auto inside = hn::And(ty > hn::Set(di, -1), ty < hn::Set(di, f.h));
+                        const auto tyc = hn::Min(hn::Max(ty, hn::Zero(di)), hn::Set(di, f.h - 1));
+                        const auto idx = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
+                        const auto dT = hn::GatherIndex(df, f.depth, idx);
+                        auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
+                                           n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
+                                           hn::GatherIndex(df, f.nz, idx));
+                        w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
+                        sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::GatherIndex(df, f.aoTmp, idx), centre)));
+                        wsum = hn::Add(wsum, w);
+                        continue;
+                    }
+                    const int ty = y + o;
+                    if (ty < 0 || ty >= f.h) continue;
+                    const auto dT = hn::Load(df, row(f.depth, f.stride, ty) + x);
+                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
+                                             hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
+                                             hn::Load(df, row(f.nz, f.stride, ty) + x));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, row(f.aoTmp, f.stride, ty) + x), centre)));
+                    wsum = hn::Add(wsum, w);
+                }
             }
             // Clamped: the centre-relative sum can round a hair outside [0, 1].
             const auto blurred = hn::Min(hn::Max(hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, hn::Set(df, 1.0f)))), zero),
