@@ -325,6 +325,19 @@ struct TapRows {
     }
 };
 
+// Weighted sum (relative to the centre) and weight sum of a row's taps at x.
+HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> slope, hn::Vec<DF> n0x,
+                               hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
+    const DF df;
+    for (int k = 0; k < taps.count; ++k) {
+        const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, slope, hn::Set(df, taps.offset[k]), hn::LoadU(df, taps.depth[k] + x),
+                                 n0x, n0y, n0z, hn::LoadU(df, taps.nx[k] + x), hn::LoadU(df, taps.ny[k] + x),
+                                 hn::LoadU(df, taps.nz[k] + x));
+        *sum = hn::Add(*sum, hn::Mul(w, hn::Sub(hn::LoadU(df, taps.ao[k] + x), centre)));
+        *wsum = hn::Add(*wsum, w);
+    }
+}
+
 void BlurH(const AoFrame& f, int y0, int y1) {
     const DF df;
     const DI di;
@@ -352,13 +365,7 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             const auto centre = hn::Load(df, in + x);
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
-                for (int k = 0; k < taps.count; ++k) {
-                    const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, slope, hn::Set(df, taps.offset[k]),
-                                             hn::LoadU(df, taps.depth[k] + x), n0x, n0y, n0z, hn::LoadU(df, taps.nx[k] + x),
-                                             hn::LoadU(df, taps.ny[k] + x), hn::LoadU(df, taps.nz[k] + x));
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::LoadU(df, taps.ao[k] + x), centre)));
-                    wsum = hn::Add(wsum, w);
-                }
+                accumulateTaps(f, taps, x, d0, slope, n0x, n0y, n0z, centre, &sum, &wsum);
             } else {
                 alignas(64) int32_t phase[64];
                 for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
@@ -424,13 +431,7 @@ void BlurV(const AoFrame& f, int y0, int y1) {
             const auto centre = hn::Load(df, in0 + x);
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
-                for (int k = 0; k < taps.count; ++k) {
-                    const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, slope, hn::Set(df, taps.offset[k]),
-                                             hn::Load(df, taps.depth[k] + x), n0x, n0y, n0z, hn::Load(df, taps.nx[k] + x),
-                                             hn::Load(df, taps.ny[k] + x), hn::Load(df, taps.nz[k] + x));
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, taps.ao[k] + x), centre)));
-                    wsum = hn::Add(wsum, w);
-                }
+                accumulateTaps(f, taps, x, d0, slope, n0x, n0y, n0z, centre, &sum, &wsum);
             } else {
                 alignas(64) int32_t phase[64];
                 for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
