@@ -3,7 +3,8 @@ add_library(obscura_rasterizer STATIC
   src/setup.cpp
   src/simd.cpp
   src/texture_sample.cpp
-  src/tile_kernel.cpp)
+  src/tile_kernel.cpp
+  src/vertex_kernel.cpp)
 target_include_directories(obscura_rasterizer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)
 target_link_libraries(obscura_rasterizer PUBLIC glm::glm PRIVATE hwy::hwy)
 # Compile the portable EMU128 target too: it is the scalar reference path.

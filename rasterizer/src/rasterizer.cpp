@@ -5,15 +5,18 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <hwy/aligned_allocator.h>
 
 #include "setup.h"
 #include "tile_kernel.h"
+#include "vertex_kernel.h"
 
 namespace obscura {
 namespace {
@@ -45,6 +48,7 @@ struct DrawInfo {
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
     glm::mat4 clipFromObject{1.0f};
     glm::mat3 viewNormalFromObject{1.0f};
+    detail::VertexBatch vertexBatch{};  // the transforms; pointers and count set per task
 };
 
 struct Range {
@@ -66,6 +70,7 @@ struct Chunk {
 
 struct Rasterizer::Impl {
     detail::TileKernels kernels{};
+    detail::TransformVerticesFn transform = nullptr;
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -99,6 +104,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
     SimdTarget target = resolveSimdTarget(settings.simd);
     if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
     mImpl->kernels = detail::tileKernels(target);
+    mImpl->transform = detail::vertexKernel(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -107,13 +113,12 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
     const Range& r = vertexTasks[task];
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
-    for (uint32_t v = r.begin; v < r.end; ++v) {
-        const glm::vec4 p(d.positions[3 * v], d.positions[3 * v + 1], d.positions[3 * v + 2], 1.0f);
-        glm::vec3 n(0.0f);
-        if (d.normals) n = info.viewNormalFromObject * glm::vec3(d.normals[3 * v], d.normals[3 * v + 1], d.normals[3 * v + 2]);
-        const glm::vec2 uv = info.textured ? glm::vec2(d.texcoords[2 * v], d.texcoords[2 * v + 1]) : glm::vec2(0.0f);
-        detail::processVertex(info.clipFromObject * p, n, uv, viewport, &vertices[info.firstVertex + v]);
-    }
+    detail::VertexBatch batch = info.vertexBatch;
+    batch.positions = d.positions + 3 * size_t(r.begin);
+    batch.normals = d.normals ? d.normals + 3 * size_t(r.begin) : nullptr;
+    batch.texcoords = info.textured ? d.texcoords + 2 * size_t(r.begin) : nullptr;
+    batch.count = r.end - r.begin;
+    transform(batch, viewport, &vertices[info.firstVertex + r.begin]);
 }
 
 void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
@@ -126,15 +131,27 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     detail::SetupSink sink{triArena.data() + r.arena, r.end - r.begin, &chunk.overflow, &chunk.texs};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
+    // The clip-space vertex, recomputed for the few triangles that need clipping
+    // with the operations of the vertex kernel (glm's products).
+    auto clipVertex = [&](uint32_t i) {
+        detail::ClipVertex c;
+        c.pos = info.clipFromObject * glm::vec4(d.positions[3 * i], d.positions[3 * i + 1], d.positions[3 * i + 2], 1.0f);
+        c.normal = d.normals ? info.viewNormalFromObject * glm::vec3(d.normals[3 * i], d.normals[3 * i + 1], d.normals[3 * i + 2])
+                             : glm::vec3(0.0f);
+        c.uv = info.textured ? glm::vec2(d.texcoords[2 * i], d.texcoords[2 * i + 1]) : glm::vec2(0.0f);
+        return c;
+    };
     for (uint32_t tri = r.begin; tri < r.end; ++tri) {
         const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
         if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
             ++chunk.rejected;
             continue;
         }
+        const uint32_t primId = info.firstPrim + tri;
         if (d.normals) {
-            detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, info.firstPrim + tri, d.albedo, shading,
-                                  viewport, sink);
+            if (detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, primId, d.albedo, shading, viewport, sink)) continue;
+            detail::setupClippedTriangle(clipVertex(i0), clipVertex(i1), clipVertex(i2), d.cull, primId, d.albedo, shading,
+                                         viewport, sink);
         } else {
             // Flat shading: the face normal, CCW front, in view space.
             const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
@@ -143,7 +160,10 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
             PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
             for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-            detail::setupTriangle(v0, v1, v2, d.cull, info.firstPrim + tri, d.albedo, shading, viewport, sink);
+            if (detail::setupTriangle(v0, v1, v2, d.cull, primId, d.albedo, shading, viewport, sink)) continue;
+            detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
+            for (detail::ClipVertex& v : c) v.normal = n;
+            detail::setupClippedTriangle(c[0], c[1], c[2], d.cull, primId, d.albedo, shading, viewport, sink);
         }
     }
 
@@ -301,12 +321,15 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         const glm::mat4 viewFromObject = frame.view * d.world;
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
+        std::memcpy(info.vertexBatch.clipFromObject, glm::value_ptr(info.clipFromObject), sizeof(float) * 16);
+        std::memcpy(info.vertexBatch.viewNormalFromObject, glm::value_ptr(info.viewNormalFromObject), sizeof(float) * 9);
         for (uint32_t v = 0; v < d.numVertices; v += kVerticesPerTask)
             m.vertexTasks.push_back({i, v, std::min(d.numVertices, v + kVerticesPerTask), 0});
         numVertices += d.numVertices;
         totalTris += d.numIndices / 3;
     }
     stats.trianglesIn = totalTris;
+    stats.verticesIn = numVertices;
 
     auto t0 = std::chrono::steady_clock::now();
     if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);

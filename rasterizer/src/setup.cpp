@@ -24,27 +24,6 @@ inline float planeDistance(int plane, const glm::vec4& p, const ViewportParams& 
     }
 }
 
-// Outcode against the real frustum (trivial reject) and the clip planes.
-inline uint32_t frustumOutcode(const glm::vec4& p) {
-    uint32_t code = 0;
-    code |= (p.x > p.w) ? 1u : 0u;
-    code |= (p.x < -p.w) ? 2u : 0u;
-    code |= (p.y > p.w) ? 4u : 0u;
-    code |= (p.y < -p.w) ? 8u : 0u;
-    code |= (p.z < -p.w) ? 16u : 0u;
-    code |= (p.z > p.w) ? 32u : 0u;
-    code |= (p.w < kMinW) ? 64u : 0u;
-    return code;
-}
-
-// Same planes as planeDistance, written out; NaN compares as outside.
-inline bool needsClip(const glm::vec4& p, const ViewportParams& vp) {
-    const float gx = vp.guardX * p.w, gy = vp.guardY * p.w;
-    const bool inside = p.w - kMinW >= 0.0f && p.z + p.w >= 0.0f && p.w - p.z >= 0.0f && gx - p.x >= 0.0f &&
-                        gx + p.x >= 0.0f && gy - p.y >= 0.0f && gy + p.y >= 0.0f;
-    return !inside;
-}
-
 // Interpolates from the inside vertex towards the outside one, whatever the
 // polygon's winding: two triangles sharing an edge then produce bit-identical
 // clipped vertices, which keeps clipped meshes watertight.
@@ -198,30 +177,21 @@ ViewportParams makeViewport(int width, int height) {
     return vp;
 }
 
-void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const glm::vec2& uv, const ViewportParams& vp,
-                   PostVertex* out) {
-    out->clip.pos = clipPos;
-    out->clip.normal = viewNormal;
-    out->clip.uv = uv;
-    out->outcode = frustumOutcode(clipPos);
-    out->needsClip = needsClip(clipPos, vp) ? 1u : 0u;
-    if (!out->needsClip) out->screen = project(out->clip, vp);
-}
-
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal) {
-    v->clip.normal = viewNormal;
     if (!v->needsClip) v->screen.nOverW = viewNormal * v->screen.invW;
 }
 
-void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull,
-                   uint32_t primId, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp,
-                   SetupSink& sink) {
-    if (v0.outcode & v1.outcode & v2.outcode) return;  // all outside one frustum plane
-    if (!(v0.needsClip | v1.needsClip | v2.needsClip)) {
-        emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, shading, vp, sink);
-        return;
-    }
-    ClipVertex poly[16] = {v0.clip, v1.clip, v2.clip};
+bool setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, uint32_t primId,
+                   uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
+    if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
+    emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, shading, vp, sink);
+    return true;
+}
+
+void setupClippedTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull, uint32_t primId,
+                          uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    ClipVertex poly[16] = {v0, v1, v2};
     const int n = clipPolygon(poly, 3, vp);
     if (n < 3) return;
     ScreenVertex s[16];

@@ -87,11 +87,16 @@ struct ScreenVertex {
 };
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.
+//! Only what set-up reads for every triangle: the clip-space record that a
+//! clipped triangle needs is recomputed from the draw's inputs (clipVertex in
+//! rasterizer.cpp) with the same operations, since few triangles need it.
+//! Dropping it (76 -> 40 bytes) measured, back to back at 1080p on 2 threads:
+//! the vertex stage of the default scene 1.05 -> 0.60 ms; it is bound by the
+//! stores of this array.
 struct PostVertex {
     //! Initializes nothing: the vertex stage writes every field it reads back, and
     //! a zeroing resize would touch the whole array on one thread first.
     PostVertex() {}  // NOLINT(modernize-use-equals-default)
-    ClipVertex clip;
     ScreenVertex screen;  //!< valid when needsClip == 0
     uint32_t outcode;     //!< bit per frustum plane the vertex is outside of
     uint32_t needsClip;   //!< outside a clip plane (w, near, far or guard band)
@@ -125,16 +130,17 @@ struct SetupSink {
     const SetupTri* data() const { return count <= capacity ? slice : overflow->data(); }
 };
 
-//! Classifies and (when no clipping is needed) projects and snaps one vertex.
-void processVertex(const glm::vec4& clipPos, const glm::vec3& viewNormal, const glm::vec2& uv, const ViewportParams& vp,
-                   PostVertex* out);
-
-//! Replaces the vertex normal (flat shading) and its projected copy.
+//! Replaces the vertex normal (flat shading) in the projected vertex.
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal);
 
+//! Culls and, when no vertex needs clipping, sets up one triangle into `sink`.
+//! Returns false when the triangle must be clipped: the caller then passes
+//! its clip-space vertices to setupClippedTriangle.
+bool setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, uint32_t primId,
+                   uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink);
+
 //! Clips, culls and sets up one triangle; appends 0..8 triangles to `sink`.
-void setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull,
-                   uint32_t primId, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp,
-                   SetupSink& sink);
+void setupClippedTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull, uint32_t primId,
+                          uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink);
 
 }  // namespace obscura::detail

@@ -90,8 +90,8 @@ int runBench(int argc, char** argv) {
     }
     const unsigned threads = scheduler.concurrency();
     const double tris = double(t.raster.trianglesIn), pixels = double(opt.width) * opt.height;
-    std::printf("scene '%s' %dx%d, %.0f triangles in, %llu set up, %llu bin entries, %u threads, simd %s, %d frames\n",
-                scene->name.c_str(), opt.width, opt.height, tris, (unsigned long long)t.raster.trianglesSetUp,
+    std::printf("scene '%s' %dx%d, %llu vertices, %.0f triangles in, %llu set up, %llu bin entries, %u threads, simd %s, %d frames\n",
+                scene->name.c_str(), opt.width, opt.height, (unsigned long long)t.raster.verticesIn, tris, (unsigned long long)t.raster.trianglesSetUp,
                 (unsigned long long)t.raster.binEntries, threads, simdTargetName(resolveSimdTarget(opt.simd)),
                 bench.frames);
     struct Row {

@@ -72,6 +72,7 @@ struct RasterStats {
     double vertexMs = 0;      //!< vertex transform
     double setupMs = 0;       //!< clip, cull, snap, set-up and binning
     double rasterMs = 0;      //!< tile rasterization and attribute resolve
+    uint64_t verticesIn = 0;      //!< vertices transformed
     uint64_t trianglesIn = 0;     //!< triangles submitted
     uint64_t trianglesSetUp = 0;  //!< triangles (after clipping) that reached binning
     uint64_t binEntries = 0;      //!< triangle-tile pairs
