@@ -87,7 +87,7 @@ struct Rasterizer::Impl {
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileOrder;
     std::vector<uint32_t> tileLoad;
-    // Tile scratch: one 80 KB buffer (invW + winner, primId, normal, albedo planes)
+    // Tile scratch: one 112 KB buffer (invW, winner, primId, normal xyz, albedo planes)
     // per concurrently running tile task, taken from a free mask and given back,
     // so it stays in the worker's cache instead of streaming a frame-sized
     // scratch through memory. Which buffer a tile gets never changes its pixels.
@@ -217,9 +217,10 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
         slot = uint32_t(std::countr_zero(mask));
         if (freeScratch.compare_exchange_weak(mask, mask & ~(uint64_t(1) << slot), std::memory_order_acq_rel)) break;
     }
-    uint32_t* base = scratch.get() + size_t(slot) * kPixels * 5;
-    const detail::TileBuffer buf{reinterpret_cast<float*>(base), base + kPixels, base + 2 * kPixels, base + 3 * kPixels,
-                                 base + 4 * kPixels};
+    uint32_t* base = scratch.get() + size_t(slot) * kPixels * detail::kTilePlanes;
+    auto plane = [&](size_t i) { return base + i * kPixels; };
+    auto floatPlane = [&](size_t i) { return reinterpret_cast<float*>(plane(i)); };
+    const detail::TileBuffer buf{floatPlane(0), plane(1), plane(2), floatPlane(3), floatPlane(4), floatPlane(5), plane(6)};
     std::fill(buf.invW, buf.invW + kPixels, 0.0f);
     // Visibility first, then shading of the winners only, so overdrawn fragments
     // cost a depth test, not a normal encode (fill rate 1.9x on layered scenes).
@@ -361,7 +362,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     t0 = std::chrono::steady_clock::now();
     const uint32_t slots = std::min<uint32_t>(64, std::max<uint32_t>(1, scheduler.concurrency()));
     if (m.numScratch < slots) {
-        const size_t n = size_t(slots) * kTile * kTile * 5;
+        const size_t n = size_t(slots) * kTile * kTile * detail::kTilePlanes;
         m.scratch = hwy::AllocateAligned<uint32_t>(n);
         // Attributes are not cleared per tile (the copy-out masks them by invW), but
         // the pages must be real: masked loads from never-written memory took ~60 ms

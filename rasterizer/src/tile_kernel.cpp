@@ -70,10 +70,9 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> integralToInt(D d, hn::Vec<D> x) {
 // Octahedral encoding (gbuffer.h) of an unnormalized normal: the L1
 // normalization makes the length irrelevant. Rounding is floor(x + 0.5) on
 // every target (NearestInt's emulated path rounds differently in rare ties).
-template <class V>
-HWY_INLINE hn::Vec<DU> encodeNormal(V nx, V ny, V nz) {
-    const DF df;
-    const DU du;
+template <class D, class V>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> encodeNormal(D df, V nx, V ny, V nz) {
+    const hn::RebindToUnsigned<D> du;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto l1 = hn::Add(hn::Add(hn::Abs(nx), hn::Abs(ny)), hn::Abs(nz));
     const auto valid = l1 > zero;
@@ -214,7 +213,9 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 }
                 hn::BlendedStore(primIdV, passU, du, tile.primId + off);
                 hn::BlendedStore(albedo, passU, du, tile.albedo + off);
-                hn::BlendedStore(encodeNormal(eval(1), eval(2), eval(3)), passU, du, tile.normal + off);
+                hn::BlendedStore(eval(1), pass, df, tile.normalX + off);
+                hn::BlendedStore(eval(2), pass, df, tile.normalY + off);
+                hn::BlendedStore(eval(3), pass, df, tile.normalZ + off);
             }
         }
         if constexpr (kTestEdges) {
@@ -369,7 +370,10 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
                     }
                     hn::BlendedStore(primIdV, won, du, tile.primId + off);
                     hn::BlendedStore(albedo, won, du, tile.albedo + off);
-                    hn::BlendedStore(encodeNormal(eval(t.nx), eval(t.ny), eval(t.nz)), won, du, tile.normal + off);
+                    const auto wonF = hn::RebindMask(df, won);
+                    hn::BlendedStore(eval(t.nx), wonF, df, tile.normalX + off);
+                    hn::BlendedStore(eval(t.ny), wonF, df, tile.normalY + off);
+                    hn::BlendedStore(eval(t.nz), wonF, df, tile.normalZ + off);
                 }
             }
         }
@@ -389,29 +393,42 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
         uint32_t* pOut = primId + size_t(y) * stride;
         uint32_t* nOut = normal + size_t(y) * stride;
         uint32_t* aOut = albedo + size_t(y) * stride;
-        int x = 0;
         // Only invW and the winners are cleared per tile: uncovered pixels get their
-        // background values here.
-        for (; x + kBlock <= width; x += kBlock) {
+        // background values here. A row's last block may be cut by the image edge:
+        // its values go through a buffer and only the pixels inside are copied.
+        for (int x = 0; x < width; x += kBlock) {
             const size_t src = tileOffset(x, y);
+            const int count = std::min(kBlock, width - x);
+            alignas(64) float dTail[kBlock];
+            alignas(64) uint32_t pTail[kBlock], nTail[kBlock], aTail[kBlock];
+            const bool whole = count == kBlock;
             for (size_t c = 0; c < size_t(kBlock); c += N) {
                 const auto v = hn::Load(df, tile.invW + src + c);
                 const auto covered = v > zero;
                 const auto coveredU = hn::RebindMask(du, covered);
-                hn::StoreU(hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one))), df, dOut + x + c);
-                hn::StoreU(hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src + c), none), du, pOut + x + c);
-                hn::StoreU(hn::IfThenElseZero(coveredU, hn::Load(du, tile.normal + src + c)), du, nOut + x + c);
-                hn::StoreU(hn::IfThenElseZero(coveredU, hn::Load(du, tile.albedo + src + c)), du, aOut + x + c);
+                const auto d = hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one)));
+                const auto p = hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src + c), none);
+                const auto n = hn::IfThenElseZero(coveredU, encodeNormal(df, hn::Load(df, tile.normalX + src + c), hn::Load(df, tile.normalY + src + c),
+                                                                          hn::Load(df, tile.normalZ + src + c)));
+                const auto a = hn::IfThenElseZero(coveredU, hn::Load(du, tile.albedo + src + c));
+                if (whole) {
+                    hn::StoreU(d, df, dOut + x + c);
+                    hn::StoreU(p, du, pOut + x + c);
+                    hn::StoreU(n, du, nOut + x + c);
+                    hn::StoreU(a, du, aOut + x + c);
+                } else {
+                    hn::Store(d, df, dTail + c);
+                    hn::Store(p, du, pTail + c);
+                    hn::Store(n, du, nTail + c);
+                    hn::Store(a, du, aTail + c);
+                }
             }
-        }
-        for (; x < width; ++x) {
-            const size_t src = tileOffset(x, y);
-            const float v = tile.invW[src];
-            const bool covered = v > 0.0f;
-            dOut[x] = covered ? 1.0f / v : 0.0f;
-            pOut[x] = covered ? tile.primId[src] : kNoPrimitive;
-            nOut[x] = covered ? tile.normal[src] : 0u;
-            aOut[x] = covered ? tile.albedo[src] : 0u;
+            if (!whole) {
+                std::copy(dTail, dTail + count, dOut + x);
+                std::copy(pTail, pTail + count, pOut + x);
+                std::copy(nTail, nTail + count, nOut + x);
+                std::copy(aTail, aTail + count, aOut + x);
+            }
         }
     }
 }

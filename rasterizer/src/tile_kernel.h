@@ -14,9 +14,14 @@ struct TileBuffer {
     float* invW;        //!< depth key, 0 = empty
     uint32_t* winner;   //!< position in the tile's triangle sequence of the frontmost fragment
     uint32_t* primId;   //!< written for covered pixels only (by the shading pass)
-    uint32_t* normal;   //!< octahedral snorm16 x 2
+    //! The interpolated normal / w, unnormalized: the octahedral encode runs once
+    //! per pixel in the resolve, not for every fragment that passes the depth test.
+    float *normalX, *normalY, *normalZ;
     uint32_t* albedo;
 };
+
+//! Planes of a TileBuffer (each kTile * kTile 32-bit values).
+inline constexpr size_t kTilePlanes = 7;
 
 //! Bin entries: the triangle's index in its chunk, plus this bit when the
 //! shading pass must shade it (triangles >= 32 px; smaller ones are shaded by the
@@ -38,7 +43,8 @@ using ShadeTrisFn = void (*)(const SetupTri* tris, const SetupTex* texs, const u
                              int tileY, TileBuffer tile);
 
 //! Copies the tile's first `width` x `height` pixels into the G-buffer
-//! (depth = 1 / invW; where empty: depth 0, no primitive, zero normal and albedo).
+//! (depth = 1 / invW, the normal octahedral-encoded; where empty: depth 0, no
+//! primitive, zero normal and albedo).
 using ResolveTileFn = void (*)(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId,
                                uint32_t* normal, uint32_t* albedo, size_t stride);
 
