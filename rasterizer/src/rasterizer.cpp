@@ -63,6 +63,7 @@ struct Chunk {
     std::vector<detail::SetupTex> texs;
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
     std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
+    std::vector<uint32_t> binOf;      // binning scratch: per triangle, its single tile and shading bit
     uint32_t rejected = 0;
 };
 
@@ -194,14 +195,36 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
-    for (uint32_t local = 0; local < chunk.numTris; ++local) forEachTile(chunk.tris[local], [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
+    // Counting pass. Most triangles touch one tile: it is remembered with the bin
+    // entry's shading bit, so the filling pass reads neither the triangle nor its
+    // tile range again (kMultiTile: walk the range).
+    constexpr uint32_t kMultiTile = ~0u;
+    chunk.binOf.resize(chunk.numTris);
+    for (uint32_t local = 0; local < chunk.numTris; ++local) {
+        const SetupTri& t = chunk.tris[local];
+        const uint32_t deferred = (t.flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
+        const int tx0 = t.minX / kTile, ty0 = t.minY / kTile;
+        if (tx0 == t.maxX / kTile && ty0 == t.maxY / kTile) {
+            const uint32_t tile = uint32_t(ty0 * tilesX + tx0);
+            ++chunk.tileStart[tile + 1];
+            chunk.binOf[local] = tile | deferred;
+        } else {
+            forEachTile(t, [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
+            chunk.binOf[local] = kMultiTile;
+        }
+    }
     for (uint32_t i = 0; i < numTiles; ++i) chunk.tileStart[i + 1] += chunk.tileStart[i];
     chunk.bins.resize(chunk.tileStart[numTiles]);
-    // Reuse tileLoad-free cursor: the start offsets themselves, restored after filling.
-    for (uint32_t local = 0; local < chunk.numTris; ++local)
-        forEachTile(chunk.tris[local], [&](uint32_t tile) {
-            chunk.bins[chunk.tileStart[tile]++] = local | ((chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading);
-        });
+    // The start offsets themselves serve as cursors, restored after filling.
+    for (uint32_t local = 0; local < chunk.numTris; ++local) {
+        const uint32_t bin = chunk.binOf[local];
+        if (bin != kMultiTile) {
+            chunk.bins[chunk.tileStart[bin & detail::kBinIndexMask]++] = local | (bin & detail::kDeferredShading);
+            continue;
+        }
+        const uint32_t deferred = (chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
+        forEachTile(chunk.tris[local], [&](uint32_t tile) { chunk.bins[chunk.tileStart[tile]++] = local | deferred; });
+    }
     for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
     chunk.tileStart[0] = 0;
 }
