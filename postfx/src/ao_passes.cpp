@@ -100,7 +100,10 @@ constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 
 // which is the view-space projection of P + radius * offset rearranged.
 // The flip test uses the normal divided by the same scales, so its sign is
 // that of dot(offset, normal).
-void Ao(const AoFrame& f, int y0, int y1) {
+// The kernel's noise kind and the flip are template arguments: branches on
+// them inside the sample loop cost instructions on every sample.
+template <bool kTiled, bool kFlip>
+void AoT(const AoFrame& f, int y0, int y1) {
     const DF df;
     const DI di;
     const size_t N = hn::Lanes(df);
@@ -121,7 +124,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
     const auto magicBits = hn::Set(di, 0x4B400000);
     const auto widthU = hn::Set(du, uint32_t(f.w)), heightU = hn::Set(du, uint32_t(f.h));
     const int numSamples = f.numSamples;
-    const bool flip = f.flip;
+    constexpr bool flip = kFlip;
     const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
     const auto invScaleX = hn::Set(df, 1.0f / scaleX), invScaleY = hn::Set(df, 1.0f / scaleY), invRadius = hn::Set(df, 1.0f / f.radius);
     const auto strideI = hn::Set(di, f.stride);
@@ -135,7 +138,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
     alignas(64) float offZ[kMaxAoSamples];
     alignas(64) float laneX[kMaxAoSamples][kLaneTable], laneY[kMaxAoSamples][kLaneTable];
     for (int k = 0; k < f.numSamples; ++k) offZ[k] = f.radius * f.kernel[3 * k + 2];
-    const bool tiled = f.noise == AoNoise::kTile4;
+    constexpr bool tiled = kTiled;
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
         const float* nxr = row(f.nx, f.stride, y);
@@ -143,7 +146,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
         const float* nzr = row(f.nz, f.stride, y);
         float* out = row(f.aoRaw, f.stride, y);
         const auto rowScale = hn::Set(df, 0.5f * float(f.h) - (float(y) + 0.5f));
-        if (tiled) {
+        if constexpr (tiled) {
             // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
             // and the quarter-step offset interleaves a second set of 16 between them.
             const uint32_t shift = f.frameIndex * 7u, sub = (f.frameIndex >> 4) & 3u;
@@ -174,7 +177,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
             // Kernel rotation about the view axis, per pixel, for the noise kinds
             // that are not periodic along the row.
             hn::Vec<DF> cX = zero, sX = zero, cY = zero, sY = zero;
-            if (!tiled) {
+            if constexpr (!tiled) {
                 hn::Vec<DI> rot;
                 if (f.noise == AoNoise::kIgn) {
                     // Jimenez 2014: fract(52.9829189 * fract(0.06711056 x + 0.00583715 y)).
@@ -208,7 +211,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
             auto occlusion = zero, count = zero;
             for (int k = 0; k < numSamples; ++k) {
                 hn::Vec<DF> ox, oy;
-                if (tiled) {
+                if constexpr (tiled) {
                     ox = hn::LoadU(df, laneX[k] + (x & 3));
                     oy = hn::LoadU(df, laneY[k] + (x & 3));
                 } else {
@@ -217,7 +220,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
                     oy = hn::Add(hn::Mul(sY, kx), hn::Mul(cY, ky));
                 }
                 auto oz = hn::Set(df, offZ[k]);
-                if (flip) {
+                if constexpr (flip) {
                     const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
                     // Negation by copying the dot product's sign bit onto the offset: the
                     // same values as IfThenElse(dot < 0, Neg(o), o), in fewer operations.
@@ -245,7 +248,7 @@ void Ao(const AoFrame& f, int y0, int y1) {
                 const auto t = hn::Min(hn::Div(radius, gap), one);
                 const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                 occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
-                count = hn::Add(count, hn::IfThenElseZero(inside, one));
+                count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
             }
             const auto frac = hn::Div(occlusion, hn::Max(count, one));
             auto ao = hn::Min(hn::Max(hn::Sub(one, hn::Mul(hn::Set(df, f.intensity), frac)), zero), one);
@@ -255,6 +258,14 @@ void Ao(const AoFrame& f, int y0, int y1) {
         if (f.power != 1.0f)
             for (int x = 0; x < f.w; ++x) out[x] = std::pow(out[x], f.power);
     }
+}
+
+void Ao(const AoFrame& f, int y0, int y1) {
+    const bool tiled = f.noise == AoNoise::kTile4;
+    if (tiled && f.flip) AoT<true, true>(f, y0, y1);
+    else if (tiled) AoT<true, false>(f, y0, y1);
+    else if (f.flip) AoT<false, true>(f, y0, y1);
+    else AoT<false, false>(f, y0, y1);
 }
 
 // Weight of a tap: Gaussian (from the tap table) x depth similarity to the
