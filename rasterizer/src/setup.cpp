@@ -84,18 +84,10 @@ inline Plane makePlane(double f0, double f1, double f2, double dx1, double dy1, 
     return p;
 }
 
-// Inlined into both callers, with the vertices by reference: copying three
-// ScreenVertex arguments per call was a sixth of set-up's time.
-inline __attribute__((always_inline)) void emitTriangle(const ScreenVertex& a, const ScreenVertex& b0, const ScreenVertex& c0, CullMode cull, uint32_t primId, uint32_t albedo,
-                  const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
-    // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
-    int64_t area = int64_t(b0.X - a.X) * int64_t(c0.Y - a.Y) - int64_t(b0.Y - a.Y) * int64_t(c0.X - a.X);
-    if (area == 0) return;
-    const bool backFacing = area > 0;
-    if ((cull == CullMode::kBack && backFacing) || (cull == CullMode::kFront && !backFacing)) return;
-    const ScreenVertex& b = backFacing ? b0 : c0;  // counter-clockwise on screen (positive area)
-    const ScreenVertex& c = backFacing ? c0 : b0;
+}  // namespace
 
+void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, uint32_t primId,
+                uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
     // Bounding box in pixels whose centres can be covered: centre x+0.5 in [min, max].
     const int32_t minXf = std::min({a.X, b.X, c.X}), maxXf = std::max({a.X, b.X, c.X});
     const int32_t minYf = std::min({a.Y, b.Y, c.Y}), maxYf = std::max({a.Y, b.Y, c.Y});
@@ -166,8 +158,6 @@ inline __attribute__((always_inline)) void emitTriangle(const ScreenVertex& a, c
     t.flags = (under(kSmallTrianglePixels) ? kSmallTriangle : 0u) | (under(kDirectShadingPixels) ? kDirectShading : 0u);
 }
 
-}  // namespace
-
 ViewportParams makeViewport(int width, int height) {
     ViewportParams vp;
     vp.width = width;
@@ -179,14 +169,6 @@ ViewportParams makeViewport(int width, int height) {
 
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal) {
     if (!v->needsClip) v->screen.nOverW = viewNormal * v->screen.invW;
-}
-
-bool setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, uint32_t primId,
-                   uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
-    if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
-    if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
-    emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, shading, vp, sink);
-    return true;
 }
 
 void setupClippedTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull, uint32_t primId,

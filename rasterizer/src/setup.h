@@ -133,11 +133,37 @@ struct SetupSink {
 //! Replaces the vertex normal (flat shading) in the projected vertex.
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal);
 
+//! Sets up one triangle whose vertices are counter-clockwise on screen (b and c
+//! already swapped for a back face) into `sink`, unless it covers no pixel centre.
+void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, uint32_t primId,
+                uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink);
+
+//! Culls (frustum, degenerate, facing) and sets up one unclipped triangle.
+//! Inline: most triangles of a scene are culled here, without a call.
+inline void emitTriangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, CullMode cull, uint32_t primId,
+                         uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
+    const int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
+    if (area == 0) return;
+    const bool backFacing = area > 0;
+    if ((cull == CullMode::kBack && backFacing) || (cull == CullMode::kFront && !backFacing)) return;
+    if (backFacing) {
+        emitFacing(a, b, c, true, primId, albedo, shading, vp, sink);
+    } else {
+        emitFacing(a, c, b, false, primId, albedo, shading, vp, sink);
+    }
+}
+
 //! Culls and, when no vertex needs clipping, sets up one triangle into `sink`.
 //! Returns false when the triangle must be clipped: the caller then passes
 //! its clip-space vertices to setupClippedTriangle.
-bool setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, uint32_t primId,
-                   uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink);
+inline bool setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, uint32_t primId,
+                          uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
+    if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
+    emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, shading, vp, sink);
+    return true;
+}
 
 //! Clips, culls and sets up one triangle; appends 0..8 triangles to `sink`.
 void setupClippedTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull, uint32_t primId,
