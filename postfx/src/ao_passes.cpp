@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "ao_passes.h"
 #include "octahedral-inl.h"
@@ -137,7 +138,14 @@ void AoT(const AoFrame& f, int y0, int y1) {
     constexpr int kLaneTable = 20;  // 16 lanes + 3 phases, padded
     alignas(64) float offZ[kMaxAoSamples];
     alignas(64) float laneX[kMaxAoSamples][kLaneTable], laneY[kMaxAoSamples][kLaneTable];
-    for (int k = 0; k < f.numSamples; ++k) offZ[k] = f.radius * f.kernel[3 * k + 2];
+    float maxOffZ = 0.0f;
+    for (int k = 0; k < f.numSamples; ++k) {
+        offZ[k] = f.radius * f.kernel[3 * k + 2];
+        maxOffZ = std::max(maxOffZ, std::fabs(offZ[k]));
+    }
+    // Beyond this depth every sample point, flipped or not, is in front of the
+    // camera (depth - |oz| > tiny with a factor-2 margin for the rounding).
+    const auto inFrontDepth = hn::Set(df, 2.0f * (maxOffZ + 1e-6f));
     constexpr bool tiled = kTiled;
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
@@ -208,6 +216,10 @@ void AoT(const AoFrame& f, int y0, int y1) {
             const auto slope = hn::Min(hn::Div(tangent, hn::Max(nz, hn::Set(df, 0.05f))), hn::Set(df, 20.0f));
             const auto bias = hn::Add(biasWorld, hn::Mul(hn::Mul(slope, depth), pixelAngle));
 
+            // kAllInFront: every lane's sample points all lie in front of the camera
+            // (and the pixel is covered), so those tests drop out of the loop.
+            auto sampleLoop = [&](auto allInFrontTag, hn::Vec<DF>* occlusionOut, hn::Vec<DF>* countOut) {
+            constexpr bool kAllInFront = decltype(allInFrontTag)::value;
             auto occlusion = zero, count = zero;
             for (int k = 0; k < numSamples; ++k) {
                 hn::Vec<DF> ox, oy;
@@ -231,14 +243,25 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 }
                 // depth - oz is exactly -(-depth + oz): rounding is symmetric in sign.
                 const auto sampleDepth = hn::Sub(depth, oz);
-                const auto inFront = sampleDepth > tiny;
-                const auto invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
+                hn::Vec<DF> invZ;
+                hn::Mask<DF> inFront;
+                if constexpr (kAllInFront) {
+                    invZ = hn::Div(one, sampleDepth);
+                } else {
+                    inFront = sampleDepth > tiny;
+                    invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
+                }
                 const auto u = hn::Add(originU, hn::Mul(hn::Add(xs, ox), invZ));
                 const auto v = hn::Sub(originV, hn::Mul(hn::Add(ys, oy), invZ));
                 const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
                 const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
                 const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
-                const auto inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
+                hn::Mask<DF> inside;
+                if constexpr (kAllInFront) {
+                    inside = hn::RebindMask(df, onScreen);
+                } else {
+                    inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
+                }
                 const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu));
                 const auto scene = hn::GatherIndex(df, f.depth, index);
                 // Occluded: a covered surface lies in front of the sample point (by more than the bias).
@@ -249,6 +272,15 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                 occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
                 count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
+            }
+            *occlusionOut = occlusion;
+            *countOut = count;
+            };
+            hn::Vec<DF> occlusion, count;
+            if (hn::AllTrue(df, depth > inFrontDepth)) {
+                sampleLoop(std::true_type(), &occlusion, &count);
+            } else {
+                sampleLoop(std::false_type(), &occlusion, &count);
             }
             const auto frac = hn::Div(occlusion, hn::Max(count, one));
             auto ao = hn::Min(hn::Max(hn::Sub(one, hn::Mul(hn::Set(df, f.intensity), frac)), zero), one);
