@@ -111,6 +111,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto two = hn::Set(df, 2.0f), three = hn::Set(df, 3.0f);
     const auto radius = hn::Set(df, f.radius), biasWorld = hn::Set(df, f.biasWorld);
+    const auto radiusOrTiny = hn::Set(df, std::max(f.radius, 1e-6f));
     const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
     // Pixel coordinates less half a pixel, so that rounding to nearest picks the
     // pixel the sample falls in (exact integers, where the two could differ, pick
@@ -267,8 +268,10 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 // Occluded: a covered surface lies in front of the sample point (by more than the bias).
                 const auto occluded = hn::And(inside, hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias)));
                 // Range check (no halos): occluders far in front of the receiver fade out.
-                const auto gap = hn::Max(hn::Abs(hn::Sub(depth, scene)), tiny);
-                const auto t = hn::Min(hn::Div(radius, gap), one);
+                // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
+                // max(radius, tiny)): the same values (exactly 1 where gap < radius),
+                // one operation fewer.
+                const auto t = hn::Div(radius, hn::Max(hn::Abs(hn::Sub(depth, scene)), radiusOrTiny));
                 const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                 occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
                 count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
