@@ -129,7 +129,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     constexpr bool flip = kFlip;
     const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
     const auto invScaleX = hn::Set(df, 1.0f / scaleX), invScaleY = hn::Set(df, 1.0f / scaleY), invRadius = hn::Set(df, 1.0f / f.radius);
-    const auto strideI = hn::Set(di, f.stride);
+    const auto strideI = hn::Set(di, f.stride), minusOne = hn::Set(di, -1);
     const auto signBit = hn::BitCast(df, hn::Set(di, int32_t(0x80000000u)));
     const auto tiny = hn::Set(df, 1e-6f);
     // Per sample: the scaled depth offset, and for the 4x4 tile the rotated,
@@ -263,10 +263,12 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 } else {
                     inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
                 }
-                const auto index = hn::IfThenElseZero(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu));
+                // Rejected samples read x = -1 of row 0: the row margin's background
+                // zero, which no test below counts as an occluder.
+                const auto index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
                 const auto scene = hn::GatherIndex(df, f.depth, index);
                 // Occluded: a covered surface lies in front of the sample point (by more than the bias).
-                const auto occluded = hn::And(inside, hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias)));
+                const auto occluded = hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias));
                 // Range check (no halos): occluders far in front of the receiver fade out.
                 // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
                 // max(radius, tiny)): the same values (exactly 1 where gap < radius),

@@ -8,7 +8,8 @@
 namespace obscura::detail {
 
 //! Low-resolution planes carry kMargin zero floats left and right of every row
-//! (background for the blur's taps) and a row length padded to kPad lanes.
+//! (background for the blur's taps, and for the AO pass's rejected samples,
+//! which read x = -1 of row 0) and a row length padded to kPad lanes.
 inline constexpr int kMargin = 64;
 inline constexpr int kPad = 16;
 inline constexpr int kMaxTaps = 31;
