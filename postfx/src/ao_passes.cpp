@@ -220,66 +220,66 @@ void AoT(const AoFrame& f, int y0, int y1) {
             // kAllInFront: every lane's sample points all lie in front of the camera
             // (and the pixel is covered), so those tests drop out of the loop.
             auto sampleLoop = [&](auto allInFrontTag, hn::Vec<DF>* occlusionOut, hn::Vec<DF>* countOut) {
-            constexpr bool kAllInFront = decltype(allInFrontTag)::value;
-            auto occlusion = zero, count = zero;
-            for (int k = 0; k < numSamples; ++k) {
-                hn::Vec<DF> ox, oy;
-                if constexpr (tiled) {
-                    ox = hn::LoadU(df, laneX[k] + (x & 3));
-                    oy = hn::LoadU(df, laneY[k] + (x & 3));
-                } else {
-                    const auto kx = hn::Set(df, f.kernel[3 * k]), ky = hn::Set(df, f.kernel[3 * k + 1]);
-                    ox = hn::Sub(hn::Mul(cX, kx), hn::Mul(sX, ky));
-                    oy = hn::Add(hn::Mul(sY, kx), hn::Mul(cY, ky));
+                constexpr bool kAllInFront = decltype(allInFrontTag)::value;
+                auto occlusion = zero, count = zero;
+                for (int k = 0; k < numSamples; ++k) {
+                    hn::Vec<DF> ox, oy;
+                    if constexpr (tiled) {
+                        ox = hn::LoadU(df, laneX[k] + (x & 3));
+                        oy = hn::LoadU(df, laneY[k] + (x & 3));
+                    } else {
+                        const auto kx = hn::Set(df, f.kernel[3 * k]), ky = hn::Set(df, f.kernel[3 * k + 1]);
+                        ox = hn::Sub(hn::Mul(cX, kx), hn::Mul(sX, ky));
+                        oy = hn::Add(hn::Mul(sY, kx), hn::Mul(cY, ky));
+                    }
+                    auto oz = hn::Set(df, offZ[k]);
+                    if constexpr (flip) {
+                        const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
+                        // Negation by copying the dot product's sign bit onto the offset: the
+                        // same values as IfThenElse(dot < 0, Neg(o), o), in fewer operations.
+                        const auto flipBits = hn::And(dotn, signBit);  // -0 flips too: harmless
+                        ox = hn::Xor(ox, flipBits);
+                        oy = hn::Xor(oy, flipBits);
+                        oz = hn::Xor(oz, flipBits);
+                    }
+                    // depth - oz is exactly -(-depth + oz): rounding is symmetric in sign.
+                    const auto sampleDepth = hn::Sub(depth, oz);
+                    hn::Vec<DF> invZ;
+                    hn::Mask<DF> inFront;
+                    if constexpr (kAllInFront) {
+                        invZ = hn::Div(one, sampleDepth);
+                    } else {
+                        inFront = sampleDepth > tiny;
+                        invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
+                    }
+                    const auto u = hn::Add(originU, hn::Mul(hn::Add(xs, ox), invZ));
+                    const auto v = hn::Sub(originV, hn::Mul(hn::Add(ys, oy), invZ));
+                    const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
+                    const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
+                    const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
+                    hn::Mask<DF> inside;
+                    if constexpr (kAllInFront) {
+                        inside = hn::RebindMask(df, onScreen);
+                    } else {
+                        inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
+                    }
+                    // Rejected samples read x = -1 of row 0: the row margin's background
+                    // zero, which no test below counts as an occluder.
+                    const auto index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
+                    const auto scene = hn::GatherIndex(df, f.depth, index);
+                    // Occluded: a covered surface lies in front of the sample point (by more than the bias).
+                    const auto occluded = hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias));
+                    // Range check (no halos): occluders far in front of the receiver fade out.
+                    // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
+                    // max(radius, tiny)): the same values (exactly 1 where gap < radius),
+                    // one operation fewer.
+                    const auto t = hn::Div(radius, hn::Max(hn::Abs(hn::Sub(depth, scene)), radiusOrTiny));
+                    const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
+                    occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
+                    count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
                 }
-                auto oz = hn::Set(df, offZ[k]);
-                if constexpr (flip) {
-                    const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
-                    // Negation by copying the dot product's sign bit onto the offset: the
-                    // same values as IfThenElse(dot < 0, Neg(o), o), in fewer operations.
-                    const auto flipBits = hn::And(dotn, signBit);  // -0 flips too: harmless
-                    ox = hn::Xor(ox, flipBits);
-                    oy = hn::Xor(oy, flipBits);
-                    oz = hn::Xor(oz, flipBits);
-                }
-                // depth - oz is exactly -(-depth + oz): rounding is symmetric in sign.
-                const auto sampleDepth = hn::Sub(depth, oz);
-                hn::Vec<DF> invZ;
-                hn::Mask<DF> inFront;
-                if constexpr (kAllInFront) {
-                    invZ = hn::Div(one, sampleDepth);
-                } else {
-                    inFront = sampleDepth > tiny;
-                    invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
-                }
-                const auto u = hn::Add(originU, hn::Mul(hn::Add(xs, ox), invZ));
-                const auto v = hn::Sub(originV, hn::Mul(hn::Add(ys, oy), invZ));
-                const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
-                const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
-                const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
-                hn::Mask<DF> inside;
-                if constexpr (kAllInFront) {
-                    inside = hn::RebindMask(df, onScreen);
-                } else {
-                    inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
-                }
-                // Rejected samples read x = -1 of row 0: the row margin's background
-                // zero, which no test below counts as an occluder.
-                const auto index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
-                const auto scene = hn::GatherIndex(df, f.depth, index);
-                // Occluded: a covered surface lies in front of the sample point (by more than the bias).
-                const auto occluded = hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias));
-                // Range check (no halos): occluders far in front of the receiver fade out.
-                // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
-                // max(radius, tiny)): the same values (exactly 1 where gap < radius),
-                // one operation fewer.
-                const auto t = hn::Div(radius, hn::Max(hn::Abs(hn::Sub(depth, scene)), radiusOrTiny));
-                const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
-                occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
-                count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
-            }
-            *occlusionOut = occlusion;
-            *countOut = count;
+                *occlusionOut = occlusion;
+                *countOut = count;
             };
             hn::Vec<DF> occlusion, count;
             if (hn::AllTrue(df, depth > inFrontDepth)) {
