@@ -86,8 +86,13 @@ inline Plane makePlane(double f0, double f1, double f2, double dx1, double dy1, 
 
 }  // namespace
 
-void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, uint32_t primId,
+void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, int64_t area, uint32_t primId,
                 uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    // 1 / (dx1 dy2 - dx2 dy1) in pixels, started first so its latency hides under
+    // the integer work: that difference of products is exact in double (each
+    // product < 2^48 units of 2^-16), so it equals area * 2^-16 and this quotient
+    // is the same correctly rounded value.
+    const double invArea = 65536.0 / double(area);
     // Bounding box in pixels whose centres can be covered: centre x+0.5 in [min, max].
     const int32_t minXf = std::min({a.X, b.X, c.X}), maxXf = std::max({a.X, b.X, c.X});
     const int32_t minYf = std::min({a.Y, b.Y, c.Y}), maxYf = std::max({a.Y, b.Y, c.Y});
@@ -123,7 +128,6 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
     const double s = 1.0 / kSubpixelScale;
     const double x0 = a.X * s, y0 = a.Y * s;
     const double dx1 = b.X * s - x0, dy1 = b.Y * s - y0, dx2 = c.X * s - x0, dy2 = c.Y * s - y0;
-    const double invArea = 1.0 / (dx1 * dy2 - dx2 * dy1);
     t.x0 = float(x0);
     t.y0 = float(y0);
     t.invW = makePlane(a.invW, b.invW, c.invW, dx1, dy1, dx2, dy2, invArea);

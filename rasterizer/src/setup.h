@@ -134,8 +134,9 @@ struct SetupSink {
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal);
 
 //! Sets up one triangle whose vertices are counter-clockwise on screen (b and c
-//! already swapped for a back face) into `sink`, unless it covers no pixel centre.
-void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, uint32_t primId,
+//! already swapped for a front face; `area` > 0 its doubled area in fixed
+//! point) into `sink`, unless it covers no pixel centre.
+void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, int64_t area, uint32_t primId,
                 uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink);
 
 //! Culls (frustum, degenerate, facing) and sets up one unclipped triangle.
@@ -148,9 +149,9 @@ inline void emitTriangle(const ScreenVertex& a, const ScreenVertex& b, const Scr
     const bool backFacing = area > 0;
     if ((cull == CullMode::kBack && backFacing) || (cull == CullMode::kFront && !backFacing)) return;
     if (backFacing) {
-        emitFacing(a, b, c, true, primId, albedo, shading, vp, sink);
+        emitFacing(a, b, c, true, area, primId, albedo, shading, vp, sink);
     } else {
-        emitFacing(a, c, b, false, primId, albedo, shading, vp, sink);
+        emitFacing(a, c, b, false, -area, primId, albedo, shading, vp, sink);
     }
 }
 
