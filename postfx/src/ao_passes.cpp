@@ -95,10 +95,15 @@ void Downsample(const AoFrame& f, int y0, int y1) {
 constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 
 // Projection without per-sample constants: with pixel units folded into the
-// offsets, u = W/2 + (xs + ox') / z and v = H/2 - (ys + oy') / z, where
-// xs = (x + 0.5 - W/2) * depth, ys = (H/2 - y - 0.5) * depth and the kernel
-// offset is scaled by radius * focal * W/2 (x) and radius * focal * H/2 (y),
-// which is the view-space projection of P + radius * offset rearranged.
+// offsets, the sample's pixel coordinates less half a pixel are
+//   u - 1/2 = W/2 - 1/2 + (xs + ox') / z',  v - 1/2 = H/2 - 1/2 - (ys + oy') / z',
+// with xs = (x + 1/2 - W/2) d, ys = (H/2 - y - 1/2) d, z' = d - oz' and the kernel
+// offset o' scaled by radius * focal * W/2 (x) and radius * focal * H/2 (y)
+// (the view-space projection of P + radius * offset, rearranged). Over the common
+// denominator the centre terms cancel to x d and y d:
+//   u - 1/2 = (x d + px') / z',  px = ox - (W/2 - 1/2) oz,
+//   v - 1/2 = (y d - py') / z',  py = oy + (H/2 - 1/2) oz,
+// and since p is linear in o, flipping o flips p: one addition fewer per axis.
 // The flip test uses the normal divided by the same scales, so its sign is
 // that of dot(offset, normal).
 // The kernel's noise kind and the flip are template arguments: branches on
@@ -120,8 +125,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     // unsigned compare also rejects huge, infinite and NaN coordinates. Cheaper
     // than two checked float-to-int conversions and four float compares.
     const hn::RebindToUnsigned<DF> du;
-    const auto halfW = hn::Set(df, 0.5f * float(f.w));
-    const auto originU = hn::Set(df, 0.5f * float(f.w) - 0.5f), originV = hn::Set(df, 0.5f * float(f.h) - 0.5f);
+    const float originU = 0.5f * float(f.w) - 0.5f, originV = 0.5f * float(f.h) - 0.5f;
     const auto magic = hn::Set(df, 12582912.0f);
     const auto magicBits = hn::Set(di, 0x4B400000);
     const auto widthU = hn::Set(du, uint32_t(f.w)), heightU = hn::Set(du, uint32_t(f.h));
@@ -137,11 +141,14 @@ void AoT(const AoFrame& f, int y0, int y1) {
     // lanes (the tile's period along x is 4, so every vector of a row sees the
     // same lane pattern from phase x & 3).
     constexpr int kLaneTable = 20;  // 16 lanes + 3 phases, padded
-    alignas(64) float offZ[kMaxAoSamples];
+    alignas(64) float offZ[kMaxAoSamples], projZX[kMaxAoSamples], projZY[kMaxAoSamples];
     alignas(64) float laneX[kMaxAoSamples][kLaneTable], laneY[kMaxAoSamples][kLaneTable];
+    alignas(64) float projX[kMaxAoSamples][kLaneTable], projY[kMaxAoSamples][kLaneTable];
     float maxOffZ = 0.0f;
     for (int k = 0; k < f.numSamples; ++k) {
         offZ[k] = f.radius * f.kernel[3 * k + 2];
+        projZX[k] = originU * offZ[k];
+        projZY[k] = originV * offZ[k];
         maxOffZ = std::max(maxOffZ, std::fabs(offZ[k]));
     }
     // Beyond this depth every sample point, flipped or not, is in front of the
@@ -154,7 +161,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
         const float* nyr = row(f.ny, f.stride, y);
         const float* nzr = row(f.nz, f.stride, y);
         float* out = row(f.aoRaw, f.stride, y);
-        const auto rowScale = hn::Set(df, 0.5f * float(f.h) - (float(y) + 0.5f));
+        const auto rowY = hn::Set(df, float(y));
         if constexpr (tiled) {
             // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
             // and the quarter-step offset interleaves a second set of 16 between them.
@@ -171,6 +178,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     const int p = j & 3;
                     laneX[k][j] = (c[p] * scaleX) * kx - (sn[p] * scaleX) * ky;
                     laneY[k][j] = (sn[p] * scaleY) * kx + (c[p] * scaleY) * ky;
+                    projX[k][j] = laneX[k][j] - projZX[k];
+                    projY[k][j] = laneY[k][j] + projZY[k];
                 }
             }
         }
@@ -178,8 +187,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
             const auto depth = hn::Load(df, d + x);
             const auto valid = depth > zero;
             const auto xi = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
-            const auto xs = hn::Mul(hn::Sub(hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f)), halfW), depth);
-            const auto ys = hn::Mul(rowScale, depth);
+            const auto xd = hn::Mul(hn::ConvertTo(df, xi), depth), yd = hn::Mul(rowY, depth);
             const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
             const auto snx = hn::Mul(nx, invScaleX), sny = hn::Mul(ny, invScaleY), snz = hn::Mul(nz, invRadius);
 
@@ -223,14 +231,18 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 constexpr bool kAllInFront = decltype(allInFrontTag)::value;
                 auto occlusion = zero, count = zero;
                 for (int k = 0; k < numSamples; ++k) {
-                    hn::Vec<DF> ox, oy;
+                    hn::Vec<DF> ox, oy, px, py;
                     if constexpr (tiled) {
                         ox = hn::LoadU(df, laneX[k] + (x & 3));
                         oy = hn::LoadU(df, laneY[k] + (x & 3));
+                        px = hn::LoadU(df, projX[k] + (x & 3));
+                        py = hn::LoadU(df, projY[k] + (x & 3));
                     } else {
                         const auto kx = hn::Set(df, f.kernel[3 * k]), ky = hn::Set(df, f.kernel[3 * k + 1]);
                         ox = hn::Sub(hn::Mul(cX, kx), hn::Mul(sX, ky));
                         oy = hn::Add(hn::Mul(sY, kx), hn::Mul(cY, ky));
+                        px = hn::Sub(ox, hn::Set(df, projZX[k]));
+                        py = hn::Add(oy, hn::Set(df, projZY[k]));
                     }
                     auto oz = hn::Set(df, offZ[k]);
                     if constexpr (flip) {
@@ -238,8 +250,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
                         // Negation by copying the dot product's sign bit onto the offset: the
                         // same values as IfThenElse(dot < 0, Neg(o), o), in fewer operations.
                         const auto flipBits = hn::And(dotn, signBit);  // -0 flips too: harmless
-                        ox = hn::Xor(ox, flipBits);
-                        oy = hn::Xor(oy, flipBits);
+                        px = hn::Xor(px, flipBits);
+                        py = hn::Xor(py, flipBits);
                         oz = hn::Xor(oz, flipBits);
                     }
                     // depth - oz is exactly -(-depth + oz): rounding is symmetric in sign.
@@ -252,8 +264,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
                         inFront = sampleDepth > tiny;
                         invZ = hn::Div(one, hn::IfThenElse(inFront, sampleDepth, one));
                     }
-                    const auto u = hn::Add(originU, hn::Mul(hn::Add(xs, ox), invZ));
-                    const auto v = hn::Sub(originV, hn::Mul(hn::Add(ys, oy), invZ));
+                    const auto u = hn::Mul(hn::Add(xd, px), invZ);
+                    const auto v = hn::Mul(hn::Sub(yd, py), invZ);
                     const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
                     const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
                     const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
@@ -310,12 +322,12 @@ void Ao(const AoFrame& f, int y0, int y1) {
 // similarity. Bilateral: 1 / (1 + t^2) with t the relative plane distance over
 // sigma, cut to 0 past t = 3, and dot^(2^n). Discard: 1 when t < 1 and dot > 0.9.
 template <class V>
-HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V slope, V offset, V dTap, V n0x, V n0y, V n0z, V nx, V ny,
+HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V invSpread, V slope, V offset, V dTap, V n0x, V n0y, V n0z, V nx, V ny,
                        V nz) {
     const DF df;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto predicted = hn::Add(d0, hn::Mul(slope, offset));
-    const auto t = hn::Div(hn::Abs(hn::Sub(dTap, predicted)), hn::Max(hn::Mul(hn::Set(df, f.depthSigma), d0), hn::Set(df, 1e-12f)));
+    const auto t = hn::Mul(hn::Abs(hn::Sub(dTap, predicted)), invSpread);
     auto dotn = hn::Add(hn::Add(hn::Mul(n0x, nx), hn::Mul(n0y, ny)), hn::Mul(n0z, nz));
     V w;
     if (f.blurMode == AoBlurMode::kDiscard) {
@@ -374,11 +386,11 @@ struct TapRows {
 };
 
 // Weighted sum (relative to the centre) and weight sum of a row's taps at x.
-HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> slope, hn::Vec<DF> n0x,
+HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope, hn::Vec<DF> n0x,
                                hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;
     for (int k = 0; k < taps.count; ++k) {
-        const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, slope, hn::Set(df, taps.offset[k]), hn::LoadU(df, taps.depth[k] + x),
+        const auto w = tapWeight(f, hn::Set(df, taps.weight[k]), d0, invSpread, slope, hn::Set(df, taps.offset[k]), hn::LoadU(df, taps.depth[k] + x),
                                  n0x, n0y, n0z, hn::LoadU(df, taps.nx[k] + x), hn::LoadU(df, taps.ny[k] + x),
                                  hn::LoadU(df, taps.nz[k] + x));
         *sum = hn::Add(*sum, hn::Mul(w, hn::Sub(hn::LoadU(df, taps.ao[k] + x), centre)));
@@ -408,12 +420,14 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             const auto d0 = hn::Load(df, d + x);
             const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
             const auto slope = hn::IfThenElse(hn::Abs(dl) < hn::Abs(dr), dl, dr);
+            // The tap's plane distance is relative to depthSigma * d0: its reciprocal, once per pixel.
+            const auto invSpread = hn::Div(hn::Set(df, 1.0f), hn::Max(hn::Mul(hn::Set(df, f.depthSigma), d0), hn::Set(df, 1e-12f)));
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
             // Accumulated relative to the centre, so a constant image stays exactly constant.
             const auto centre = hn::Load(df, in + x);
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
-                accumulateTaps(f, taps, x, d0, slope, n0x, n0y, n0z, centre, &sum, &wsum);
+                accumulateTaps(f, taps, x, d0, invSpread, slope, n0x, n0y, n0z, centre, &sum, &wsum);
             } else {
                 alignas(64) int32_t phase[64];
                 for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
@@ -436,7 +450,7 @@ void BlurH(const AoFrame& f, int y0, int y1) {
                         aoT = hn::LoadU(df, in + x + o);
                         off = hn::Set(df, float(o));
                     }
-                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
+                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
                     sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT, centre)));
                     wsum = hn::Add(wsum, w);
                 }
@@ -475,11 +489,13 @@ void BlurV(const AoFrame& f, int y0, int y1) {
             if (y == 0) du = dd;
             if (y == f.h - 1) dd = du;
             const auto slope = hn::IfThenElse(hn::Abs(du) < hn::Abs(dd), du, dd);
+            // The tap's plane distance is relative to depthSigma * d0: its reciprocal, once per pixel.
+            const auto invSpread = hn::Div(hn::Set(df, 1.0f), hn::Max(hn::Mul(hn::Set(df, f.depthSigma), d0), hn::Set(df, 1e-12f)));
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
             const auto centre = hn::Load(df, in0 + x);
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
-                accumulateTaps(f, taps, x, d0, slope, n0x, n0y, n0z, centre, &sum, &wsum);
+                accumulateTaps(f, taps, x, d0, invSpread, slope, n0x, n0y, n0z, centre, &sum, &wsum);
             } else {
                 alignas(64) int32_t phase[64];
                 for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
@@ -492,7 +508,7 @@ void BlurV(const AoFrame& f, int y0, int y1) {
                         const auto tyc = hn::Min(hn::Max(ty, hn::Zero(di)), hn::Set(di, f.h - 1));
                         const auto idx = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
                         const auto dT = hn::GatherIndex(df, f.depth, idx);
-                        auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
+                        auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
                                            n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
                                            hn::GatherIndex(df, f.nz, idx));
                         w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
@@ -503,7 +519,7 @@ void BlurV(const AoFrame& f, int y0, int y1) {
                     const int ty = y + o;
                     if (ty < 0 || ty >= f.h) continue;
                     const auto dT = hn::Load(df, row(f.depth, f.stride, ty) + x);
-                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
+                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
                                              hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
                                              hn::Load(df, row(f.nz, f.stride, ty) + x));
                     sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, row(f.aoTmp, f.stride, ty) + x), centre)));
