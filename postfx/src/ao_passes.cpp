@@ -154,6 +154,12 @@ void AoT(const AoFrame& f, int y0, int y1) {
     // Beyond this depth every sample point, flipped or not, is in front of the
     // camera (depth - |oz| > tiny with a factor-2 margin for the rounding).
     const auto inFrontDepth = hn::Set(df, 2.0f * (maxOffZ + 1e-6f));
+    // The largest horizontal and vertical offsets, in the scaled units of xs, ys
+    // (a rotation about the view axis keeps |(kx, ky)|).
+    float maxKernelXY = 0.0f;
+    for (int k = 0; k < f.numSamples; ++k)
+        maxKernelXY = std::max(maxKernelXY, std::sqrt(f.kernel[3 * k] * f.kernel[3 * k] + f.kernel[3 * k + 1] * f.kernel[3 * k + 1]));
+    const float maxOffX = std::fabs(scaleX) * maxKernelXY * 1.001f, maxOffY = std::fabs(scaleY) * maxKernelXY * 1.001f;
     constexpr bool tiled = kTiled;
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
@@ -162,6 +168,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
         const float* nzr = row(f.nz, f.stride, y);
         float* out = row(f.aoRaw, f.stride, y);
         const auto rowY = hn::Set(df, float(y));
+        const float cy = 0.5f * float(f.h) - (float(y) + 0.5f);
         if constexpr (tiled) {
             // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
             // and the quarter-step offset interleaves a second set of 16 between them.
@@ -225,10 +232,12 @@ void AoT(const AoFrame& f, int y0, int y1) {
             const auto slope = hn::Min(hn::Div(tangent, hn::Max(nz, hn::Set(df, 0.05f))), hn::Set(df, 20.0f));
             const auto bias = hn::Add(biasWorld, hn::Mul(hn::Mul(slope, depth), pixelAngle));
 
-            // kAllInFront: every lane's sample points all lie in front of the camera
-            // (and the pixel is covered), so those tests drop out of the loop.
-            auto sampleLoop = [&](auto allInFrontTag, hn::Vec<DF>* occlusionOut, hn::Vec<DF>* countOut) {
-                constexpr bool kAllInFront = decltype(allInFrontTag)::value;
+            // Mode 1: every lane's sample points all lie in front of the camera (and
+            // the pixel is covered); mode 2: and they all project inside the image.
+            // The tests that cannot fail drop out of the loop (same values).
+            auto sampleLoop = [&](auto modeTag, hn::Vec<DF>* occlusionOut, hn::Vec<DF>* countOut) {
+                constexpr bool kAllInFront = decltype(modeTag)::value >= 1;
+                constexpr bool kAllOnScreen = decltype(modeTag)::value >= 2;
                 auto occlusion = zero, count = zero;
                 for (int k = 0; k < numSamples; ++k) {
                     hn::Vec<DF> ox, oy, px, py;
@@ -268,16 +277,21 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     const auto v = hn::Mul(hn::Sub(yd, py), invZ);
                     const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
                     const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
-                    const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
+                    hn::Vec<DI> index;
                     hn::Mask<DF> inside;
-                    if constexpr (kAllInFront) {
-                        inside = hn::RebindMask(df, onScreen);
+                    if constexpr (kAllOnScreen) {
+                        index = hn::Add(hn::Mul(iv, strideI), iu);
                     } else {
-                        inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
+                        const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
+                        if constexpr (kAllInFront) {
+                            inside = hn::RebindMask(df, onScreen);
+                        } else {
+                            inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
+                        }
+                        // Rejected samples read x = -1 of row 0: the row margin's background
+                        // zero, which no test below counts as an occluder.
+                        index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
                     }
-                    // Rejected samples read x = -1 of row 0: the row margin's background
-                    // zero, which no test below counts as an occluder.
-                    const auto index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
                     const auto scene = hn::GatherIndex(df, f.depth, index);
                     // Occluded: a covered surface lies in front of the sample point (by more than the bias).
                     const auto occluded = hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias));
@@ -288,16 +302,33 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     const auto t = hn::Div(radius, hn::Max(hn::Abs(hn::Sub(depth, scene)), radiusOrTiny));
                     const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                     occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
-                    count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
+                    if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
                 }
+                if constexpr (kAllOnScreen) count = hn::Set(df, float(numSamples));
                 *occlusionOut = occlusion;
                 *countOut = count;
             };
             hn::Vec<DF> occlusion, count;
             if (hn::AllTrue(df, depth > inFrontDepth)) {
-                sampleLoop(std::true_type(), &occlusion, &count);
+                // |u - (x + 1/2)| = |cx oz' + ox'| / z' <= (|cx| m + Ox) / (d - m), with
+                // cx = x + 1/2 - W/2, m = max |oz| and Ox = max |ox| (likewise for v):
+                // when that reach, padded by 0.1% and a pixel, stays inside the image,
+                // every sample does.
+                const auto invReach = hn::Div(hn::Set(df, 1.001f), hn::Sub(depth, hn::Set(df, maxOffZ)));
+                const auto cx = hn::Sub(hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f)), hn::Set(df, 0.5f * float(f.w)));
+                const auto reachX = hn::Add(hn::Mul(hn::Add(hn::Mul(hn::Abs(cx), hn::Set(df, maxOffZ)), hn::Set(df, maxOffX)), invReach), one);
+                const auto reachY = hn::Add(hn::Mul(hn::Add(hn::Set(df, std::fabs(cy) * maxOffZ), hn::Set(df, maxOffY)), invReach), one);
+                const auto px0 = hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f));
+                const auto py0 = hn::Set(df, float(y) + 0.5f);
+                const auto fits = hn::And(hn::And(hn::Sub(px0, reachX) >= one, hn::Add(px0, reachX) <= hn::Set(df, float(f.w) - 1.0f)),
+                                          hn::And(hn::Sub(py0, reachY) >= one, hn::Add(py0, reachY) <= hn::Set(df, float(f.h) - 1.0f)));
+                if (hn::AllTrue(df, fits)) {
+                    sampleLoop(std::integral_constant<int, 2>(), &occlusion, &count);
+                } else {
+                    sampleLoop(std::integral_constant<int, 1>(), &occlusion, &count);
+                }
             } else {
-                sampleLoop(std::false_type(), &occlusion, &count);
+                sampleLoop(std::integral_constant<int, 0>(), &occlusion, &count);
             }
             const auto frac = hn::Div(occlusion, hn::Max(count, one));
             auto ao = hn::Min(hn::Max(hn::Sub(one, hn::Mul(hn::Set(df, f.intensity), frac)), zero), one);
