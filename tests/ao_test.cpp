@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -308,6 +309,34 @@ TEST(AoRobustness, NoNanOrInfForAnyGBuffer) {
                     for (int x = 0; x < p.width; ++x) {
                         const float a = p.data[size_t(y) * p.stride + x];
                         ASSERT_TRUE(std::isfinite(a) && a >= 0.0f && a <= 1.0f) << a << " at " << x << "," << y;
+                    }
+        }
+    }
+}
+
+// Whole vectors of covered pixels at the float range's far end: the AO pass's
+// fast paths (every sample in front, every sample on screen) must not take them.
+TEST(AoRobustness, HugeAndInfiniteDepthsStayFinite) {
+    SerialScheduler sched;
+    for (float d : {1e30f, 3e38f, std::numeric_limits<float>::max(), std::numeric_limits<float>::infinity()}) {
+        GBuffer gb(96, 64);
+        const auto v = gb.view();
+        for (int i = 0; i < 96 * 64; ++i) {
+            v.depth[i] = d;
+            v.normal[i] = encodeOctahedral({0, 0, 1});
+            v.primId[i] = 1u;
+            v.albedo[i] = 0xFF808080u;
+        }
+        for (SimdTarget t : {SimdTarget::kScalar, SimdTarget::kBest}) {
+            AoPipeline ao(t);
+            AoSettings s;
+            s.resolution = AoResolution::kFull;
+            ASSERT_TRUE(ao.run(gb.view(), {kFocal, kFocal}, s, sched).ok());
+            for (const PlaneView& p : {ao.aoRaw(), ao.ao()})
+                for (int y = 0; y < p.height; ++y)
+                    for (int x = 0; x < p.width; ++x) {
+                        const float a = p.data[size_t(y) * p.stride + x];
+                        ASSERT_TRUE(std::isfinite(a) && a >= 0.0f && a <= 1.0f) << d << ": " << a << " at " << x << "," << y;
                     }
         }
     }

@@ -320,8 +320,11 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 const auto reachY = hn::Add(hn::Mul(hn::Add(hn::Set(df, std::fabs(cy) * maxOffZ), hn::Set(df, maxOffY)), invReach), one);
                 const auto px0 = hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f));
                 const auto py0 = hn::Set(df, float(y) + 0.5f);
-                const auto fits = hn::And(hn::And(hn::Sub(px0, reachX) >= one, hn::Add(px0, reachX) <= hn::Set(df, float(f.w) - 1.0f)),
-                                          hn::And(hn::Sub(py0, reachY) >= one, hn::Add(py0, reachY) <= hn::Set(df, float(f.h) - 1.0f)));
+                // Depths beyond 1e30 (or infinite) stay on the checked path: x d must
+                // stay finite there, since nothing would catch an overflowed index.
+                const auto fits = hn::And(hn::And(hn::And(hn::Sub(px0, reachX) >= one, hn::Add(px0, reachX) <= hn::Set(df, float(f.w) - 1.0f)),
+                                                  hn::And(hn::Sub(py0, reachY) >= one, hn::Add(py0, reachY) <= hn::Set(df, float(f.h) - 1.0f))),
+                                          depth < hn::Set(df, 1e30f));
                 if (hn::AllTrue(df, fits)) {
                     sampleLoop(std::integral_constant<int, 2>(), &occlusion, &count);
                 } else {
