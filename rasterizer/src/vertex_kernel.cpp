@@ -82,9 +82,14 @@ HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, c
     const auto half = hn::Set(df, 0.5f), sub = hn::Set(df, 256.0f);
     const auto sx = hn::Mul(hn::Add(hn::Mul(hn::Mul(cx, invW), half), half), hn::Set(df, float(vp.width)));
     const auto sy = hn::Mul(hn::Sub(half, hn::Mul(hn::Mul(cy, invW), half)), hn::Set(df, float(vp.height)));
-    // Clamped first so that far-away values convert without overflow on every target.
+    // Clamped first, and NaN (w = 0 lanes) zeroed, so that the values of lanes
+    // that need clipping convert without overflow on every target.
     const auto limit = hn::Set(df, 1e9f);
-    auto snap = [&](VF s) { return hn::ConvertTo(di, hn::Round(hn::Min(hn::Max(hn::Mul(s, sub), hn::Neg(limit)), limit))); };
+    auto snap = [&](VF s) {
+        const auto scaled = hn::Mul(s, sub);
+        const auto finite = hn::IfThenElseZero(hn::Eq(scaled, scaled), hn::Min(hn::Max(scaled, hn::Neg(limit)), limit));
+        return hn::ConvertTo(di, hn::Round(finite));
+    };
 
     alignas(64) uint32_t field[kFields][16];
     auto put = [&](size_t f, VF x) { hn::Store(hn::BitCast(du, x), du, field[f]); };
