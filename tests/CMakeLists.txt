@@ -10,7 +10,8 @@ add_executable(obscura_tests
   api_test.cpp
   reference_ao_test.cpp
   ao_reference_regression_test.cpp
-  temporal_test.cpp)
+  temporal_test.cpp
+  composite_test.cpp)
 target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_scenes GTest::gtest_main hwy::hwy)
 # White-box tests of the post-fx passes read their internal header.
 target_include_directories(obscura_tests PRIVATE ${PROJECT_SOURCE_DIR}/postfx/src)

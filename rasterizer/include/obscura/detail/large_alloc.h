@@ -5,6 +5,7 @@
 // 4 KiB pages their first touch costs ~20k page faults, which is most of the
 // first frame (measured on the 2-core VM: first frame 255 ms, steady 24 ms).
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #if defined(__linux__)
@@ -24,6 +25,8 @@ struct LargeAllocator {
     LargeAllocator(const LargeAllocator<U>&) noexcept {}
 
     T* allocate(size_t n) {
+        // Bounded so the rounding below cannot overflow (and the compiler can see it).
+        if (n > (size_t(PTRDIFF_MAX) - kHugePageBytes) / sizeof(T)) throw std::bad_array_new_length();
         const size_t bytes = n * sizeof(T);
         if (bytes < kHugePageBytes) return static_cast<T*>(::operator new(bytes, std::align_val_t(kBufferAlignment)));
         const size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;

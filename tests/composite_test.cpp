@@ -1,0 +1,110 @@
+// Composite: every SIMD target against the scalar one bit for bit, and the
+// scalar one against the shading formula evaluated here independently.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "obscura/composite.h"
+#include "obscura/gbuffer.h"
+
+namespace obscura {
+namespace {
+
+struct Inputs {
+    GBuffer gb;
+    std::vector<float> ao;
+    Inputs(int w, int h) : gb(w, h), ao(size_t(w) * size_t(h)) {}
+};
+
+// Random normals, albedos and AO, with runs of equal and of nearby values (the
+// composite's shortcuts for uniform vectors and for indices within one table
+// window) as well as scattered ones, and some background pixels.
+Inputs randomInputs(int w, int h, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    Inputs in(w, h);
+    const GBufferView v = in.gb.view();
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t i = size_t(y) * size_t(v.stride) + size_t(x);
+            const int band = (x / 24 + y / 5) % 4;  // 0: smooth, 1: constant, 2: scattered, 3: mixed
+            const float fx = float(x) / float(w);
+            glm::vec3 n = band == 2 ? glm::vec3(u(rng) * 2 - 1, u(rng) * 2 - 1, u(rng) * 2 - 1)
+                                    : glm::vec3(0.3f * std::sin(fx * 3.0f), 0.2f, 1.0f);
+            if (glm::length(n) < 1e-3f) n = {0, 0, 1};
+            v.normal[i] = encodeOctahedral(glm::normalize(n));
+            v.albedo[i] = band == 1 ? 0xFF6080A0u : band == 0 ? 0xFF000000u | uint32_t(x % 256) * 0x010101u : uint32_t(rng()) | 0xFF000000u;
+            in.ao[size_t(y) * size_t(w) + size_t(x)] = band == 1 ? 0.75f : band == 0 ? 0.5f + 0.5f * fx : u(rng);
+            const bool background = rng() % 13 == 0;
+            v.depth[i] = background ? 0.0f : 1.0f + u(rng);
+            v.primId[i] = background ? kNoPrimitive : 7u;
+        }
+    return in;
+}
+
+std::vector<uint32_t> run(const Inputs& in, const CompositeSettings& s, SimdTarget target) {
+    SerialScheduler sched;
+    std::vector<uint32_t> out(size_t(in.gb.width()) * size_t(in.gb.height()));
+    composite(in.gb.view(), in.ao.data(), in.gb.width(), s, out.data(), in.gb.width(), sched, target);
+    return out;
+}
+
+TEST(Composite, EveryTargetMatchesScalarBitForBit) {
+    // 157 = 9*16 + 13: every vector width leaves a different tail.
+    const Inputs in = randomInputs(157, 41, 3);
+    for (bool aoOnly : {false, true}) {
+        CompositeSettings s;
+        s.aoOnly = aoOnly;
+        const std::vector<uint32_t> scalar = run(in, s, SimdTarget::kScalar);
+        for (SimdTarget t : {SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+            if (!simdTargetSupported(t)) continue;
+            EXPECT_EQ(scalar, run(in, s, t)) << simdTargetName(t) << (aoOnly ? " ao only" : " lit");
+        }
+    }
+}
+
+// sRGB code of a linear value, from the transfer function itself.
+int srgbCode(double linear) {
+    linear = std::clamp(linear, 0.0, 1.0);
+    const double e = linear <= 0.0031308 ? linear * 12.92 : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+    return int(std::lround(e * 255.0));
+}
+
+TEST(Composite, MatchesTheShadingFormula) {
+    const Inputs in = randomInputs(64, 16, 9);
+    const CompositeSettings s;
+    const std::vector<uint32_t> out = run(in, s, SimdTarget::kScalar);
+    const GBufferConstView v = in.gb.view();
+    const glm::vec3 l = glm::normalize(s.lightDirView);
+    int worst = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const size_t i = size_t(y) * size_t(v.stride) + size_t(x);
+            const uint32_t got = out[size_t(y) * 64 + size_t(x)];
+            if (v.primId[i] == kNoPrimitive) {
+                EXPECT_EQ(got, s.background);
+                continue;
+            }
+            const glm::vec3 n = decodeOctahedral(v.normal[i]);
+            const double diffuse = std::max(0.0, double(glm::dot(n, l)));
+            const double ao = in.ao[size_t(y) * 64 + size_t(x)];
+            for (int c = 0; c < 3; ++c) {
+                const double albedoLinear = double(srgbToLinear(float((v.albedo[i] >> (8 * c)) & 0xFFu) / 255.0f));
+                const double lit = albedoLinear * (double(s.ambientColor[c]) * ao + double(s.lightColor[c]) * diffuse);
+                const int expected = srgbCode(lit);
+                const int actual = int((got >> (8 * c)) & 0xFFu);
+                worst = std::max(worst, std::abs(actual - expected));
+            }
+            EXPECT_EQ(got >> 24, 0xFFu);
+        }
+    // The composite quantizes linear values to 1/4096 before its sRGB table: within one code.
+    EXPECT_LE(worst, 1);
+}
+
+}  // namespace
+}  // namespace obscura
