@@ -48,7 +48,6 @@ struct DrawInfo {
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
     glm::mat4 clipFromObject{1.0f};
     glm::mat3 viewNormalFromObject{1.0f};
-    detail::VertexBatch vertexBatch{};  // the transforms; pointers and count set per task
 };
 
 struct Range {
@@ -114,7 +113,9 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
     const Range& r = vertexTasks[task];
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
-    detail::VertexBatch batch = info.vertexBatch;
+    detail::VertexBatch batch;
+    std::memcpy(batch.clipFromObject, glm::value_ptr(info.clipFromObject), sizeof(batch.clipFromObject));
+    std::memcpy(batch.viewNormalFromObject, glm::value_ptr(info.viewNormalFromObject), sizeof(batch.viewNormalFromObject));
     batch.positions = d.positions + 3 * size_t(r.begin);
     batch.normals = d.normals ? d.normals + 3 * size_t(r.begin) : nullptr;
     batch.texcoords = info.textured ? d.texcoords + 2 * size_t(r.begin) : nullptr;
@@ -345,8 +346,6 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         const glm::mat4 viewFromObject = frame.view * d.world;
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
-        std::memcpy(info.vertexBatch.clipFromObject, glm::value_ptr(info.clipFromObject), sizeof(float) * 16);
-        std::memcpy(info.vertexBatch.viewNormalFromObject, glm::value_ptr(info.viewNormalFromObject), sizeof(float) * 9);
         for (uint32_t v = 0; v < d.numVertices; v += kVerticesPerTask)
             m.vertexTasks.push_back({i, v, std::min(d.numVertices, v + kVerticesPerTask), 0});
         numVertices += d.numVertices;
