@@ -125,8 +125,10 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
 // of the block column at tile-local lx (a multiple of 8); the rows may span two
 // blocks (small triangles). Vectors cover groups of whole block rows aligned to
 // the group size, so lanes of rows outside the range are masked off.
-// kTestEdges = false: the window is inside the triangle.
-template <bool kTestEdges, bool kTrackWinners, bool kTextured>
+// kTestEdges = false: the window is inside the triangle. kBlocks = 2: the
+// window is two block columns wide (lx and lx + 8), walked in one row loop:
+// small triangles' loop exits are mispredicted branches, one per row loop.
+template <bool kTestEdges, bool kTrackWinners, bool kTextured, int kBlocks = 1>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             const EdgeRows& edges, TileBuffer tile) {
     const DI di;
@@ -145,10 +147,14 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     // Loop-invariant parts, hoisted out of the row loop. The evaluation order of
     // each plane stays (c + a*dx) + b*dy on every target.
     const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, kTextured ? &x->u : &t.invW, kTextured ? &x->v : &t.invW};
-    VF colPart[kPlanes][kMaxCols];
-    VI edge[3][kMaxCols];
-    for (size_t col = 0; col < L.vectorsPerRow; ++col) {
-        const auto laneCol = hn::Add(L.col, hn::Set(di, int32_t(col * N)));
+    // Column c: block c / vectorsPerRow of the window, vector c % vectorsPerRow in it.
+    const size_t numCols = L.vectorsPerRow * size_t(kBlocks);
+    auto colX = [&](size_t c) { return int32_t((c / L.vectorsPerRow) * size_t(kBlock) + (c % L.vectorsPerRow) * N); };
+    auto colOffset = [&](size_t c) { return (c / L.vectorsPerRow) * kBlockPixels + (c % L.vectorsPerRow) * N; };
+    VF colPart[kPlanes][kMaxCols * kBlocks];
+    VI edge[3][kMaxCols * kBlocks];
+    for (size_t col = 0; col < numCols; ++col) {
+        const auto laneCol = hn::Add(L.col, hn::Set(di, colX(col)));
         const auto px = hn::Add(hn::Set(di, tileX + lx), laneCol);
         const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
         for (int p = 0; p < kPlanes; ++p)
@@ -185,8 +191,8 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         // Lanes of rows outside [ly, lastRow] (only when a vector spans rows).
         const auto rowsValid = hn::RebindMask(df, hn::And(laneY > hn::Set(di, ly - 1), laneY < hn::Set(di, lastRow + 1)));
         const size_t groupOffset = tileOffset(lx, gy);
-        for (size_t col = 0; col < L.vectorsPerRow; ++col) {
-            const size_t off = groupOffset + col * N;
+        for (size_t col = 0; col < numCols; ++col) {
+            const size_t off = groupOffset + colOffset(col);
             auto eval = [&](int p) { return hn::Add(colPart[p][col], hn::Mul(planeB[p], dy)); };
             const auto z = eval(0);
             float* depthPtr = tile.invW + off;
@@ -227,18 +233,18 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         }
         if constexpr (kTestEdges) {
             for (int k = 0; k < 3; ++k)
-                for (size_t col = 0; col < L.vectorsPerRow; ++col) edge[k][col] = hn::Add(edge[k][col], edgeStepY[k]);
+                for (size_t col = 0; col < numCols; ++col) edge[k][col] = hn::Add(edge[k][col], edgeStepY[k]);
         }
     }
 }
 
-template <bool kTestEdges, bool kTrackWinners>
+template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1>
 HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                                const EdgeRows& edges, TileBuffer tile) {
     if (x) {
-        shadeWindow<kTestEdges, kTrackWinners, true>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+        shadeWindow<kTestEdges, kTrackWinners, true, kBlocks>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     } else {
-        shadeWindow<kTestEdges, kTrackWinners, false>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+        shadeWindow<kTestEdges, kTrackWinners, false, kBlocks>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     }
 }
 
@@ -274,14 +280,21 @@ void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* lis
             // Small-triangle path: the block-aligned 8-wide windows over the
             // bounding box rows, no block classification. Aligned windows keep every
             // load the exact size and address of an earlier store (store forwarding).
+            // Pairs of block columns share one row loop (fewer mispredicted exits).
             const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
-            for (int wx = wx0; wx <= x1; wx += kBlock) {
+            for (int wx = wx0; wx <= x1;) {
                 int64_t v[3];
                 const bool all[3] = {true, true, true};
                 for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
                 EdgeRows edges;
                 prepareEdges(t, v, all, &edges);
-                shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                if (wx + kBlock <= x1) {
+                    shadeWindowAny<true, kTrackWinners, 2>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                    wx += 2 * kBlock;
+                } else {
+                    shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                    wx += kBlock;
+                }
             }
             continue;
         }
