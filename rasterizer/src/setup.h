@@ -33,8 +33,8 @@ struct DrawShading {
 //! fields out (168 -> 128 bytes) measured, back to back at 1080p on 2 threads:
 //! tiny-triangles set-up 20.6 -> 19.3 ms and raster 24.4 -> 21.9 ms.
 struct SetupTri {
-    //! Leaves every field uninitialized: set-up writes each one straight into the
-    //! chunk's vector (emplace_back), with neither a zeroing pass nor a copy.
+    //! Leaves every field uninitialized: set-up writes each one straight into its
+    //! slot (SetupSink::push), with neither a zeroing pass nor a copy.
     SetupTri() {}  // NOLINT(modernize-use-equals-default): "= default" would zero on value-initialization
     int32_t edgeA[3];   //!< edge i: E = A*px + B*py + q >= 0 inside (see fixed_point.h)
     int32_t edgeB[3];
@@ -91,8 +91,8 @@ struct ScreenVertex {
 //! clipped triangle needs is recomputed from the draw's inputs (clipVertex in
 //! rasterizer.cpp) with the same operations, since few triangles need it.
 //! Dropping it (76 -> 40 bytes) measured, back to back at 1080p on 2 threads:
-//! the vertex stage of the default scene 1.05 -> 0.60 ms; it is bound by the
-//! stores of this array.
+//! the vertex stage of the default scene 1.05 -> 0.43 ms (the SIMD transform
+//! alone had taken it from 1.25 to 1.05); it is bound by the stores of this array.
 struct PostVertex {
     //! Initializes nothing: the vertex stage writes every field it reads back, and
     //! a zeroing resize would touch the whole array on one thread first.

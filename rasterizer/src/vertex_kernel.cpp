@@ -1,7 +1,8 @@
 // Vertex processing, written once with Highway: 16 vertices per AVX-512 vector.
-// Outcodes, the clip test and the projection are those of setup.cpp, operation
-// for operation, so a clipped triangle's kept vertices (projected there) land on
-// the same snapped positions as its unclipped neighbours' (projected here).
+// The clip test uses the planes of setup.cpp's planeDistance, and the projection
+// is its project(), operation for operation, so a clipped triangle's kept
+// vertices (projected there) land on the same snapped positions as its unclipped
+// neighbours' (projected here).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "vertex_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -28,14 +29,13 @@ static_assert(sizeof(PostVertex) == 10 * 4, "PostVertex must be 10 packed 32-bit
 static_assert(offsetof(PostVertex, screen) == 0 && offsetof(ScreenVertex, invW) == 8 && offsetof(PostVertex, outcode) == 8 * 4,
               "PostVertex field order changed: update the field indices below");
 
-// Vertices [first, first + N) of the batch; `lanes` of them are real (the
+// One vector of vertices from pos/nrm/uvs; the first `lanes` are real (the
 // rest of a short tail is padding that is computed and not written).
 HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, const float* pos, const float* nrm,
                                const float* uvs, size_t lanes, PostVertex* out) {
     const DF df;
     const DI di;
     const DU du;
-    const size_t N = hn::Lanes(df);
     using VF = hn::Vec<DF>;
     VF px, py, pz;
     hn::LoadInterleaved3(df, pos, px, py, pz);
@@ -64,7 +64,8 @@ HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, c
     VF u = zero, v = zero;
     if (uvs) hn::LoadInterleaved2(df, uvs, u, v);
 
-    // Outcode against the real frustum and the clip test, as in setup.cpp.
+    // Outcode against the real frustum (trivial reject), and the clip test against
+    // setup.cpp's clip planes (w, near, far, guard band).
     const auto minW = hn::Set(df, 1e-6f);
     auto bit = [&](hn::Mask<DF> mask, uint32_t value) { return hn::IfThenElseZero(hn::RebindMask(du, mask), hn::Set(du, value)); };
     const auto negW = hn::Neg(cw);
@@ -100,7 +101,6 @@ HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, c
     put(6, hn::Mul(u, invW)); put(7, hn::Mul(v, invW));
     hn::Store(outcode, du, field[8]);
     hn::Store(needsClip, du, field[9]);
-    (void)N;
     // Transposed into the array of structures set-up reads.
     for (size_t l = 0; l < lanes; ++l) {
         uint32_t vertex[kFields];
