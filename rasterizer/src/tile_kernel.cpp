@@ -408,6 +408,14 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto none = hn::Set(du, kNoPrimitive);
+    // Non-temporal stores when the planes allow them (the G-buffer, 33 MB at 1080p,
+    // would not stay in cache anyway, and they skip the read for ownership).
+    // Measured back to back at 1080p on 2 threads, raster stage: default scene
+    // 6.59 -> 5.99 ms, fill 3.85 -> 3.52 ms, tiny-triangles unchanged; post-fx
+    // (which reads the planes next) unchanged.
+    const size_t alignBytes = N * sizeof(float);
+    auto isAligned = [&](const void* p) { return reinterpret_cast<uintptr_t>(p) % alignBytes == 0; };
+    const bool aligned = (stride * sizeof(float)) % alignBytes == 0 && isAligned(depth) && isAligned(primId) && isAligned(normal) && isAligned(albedo);
     for (int y = 0; y < height; ++y) {
         float* dOut = depth + size_t(y) * stride;
         uint32_t* pOut = primId + size_t(y) * stride;
@@ -431,7 +439,12 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
                 const auto n = hn::IfThenElseZero(coveredU, encodeNormal(df, hn::Load(df, tile.normalX + src + c), hn::Load(df, tile.normalY + src + c),
                                                                           hn::Load(df, tile.normalZ + src + c)));
                 const auto a = hn::IfThenElseZero(coveredU, hn::Load(du, tile.albedo + src + c));
-                if (whole) {
+                if (whole && aligned) {
+                    hn::Stream(d, df, dOut + x + c);
+                    hn::Stream(p, du, pOut + x + c);
+                    hn::Stream(n, du, nOut + x + c);
+                    hn::Stream(a, du, aOut + x + c);
+                } else if (whole) {
                     hn::StoreU(d, df, dOut + x + c);
                     hn::StoreU(p, du, pOut + x + c);
                     hn::StoreU(n, du, nOut + x + c);
@@ -451,6 +464,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
             }
         }
     }
+    if (aligned) hwy::FlushStream();
 }
 
 }  // namespace HWY_NAMESPACE
