@@ -1,6 +1,7 @@
 add_library(obscura_rasterizer STATIC
   src/rasterizer.cpp
   src/setup.cpp
+  src/setup_kernel.cpp
   src/simd.cpp
   src/texture_sample.cpp
   src/tile_kernel.cpp

@@ -11,10 +11,11 @@ add_executable(obscura_tests
   reference_ao_test.cpp
   ao_reference_regression_test.cpp
   temporal_test.cpp
-  composite_test.cpp)
+  composite_test.cpp
+  setup_kernel_test.cpp)
 target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_scenes GTest::gtest_main hwy::hwy)
-# White-box tests of the post-fx passes read their internal header.
-target_include_directories(obscura_tests PRIVATE ${PROJECT_SOURCE_DIR}/postfx/src)
+# White-box tests of the post-fx passes and of triangle set-up read internal headers.
+target_include_directories(obscura_tests PRIVATE ${PROJECT_SOURCE_DIR}/postfx/src ${PROJECT_SOURCE_DIR}/rasterizer/src)
 obscura_warnings(obscura_tests)
 include(GoogleTest)
 gtest_discover_tests(obscura_tests DISCOVERY_TIMEOUT 60)

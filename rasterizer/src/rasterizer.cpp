@@ -15,6 +15,7 @@
 #include <hwy/aligned_allocator.h>
 
 #include "setup.h"
+#include "setup_kernel.h"
 #include "tile_kernel.h"
 #include "vertex_kernel.h"
 
@@ -62,7 +63,7 @@ struct Chunk {
     std::vector<detail::SetupTex> texs;
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
     std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
-    std::vector<uint32_t> binOf;      // binning scratch: per triangle, its single tile and shading bit
+    std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     uint32_t rejected = 0;
 };
 
@@ -71,6 +72,7 @@ struct Chunk {
 struct Rasterizer::Impl {
     detail::TileKernels kernels{};
     detail::TransformVerticesFn transform = nullptr;
+    detail::SetupTrianglesFn setupTriangles = nullptr;
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -105,6 +107,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
     if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
     mImpl->kernels = detail::tileKernels(target);
     mImpl->transform = detail::vertexKernel(target);
+    mImpl->setupTriangles = detail::setupKernel(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -130,7 +133,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     Chunk& chunk = chunks[chunkIndex];
     chunk.texs.clear();
     chunk.rejected = 0;
-    detail::SetupSink sink{triArena.data() + r.arena, r.end - r.begin, &chunk.overflow, &chunk.texs};
+    chunk.binCodes.clear();
+    detail::SetupSink sink{triArena.data() + r.arena, r.end - r.begin, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
     // The clip-space vertex, recomputed for the few triangles that need clipping
@@ -143,17 +147,37 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         c.uv = info.textured ? glm::vec2(d.texcoords[2 * i], d.texcoords[2 * i + 1]) : glm::vec2(0.0f);
         return c;
     };
+    // Untextured triangles that need no clipping are staged and set up a vector
+    // at a time (setup_kernel.h); the others go through emitFacing, after the
+    // staged ones so that the order stays the submission order.
+    detail::SetupBatch batch;
+    uint32_t primId = 0;
+    auto flush = [&] {
+        if (batch.count) setupTriangles(batch, d.albedo, viewport, sink);
+    };
+    auto emit = [&](const detail::ScreenVertex& a, const detail::ScreenVertex& b, const detail::ScreenVertex& c, bool back,
+                    int64_t area) {
+        if (shading) {
+            detail::emitFacing(a, b, c, back, area, primId, d.albedo, shading, viewport, sink);
+            return;
+        }
+        batch.add(a, b, c, back, area, primId);
+        if (batch.count == detail::kSetupBatch) flush();
+    };
+    auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2) {
+        flush();
+        detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, d.albedo, shading, viewport, sink);
+    };
     for (uint32_t tri = r.begin; tri < r.end; ++tri) {
         const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
         if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
             ++chunk.rejected;
             continue;
         }
-        const uint32_t primId = info.firstPrim + tri;
+        primId = info.firstPrim + tri;
         if (d.normals) {
-            if (detail::setupTriangle(base[i0], base[i1], base[i2], d.cull, primId, d.albedo, shading, viewport, sink)) continue;
-            detail::setupClippedTriangle(clipVertex(i0), clipVertex(i1), clipVertex(i2), d.cull, primId, d.albedo, shading,
-                                         viewport, sink);
+            if (detail::cullUnclipped(base[i0], base[i1], base[i2], d.cull, emit)) continue;
+            clip(clipVertex(i0), clipVertex(i1), clipVertex(i2));
         } else {
             // Flat shading: the face normal, CCW front, in view space.
             const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
@@ -162,12 +186,13 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
             PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
             for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-            if (detail::setupTriangle(v0, v1, v2, d.cull, primId, d.albedo, shading, viewport, sink)) continue;
+            if (detail::cullUnclipped(v0, v1, v2, d.cull, emit)) continue;
             detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
             for (detail::ClipVertex& v : c) v.normal = n;
-            detail::setupClippedTriangle(c[0], c[1], c[2], d.cull, primId, d.albedo, shading, viewport, sink);
+            clip(c[0], c[1], c[2]);
         }
     }
+    flush();
 
     chunk.tris = sink.data();
     chunk.numTris = sink.count;
@@ -196,30 +221,23 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
-    // Counting pass. Most triangles touch one tile: it is remembered with the bin
-    // entry's shading bit, so the filling pass reads neither the triangle nor its
-    // tile range again (kMultiTile: walk the range).
-    constexpr uint32_t kMultiTile = ~0u;
-    chunk.binOf.resize(chunk.numTris);
+    // Counting pass. Most triangles touch one tile: set-up gave its tile with the
+    // bin entry's shading bit (binCode), so neither pass reads such a triangle
+    // (kMultiTile: walk the range).
+    const uint32_t* codes = chunk.binCodes.data();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
-        const SetupTri& t = chunk.tris[local];
-        const uint32_t deferred = (t.flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
-        const int tx0 = t.minX / kTile, ty0 = t.minY / kTile;
-        if (tx0 == t.maxX / kTile && ty0 == t.maxY / kTile) {
-            const uint32_t tile = uint32_t(ty0 * tilesX + tx0);
-            ++chunk.tileStart[tile + 1];
-            chunk.binOf[local] = tile | deferred;
+        if (codes[local] != detail::kMultiTile) {
+            ++chunk.tileStart[(codes[local] & detail::kBinIndexMask) + 1];
         } else {
-            forEachTile(t, [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
-            chunk.binOf[local] = kMultiTile;
+            forEachTile(chunk.tris[local], [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
         }
     }
     for (uint32_t i = 0; i < numTiles; ++i) chunk.tileStart[i + 1] += chunk.tileStart[i];
     chunk.bins.resize(chunk.tileStart[numTiles]);
     // The start offsets themselves serve as cursors, restored after filling.
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
-        const uint32_t bin = chunk.binOf[local];
-        if (bin != kMultiTile) {
+        const uint32_t bin = codes[local];
+        if (bin != detail::kMultiTile) {
             chunk.bins[chunk.tileStart[bin & detail::kBinIndexMask]++] = local | (bin & detail::kDeferredShading);
             continue;
         }

@@ -160,12 +160,14 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
     t.albedo = albedo;
     auto under = [&](int pixels) { return maxXf - minXf < pixels * kSubpixelScale && maxYf - minYf < pixels * kSubpixelScale; };
     t.flags = (under(kSmallTrianglePixels) ? kSmallTriangle : 0u) | (under(kDirectShadingPixels) ? kDirectShading : 0u);
+    sink.binCodes->push_back(binCode(minX, minY, maxX, maxY, t.flags, vp.tilesX));
 }
 
 ViewportParams makeViewport(int width, int height) {
     ViewportParams vp;
     vp.width = width;
     vp.height = height;
+    vp.tilesX = (width + kTile - 1) / kTile;
     vp.guardX = 1.0f + 2.0f * float(kGuardBandPixels) / float(width);
     vp.guardY = 1.0f + 2.0f * float(kGuardBandPixels) / float(height);
     return vp;

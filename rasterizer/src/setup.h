@@ -66,6 +66,23 @@ inline constexpr int kDirectShadingPixels = 32;
 
 inline constexpr uint32_t kNoTexture = 0xFFFFFFFFu;
 
+//! Bin entries: the triangle's index in its chunk, plus this bit when the
+//! shading pass must shade it (triangles >= 32 px; smaller ones are shaded by the
+//! visibility pass), so the shading pass skips those without loading them.
+inline constexpr uint32_t kDeferredShading = 0x80000000u;
+inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;
+//! binCode of a triangle whose box spans several tiles.
+inline constexpr uint32_t kMultiTile = ~0u;
+
+//! What binning needs of a set-up triangle, computed by set-up while its box is
+//! in registers (binning would otherwise read both cache lines of every
+//! SetupTri back): its tile and shading bit when the box lies in one tile.
+inline uint32_t binCode(int minX, int minY, int maxX, int maxY, uint32_t flags, int tilesX) {
+    const int tx0 = minX / kTile, ty0 = minY / kTile;
+    if (tx0 != maxX / kTile || ty0 != maxY / kTile) return kMultiTile;
+    return uint32_t(ty0 * tilesX + tx0) | ((flags & kDirectShading) ? 0u : kDeferredShading);
+}
+
 //! Texturing data of a textured triangle, beside its SetupTri.
 struct SetupTex {
     Plane u, v;                  //!< texture coordinates divided by w
@@ -104,6 +121,7 @@ struct PostVertex {
 
 struct ViewportParams {
     int width, height;
+    int tilesX;            //!< tiles per row
     float guardX, guardY;  //!< guard band half-extent in NDC units (>= 1)
 };
 
@@ -119,6 +137,7 @@ struct SetupSink {
     uint32_t capacity;
     std::vector<SetupTri>* overflow;  //!< capacity kept across frames
     std::vector<SetupTex>* texs;      //!< capacity kept across frames
+    std::vector<uint32_t>* binCodes;  //!< binCode per triangle, in order; capacity kept across frames
     uint32_t count = 0;
 
     SetupTri& push() {
@@ -139,30 +158,39 @@ void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal);
 void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool backFacing, int64_t area, uint32_t primId,
                 uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink);
 
-//! Culls (frustum, degenerate, facing) and sets up one unclipped triangle.
+//! Culls (degenerate, facing) one unclipped triangle; passes the survivor to
+//! emit(a, b, c, backFacing, area) counter-clockwise on screen, area > 0.
 //! Inline: most triangles of a scene are culled here, without a call.
-inline void emitTriangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, CullMode cull, uint32_t primId,
-                         uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+template <class Emit>
+inline void cullTriangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, CullMode cull, Emit&& emit) {
     // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
     const int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
     if (area == 0) return;
     const bool backFacing = area > 0;
     if ((cull == CullMode::kBack && backFacing) || (cull == CullMode::kFront && !backFacing)) return;
     if (backFacing) {
-        emitFacing(a, b, c, true, area, primId, albedo, shading, vp, sink);
+        emit(a, b, c, true, area);
     } else {
-        emitFacing(a, c, b, false, -area, primId, albedo, shading, vp, sink);
+        emit(a, c, b, false, -area);
     }
 }
 
-//! Culls and, when no vertex needs clipping, sets up one triangle into `sink`.
-//! Returns false when the triangle must be clipped: the caller then passes
-//! its clip-space vertices to setupClippedTriangle.
-inline bool setupTriangle(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, uint32_t primId,
-                          uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+//! Culls and sets up one unclipped triangle with emitFacing.
+inline void emitTriangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, CullMode cull, uint32_t primId,
+                         uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    cullTriangle(a, b, c, cull, [&](const ScreenVertex& p, const ScreenVertex& q, const ScreenVertex& r, bool back, int64_t area) {
+        emitFacing(p, q, r, back, area, primId, albedo, shading, vp, sink);
+    });
+}
+
+//! Culls (frustum first) one triangle and, when no vertex needs clipping,
+//! passes it on as cullTriangle does. Returns false when the triangle must be
+//! clipped: the caller then passes its clip-space vertices to setupClippedTriangle.
+template <class Emit>
+inline bool cullUnclipped(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, Emit&& emit) {
     if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
     if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
-    emitTriangle(v0.screen, v1.screen, v2.screen, cull, primId, albedo, shading, vp, sink);
+    cullTriangle(v0.screen, v1.screen, v2.screen, cull, emit);
     return true;
 }
 

@@ -23,12 +23,6 @@ struct TileBuffer {
 //! Planes of a TileBuffer (each kTile * kTile 32-bit values).
 inline constexpr size_t kTilePlanes = 7;
 
-//! Bin entries: the triangle's index in its chunk, plus this bit when the
-//! shading pass must shade it (triangles >= 32 px; smaller ones are shaded by the
-//! visibility pass, setup.h), so the shading pass skips those without loading them.
-inline constexpr uint32_t kDeferredShading = 0x80000000u;
-inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;
-
 //! Visibility pass: rasterizes tris[list[i]], i in [0, count), into the tile whose
 //! top-left pixel is (tileX, tileY), in list order, keeping depth and the winner's
 //! sequence number seqBase + i. Alpha-masked textured fragments are tested here.

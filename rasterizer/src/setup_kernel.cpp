@@ -1,0 +1,172 @@
+// Batched triangle set-up, written once with Highway: emitFacing's operations
+// (setup.cpp) on a vector of triangles, in the same order and precision.
+//
+// Bits: the edge constants, exact int64 there, are computed here in double,
+// where they are exact as well: |A|, |B| < 2^24, |X|, |Y| < 2^23
+// (fixed_point.h), so A*X + B*Y < 2^48 and 128*(A + B) + C + bias < 2^49 are
+// integers below 2^53, and floor(K / 256) is floor(K * 2^-8). The planes are
+// emitFacing's double expressions, operation for operation (no FMA), and the
+// same rounding to float.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "setup_kernel.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+
+#include "setup_kernel.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace obscura::detail {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// One triangle per double lane: 8 per AVX-512 vector.
+using DD = hn::CappedTag<double, 8>;
+using DI = hn::Rebind<int32_t, DD>;
+using DU = hn::Rebind<uint32_t, DD>;
+using DF = hn::Rebind<float, DD>;
+using DL = hn::Rebind<int64_t, DD>;
+
+void SetupTriangles(SetupBatch& b, uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
+    const DD dd;
+    const DI di;
+    const DU du;
+    const DF df;
+    const DL dl;
+    using VD = hn::Vec<DD>;
+    using VI = hn::Vec<DI>;
+    constexpr size_t kMaxLanes = 8;
+    const size_t N = hn::Lanes(dd);
+    const size_t count = b.count;
+    // Pad the last vector with a harmless triangle (its lanes are never written out).
+    for (size_t i = count; i % N != 0; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            b.X[k][i] = b.Y[k][i] = 0;
+            b.invW[k][i] = b.nx[k][i] = b.ny[k][i] = b.nz[k][i] = 0.0f;
+        }
+        b.area[i] = 1.0;
+        b.backFacing[i] = 0;
+        b.primId[i] = 0;
+    }
+    constexpr int32_t kHalf = kSubpixelScale / 2;
+    const auto zeroI = hn::Zero(di);
+    const auto zeroD = hn::Zero(dd);
+    const auto sub = hn::Set(dd, 1.0 / kSubpixelScale);
+    const auto halfD = hn::Set(dd, double(kHalf));
+
+    for (size_t i0 = 0; i0 < count; i0 += N) {
+        VI X[3], Y[3];
+        for (int k = 0; k < 3; ++k) {
+            X[k] = hn::Load(di, b.X[k] + i0);
+            Y[k] = hn::Load(di, b.Y[k] + i0);
+        }
+        // Bounding box of the pixel centres that can be covered (emitFacing's
+        // firstCentre / lastCentre: an arithmetic shift is the floor division).
+        const auto minXf = hn::Min(hn::Min(X[0], X[1]), X[2]), maxXf = hn::Max(hn::Max(X[0], X[1]), X[2]);
+        const auto minYf = hn::Min(hn::Min(Y[0], Y[1]), Y[2]), maxYf = hn::Max(hn::Max(Y[0], Y[1]), Y[2]);
+        auto firstCentre = [&](VI v) { return hn::ShiftRight<kSubpixelBits>(hn::Add(v, hn::Set(di, kSubpixelScale - 1 - kHalf))); };
+        auto lastCentre = [&](VI v) { return hn::ShiftRight<kSubpixelBits>(hn::Sub(v, hn::Set(di, kHalf))); };
+        const auto minX = hn::Max(firstCentre(minXf), zeroI), maxX = hn::Min(lastCentre(maxXf), hn::Set(di, vp.width - 1));
+        const auto minY = hn::Max(firstCentre(minYf), zeroI), maxY = hn::Min(lastCentre(maxYf), hn::Set(di, vp.height - 1));
+        const auto keep = hn::And(hn::Not(minX > maxX), hn::Not(minY > maxY));
+        if (hn::AllFalse(di, keep)) continue;
+
+        const VD invArea = hn::Div(hn::Set(dd, 65536.0), hn::Load(dd, b.area + i0));
+        alignas(64) int32_t edgeA[3][kMaxLanes], edgeB[3][kMaxLanes];
+        alignas(64) int64_t edgeQ[3][kMaxLanes];
+        for (int e = 0; e < 3; ++e) {
+            const int p = (e + 1) % 3, q = (e + 2) % 3;
+            const VI A = hn::Sub(Y[p], Y[q]), B = hn::Sub(X[q], X[p]);
+            hn::Store(A, di, edgeA[e]);
+            hn::Store(B, di, edgeB[e]);
+            const VD a = hn::PromoteTo(dd, A), bb = hn::PromoteTo(dd, B);
+            const VD C = hn::Neg(hn::Add(hn::Mul(a, hn::PromoteTo(dd, X[p])), hn::Mul(bb, hn::PromoteTo(dd, Y[p]))));
+            const auto topLeft = hn::Or(a > zeroD, hn::And(hn::Eq(a, zeroD), bb > zeroD));
+            const VD K = hn::Add(hn::Add(hn::Add(hn::Mul(a, halfD), hn::Mul(bb, halfD)), C), hn::IfThenZeroElse(topLeft, hn::Set(dd, -1.0)));
+            hn::Store(hn::ConvertTo(dl, hn::Floor(hn::Mul(K, sub))), dl, edgeQ[e]);
+        }
+
+        const VD x0 = hn::Mul(hn::PromoteTo(dd, X[0]), sub), y0 = hn::Mul(hn::PromoteTo(dd, Y[0]), sub);
+        const VD dx1 = hn::Sub(hn::Mul(hn::PromoteTo(dd, X[1]), sub), x0), dy1 = hn::Sub(hn::Mul(hn::PromoteTo(dd, Y[1]), sub), y0);
+        const VD dx2 = hn::Sub(hn::Mul(hn::PromoteTo(dd, X[2]), sub), x0), dy2 = hn::Sub(hn::Mul(hn::PromoteTo(dd, Y[2]), sub), y0);
+        const auto flip = hn::RebindMask(df, hn::Ne(hn::Load(du, b.backFacing + i0), hn::Zero(du)));
+        // Plane rows: invW, nx, ny, nz, each a, b, c; then x0, y0.
+        alignas(64) float planes[14][kMaxLanes];
+        const float(*attrs[4])[kSetupBatch] = {b.invW, b.nx, b.ny, b.nz};
+        for (int p = 0; p < 4; ++p) {
+            const auto f0f = hn::Load(df, attrs[p][0] + i0);
+            const VD f0 = hn::PromoteTo(dd, f0f);
+            const VD d1 = hn::Sub(hn::PromoteTo(dd, hn::Load(df, attrs[p][1] + i0)), f0);
+            const VD d2 = hn::Sub(hn::PromoteTo(dd, hn::Load(df, attrs[p][2] + i0)), f0);
+            auto pa = hn::DemoteTo(df, hn::Mul(hn::Sub(hn::Mul(d1, dy2), hn::Mul(d2, dy1)), invArea));
+            auto pb = hn::DemoteTo(df, hn::Mul(hn::Sub(hn::Mul(d2, dx1), hn::Mul(d1, dx2)), invArea));
+            auto pc = f0f;
+            if (p > 0) {  // double-sided back faces get the flipped normal
+                pa = hn::IfThenElse(flip, hn::Neg(pa), pa);
+                pb = hn::IfThenElse(flip, hn::Neg(pb), pb);
+                pc = hn::IfThenElse(flip, hn::Neg(pc), pc);
+            }
+            hn::Store(pa, df, planes[3 * p]);
+            hn::Store(pb, df, planes[3 * p + 1]);
+            hn::Store(pc, df, planes[3 * p + 2]);
+        }
+        hn::Store(hn::DemoteTo(df, x0), df, planes[12]);
+        hn::Store(hn::DemoteTo(df, y0), df, planes[13]);
+
+        auto under = [&](int pixels) {
+            const auto limit = hn::Set(di, pixels * kSubpixelScale);
+            return hn::And(hn::Sub(maxXf, minXf) < limit, hn::Sub(maxYf, minYf) < limit);
+        };
+        const auto flags = hn::Or(hn::IfThenElseZero(under(kSmallTrianglePixels), hn::Set(di, int32_t(kSmallTriangle))),
+                                  hn::IfThenElseZero(under(kDirectShadingPixels), hn::Set(di, int32_t(kDirectShading))));
+        alignas(64) int32_t bounds[4][kMaxLanes], flagOut[kMaxLanes], kept[kMaxLanes];
+        hn::Store(minX, di, bounds[0]);
+        hn::Store(minY, di, bounds[1]);
+        hn::Store(maxX, di, bounds[2]);
+        hn::Store(maxY, di, bounds[3]);
+        hn::Store(flags, di, flagOut);
+        hn::Store(hn::IfThenElseZero(keep, hn::Set(di, 1)), di, kept);
+
+        // Transposed into the set-up records, in submission order.
+        const size_t lanes = std::min(N, count - i0);
+        for (size_t l = 0; l < lanes; ++l) {
+            if (!kept[l]) continue;
+            SetupTri& t = sink.push();
+            for (int e = 0; e < 3; ++e) {
+                t.edgeA[e] = edgeA[e][l];
+                t.edgeB[e] = edgeB[e][l];
+                t.edgeQ[e] = edgeQ[e][l];
+            }
+            t.minX = int16_t(bounds[0][l]);
+            t.minY = int16_t(bounds[1][l]);
+            t.maxX = int16_t(bounds[2][l]);
+            t.maxY = int16_t(bounds[3][l]);
+            t.x0 = planes[12][l];
+            t.y0 = planes[13][l];
+            Plane* out[4] = {&t.invW, &t.nx, &t.ny, &t.nz};
+            for (int p = 0; p < 4; ++p) *out[p] = {planes[3 * p][l], planes[3 * p + 1][l], planes[3 * p + 2][l]};
+            t.primId = b.primId[i0 + l];
+            t.albedo = albedo;
+            t.tex = kNoTexture;
+            t.flags = uint32_t(flagOut[l]);
+            sink.binCodes->push_back(binCode(bounds[0][l], bounds[1][l], bounds[2][l], bounds[3][l], t.flags, vp.tilesX));
+        }
+    }
+    b.count = 0;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace obscura::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "obscura/detail/simd_dispatch.h"
+
+namespace obscura::detail {
+HWY_EXPORT(SetupTriangles);
+
+SetupTrianglesFn setupKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(SetupTriangles), target); }
+
+}  // namespace obscura::detail
+#endif
