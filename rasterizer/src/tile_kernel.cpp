@@ -34,15 +34,18 @@ HWY_INLINE size_t tileOffset(int lx, int ly) {
 
 //! Where each lane sits in its block: column (0..7) and row within the group
 //! of block rows one vector covers (lanes / 8 rows when a vector holds >= 8).
+// The counts are compile-time constants (x86 and EMU128 vectors have a fixed
+// size), so the window loops unroll and their per-column edge values and plane
+// parts stay in registers: with run-time counts they lived on the stack, and
+// each row step was a store and reload.
+static_assert(!HWY_HAVE_SCALABLE, "LaneLayout assumes vectors of a size known at compile time");
 struct LaneLayout {
-    size_t lanes;         // N
-    int rowsPerVector;    // R = max(1, N / 8)
-    size_t vectorsPerRow; // max(1, 8 / N)
+    static constexpr size_t lanes = hn::MaxLanes(DI());                                          // N
+    static constexpr int rowsPerVector = lanes >= size_t(kBlock) ? int(lanes) / kBlock : 1;      // R = max(1, N / 8)
+    static constexpr size_t vectorsPerRow = lanes >= size_t(kBlock) ? 1 : size_t(kBlock) / lanes; // max(1, 8 / N)
     hn::Vec<DI> col, row;
-    LaneLayout() : lanes(hn::Lanes(DI())) {
+    LaneLayout() {
         const DI di;
-        rowsPerVector = lanes >= size_t(kBlock) ? int(lanes) / kBlock : 1;
-        vectorsPerRow = lanes >= size_t(kBlock) ? 1 : size_t(kBlock) / lanes;
         const auto iota = hn::Iota(di, 0);
         col = lanes >= size_t(kBlock) ? hn::And(iota, hn::Set(di, kBlock - 1)) : iota;
         row = lanes >= size_t(kBlock) ? hn::ShiftRight<3>(iota) : hn::Zero(di);
@@ -136,11 +139,10 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     const DU du;
     using VF = hn::Vec<DF>;
     using VI = hn::Vec<DI>;
-    constexpr size_t kMaxCols = 8;  // vectors per block row: 1 (>= 8 lanes), 2 (4 lanes) or 8 (HWY_SCALAR)
     constexpr int kPlanes = kTextured ? 6 : 4;
     const LaneLayout L;
-    const size_t N = L.lanes;
-    const int R = L.rowsPerVector;
+    constexpr size_t N = LaneLayout::lanes;
+    constexpr int R = LaneLayout::rowsPerVector;
     const auto zeroI = hn::Zero(di);
     const int firstGroup = ly & ~(R - 1), lastRow = ly + rows - 1;
 
@@ -148,11 +150,11 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     // each plane stays (c + a*dx) + b*dy on every target.
     const Plane* planes[6] = {&t.invW, &t.nx, &t.ny, &t.nz, kTextured ? &x->u : &t.invW, kTextured ? &x->v : &t.invW};
     // Column c: block c / vectorsPerRow of the window, vector c % vectorsPerRow in it.
-    const size_t numCols = L.vectorsPerRow * size_t(kBlocks);
+    constexpr size_t numCols = LaneLayout::vectorsPerRow * size_t(kBlocks);
     auto colX = [&](size_t c) { return int32_t((c / L.vectorsPerRow) * size_t(kBlock) + (c % L.vectorsPerRow) * N); };
     auto colOffset = [&](size_t c) { return (c / L.vectorsPerRow) * kBlockPixels + (c % L.vectorsPerRow) * N; };
-    VF colPart[kPlanes][kMaxCols * kBlocks];
-    VI edge[3][kMaxCols * kBlocks];
+    VF colPart[kPlanes][numCols];
+    VI edge[3][numCols];
     for (size_t col = 0; col < numCols; ++col) {
         const auto laneCol = hn::Add(L.col, hn::Set(di, colX(col)));
         const auto px = hn::Add(hn::Set(di, tileX + lx), laneCol);
