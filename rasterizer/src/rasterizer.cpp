@@ -56,6 +56,15 @@ struct Range {
     uint32_t arena;  // triangle tasks: first slot of the chunk's slice of the set-up arena
 };
 
+// One chunk's triangles in one tile: the tile's list is its ranges in chunk
+// order, so the tile task reads neither the chunks nor their empty bins.
+struct TileRange {
+    const SetupTri* tris;
+    const detail::SetupTex* texs;
+    const uint32_t* list;  // bin entries
+    uint32_t count;
+};
+
 struct Chunk {
     const SetupTri* tris = nullptr;  // numTris set-up triangles, in the arena or in overflow
     uint32_t numTris = 0;
@@ -89,6 +98,8 @@ struct Rasterizer::Impl {
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileOrder;
     std::vector<uint32_t> tileLoad;
+    std::vector<uint32_t> tileRangeStart;  // numTiles + 1 offsets into tileRanges
+    std::vector<TileRange> tileRanges;
     // Tile scratch: one 112 KB buffer (invW, winner, primId, normal xyz, albedo planes)
     // per concurrently running tile task, taken from a free mask and given back,
     // so it stays in the worker's cache instead of streaming a frame-sized
@@ -268,33 +279,33 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
     // cost a depth test, not a normal encode (fill rate 1.9x on layered scenes).
     // Triangles under 32 pixels are shaded at raster time; tiles with only those
     // skip the winner tracking and the shading pass altogether.
+    const TileRange* ranges = tileRanges.data() + tileRangeStart[tile];
+    const uint32_t numRanges = tileRangeStart[tile + 1] - tileRangeStart[tile];
     bool anyDeferred = false;
-    for (uint32_t c = 0; c < triangleTasks.size() && !anyDeferred; ++c) {
-        const Chunk& chunk = chunks[c];
-        for (uint32_t e = chunk.tileStart[tile]; e < chunk.tileStart[tile + 1]; ++e)
-            if (chunk.bins[e] & detail::kDeferredShading) {
-                anyDeferred = true;
-                break;
-            }
-    }
+    for (uint32_t r = 0; r < numRanges && !anyDeferred; ++r)
+        anyDeferred = std::any_of(ranges[r].list, ranges[r].list + ranges[r].count, [](uint32_t e) { return (e & detail::kDeferredShading) != 0; });
     // Cleared also because it brings the lines into cache before the masked stores.
     if (anyDeferred) std::fill(buf.winner, buf.winner + kPixels, ~0u);
     uint32_t seq = 0;
-    for (uint32_t c = 0; c < triangleTasks.size(); ++c) {
-        const Chunk& chunk = chunks[c];
-        const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
-        if (begin == end) continue;
-        kernels.rasterTris(chunk.tris, chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, anyDeferred, tileX, tileY, buf);
-        seq += end - begin;
+    for (uint32_t r = 0; r < numRanges; ++r) {
+        if (r + 1 < numRanges) {
+            // The kernel prefetches ahead within its range; the next range's first
+            // triangles would otherwise start cold.
+            const TileRange& next = ranges[r + 1];
+            for (uint32_t i = 0; i < std::min<uint32_t>(next.count, 4); ++i) {
+                const char* p = reinterpret_cast<const char*>(&next.tris[next.list[i] & detail::kBinIndexMask]);
+                __builtin_prefetch(p);
+                __builtin_prefetch(p + 64);
+            }
+        }
+        kernels.rasterTris(ranges[r].tris, ranges[r].texs, ranges[r].list, ranges[r].count, seq, anyDeferred, tileX, tileY, buf);
+        seq += ranges[r].count;
     }
     if (anyDeferred) {
         seq = 0;
-        for (uint32_t c = 0; c < triangleTasks.size(); ++c) {
-            const Chunk& chunk = chunks[c];
-            const uint32_t begin = chunk.tileStart[tile], end = chunk.tileStart[tile + 1];
-            if (begin == end) continue;
-            kernels.shadeTris(chunk.tris, chunk.texs.data(), chunk.bins.data() + begin, end - begin, seq, tileX, tileY, buf);
-            seq += end - begin;
+        for (uint32_t r = 0; r < numRanges; ++r) {
+            kernels.shadeTris(ranges[r].tris, ranges[r].texs, ranges[r].list, ranges[r].count, seq, tileX, tileY, buf);
+            seq += ranges[r].count;
         }
     }
     const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
@@ -411,14 +422,34 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         m.numScratch = slots;
     }
     m.freeScratch.store(slots == 64 ? ~uint64_t(0) : (uint64_t(1) << slots) - 1);
+    // Each tile's non-empty chunk ranges, in chunk (submission) order: walking
+    // every chunk's bins from every tile task instead cost ~0.3 ms per 1080p frame
+    // (211 chunks: two cache lines each per tile, three times).
     m.tileLoad.assign(numTiles, 0);
+    m.tileRangeStart.assign(numTiles + 1, 0);
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
         const Chunk& chunk = m.chunks[c];
         stats.trianglesSetUp += chunk.numTris;
         stats.binEntries += chunk.bins.size();
         stats.rejectedTriangles += chunk.rejected;
-        for (uint32_t t = 0; t < numTiles; ++t) m.tileLoad[t] += chunk.tileStart[t + 1] - chunk.tileStart[t];
+        const uint32_t* start = chunk.tileStart.data();
+        for (uint32_t t = 0; t < numTiles; ++t) {
+            const uint32_t n = start[t + 1] - start[t];
+            m.tileLoad[t] += n;
+            m.tileRangeStart[t + 1] += n ? 1u : 0u;
+        }
     }
+    for (uint32_t t = 0; t < numTiles; ++t) m.tileRangeStart[t + 1] += m.tileRangeStart[t];
+    m.tileRanges.resize(m.tileRangeStart[numTiles]);
+    for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {  // the start offsets serve as cursors, restored below
+        const Chunk& chunk = m.chunks[c];
+        const uint32_t* start = chunk.tileStart.data();
+        for (uint32_t t = 0; t < numTiles; ++t)
+            if (start[t + 1] > start[t])
+                m.tileRanges[m.tileRangeStart[t]++] = {chunk.tris, chunk.texs.data(), chunk.bins.data() + start[t], start[t + 1] - start[t]};
+    }
+    for (uint32_t t = numTiles; t > 0; --t) m.tileRangeStart[t] = m.tileRangeStart[t - 1];
+    m.tileRangeStart[0] = 0;
     m.tileOrder.resize(numTiles);
     for (uint32_t t = 0; t < numTiles; ++t) m.tileOrder[t] = t;
     std::sort(m.tileOrder.begin(), m.tileOrder.end(), [&](uint32_t a, uint32_t b) {
