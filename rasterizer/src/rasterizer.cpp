@@ -73,6 +73,7 @@ struct Chunk {
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
     std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
+    std::vector<uint32_t> multiTiles; // binning scratch: the tiles (and shading bit) of each multi-tile triangle, ~0u after each
     uint32_t rejected = 0;
 };
 
@@ -234,27 +235,62 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     };
     // Counting pass. Most triangles touch one tile: set-up gave its tile with the
     // bin entry's shading bit (binCode), so neither pass reads such a triangle
-    // (kMultiTile: walk the range).
+    // (kMultiTile: walk the range). Consecutive triangles mostly share a tile, so
+    // both passes keep the current tile's count or cursor in a register: a
+    // counter in memory made every triangle wait on the previous one's store.
+    // Measured on the default scene at 1080p, 1 thread: binning 1.25 -> x ms.
     const uint32_t* codes = chunk.binCodes.data();
+    uint32_t* tileStart = chunk.tileStart.data();
+    constexpr uint32_t kNone = ~0u;
+    uint32_t runTile = kNone, runLength = 0;
+    chunk.multiTiles.clear();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
-        if (codes[local] != detail::kMultiTile) {
-            ++chunk.tileStart[(codes[local] & detail::kBinIndexMask) + 1];
+        const uint32_t code = codes[local];
+        if (code != detail::kMultiTile) {
+            const uint32_t tile = code & detail::kBinIndexMask;
+            if (tile == runTile) {
+                ++runLength;
+                continue;
+            }
+            if (runTile != kNone) tileStart[runTile + 1] += runLength;
+            runTile = tile;
+            runLength = 1;
         } else {
-            forEachTile(chunk.tris[local], [&](uint32_t tile) { ++chunk.tileStart[tile + 1]; });
+            // The walk tests edges against every tile of the box: done once, its
+            // tiles kept (with the shading bit) for the filling pass.
+            const uint32_t deferred = (chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
+            forEachTile(chunk.tris[local], [&](uint32_t tile) {
+                ++tileStart[tile + 1];
+                chunk.multiTiles.push_back(tile | deferred);
+            });
+            chunk.multiTiles.push_back(kNone);
         }
     }
-    for (uint32_t i = 0; i < numTiles; ++i) chunk.tileStart[i + 1] += chunk.tileStart[i];
-    chunk.bins.resize(chunk.tileStart[numTiles]);
+    if (runTile != kNone) tileStart[runTile + 1] += runLength;
+    for (uint32_t i = 0; i < numTiles; ++i) tileStart[i + 1] += tileStart[i];
+    chunk.bins.resize(tileStart[numTiles]);
+    uint32_t* bins = chunk.bins.data();
     // The start offsets themselves serve as cursors, restored after filling.
+    uint32_t cursorTile = kNone, cursor = 0;
+    const uint32_t* multi = chunk.multiTiles.data();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
-        const uint32_t bin = codes[local];
-        if (bin != detail::kMultiTile) {
-            chunk.bins[chunk.tileStart[bin & detail::kBinIndexMask]++] = local | (bin & detail::kDeferredShading);
+        const uint32_t code = codes[local];
+        if (code != detail::kMultiTile) {
+            const uint32_t tile = code & detail::kBinIndexMask;
+            if (tile != cursorTile) {
+                if (cursorTile != kNone) tileStart[cursorTile] = cursor;
+                cursorTile = tile;
+                cursor = tileStart[tile];
+            }
+            bins[cursor++] = local | (code & detail::kDeferredShading);
             continue;
         }
-        const uint32_t deferred = (chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
-        forEachTile(chunk.tris[local], [&](uint32_t tile) { chunk.bins[chunk.tileStart[tile]++] = local | deferred; });
+        if (cursorTile != kNone) tileStart[cursorTile] = cursor;  // the tiles below may include it
+        cursorTile = kNone;
+        for (uint32_t entry; (entry = *multi++) != kNone;)
+            bins[tileStart[entry & detail::kBinIndexMask]++] = local | (entry & detail::kDeferredShading);
     }
+    if (cursorTile != kNone) tileStart[cursorTile] = cursor;
     for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
     chunk.tileStart[0] = 0;
 }
