@@ -1,6 +1,8 @@
 #pragma once
 // Triangle set-up: clip, cull, snap and compute the planes the tile kernel and
-// the resolve need. Scalar, deterministic (no FMA, fixed evaluation order).
+// the resolve need. Deterministic (no FMA, fixed evaluation order). This is the
+// scalar path (clipped and textured triangles, and the reference of the batched
+// SIMD set-up in setup_kernel.h, which must match it bit for bit).
 #include <cstdint>
 #include <vector>
 
