@@ -95,6 +95,7 @@ struct Rasterizer::Impl {
     std::vector<Range> vertexTasks;
     std::vector<Range> triangleTasks;
     std::vector<PostVertex, detail::LargeAllocator<PostVertex>> vertices;
+    std::vector<float, detail::LargeAllocator<float>> vertexUv;  // texcoords / w, 2 per vertex (textured draws only)
     std::vector<SetupTri, detail::LargeAllocator<SetupTri>> triArena;  // one slot per input triangle
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileOrder;
@@ -135,6 +136,7 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
     batch.normals = d.normals ? d.normals + 3 * size_t(r.begin) : nullptr;
     batch.texcoords = info.textured ? d.texcoords + 2 * size_t(r.begin) : nullptr;
     batch.count = r.end - r.begin;
+    batch.uvOut = info.textured ? &vertexUv[2 * (size_t(info.firstVertex) + r.begin)] : nullptr;
     transform(batch, viewport, &vertices[info.firstVertex + r.begin]);
 }
 
@@ -167,14 +169,25 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     auto flush = [&] {
         if (batch.count) setupTriangles(batch, d.albedo, viewport, sink);
     };
-    auto emit = [&](const detail::ScreenVertex& a, const detail::ScreenVertex& b, const detail::ScreenVertex& c, bool back,
-                    int64_t area) {
-        if (shading) {
-            detail::emitFacing(a, b, c, back, area, primId, d.albedo, shading, viewport, sink);
-            return;
-        }
+    auto stage = [&](const PostVertex& a, const PostVertex& b, const PostVertex& c, bool back, int64_t area) {
         batch.add(a, b, c, back, area, primId);
         if (batch.count == detail::kSetupBatch) flush();
+    };
+    const float* uvs = info.textured ? vertexUv.data() + 2 * size_t(info.firstVertex) : nullptr;
+    auto uvOf = [&](uint32_t i) { return glm::vec2(uvs[2 * size_t(i)], uvs[2 * size_t(i) + 1]); };
+    // Culls (frustum first) and sets up one triangle unless it needs clipping
+    // (returns false: the caller clips its clip-space vertices).
+    auto setUp = [&](const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1, uint32_t i2)
+                     __attribute__((always_inline)) {
+        if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
+        if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
+        if (shading) {
+            detail::emitTriangle(v0.withUv(uvOf(i0)), v1.withUv(uvOf(i1)), v2.withUv(uvOf(i2)), d.cull, primId, d.albedo, shading,
+                                 viewport, sink);
+        } else {
+            detail::cullTriangle(v0, v1, v2, d.cull, stage);
+        }
+        return true;
     };
     auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2) {
         flush();
@@ -188,7 +201,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
         primId = info.firstPrim + tri;
         if (d.normals) {
-            if (detail::cullUnclipped(base[i0], base[i1], base[i2], d.cull, emit)) continue;
+            if (setUp(base[i0], base[i1], base[i2], i0, i1, i2)) continue;
             clip(clipVertex(i0), clipVertex(i1), clipVertex(i2));
         } else {
             // Flat shading: the face normal, CCW front, in view space.
@@ -198,7 +211,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
             PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
             for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-            if (detail::cullUnclipped(v0, v1, v2, d.cull, emit)) continue;
+            if (setUp(v0, v1, v2, i0, i1, i2)) continue;
             detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
             for (detail::ClipVertex& v : c) v.normal = n;
             clip(c[0], c[1], c[2]);
@@ -380,6 +393,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     m.draws.resize(frame.numDraws);
     m.vertexTasks.clear();
     uint32_t numVertices = 0, numPrims = 0;
+    bool anyTextured = false;
     uint64_t totalTris = 0;
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
         const DrawCall& d = frame.draws[i];
@@ -403,6 +417,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
             }
             info.shading.factor[3] = float(d.albedo >> 24) / 255.0f;
         }
+        anyTextured = anyTextured || info.textured;
         info.shading.alphaCutoff = d.alphaCutoff;
         if (!info.textured && d.alphaCutoff >= 0.0f && float(d.albedo >> 24) / 255.0f < d.alphaCutoff) {
             info.valid = false;  // alpha-masked away entirely
@@ -421,6 +436,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
 
     auto t0 = std::chrono::steady_clock::now();
     if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);
+    if (anyTextured && m.vertexUv.size() < 2 * size_t(numVertices)) m.vertexUv.resize(2 * size_t(numVertices));
     scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
     stats.vertexMs = msSince(t0);

@@ -174,7 +174,7 @@ ViewportParams makeViewport(int width, int height) {
 }
 
 void setFlatNormal(PostVertex* v, const glm::vec3& viewNormal) {
-    if (!v->needsClip) v->screen.nOverW = viewNormal * v->screen.invW;
+    if (!v->needsClip) v->nOverW = viewNormal * v->invW;
 }
 
 void setupClippedTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, CullMode cull, uint32_t primId,

@@ -108,17 +108,23 @@ struct ScreenVertex {
 //! A transformed vertex: computed once per vertex, shared by its triangles.
 //! Only what set-up reads for every triangle: the clip-space record that a
 //! clipped triangle needs is recomputed from the draw's inputs (clipVertex in
-//! rasterizer.cpp) with the same operations, since few triangles need it.
-//! Dropping it (76 -> 40 bytes) measured, back to back at 1080p on 2 threads:
-//! the vertex stage of the default scene 1.05 -> 0.43 ms (the SIMD transform
-//! alone had taken it from 1.25 to 1.05); it is bound by the stores of this array.
+//! rasterizer.cpp) with the same operations, since few triangles need it, and
+//! texture coordinates / w live in an array of their own, written for textured
+//! draws only. Dropping the clip-space record (76 -> 40 bytes) measured, back
+//! to back at 1080p on 2 threads: the vertex stage of the default scene 1.05 ->
+//! 0.43 ms (the SIMD transform alone had taken it from 1.25 to 1.05); it is bound
+//! by the stores of this array. 32 bytes: two per cache line, none straddling.
 struct PostVertex {
     //! Initializes nothing: the vertex stage writes every field it reads back, and
     //! a zeroing resize would touch the whole array on one thread first.
     PostVertex() {}  // NOLINT(modernize-use-equals-default)
-    ScreenVertex screen;  //!< valid when needsClip == 0
+    int32_t X, Y;         //!< snapped, 24.8 fixed point; valid when needsClip == 0
+    float invW;
+    glm::vec3 nOverW;
     uint32_t outcode;     //!< bit per frustum plane the vertex is outside of
     uint32_t needsClip;   //!< outside a clip plane (w, near, far or guard band)
+
+    ScreenVertex withUv(glm::vec2 uvOverW) const { return {X, Y, invW, nOverW, uvOverW}; }
 };
 
 struct ViewportParams {
@@ -162,9 +168,10 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
 
 //! Culls (degenerate, facing) one unclipped triangle; passes the survivor to
 //! emit(a, b, c, backFacing, area) counter-clockwise on screen, area > 0.
-//! Inline: most triangles of a scene are culled here, without a call.
-template <class Emit>
-inline void cullTriangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, CullMode cull, Emit&& emit) {
+//! Inline: most triangles of a scene are culled here, without a call. V is a
+//! ScreenVertex or a PostVertex.
+template <class V, class Emit>
+inline void cullTriangle(const V& a, const V& b, const V& c, CullMode cull, Emit&& emit) {
     // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
     const int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
     if (area == 0) return;
@@ -183,17 +190,6 @@ inline void emitTriangle(const ScreenVertex& a, const ScreenVertex& b, const Scr
     cullTriangle(a, b, c, cull, [&](const ScreenVertex& p, const ScreenVertex& q, const ScreenVertex& r, bool back, int64_t area) {
         emitFacing(p, q, r, back, area, primId, albedo, shading, vp, sink);
     });
-}
-
-//! Culls (frustum first) one triangle and, when no vertex needs clipping,
-//! passes it on as cullTriangle does. Returns false when the triangle must be
-//! clipped: the caller then passes its clip-space vertices to setupClippedTriangle.
-template <class Emit>
-inline bool cullUnclipped(const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, CullMode cull, Emit&& emit) {
-    if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
-    if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
-    cullTriangle(v0.screen, v1.screen, v2.screen, cull, emit);
-    return true;
 }
 
 //! Clips, culls and sets up one triangle; appends 0..8 triangles to `sink`.

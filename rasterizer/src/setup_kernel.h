@@ -28,9 +28,11 @@ struct SetupBatch {
     alignas(64) uint32_t primId[kSetupBatch];
     uint32_t count = 0;
 
-    void add(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool back, int64_t doubledArea, uint32_t prim) {
+    //! V: a ScreenVertex or a PostVertex.
+    template <class V>
+    void add(const V& a, const V& b, const V& c, bool back, int64_t doubledArea, uint32_t prim) {
         const size_t i = count++;
-        const ScreenVertex* v[3] = {&a, &b, &c};
+        const V* v[3] = {&a, &b, &c};
         for (int k = 0; k < 3; ++k) {
             X[k][i] = v[k]->X;
             Y[k][i] = v[k]->Y;

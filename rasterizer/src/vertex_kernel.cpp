@@ -23,16 +23,16 @@ using DF = hn::CappedTag<float, 16>;
 using DI = hn::RebindToSigned<DF>;
 using DU = hn::RebindToUnsigned<DF>;
 
-// PostVertex as 10 consecutive 32-bit fields, in declaration order.
+// PostVertex as 8 consecutive 32-bit fields, in declaration order.
 constexpr size_t kFields = sizeof(PostVertex) / 4;
-static_assert(sizeof(PostVertex) == 10 * 4, "PostVertex must be 10 packed 32-bit fields");
-static_assert(offsetof(PostVertex, screen) == 0 && offsetof(ScreenVertex, invW) == 8 && offsetof(PostVertex, outcode) == 8 * 4,
+static_assert(sizeof(PostVertex) == 8 * 4, "PostVertex must be 8 packed 32-bit fields");
+static_assert(offsetof(PostVertex, invW) == 8 && offsetof(PostVertex, outcode) == 6 * 4,
               "PostVertex field order changed: update the field indices below");
 
 // One vector of vertices from pos/nrm/uvs; the first `lanes` are real (the
 // rest of a short tail is padding that is computed and not written).
 HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, const float* pos, const float* nrm,
-                               const float* uvs, size_t lanes, PostVertex* out) {
+                               const float* uvs, size_t lanes, PostVertex* out, float* uvOut) {
     const DF df;
     const DI di;
     const DU du;
@@ -98,14 +98,18 @@ HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, c
     hn::Store(hn::BitCast(du, snap(sy)), du, field[1]);
     put(2, invW);
     put(3, hn::Mul(nx, invW)); put(4, hn::Mul(ny, invW)); put(5, hn::Mul(nz, invW));
-    put(6, hn::Mul(u, invW)); put(7, hn::Mul(v, invW));
-    hn::Store(outcode, du, field[8]);
-    hn::Store(needsClip, du, field[9]);
+    hn::Store(outcode, du, field[6]);
+    hn::Store(needsClip, du, field[7]);
     // Transposed into the array of structures set-up reads.
     for (size_t l = 0; l < lanes; ++l) {
         uint32_t vertex[kFields];
         for (size_t f = 0; f < kFields; ++f) vertex[f] = field[f][l];
         std::memcpy(static_cast<void*>(out + l), vertex, sizeof(vertex));
+    }
+    if (uvOut) {
+        alignas(64) float uv[2 * 16];
+        hn::StoreInterleaved2(hn::Mul(u, invW), hn::Mul(v, invW), df, uv);
+        std::copy(uv, uv + 2 * lanes, uvOut);
     }
 }
 
@@ -115,7 +119,7 @@ void TransformVertices(const VertexBatch& b, const ViewportParams& vp, PostVerte
     uint32_t i = 0;
     for (; i + N <= b.count; i += uint32_t(N))
         transformGroup(b, vp, b.positions + 3 * size_t(i), b.normals ? b.normals + 3 * size_t(i) : nullptr,
-                       b.texcoords ? b.texcoords + 2 * size_t(i) : nullptr, N, out + i);
+                       b.texcoords ? b.texcoords + 2 * size_t(i) : nullptr, N, out + i, b.uvOut ? b.uvOut + 2 * size_t(i) : nullptr);
     if (i == b.count) return;
     // The tail through zero-padded copies: the same operations on the same values.
     const size_t rest = b.count - i;
@@ -123,7 +127,7 @@ void TransformVertices(const VertexBatch& b, const ViewportParams& vp, PostVerte
     std::copy(b.positions + 3 * size_t(i), b.positions + 3 * size_t(b.count), pos);
     if (b.normals) std::copy(b.normals + 3 * size_t(i), b.normals + 3 * size_t(b.count), nrm);
     if (b.texcoords) std::copy(b.texcoords + 2 * size_t(i), b.texcoords + 2 * size_t(b.count), uvs);
-    transformGroup(b, vp, pos, b.normals ? nrm : nullptr, b.texcoords ? uvs : nullptr, rest, out + i);
+    transformGroup(b, vp, pos, b.normals ? nrm : nullptr, b.texcoords ? uvs : nullptr, rest, out + i, b.uvOut ? b.uvOut + 2 * size_t(i) : nullptr);
 }
 
 }  // namespace HWY_NAMESPACE

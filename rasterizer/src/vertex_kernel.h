@@ -13,6 +13,7 @@ struct VertexBatch {
     const float* normals;    //!< xyz per vertex, or null (normals then zero)
     const float* texcoords;  //!< uv per vertex, or null (uv then zero)
     uint32_t count;
+    float* uvOut;            //!< texcoords / w per vertex (2 floats), or null: not written
     float clipFromObject[16];       //!< column-major, as glm stores it
     float viewNormalFromObject[9];  //!< column-major
 };
