@@ -161,15 +161,15 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         c.uv = info.textured ? glm::vec2(d.texcoords[2 * i], d.texcoords[2 * i + 1]) : glm::vec2(0.0f);
         return c;
     };
-    // Untextured triangles that need no clipping are staged and set up a vector
-    // at a time (setup_kernel.h); the others go through emitFacing, after the
-    // staged ones so that the order stays the submission order.
+    // Triangles that need no clipping are staged and set up a vector at a time
+    // (setup_kernel.h); clipped ones go through emitFacing, after the staged
+    // ones so that the order stays the submission order.
     detail::SetupBatch batch;
     uint32_t primId = 0;
     auto flush = [&] {
-        if (batch.count) setupTriangles(batch, d.albedo, viewport, sink);
+        if (batch.count) setupTriangles(batch, d.albedo, shading, viewport, sink);
     };
-    auto stage = [&](const PostVertex& a, const PostVertex& b, const PostVertex& c, bool back, int64_t area) {
+    auto stage = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
         batch.add(a, b, c, back, area, primId);
         if (batch.count == detail::kSetupBatch) flush();
     };
@@ -182,8 +182,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
         if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
         if (shading) {
-            detail::emitTriangle(v0.withUv(uvOf(i0)), v1.withUv(uvOf(i1)), v2.withUv(uvOf(i2)), d.cull, primId, d.albedo, shading,
-                                 viewport, sink);
+            detail::cullTriangle(v0.withUv(uvOf(i0)), v1.withUv(uvOf(i1)), v2.withUv(uvOf(i2)), d.cull, stage);
         } else {
             detail::cullTriangle(v0, v1, v2, d.cull, stage);
         }

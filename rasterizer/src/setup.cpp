@@ -151,8 +151,7 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
         const double du2 = c.uvOverW.x / c.invW - u0, dv2 = c.uvOverW.y / c.invW - v0;
         const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
         const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
-        const double lod = texArea > 0 && pixArea > 0 ? 0.5 * std::log2(texArea / pixArea) : 0.0;
-        x.lod = float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
+        x.lod = mipLevel(texArea, pixArea, tex);
         t.tex = uint32_t(sink.texs->size());
         sink.texs->push_back(x);
     }

@@ -3,6 +3,8 @@
 // the resolve need. Deterministic (no FMA, fixed evaluation order). This is the
 // scalar path (clipped and textured triangles, and the reference of the batched
 // SIMD set-up in setup_kernel.h, which must match it bit for bit).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -91,6 +93,13 @@ struct SetupTex {
     const DrawShading* shading;
     float lod;                   //!< mip level for the whole triangle
 };
+
+//! The mip level of a whole triangle: half log2 of texels per pixel, from its
+//! texel and pixel areas (shared by both set-up paths, for the same bits).
+inline float mipLevel(double texArea, double pixArea, const TextureView& tex) {
+    const double lod = texArea > 0 && pixArea > 0 ? 0.5 * std::log2(texArea / pixArea) : 0.0;
+    return float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
+}
 
 struct ClipVertex {
     glm::vec4 pos;     //!< clip space

@@ -28,7 +28,8 @@ using DU = hn::Rebind<uint32_t, DD>;
 using DF = hn::Rebind<float, DD>;
 using DL = hn::Rebind<int64_t, DD>;
 
-void SetupTriangles(SetupBatch& b, uint32_t albedo, const ViewportParams& vp, SetupSink& sink) {
+template <bool kTextured>
+HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
     const DD dd;
     const DI di;
     const DU du;
@@ -43,7 +44,7 @@ void SetupTriangles(SetupBatch& b, uint32_t albedo, const ViewportParams& vp, Se
     for (size_t i = count; i % N != 0; ++i) {
         for (int k = 0; k < 3; ++k) {
             b.X[k][i] = b.Y[k][i] = 0;
-            b.invW[k][i] = b.nx[k][i] = b.ny[k][i] = b.nz[k][i] = 0.0f;
+            b.invW[k][i] = b.nx[k][i] = b.ny[k][i] = b.nz[k][i] = b.u[k][i] = b.v[k][i] = 0.0f;
         }
         b.area[i] = 1.0;
         b.backFacing[i] = 0;
@@ -113,6 +114,29 @@ void SetupTriangles(SetupBatch& b, uint32_t albedo, const ViewportParams& vp, Se
         }
         hn::Store(hn::DemoteTo(df, x0), df, planes[12]);
         hn::Store(hn::DemoteTo(df, y0), df, planes[13]);
+        // Textured: the u and v planes, and the two areas of the mip level choice
+        // (the log2 stays scalar, per triangle, as in emitFacing).
+        [[maybe_unused]] alignas(64) float uvPlanes[kTextured ? 6 : 1][kMaxLanes];
+        [[maybe_unused]] alignas(64) double texArea[kMaxLanes], pixArea[kMaxLanes];
+        if constexpr (kTextured) {
+            const float(*uv[2])[kSetupBatch] = {b.u, b.v};
+            VD texel[3][2];  // texture coordinates of each vertex: (uv/w) / (1/w) in float, as emitFacing
+            for (int p = 0; p < 2; ++p) {
+                const hn::Vec<DF> ff[3] = {hn::Load(df, uv[p][0] + i0), hn::Load(df, uv[p][1] + i0), hn::Load(df, uv[p][2] + i0)};
+                const VD f0 = hn::PromoteTo(dd, ff[0]);
+                const VD d1 = hn::Sub(hn::PromoteTo(dd, ff[1]), f0), d2 = hn::Sub(hn::PromoteTo(dd, ff[2]), f0);
+                hn::Store(hn::DemoteTo(df, hn::Mul(hn::Sub(hn::Mul(d1, dy2), hn::Mul(d2, dy1)), invArea)), df, uvPlanes[3 * p]);
+                hn::Store(hn::DemoteTo(df, hn::Mul(hn::Sub(hn::Mul(d2, dx1), hn::Mul(d1, dx2)), invArea)), df, uvPlanes[3 * p + 1]);
+                hn::Store(ff[0], df, uvPlanes[3 * p + 2]);
+                for (int k = 0; k < 3; ++k) texel[k][p] = hn::PromoteTo(dd, hn::Div(ff[k], hn::Load(df, b.invW[k] + i0)));
+            }
+            const VD du1 = hn::Sub(texel[1][0], texel[0][0]), dv1 = hn::Sub(texel[1][1], texel[0][1]);
+            const VD du2 = hn::Sub(texel[2][0], texel[0][0]), dv2 = hn::Sub(texel[2][1], texel[0][1]);
+            const TextureView& tex = *shading->texture;
+            const VD area = hn::Abs(hn::Sub(hn::Mul(du1, dv2), hn::Mul(du2, dv1)));
+            hn::Store(hn::Mul(hn::Mul(area, hn::Set(dd, double(tex.levelWidth[0]))), hn::Set(dd, double(tex.levelHeight[0]))), dd, texArea);
+            hn::Store(hn::Abs(hn::Sub(hn::Mul(dx1, dy2), hn::Mul(dx2, dy1))), dd, pixArea);
+        }
 
         auto under = [&](int pixels) {
             const auto limit = hn::Set(di, pixels * kSubpixelScale);
@@ -149,11 +173,28 @@ void SetupTriangles(SetupBatch& b, uint32_t albedo, const ViewportParams& vp, Se
             t.primId = b.primId[i0 + l];
             t.albedo = albedo;
             t.tex = kNoTexture;
+            if constexpr (kTextured) {
+                SetupTex x;
+                x.shading = shading;
+                x.u = {uvPlanes[0][l], uvPlanes[1][l], uvPlanes[2][l]};
+                x.v = {uvPlanes[3][l], uvPlanes[4][l], uvPlanes[5][l]};
+                x.lod = mipLevel(texArea[l], pixArea[l], *shading->texture);
+                t.tex = uint32_t(sink.texs->size());
+                sink.texs->push_back(x);
+            }
             t.flags = uint32_t(flagOut[l]);
             sink.binCodes->push_back(binCode(bounds[0][l], bounds[1][l], bounds[2][l], bounds[3][l], t.flags, vp.tilesX));
         }
     }
     b.count = 0;
+}
+
+void SetupTriangles(SetupBatch& b, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
+    if (shading) {
+        SetupTrianglesT<true>(b, albedo, shading, vp, sink);
+    } else {
+        SetupTrianglesT<false>(b, albedo, shading, vp, sink);
+    }
 }
 
 }  // namespace HWY_NAMESPACE

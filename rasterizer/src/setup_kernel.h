@@ -14,8 +14,8 @@ namespace obscura::detail {
 
 inline constexpr size_t kSetupBatch = 64;  //!< a multiple of every target's lane count
 
-//! Untextured, unclipped triangles that passed the culls, counter-clockwise
-//! on screen (as emitFacing receives them), in submission order.
+//! Unclipped triangles of one draw that passed the culls, counter-clockwise on
+//! screen (as emitFacing receives them), in submission order.
 struct SetupBatch {
     alignas(64) int32_t X[3][kSetupBatch];
     alignas(64) int32_t Y[3][kSetupBatch];
@@ -23,6 +23,8 @@ struct SetupBatch {
     alignas(64) float nx[3][kSetupBatch];
     alignas(64) float ny[3][kSetupBatch];
     alignas(64) float nz[3][kSetupBatch];
+    alignas(64) float u[3][kSetupBatch];  //!< texture coordinates / w: textured draws only (ScreenVertex input)
+    alignas(64) float v[3][kSetupBatch];
     alignas(64) double area[kSetupBatch];       //!< doubled area in fixed point, > 0 (exact: < 2^50)
     alignas(64) uint32_t backFacing[kSetupBatch]; //!< 1: the normal planes are negated
     alignas(64) uint32_t primId[kSetupBatch];
@@ -32,14 +34,18 @@ struct SetupBatch {
     template <class V>
     void add(const V& a, const V& b, const V& c, bool back, int64_t doubledArea, uint32_t prim) {
         const size_t i = count++;
-        const V* v[3] = {&a, &b, &c};
+        const V* vert[3] = {&a, &b, &c};
         for (int k = 0; k < 3; ++k) {
-            X[k][i] = v[k]->X;
-            Y[k][i] = v[k]->Y;
-            invW[k][i] = v[k]->invW;
-            nx[k][i] = v[k]->nOverW.x;
-            ny[k][i] = v[k]->nOverW.y;
-            nz[k][i] = v[k]->nOverW.z;
+            X[k][i] = vert[k]->X;
+            Y[k][i] = vert[k]->Y;
+            invW[k][i] = vert[k]->invW;
+            nx[k][i] = vert[k]->nOverW.x;
+            ny[k][i] = vert[k]->nOverW.y;
+            nz[k][i] = vert[k]->nOverW.z;
+            if constexpr (requires { vert[k]->uvOverW; }) {
+                u[k][i] = vert[k]->uvOverW.x;
+                v[k][i] = vert[k]->uvOverW.y;
+            }
         }
         area[i] = double(doubledArea);
         backFacing[i] = back ? 1u : 0u;
@@ -47,10 +53,13 @@ struct SetupBatch {
     }
 };
 
-//! Sets up batch.count triangles of constant albedo into `sink`, in order, each
-//! exactly as emitFacing would (those covering no pixel centre are dropped),
-//! and empties the batch. Writes its unused slots (padding of the last vector).
-using SetupTrianglesFn = void (*)(SetupBatch& batch, uint32_t albedo, const ViewportParams& vp, SetupSink& sink);
+//! Sets up batch.count triangles into `sink`, in order, each exactly as
+//! emitFacing would with the same albedo and shading (those covering no pixel
+//! centre are dropped), and empties the batch. With `shading` (a textured draw)
+//! the batch must have been filled from ScreenVertex records (texture
+//! coordinates). Writes its unused slots (padding of the last vector).
+using SetupTrianglesFn = void (*)(SetupBatch& batch, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp,
+                                  SetupSink& sink);
 
 //! The kernel for `target` (already resolved: not kBest, and supported).
 SetupTrianglesFn setupKernel(SimdTarget target);
