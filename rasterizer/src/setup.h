@@ -1,7 +1,7 @@
 #pragma once
 // Triangle set-up: clip, cull, snap and compute the planes the tile kernel and
 // the resolve need. Deterministic (no FMA, fixed evaluation order). This is the
-// scalar path (clipped and textured triangles, and the reference of the batched
+// scalar path (clipped triangles, and the reference of the batched
 // SIMD set-up in setup_kernel.h, which must match it bit for bit).
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 // Occlusion Culling: the scalar loop culls and stages the survivors' vertices
 // in structure-of-arrays form, and the kernel sets up a vector of triangles
 // at a time, with the same operations and bits as emitFacing (setup.cpp),
-// which stays the path of clipped and textured triangles.
+// which stays the path of clipped triangles.
 #include <cstddef>
 #include <cstdint>
 
