@@ -402,14 +402,37 @@ void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list,
     }
 }
 
-// Copies block rows out to the G-buffer's linear rows, eight pixels at a time.
+// The values a vector of tile pixels copies out: depth, primitive id, encoded
+// normal and albedo, background values where nothing covered them (only invW
+// and the winners are cleared per tile).
+template <class DF8>
+struct Resolved {
+    hn::Vec<DF8> depth;
+    hn::Vec<hn::RebindToUnsigned<DF8>> primId, normal, albedo;
+};
+
+template <class D>
+HWY_INLINE Resolved<D> resolvePixels(D df, const TileBuffer& tile, size_t src) {
+    const hn::RebindToUnsigned<D> du;
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const auto v = hn::Load(df, tile.invW + src);
+    const auto covered = v > zero;
+    const auto coveredU = hn::RebindMask(du, covered);
+    Resolved<D> r;
+    r.depth = hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one)));
+    r.primId = hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src), hn::Set(du, kNoPrimitive));
+    r.normal = hn::IfThenElseZero(coveredU, encodeNormal(df, hn::Load(df, tile.normalX + src), hn::Load(df, tile.normalY + src),
+                                                         hn::Load(df, tile.normalZ + src)));
+    r.albedo = hn::IfThenElseZero(coveredU, hn::Load(du, tile.albedo + src));
+    return r;
+}
+
+// Copies block rows out to the G-buffer's linear rows.
 void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId, uint32_t* normal,
                  uint32_t* albedo, size_t stride) {
     const hn::CappedTag<float, 8> df;
     const hn::CappedTag<uint32_t, 8> du;
     const size_t N = hn::Lanes(df);
-    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-    const auto none = hn::Set(du, kNoPrimitive);
     // Non-temporal stores when the planes allow them (the G-buffer, 33 MB at 1080p,
     // would not stay in cache anyway, and they skip the read for ownership).
     // Measured back to back at 1080p on 2 threads, raster stage: default scene
@@ -418,44 +441,37 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     const size_t alignBytes = N * sizeof(float);
     auto isAligned = [&](const void* p) { return reinterpret_cast<uintptr_t>(p) % alignBytes == 0; };
     const bool aligned = (stride * sizeof(float)) % alignBytes == 0 && isAligned(depth) && isAligned(primId) && isAligned(normal) && isAligned(albedo);
-    for (int y = 0; y < height; ++y) {
+    // Row y from pixel xBegin (a multiple of 8) on, 8 pixels at a time. A row's
+    // last block may be cut by the image edge: its values go through a buffer
+    // and only the pixels inside are copied.
+    auto resolveRow = [&](int y, int xBegin) {
         float* dOut = depth + size_t(y) * stride;
         uint32_t* pOut = primId + size_t(y) * stride;
         uint32_t* nOut = normal + size_t(y) * stride;
         uint32_t* aOut = albedo + size_t(y) * stride;
-        // Only invW and the winners are cleared per tile: uncovered pixels get their
-        // background values here. A row's last block may be cut by the image edge:
-        // its values go through a buffer and only the pixels inside are copied.
-        for (int x = 0; x < width; x += kBlock) {
+        for (int x = xBegin; x < width; x += kBlock) {
             const size_t src = tileOffset(x, y);
             const int count = std::min(kBlock, width - x);
             alignas(64) float dTail[kBlock];
             alignas(64) uint32_t pTail[kBlock], nTail[kBlock], aTail[kBlock];
             const bool whole = count == kBlock;
             for (size_t c = 0; c < size_t(kBlock); c += N) {
-                const auto v = hn::Load(df, tile.invW + src + c);
-                const auto covered = v > zero;
-                const auto coveredU = hn::RebindMask(du, covered);
-                const auto d = hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one)));
-                const auto p = hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src + c), none);
-                const auto n = hn::IfThenElseZero(coveredU, encodeNormal(df, hn::Load(df, tile.normalX + src + c), hn::Load(df, tile.normalY + src + c),
-                                                                          hn::Load(df, tile.normalZ + src + c)));
-                const auto a = hn::IfThenElseZero(coveredU, hn::Load(du, tile.albedo + src + c));
+                const auto r = resolvePixels(df, tile, src + c);
                 if (whole && aligned) {
-                    hn::Stream(d, df, dOut + x + c);
-                    hn::Stream(p, du, pOut + x + c);
-                    hn::Stream(n, du, nOut + x + c);
-                    hn::Stream(a, du, aOut + x + c);
+                    hn::Stream(r.depth, df, dOut + x + c);
+                    hn::Stream(r.primId, du, pOut + x + c);
+                    hn::Stream(r.normal, du, nOut + x + c);
+                    hn::Stream(r.albedo, du, aOut + x + c);
                 } else if (whole) {
-                    hn::StoreU(d, df, dOut + x + c);
-                    hn::StoreU(p, du, pOut + x + c);
-                    hn::StoreU(n, du, nOut + x + c);
-                    hn::StoreU(a, du, aOut + x + c);
+                    hn::StoreU(r.depth, df, dOut + x + c);
+                    hn::StoreU(r.primId, du, pOut + x + c);
+                    hn::StoreU(r.normal, du, nOut + x + c);
+                    hn::StoreU(r.albedo, du, aOut + x + c);
                 } else {
-                    hn::Store(d, df, dTail + c);
-                    hn::Store(p, du, pTail + c);
-                    hn::Store(n, du, nTail + c);
-                    hn::Store(a, du, aTail + c);
+                    hn::Store(r.depth, df, dTail + c);
+                    hn::Store(r.primId, du, pTail + c);
+                    hn::Store(r.normal, du, nTail + c);
+                    hn::Store(r.albedo, du, aTail + c);
                 }
             }
             if (!whole) {
@@ -465,7 +481,37 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
                 std::copy(aTail, aTail + count, aOut + x);
             }
         }
+    };
+    // 16-lane targets resolve two rows per vector (a block's rows y and y + 1 are
+    // 16 consecutive tile pixels), each half streamed to its own G-buffer row:
+    // half the encode and division work per pixel.
+    int y = 0;
+#if HWY_TARGET != HWY_SCALAR  // (it has no UpperHalf; its vectors are one lane anyway)
+    const hn::CappedTag<float, 16> d16;
+    const hn::Half<decltype(d16)> dh;
+    const hn::RebindToUnsigned<decltype(dh)> uh;
+    const bool pairs = hn::Lanes(d16) == 2 * size_t(kBlock) && hn::Lanes(dh) == N && aligned;
+    const int wholeWidth = width & ~(kBlock - 1);
+    for (; pairs && y + 1 < height; y += 2) {
+        const size_t row0 = size_t(y) * stride, row1 = row0 + stride;
+        for (int x = 0; x < wholeWidth; x += kBlock) {
+            const auto r = resolvePixels(d16, tile, tileOffset(x, y));
+            hn::Stream(hn::LowerHalf(dh, r.depth), dh, depth + row0 + x);
+            hn::Stream(hn::UpperHalf(dh, r.depth), dh, depth + row1 + x);
+            hn::Stream(hn::LowerHalf(uh, r.primId), uh, primId + row0 + x);
+            hn::Stream(hn::UpperHalf(uh, r.primId), uh, primId + row1 + x);
+            hn::Stream(hn::LowerHalf(uh, r.normal), uh, normal + row0 + x);
+            hn::Stream(hn::UpperHalf(uh, r.normal), uh, normal + row1 + x);
+            hn::Stream(hn::LowerHalf(uh, r.albedo), uh, albedo + row0 + x);
+            hn::Stream(hn::UpperHalf(uh, r.albedo), uh, albedo + row1 + x);
+        }
+        if (wholeWidth < width) {
+            resolveRow(y, wholeWidth);
+            resolveRow(y + 1, wholeWidth);
+        }
     }
+#endif
+    for (; y < height; ++y) resolveRow(y, 0);
     if (aligned) hwy::FlushStream();
 }
 
