@@ -325,7 +325,7 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
     std::fill(buf.invW, buf.invW + kPixels, 0.0f);
     // Visibility first, then shading of the winners only, so overdrawn fragments
     // cost a depth test, not a normal encode (fill rate 1.9x on layered scenes).
-    // Triangles under 32 pixels are shaded at raster time; tiles with only those
+    // Triangles under 64 pixels are shaded at raster time; tiles with only those
     // skip the winner tracking and the shading pass altogether.
     const TileRange* ranges = tileRanges.data() + tileRangeStart[tile];
     const uint32_t numRanges = tileRangeStart[tile + 1] - tileRangeStart[tile];

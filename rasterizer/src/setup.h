@@ -63,15 +63,20 @@ inline constexpr uint32_t kSmallTriangle = 1u;
 //! pass as its fragments pass the depth test, not by the shading pass. Measured
 //! on the default scene at 1080p, 2 threads (raster stage, back to back): threshold
 //! 8 px 12.5 ms, 32 px 10.55 ms, every triangle 10.3 ms; but every triangle
-//! costs the fill scene (8 full-screen layers) 5.2 -> 8.9 ms, and 32 px leaves it
-//! unchanged: overdraw of big triangles is what the shading pass saves.
+//! cost the fill scene (8 full-screen layers) 5.2 -> 8.9 ms then: overdraw of big
+//! triangles is what the shading pass saves. Once a direct write was three float
+//! stores (the normal encode moved to the resolve) and the resolve got cheaper,
+//! measured again (session 4, raster stage): 32 px 4.88 ms, 64 px 4.56, 128 px
+//! 4.43, every triangle 4.42 on 2 threads; 9.5 -> 8.3 ms on 1 thread at 64 px;
+//! the fill scene 3.2 ms at every threshold. 64 px keeps big overlapping
+//! triangles on the shading pass.
 inline constexpr uint32_t kDirectShading = 2u;
-inline constexpr int kDirectShadingPixels = 32;
+inline constexpr int kDirectShadingPixels = 64;
 
 inline constexpr uint32_t kNoTexture = 0xFFFFFFFFu;
 
 //! Bin entries: the triangle's index in its chunk, plus this bit when the
-//! shading pass must shade it (triangles >= 32 px; smaller ones are shaded by the
+//! shading pass must shade it (triangles >= 64 px; smaller ones are shaded by the
 //! visibility pass), so the shading pass skips those without loading them.
 inline constexpr uint32_t kDeferredShading = 0x80000000u;
 inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;

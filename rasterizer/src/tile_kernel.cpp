@@ -218,7 +218,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             hn::Store(hn::IfThenElse(pass, z, oldZ), df, depthPtr);
             if constexpr (kTrackWinners) hn::BlendedStore(seqV, passU, du, tile.winner + off);
             if (!kTrackWinners || direct) {
-                // Triangles under 32 px are shaded right away: re-scanning their windows in
+                // Triangles under 64 px are shaded right away: re-scanning their windows in
                 // the shading pass costs more than their overdraw. A later winner over
                 // these pixels writes its own attributes, in either pass.
                 auto albedo = albedoV;
