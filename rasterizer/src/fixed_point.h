@@ -23,7 +23,7 @@
 // the block classification: all three edges are evaluated in int32 over
 // block-aligned windows of their bounding box, i.e. within S + 8 pixels of a
 // vertex, where |A|, |B| < 256 * S and the reduced value is within |A| + |B|
-// of zero, so |E| < 2 * 256 * S * (S + 9) (S = 32: < 2^20).
+// of zero, so |E| < 2 * 256 * S * (S + 9) (S = 64: < 2^22).
 //
 // So: every viewport from 1x1 to 16384x16384 is exact, and every vertex within
 // the guard band snaps exactly; nothing depends on the tile size.
@@ -42,7 +42,7 @@ static_assert(int64_t(16384 + kGuardBandPixels) * kSubpixelScale < (int64_t(1) <
               "snapped coordinates must stay below 2^23");
 static_assert(int64_t(14) * (int64_t(1) << 25) < (int64_t(1) << 31),
               "partial-block edge values must fit int32");
-inline constexpr int kSmallTrianglePixels = 32;
+inline constexpr int kSmallTrianglePixels = 64;
 static_assert(int64_t(2) * kSubpixelScale * kSmallTrianglePixels * (kSmallTrianglePixels + 9) < (int64_t(1) << 31),
               "small-triangle edge values must fit int32");
 

@@ -57,7 +57,8 @@ struct SetupTri {
 //! block-aligned windows of the bounding box are evaluated without block
 //! classification. Measured on the default scene at 1080p, 2 threads (raster
 //! stage, back to back): 8 px 10.5 ms, 16 px 9.6 ms, 32 px 9.2 ms; the
-//! tiny-triangles scene is unchanged (16.4 ms).
+//! tiny-triangles scene is unchanged (16.4 ms). Again in session 4: 16 px 5.1,
+//! 32 px 4.28, 64 px 4.18 ms (1 thread: 7.89 -> 7.70 from 32 to 64).
 inline constexpr uint32_t kSmallTriangle = 1u;
 //! Unclipped extent < kDirectShadingPixels per axis: shaded by the visibility
 //! pass as its fragments pass the depth test, not by the shading pass. Measured
