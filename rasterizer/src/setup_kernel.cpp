@@ -13,6 +13,8 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cstring>
+#include <vector>
 
 #include "setup_kernel.h"
 
@@ -27,6 +29,104 @@ using DI = hn::Rebind<int32_t, DD>;
 using DU = hn::Rebind<uint32_t, DD>;
 using DF = hn::Rebind<float, DD>;
 using DL = hn::Rebind<int64_t, DD>;
+
+#if HWY_TARGET != HWY_SCALAR  // (its vectors have one lane: no interleaves)
+// Transposes 8 rows of 8 lanes in place: afterwards r[l] holds lane l of
+// every row (row k in its lane k). Three rounds of interleaves.
+template <class D>
+HWY_INLINE void Transpose8x8(D d, hn::Vec<D>* r) {
+    const hn::Repartition<uint64_t, D> d64;
+    hn::Vec<D> t[8];
+    for (int i = 0; i < 8; i += 2) {  // 32-bit pairs, within each 128-bit block
+        t[i] = hn::InterleaveLower(d, r[i], r[i + 1]);
+        t[i + 1] = hn::InterleaveUpper(d, r[i], r[i + 1]);
+    }
+    hn::Vec<D> u[8];
+    for (int h = 0; h < 8; h += 4) {  // 64-bit pairs: rows h..h+3 of lanes (j, j + 4) in u[h + j]
+        auto lo = [&](int a) { return hn::BitCast(d64, t[a]); };
+        u[h + 0] = hn::BitCast(d, hn::InterleaveLower(d64, lo(h), lo(h + 2)));
+        u[h + 1] = hn::BitCast(d, hn::InterleaveUpper(d64, lo(h), lo(h + 2)));
+        u[h + 2] = hn::BitCast(d, hn::InterleaveLower(d64, lo(h + 1), lo(h + 3)));
+        u[h + 3] = hn::BitCast(d, hn::InterleaveUpper(d64, lo(h + 1), lo(h + 3)));
+    }
+    for (int j = 0; j < 4; ++j) {  // 128-bit halves: rows 0..3 below, 4..7 above
+        r[j] = hn::ConcatLowerLower(d, u[4 + j], u[j]);
+        r[j + 4] = hn::ConcatUpperUpper(d, u[4 + j], u[j]);
+    }
+}
+
+static_assert(sizeof(SetupTri) == 32 * sizeof(int32_t), "emitTransposed writes 32 words per record");
+static_assert(kTile == 64, "emitTransposed finds the tile with a shift by 6");
+
+// The records of eight untextured triangles (one per lane of the 8-lane
+// vectors), in the word order of SetupTri, and their bin codes (binCode).
+template <class DI, class M>
+HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M keep, hn::Vec<DI> minX, hn::Vec<DI> minY,
+                               hn::Vec<DI> maxX, hn::Vec<DI> maxY, hn::Vec<DI> flags, uint32_t albedo,
+                               const int32_t (*edgeA)[8], const int32_t (*edgeB)[8], const int64_t (*edgeQ)[8],
+                               const float (*planes)[8], const ViewportParams& vp, SetupSink& sink) {
+    const DI di;
+    const hn::Rebind<float, DI> df;
+    const hn::Rebind<uint32_t, DI> du;
+    const hn::Rebind<int64_t, DI> dl;
+    const hn::Rebind<uint64_t, DI> dq;
+    hn::Vec<DI> rows[32];
+    for (int e = 0; e < 3; ++e) {
+        rows[e] = hn::Load(di, edgeA[e]);
+        rows[3 + e] = hn::Load(di, edgeB[e]);
+        const auto q = hn::BitCast(dq, hn::Load(dl, edgeQ[e]));  // little-endian: low word first
+        rows[6 + 2 * e] = hn::BitCast(di, hn::TruncateTo(du, q));
+        rows[7 + 2 * e] = hn::BitCast(di, hn::TruncateTo(du, hn::ShiftRight<32>(q)));
+    }
+    const auto low16 = hn::Set(di, 0xFFFF);
+    rows[12] = hn::Or(hn::And(minX, low16), hn::ShiftLeft<16>(minY));  // minX, minY as int16 (kept: in [0, 16384))
+    rows[13] = hn::Or(hn::And(maxX, low16), hn::ShiftLeft<16>(maxY));
+    rows[14] = hn::BitCast(di, hn::Load(df, planes[12]));  // x0, y0
+    rows[15] = hn::BitCast(di, hn::Load(df, planes[13]));
+    for (int k = 0; k < 12; ++k) rows[16 + k] = hn::BitCast(di, hn::Load(df, planes[k]));  // invW, nx, ny, nz
+    rows[28] = hn::BitCast(di, hn::Load(du, b.primId + i0));
+    rows[29] = hn::Set(di, int32_t(albedo));
+    rows[30] = hn::Set(di, int32_t(kNoTexture));
+    rows[31] = flags;
+    for (int block = 0; block < 4; ++block) Transpose8x8(di, rows + 8 * block);
+
+    const auto tx0 = hn::ShiftRight<6>(minX), ty0 = hn::ShiftRight<6>(minY);
+    const auto single = hn::And(hn::Eq(tx0, hn::ShiftRight<6>(maxX)), hn::Eq(ty0, hn::ShiftRight<6>(maxY)));
+    const auto deferred = hn::IfThenZeroElse(hn::Ne(hn::And(flags, hn::Set(di, int32_t(kDirectShading))), hn::Zero(di)),
+                                             hn::Set(di, int32_t(kDeferredShading)));
+    const auto tile = hn::Or(hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), deferred);
+    const auto code = hn::BitCast(du, hn::IfThenElse(single, tile, hn::Set(di, int32_t(kMultiTile))));
+
+    SetupTri* dst = sink.slice + sink.count;
+    for (int l = 0; l < 8; ++l) {
+        int32_t* words = reinterpret_cast<int32_t*>(dst + l);
+        for (int block = 0; block < 4; ++block) hn::StoreU(rows[8 * block + l], di, words + 8 * block);
+    }
+    std::vector<uint32_t>& codes = *sink.binCodes;
+    const size_t first = codes.size();
+    codes.resize(first + 8);
+    hn::StoreU(code, du, codes.data() + first);
+    const auto kept = hn::And(keep, hn::FirstN(di, lanes));
+    if (hn::AllTrue(di, kept)) {
+        sink.count += 8;
+        return;
+    }
+    // Some lanes cover no pixel centre (or are padding): keep the others, in order.
+    alignas(32) int32_t keptLane[8];
+    hn::Store(hn::IfThenElseZero(kept, hn::Set(di, 1)), di, keptLane);
+    uint32_t n = 0;
+    for (uint32_t l = 0; l < 8; ++l) {
+        if (!keptLane[l]) continue;
+        if (n != l) {
+            std::memcpy(static_cast<void*>(dst + n), dst + l, sizeof(SetupTri));
+            codes[first + n] = codes[first + l];
+        }
+        ++n;
+    }
+    codes.resize(first + n);
+    sink.count += n;
+}
+#endif
 
 template <bool kTextured>
 HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
@@ -152,8 +252,20 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         hn::Store(flags, di, flagOut);
         hn::Store(hn::IfThenElseZero(keep, hn::Set(di, 1)), di, kept);
 
-        // Transposed into the set-up records, in submission order.
         const size_t lanes = std::min(N, count - i0);
+#if HWY_TARGET != HWY_SCALAR
+        if constexpr (!kTextured && hn::MaxLanes(DD()) == 8) {
+            // Eight triangles: their records are 32 rows of 32-bit words,
+            // transposed in registers and written with whole-vector stores into
+            // the next eight slots (kept ones moved down after, when some are
+            // not). Copying field by field cost as much as the arithmetic.
+            if (sink.count + 8 <= sink.capacity) {
+                emitTransposed<DI>(b, i0, lanes, keep, minX, minY, maxX, maxY, flags, albedo, edgeA, edgeB, edgeQ, planes, vp, sink);
+                continue;
+            }
+        }
+#endif
+        // Transposed into the set-up records, in submission order.
         for (size_t l = 0; l < lanes; ++l) {
             if (!kept[l]) continue;
             SetupTri& t = sink.push();
