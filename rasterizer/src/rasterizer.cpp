@@ -74,6 +74,7 @@ struct Chunk {
     std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     std::vector<uint32_t> multiTiles; // binning scratch: the tiles (and shading bit) of each multi-tile triangle, ~0u after each
+    std::vector<uint32_t> usedTiles;  // the tiles with bin entries, ascending
     uint32_t rejected = 0;
 };
 
@@ -279,7 +280,17 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
     }
     if (runTile != kNone) tileStart[runTile + 1] += runLength;
-    for (uint32_t i = 0; i < numTiles; ++i) tileStart[i + 1] += tileStart[i];
+    // The non-empty tiles, listed here in parallel: the serial tile-range build
+    // then visits a chunk's few tiles, not all of them.
+    chunk.usedTiles.resize(numTiles);
+    uint32_t* used = chunk.usedTiles.data();
+    uint32_t numUsed = 0;
+    for (uint32_t i = 0; i < numTiles; ++i) {
+        used[numUsed] = i;
+        numUsed += tileStart[i + 1] != 0 ? 1u : 0u;
+        tileStart[i + 1] += tileStart[i];
+    }
+    chunk.usedTiles.resize(numUsed);
     chunk.bins.resize(tileStart[numTiles]);
     uint32_t* bins = chunk.bins.data();
     // The start offsets themselves serve as cursors, restored after filling.
@@ -475,7 +486,9 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     m.freeScratch.store(slots == 64 ? ~uint64_t(0) : (uint64_t(1) << slots) - 1);
     // Each tile's non-empty chunk ranges, in chunk (submission) order: walking
     // every chunk's bins from every tile task instead cost ~0.3 ms per 1080p frame
-    // (211 chunks: two cache lines each per tile, three times).
+    // (211 chunks: two cache lines each per tile, three times). Built from each
+    // chunk's used tiles: over every (chunk, tile) pair this serial step took
+    // 0.24 ms per 1080p frame.
     m.tileLoad.assign(numTiles, 0);
     m.tileRangeStart.assign(numTiles + 1, 0);
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
@@ -484,10 +497,9 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         stats.binEntries += chunk.bins.size();
         stats.rejectedTriangles += chunk.rejected;
         const uint32_t* start = chunk.tileStart.data();
-        for (uint32_t t = 0; t < numTiles; ++t) {
-            const uint32_t n = start[t + 1] - start[t];
-            m.tileLoad[t] += n;
-            m.tileRangeStart[t + 1] += n ? 1u : 0u;
+        for (const uint32_t t : chunk.usedTiles) {
+            m.tileLoad[t] += start[t + 1] - start[t];
+            ++m.tileRangeStart[t + 1];
         }
     }
     for (uint32_t t = 0; t < numTiles; ++t) m.tileRangeStart[t + 1] += m.tileRangeStart[t];
@@ -495,9 +507,8 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {  // the start offsets serve as cursors, restored below
         const Chunk& chunk = m.chunks[c];
         const uint32_t* start = chunk.tileStart.data();
-        for (uint32_t t = 0; t < numTiles; ++t)
-            if (start[t + 1] > start[t])
-                m.tileRanges[m.tileRangeStart[t]++] = {chunk.tris, chunk.texs.data(), chunk.bins.data() + start[t], start[t + 1] - start[t]};
+        for (const uint32_t t : chunk.usedTiles)
+            m.tileRanges[m.tileRangeStart[t]++] = {chunk.tris, chunk.texs.data(), chunk.bins.data() + start[t], start[t + 1] - start[t]};
     }
     for (uint32_t t = numTiles; t > 0; --t) m.tileRangeStart[t] = m.tileRangeStart[t - 1];
     m.tileRangeStart[0] = 0;
