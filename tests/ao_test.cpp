@@ -314,6 +314,31 @@ TEST(AoRobustness, NoNanOrInfForAnyGBuffer) {
     }
 }
 
+// AO off reads as all ones in every output plane, also right after frames with
+// AO on (the ones are written once and kept while AO stays off), at any size.
+TEST(AoRobustness, DisabledOutputsAreOnesAcrossToggles) {
+    SerialScheduler sched;
+    AoPipeline ao;
+    AoSettings on;
+    on.radius = 1.0f;
+    AoSettings off = on;
+    off.enabled = false;
+    auto expectOnes = [&](const char* what) {
+        for (const PlaneView& p : {ao.aoRaw(), ao.aoHalf(), ao.ao()})
+            for (int y = 0; y < p.height; ++y)
+                for (int x = 0; x < p.width; ++x) ASSERT_EQ(p.data[size_t(y) * p.stride + x], 1.0f) << what << " at " << x << "," << y;
+    };
+    const GBuffer a = castPlanes(61, 37, {{0, 1, 0, -1}, {0, 0, 1, -6}}), b = castPlanes(40, 50, {{0, 1, 0, -1}, {0, 0, 1, -4}});
+    for (const GBuffer* gb : {&a, &a, &b, &a}) {
+        ASSERT_TRUE(ao.run(gb->view(), {kFocal, kFocal}, on, sched).ok());
+        ASSERT_LT(meanAo(ao.ao(), 0, 0, gb->width(), gb->height()), 0.999) << "the scene should have some occlusion";
+        ASSERT_TRUE(ao.run(gb->view(), {kFocal, kFocal}, off, sched).ok());
+        expectOnes("off after on");
+        ASSERT_TRUE(ao.run(gb->view(), {kFocal, kFocal}, off, sched).ok());
+        expectOnes("off twice");
+    }
+}
+
 // Whole vectors of covered pixels at the float range's far end: the AO pass's
 // fast paths (every sample in front, every sample on screen) must not take them.
 TEST(AoRobustness, HugeAndInfiniteDepthsStayFinite) {

@@ -117,6 +117,9 @@ struct AoPipeline::Impl {
     float rotCos[detail::kNumRotations], rotSin[detail::kNumRotations];
     std::vector<float, detail::LargeAllocator<float>> lowPlanes;  // depth, nx, ny, nz, aoRaw, aoTmp, aoBlur
     uint64_t lowLayout = 0;  // stride and height the margins were cleared for
+    // Full size and low-resolution layout whose output planes hold all ones (AO
+    // off): refilling them every frame cost 0.6 ms at 1080p, on one thread.
+    uint64_t onesFullSize = 0, onesLowLayout = 0;
     std::vector<float, detail::LargeAllocator<float>> full;
     AoFrame frame{};
     int bandRows = 8;
@@ -223,11 +226,17 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     };
     AoTimings t;
     auto t0 = std::chrono::steady_clock::now();
+    const uint64_t fullSize = (uint64_t(gb.width) << 32) | uint64_t(gb.height);
     if (!s.enabled) {
-        std::fill(m.full.begin(), m.full.end(), 1.0f);
-        for (float* p : {f.aoRaw, f.aoBlur})
-            for (int y = 0; y < f.h; ++y) std::fill(p + size_t(y) * size_t(f.stride), p + size_t(y) * size_t(f.stride) + size_t(f.w), 1.0f);
+        if (m.onesFullSize != fullSize || m.onesLowLayout != layout) {
+            std::fill(m.full.begin(), m.full.end(), 1.0f);
+            for (float* p : {f.aoRaw, f.aoBlur})
+                for (int y = 0; y < f.h; ++y) std::fill(p + size_t(y) * size_t(f.stride), p + size_t(y) * size_t(f.stride) + size_t(f.w), 1.0f);
+            m.onesFullSize = fullSize;
+            m.onesLowLayout = layout;
+        }
     } else {
+        m.onesFullSize = m.onesLowLayout = 0;  // the passes below overwrite the planes
         runPass(m.kernels.downsample, f.h);
         t.downsampleMs = msSince(t0);
         t0 = std::chrono::steady_clock::now();
