@@ -18,6 +18,7 @@
 namespace obscura {
 namespace {
 
+#ifdef OBSCURA_HAVE_EMBREE  // the tracer's helpers (without Embree it only says it is unavailable)
 uint32_t hash32(uint32_t x) {
     x ^= x >> 16;
     x *= 0x7FEB352Du;
@@ -37,6 +38,7 @@ void basis(const glm::vec3& n, glm::vec3* t, glm::vec3* b) {
     *t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
     *b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
 }
+#endif
 
 }  // namespace
 
