@@ -432,6 +432,23 @@ HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn:
     }
 }
 
+// Exact shortcut for a vector whose taps all equal its centre: every term
+// w * (tap - centre) is then +0 (weights are finite and >= 0, values finite),
+// so the blur returns centre + 0, clamped as below. Open areas (AO exactly 1)
+// skip the weights.
+HWY_INLINE bool allTapsEqualCentre(const TapRows& taps, int x, hn::Vec<DF> centre) {
+    const DF df;
+    auto same = hn::Eq(hn::LoadU(df, taps.ao[0] + x), centre);
+    for (int k = 1; k < taps.count; ++k) same = hn::And(same, hn::Eq(hn::LoadU(df, taps.ao[k] + x), centre));
+    return hn::AllTrue(df, same);
+}
+
+HWY_INLINE hn::Vec<DF> clampedCentre(hn::Vec<DF> centre) {
+    const DF df;
+    const auto zero = hn::Zero(df);
+    return hn::Min(hn::Max(hn::Add(centre, zero), zero), hn::Set(df, 1.0f));
+}
+
 void BlurH(const AoFrame& f, int y0, int y1) {
     const DF df;
     const DI di;
@@ -451,6 +468,11 @@ void BlurH(const AoFrame& f, int y0, int y1) {
         TapRows taps;
         taps.build(f, f.aoRaw, y, /*shiftX=*/true);
         for (int x = 0; x < f.w; x += int(N)) {
+            const auto centre = hn::Load(df, in + x);
+            if (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre)) {
+                hn::Store(clampedCentre(centre), df, out + x);
+                continue;
+            }
             const auto d0 = hn::Load(df, d + x);
             const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
             const auto slope = hn::IfThenElse(hn::Abs(dl) < hn::Abs(dr), dl, dr);
@@ -458,7 +480,6 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             const auto invSpread = hn::Div(hn::Set(df, 1.0f), hn::Max(hn::Mul(hn::Set(df, f.depthSigma), d0), hn::Set(df, 1e-12f)));
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
             // Accumulated relative to the centre, so a constant image stays exactly constant.
-            const auto centre = hn::Load(df, in + x);
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
                 accumulateTaps(f, taps, x, d0, invSpread, slope, n0x, n0y, n0z, centre, &sum, &wsum);
@@ -518,6 +539,11 @@ void BlurV(const AoFrame& f, int y0, int y1) {
         TapRows taps;
         taps.build(f, f.aoTmp, y, /*shiftX=*/false);
         for (int x = 0; x < f.w; x += int(N)) {
+            const auto centre = hn::Load(df, in0 + x);
+            if (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre)) {
+                hn::Store(clampedCentre(centre), df, out + x);
+                continue;
+            }
             const auto d0 = hn::Load(df, d + x);
             auto du = hn::Sub(d0, hn::Load(df, dUp + x)), dd = hn::Sub(hn::Load(df, dDown + x), d0);
             if (y == 0) du = dd;
@@ -526,7 +552,6 @@ void BlurV(const AoFrame& f, int y0, int y1) {
             // The tap's plane distance is relative to depthSigma * d0: its reciprocal, once per pixel.
             const auto invSpread = hn::Div(hn::Set(df, 1.0f), hn::Max(hn::Mul(hn::Set(df, f.depthSigma), d0), hn::Set(df, 1e-12f)));
             const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
-            const auto centre = hn::Load(df, in0 + x);
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
                 accumulateTaps(f, taps, x, d0, invSpread, slope, n0x, n0y, n0z, centre, &sum, &wsum);
