@@ -193,6 +193,10 @@ void AoT(const AoFrame& f, int y0, int y1) {
         for (int x = 0; x < f.w; x += int(N)) {
             const auto depth = hn::Load(df, d + x);
             const auto valid = depth > zero;
+            if (hn::AllFalse(df, valid)) {  // background only (sky): AO 1, as the end of the loop sets it
+                hn::Store(one, df, out + x);
+                continue;
+            }
             const auto xi = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
             const auto xd = hn::Mul(hn::ConvertTo(df, xi), depth), yd = hn::Mul(rowY, depth);
             const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
