@@ -682,6 +682,10 @@ void Upsample(const AoFrame& f, int y0, int y1) {
         auto shade = [&](int x, const float* dSrc, const uint32_t* nSrc, float* dst) {
             const auto dFull = hn::LoadU(df, dSrc);
             const auto covered = dFull > zero;
+            if (hn::AllFalse(df, covered)) {  // background only: the value the end of this body gives it
+                hn::StoreU(one, df, dst);
+                return;
+            }
             const auto px = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
             hn::Vec<DF> result;
             if (f.upsample == AoUpsample::kNearest) {
@@ -717,6 +721,7 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 hn::LoadInterleaved2(df, dRow + x, dEven, dOdd);
                 hn::LoadInterleaved2(du, nRow + x, nEven, nOdd);
                 auto pair = [&](int left, hn::Vec<DF> fx, hn::Vec<DF> dFull, hn::Vec<decltype(du)> nFull) {
+                    if (hn::AllFalse(df, dFull > zero)) return one;  // background only
                     const auto load = [&](int k, const float* plane) {
                         return hn::LoadU(df, plane + (k < 2 ? rowA : rowB) + size_t(left + (k & 1)));
                     };

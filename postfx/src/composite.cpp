@@ -73,6 +73,10 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             (void)count;
             const auto prim = loadU32(gb.primId + rowStart + size_t(x));
             const auto covered = hn::RebindMask(df, hn::Ne(prim, hn::Set(du, kNoPrimitive)));
+            if (hn::AllFalse(df, covered)) {  // background only
+                store(hn::Set(du, j.s->background), out + x);
+                return;
+            }
             const auto ao = aoRow ? loadF32(aoRow + x) : one;
             hn::Vec<decltype(du)> result;
             if (j.s->aoOnly) {
