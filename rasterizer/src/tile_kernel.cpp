@@ -419,6 +419,12 @@ HWY_INLINE Resolved<D> resolvePixels(D df, const TileBuffer& tile, size_t src) {
     const auto covered = v > zero;
     const auto coveredU = hn::RebindMask(du, covered);
     Resolved<D> r;
+    if (hn::AllFalse(D(), covered)) {  // background only (sky): the values the masks below give it
+        r.depth = zero;
+        r.primId = hn::Set(du, kNoPrimitive);
+        r.normal = r.albedo = hn::Zero(du);
+        return r;
+    }
     r.depth = hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one)));
     r.primId = hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src), hn::Set(du, kNoPrimitive));
     r.normal = hn::IfThenElseZero(coveredU, encodeNormal(df, hn::Load(df, tile.normalX + src), hn::Load(df, tile.normalY + src),
