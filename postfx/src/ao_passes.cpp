@@ -80,9 +80,13 @@ void Downsample(const AoFrame& f, int y0, int y1) {
             // Lanes past the row end stay background: the blur reads them as taps.
             best = hn::IfThenElseZero(hn::RebindMask(df, lx < hn::Set(di, f.w)), best);
             hn::Store(best, df, row(f.depth, f.stride, y) + x);
+            const auto covered = best > zero;
+            if (hn::AllFalse(df, covered)) {  // background only: zero normals, without decoding
+                for (float* plane : {f.nx, f.ny, f.nz}) hn::Store(zero, df, row(plane, f.stride, y) + x);
+                continue;
+            }
             hn::Vec<DF> nx, ny, nz;
             decodeNormals(packed, &nx, &ny, &nz);
-            const auto covered = best > zero;
             hn::Store(hn::IfThenElseZero(covered, nx), df, row(f.nx, f.stride, y) + x);
             hn::Store(hn::IfThenElseZero(covered, ny), df, row(f.ny, f.stride, y) + x);
             hn::Store(hn::IfThenElseZero(covered, nz), df, row(f.nz, f.stride, y) + x);
