@@ -494,27 +494,44 @@ void BlurH(const AoFrame& f, int y0, int y1) {
             } else {
                 alignas(64) int32_t phase[64];
                 for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
+                // The AO taps first: when they all equal the centre, the shortcut
+                // above applies and the other four gathers per tap are skipped.
+                hn::Vec<DF> aoT[kMaxTaps];
+                hn::Vec<DI> idxT[kMaxTaps];
+                auto same = hn::Eq(centre, centre);
                 for (int k = 0; k < f.numTaps; ++k) {
                     const int o = f.tapOffset[k];
-                    hn::Vec<DF> dT, nxT, nyT, nzT, aoT, off;
                     if (o != 0) {
-                        const auto idx = hn::Add(hn::Add(hn::Set(di, x + o), hn::Iota(di, 0)), hn::Load(di, phase));
+                        idxT[k] = hn::Add(hn::Add(hn::Set(di, x + o), hn::Iota(di, 0)), hn::Load(di, phase));
+                        aoT[k] = hn::GatherIndex(df, in, idxT[k]);
+                    } else {
+                        aoT[k] = hn::LoadU(df, in + x);
+                    }
+                    same = hn::And(same, hn::Eq(aoT[k], centre));
+                }
+                if (hn::AllTrue(df, same)) {
+                    hn::Store(clampedCentre(centre), df, out + x);
+                    continue;
+                }
+                for (int k = 0; k < f.numTaps; ++k) {
+                    const int o = f.tapOffset[k];
+                    hn::Vec<DF> dT, nxT, nyT, nzT, off;
+                    if (o != 0) {
+                        const auto idx = idxT[k];
                         dT = hn::GatherIndex(df, d, idx);
                         nxT = hn::GatherIndex(df, nxr, idx);
                         nyT = hn::GatherIndex(df, nyr, idx);
                         nzT = hn::GatherIndex(df, nzr, idx);
-                        aoT = hn::GatherIndex(df, in, idx);
                         off = hn::ConvertTo(df, hn::Add(hn::Set(di, o), hn::Load(di, phase)));
                     } else {
                         dT = hn::LoadU(df, d + x + o);
                         nxT = hn::LoadU(df, nxr + x + o);
                         nyT = hn::LoadU(df, nyr + x + o);
                         nzT = hn::LoadU(df, nzr + x + o);
-                        aoT = hn::LoadU(df, in + x + o);
                         off = hn::Set(df, float(o));
                     }
                     const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT, centre)));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT[k], centre)));
                     wsum = hn::Add(wsum, w);
                 }
             }
@@ -566,20 +583,42 @@ void BlurV(const AoFrame& f, int y0, int y1) {
             } else {
                 alignas(64) int32_t phase[64];
                 for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
+                // The AO taps first (as in BlurH). Lanes whose tap leaves the image
+                // get weight +0 below, so they need not match.
+                hn::Vec<DF> aoT[kMaxTaps];
+                hn::Vec<DI> idxT[kMaxTaps], tyT[kMaxTaps];
+                auto same = hn::Eq(centre, centre);
                 for (int k = 0; k < f.numTaps; ++k) {
                     const int o = f.tapOffset[k];
                     if (o != 0) {
                         // Per-lane rows: gather, and drop taps that leave the image.
-                        const auto ty = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
+                        tyT[k] = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
+                        const auto inside = hn::And(tyT[k] > hn::Set(di, -1), tyT[k] < hn::Set(di, f.h));
+                        const auto tyc = hn::Min(hn::Max(tyT[k], hn::Zero(di)), hn::Set(di, f.h - 1));
+                        idxT[k] = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
+                        aoT[k] = hn::GatherIndex(df, f.aoTmp, idxT[k]);
+                        same = hn::And(same, hn::Or(hn::Eq(aoT[k], centre), hn::Not(hn::RebindMask(df, inside))));
+                    } else if (y + o >= 0 && y + o < f.h) {
+                        aoT[k] = hn::Load(df, row(f.aoTmp, f.stride, y + o) + x);
+                        same = hn::And(same, hn::Eq(aoT[k], centre));
+                    }
+                }
+                if (hn::AllTrue(df, same)) {
+                    hn::Store(clampedCentre(centre), df, out + x);
+                    continue;
+                }
+                for (int k = 0; k < f.numTaps; ++k) {
+                    const int o = f.tapOffset[k];
+                    if (o != 0) {
+                        const auto ty = tyT[k];
                         const auto inside = hn::And(ty > hn::Set(di, -1), ty < hn::Set(di, f.h));
-                        const auto tyc = hn::Min(hn::Max(ty, hn::Zero(di)), hn::Set(di, f.h - 1));
-                        const auto idx = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
+                        const auto idx = idxT[k];
                         const auto dT = hn::GatherIndex(df, f.depth, idx);
                         auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
                                            n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
                                            hn::GatherIndex(df, f.nz, idx));
                         w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
-                        sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::GatherIndex(df, f.aoTmp, idx), centre)));
+                        sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT[k], centre)));
                         wsum = hn::Add(wsum, w);
                         continue;
                     }
@@ -589,7 +628,7 @@ void BlurV(const AoFrame& f, int y0, int y1) {
                     const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
                                              hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
                                              hn::Load(df, row(f.nz, f.stride, ty) + x));
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(hn::Load(df, row(f.aoTmp, f.stride, ty) + x), centre)));
+                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT[k], centre)));
                     wsum = hn::Add(wsum, w);
                 }
             }
