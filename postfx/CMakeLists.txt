@@ -1,6 +1,7 @@
 add_library(obscura_postfx STATIC
   src/ao_kernel.cpp
   src/ao_passes.cpp
+  src/blur_passes.cpp
   src/ao_pipeline.cpp
   src/composite.cpp)
 target_include_directories(obscura_postfx PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)

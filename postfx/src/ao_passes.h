@@ -59,5 +59,9 @@ struct AoKernels {
 };
 
 AoKernels aoKernels(SimdTarget resolvedTarget);
+AoRowsFn blurHKernel(SimdTarget resolvedTarget);  // blur_passes.cpp
+AoRowsFn blurVKernel(SimdTarget resolvedTarget);
+
+inline float* row(float* plane, int stride, int y) { return plane + size_t(y) * size_t(stride); }
 
 }  // namespace obscura::detail
