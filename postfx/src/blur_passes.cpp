@@ -124,6 +124,14 @@ HWY_INLINE hn::Vec<DF> blurred(hn::Vec<DF> centre, hn::Vec<DF> sum, hn::Vec<DF> 
     return hn::Min(hn::Max(hn::Add(centre, hn::Div(sum, hn::IfThenElse(wsum > zero, wsum, one))), zero), one);
 }
 
+// A vector of background centres (depth 0) blurs to its centres as well: the
+// downsample stores their normals as exactly 0, so every tap's normal term,
+// max(dot, 0)^(2^n) or the discard test, makes its weight +0.
+HWY_INLINE bool backgroundOnly(hn::Vec<DF> d0) {
+    const DF df;
+    return hn::AllFalse(df, d0 > hn::Zero(df));
+}
+
 HWY_INLINE hn::Vec<DF> clampedCentre(hn::Vec<DF> centre) {
     const DF df;
     const auto zero = hn::Zero(df);
@@ -150,11 +158,11 @@ void BlurH(const AoFrame& f, int y0, int y1) {
         taps.build(f, f.aoRaw, y, /*shiftX=*/true);
         for (int x = 0; x < f.w; x += int(N)) {
             const auto centre = hn::Load(df, in + x);
-            if (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre)) {
+            const auto d0 = hn::Load(df, d + x);
+            if (backgroundOnly(d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre))) {
                 hn::Store(clampedCentre(centre), df, out + x);
                 continue;
             }
-            const auto d0 = hn::Load(df, d + x);
             const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
             const auto slope = hn::IfThenElse(hn::Abs(dl) < hn::Abs(dr), dl, dr);
             const auto invSpread = inverseSpread(f, d0);
@@ -234,11 +242,11 @@ void BlurV(const AoFrame& f, int y0, int y1) {
         taps.build(f, f.aoTmp, y, /*shiftX=*/false);
         for (int x = 0; x < f.w; x += int(N)) {
             const auto centre = hn::Load(df, in0 + x);
-            if (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre)) {
+            const auto d0 = hn::Load(df, d + x);
+            if (backgroundOnly(d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre))) {
                 hn::Store(clampedCentre(centre), df, out + x);
                 continue;
             }
-            const auto d0 = hn::Load(df, d + x);
             auto du = hn::Sub(d0, hn::Load(df, dUp + x)), dd = hn::Sub(hn::Load(df, dDown + x), d0);
             if (y == 0) du = dd;
             if (y == f.h - 1) dd = du;
