@@ -138,98 +138,128 @@ HWY_INLINE hn::Vec<DF> clampedCentre(hn::Vec<DF> centre) {
     return hn::Min(hn::Max(hn::Add(centre, zero), zero), hn::Set(df, 1.0f));
 }
 
-void BlurH(const AoFrame& f, int y0, int y1) {
+// The pixel context the jittered taps need beside the tap table.
+struct BlurPixel {
+    int x, y;
+    hn::Vec<DF> centre, d0, invSpread, slope, n0x, n0y, n0z;
+};
+
+// Jittered horizontal taps: each lane's comb is shifted by its phase, so the
+// taps are gathered. The AO taps come first: when they all equal the centre,
+// the shortcut of BlurPass applies and the other four gathers per tap are
+// skipped (returns false; *sum and *wsum untouched).
+HWY_INLINE bool jitteredTapsH(const AoFrame& f, const float* in, const BlurPixel& p, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;
     const DI di;
     const size_t N = hn::Lanes(df);
-    const auto zero = hn::Zero(df);
-    for (int y = y0; y < y1; ++y) {
-        const float* d = row(f.depth, f.stride, y);
-        const float* nxr = row(f.nx, f.stride, y);
-        const float* nyr = row(f.ny, f.stride, y);
-        const float* nzr = row(f.nz, f.stride, y);
-        const float* in = row(f.aoRaw, f.stride, y);
-        float* out = row(f.aoTmp, f.stride, y);
-        if (f.blurMode == AoBlurMode::kOff) {
-            std::copy(in, in + f.w, out);
-            continue;
+    const float* d = row(f.depth, f.stride, p.y);
+    const float* nxr = row(f.nx, f.stride, p.y);
+    const float* nyr = row(f.ny, f.stride, p.y);
+    const float* nzr = row(f.nz, f.stride, p.y);
+    alignas(64) int32_t phase[64];
+    for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(p.x + int(l), p.y, f.blurStride);
+    hn::Vec<DF> aoT[kMaxTaps];
+    hn::Vec<DI> idxT[kMaxTaps];
+    auto same = hn::Eq(p.centre, p.centre);
+    for (int k = 0; k < f.numTaps; ++k) {
+        const int o = f.tapOffset[k];
+        if (o != 0) {
+            idxT[k] = hn::Add(hn::Add(hn::Set(di, p.x + o), hn::Iota(di, 0)), hn::Load(di, phase));
+            aoT[k] = hn::GatherIndex(df, in, idxT[k]);
+        } else {
+            aoT[k] = hn::LoadU(df, in + p.x);
         }
-        TapRows taps;
-        taps.build(f, f.aoRaw, y, /*shiftX=*/true);
-        for (int x = 0; x < f.w; x += int(N)) {
-            const auto centre = hn::Load(df, in + x);
-            const auto d0 = hn::Load(df, d + x);
-            if (backgroundOnly(d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre))) {
-                hn::Store(clampedCentre(centre), df, out + x);
-                continue;
-            }
-            const auto dl = hn::Sub(d0, hn::LoadU(df, d + x - 1)), dr = hn::Sub(hn::LoadU(df, d + x + 1), d0);
-            const auto slope = hn::IfThenElse(hn::Abs(dl) < hn::Abs(dr), dl, dr);
-            const auto invSpread = inverseSpread(f, d0);
-            const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
-            // Accumulated relative to the centre, so a constant image stays exactly constant.
-            auto sum = zero, wsum = zero;
-            if (!f.blurJitter) {
-                accumulateTaps(f, taps, x, d0, invSpread, slope, n0x, n0y, n0z, centre, &sum, &wsum);
-            } else {
-                alignas(64) int32_t phase[64];
-                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(x + int(l), y, f.blurStride);
-                // The AO taps first: when they all equal the centre, the shortcut
-                // above applies and the other four gathers per tap are skipped.
-                hn::Vec<DF> aoT[kMaxTaps];
-                hn::Vec<DI> idxT[kMaxTaps];
-                auto same = hn::Eq(centre, centre);
-                for (int k = 0; k < f.numTaps; ++k) {
-                    const int o = f.tapOffset[k];
-                    if (o != 0) {
-                        idxT[k] = hn::Add(hn::Add(hn::Set(di, x + o), hn::Iota(di, 0)), hn::Load(di, phase));
-                        aoT[k] = hn::GatherIndex(df, in, idxT[k]);
-                    } else {
-                        aoT[k] = hn::LoadU(df, in + x);
-                    }
-                    same = hn::And(same, hn::Eq(aoT[k], centre));
-                }
-                if (hn::AllTrue(df, same)) {
-                    hn::Store(clampedCentre(centre), df, out + x);
-                    continue;
-                }
-                for (int k = 0; k < f.numTaps; ++k) {
-                    const int o = f.tapOffset[k];
-                    hn::Vec<DF> dT, nxT, nyT, nzT, off;
-                    if (o != 0) {
-                        const auto idx = idxT[k];
-                        dT = hn::GatherIndex(df, d, idx);
-                        nxT = hn::GatherIndex(df, nxr, idx);
-                        nyT = hn::GatherIndex(df, nyr, idx);
-                        nzT = hn::GatherIndex(df, nzr, idx);
-                        off = hn::ConvertTo(df, hn::Add(hn::Set(di, o), hn::Load(di, phase)));
-                    } else {
-                        dT = hn::LoadU(df, d + x + o);
-                        nxT = hn::LoadU(df, nxr + x + o);
-                        nyT = hn::LoadU(df, nyr + x + o);
-                        nzT = hn::LoadU(df, nzr + x + o);
-                        off = hn::Set(df, float(o));
-                    }
-                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, off, dT, n0x, n0y, n0z, nxT, nyT, nzT);
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT[k], centre)));
-                    wsum = hn::Add(wsum, w);
-                }
-            }
-            hn::Store(blurred(centre, sum, wsum), df, out + x);
-        }
+        same = hn::And(same, hn::Eq(aoT[k], p.centre));
     }
+    if (hn::AllTrue(df, same)) return false;
+    for (int k = 0; k < f.numTaps; ++k) {
+        const int o = f.tapOffset[k];
+        hn::Vec<DF> dT, nxT, nyT, nzT, off;
+        if (o != 0) {
+            const auto idx = idxT[k];
+            dT = hn::GatherIndex(df, d, idx);
+            nxT = hn::GatherIndex(df, nxr, idx);
+            nyT = hn::GatherIndex(df, nyr, idx);
+            nzT = hn::GatherIndex(df, nzr, idx);
+            off = hn::ConvertTo(df, hn::Add(hn::Set(di, o), hn::Load(di, phase)));
+        } else {
+            dT = hn::LoadU(df, d + p.x);
+            nxT = hn::LoadU(df, nxr + p.x);
+            nyT = hn::LoadU(df, nyr + p.x);
+            nzT = hn::LoadU(df, nzr + p.x);
+            off = hn::Set(df, 0.0f);
+        }
+        const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), p.d0, p.invSpread, p.slope, off, dT, p.n0x, p.n0y, p.n0z, nxT, nyT, nzT);
+        *sum = hn::Add(*sum, hn::Mul(w, hn::Sub(aoT[k], p.centre)));
+        *wsum = hn::Add(*wsum, w);
+    }
+    return true;
 }
 
-void BlurV(const AoFrame& f, int y0, int y1) {
+// Jittered vertical taps: per-lane rows, gathered; taps that leave the image
+// get weight +0, so for the shortcut their AO need not match.
+HWY_INLINE bool jitteredTapsV(const AoFrame& f, const float* in, const BlurPixel& p, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;
     const DI di;
     const size_t N = hn::Lanes(df);
+    const int x = p.x, y = p.y;
+    alignas(64) int32_t phase[64];
+    for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
+    hn::Vec<DF> aoT[kMaxTaps];
+    hn::Vec<DI> idxT[kMaxTaps], tyT[kMaxTaps];
+    auto same = hn::Eq(p.centre, p.centre);
+    auto insideOf = [&](hn::Vec<DI> ty) { return hn::And(ty > hn::Set(di, -1), ty < hn::Set(di, f.h)); };
+    for (int k = 0; k < f.numTaps; ++k) {
+        const int o = f.tapOffset[k];
+        if (o != 0) {
+            tyT[k] = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
+            const auto tyc = hn::Min(hn::Max(tyT[k], hn::Zero(di)), hn::Set(di, f.h - 1));
+            idxT[k] = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
+            aoT[k] = hn::GatherIndex(df, in, idxT[k]);
+            same = hn::And(same, hn::Or(hn::Eq(aoT[k], p.centre), hn::Not(hn::RebindMask(df, insideOf(tyT[k])))));
+        } else {
+            aoT[k] = hn::Load(df, in + size_t(y) * size_t(f.stride) + x);
+            same = hn::And(same, hn::Eq(aoT[k], p.centre));
+        }
+    }
+    if (hn::AllTrue(df, same)) return false;
+    for (int k = 0; k < f.numTaps; ++k) {
+        const int o = f.tapOffset[k];
+        if (o != 0) {
+            const auto idx = idxT[k];
+            const auto dT = hn::GatherIndex(df, f.depth, idx);
+            auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), p.d0, p.invSpread, p.slope, hn::ConvertTo(df, hn::Sub(tyT[k], hn::Set(di, y))),
+                               dT, p.n0x, p.n0y, p.n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
+                               hn::GatherIndex(df, f.nz, idx));
+            w = hn::IfThenElseZero(hn::RebindMask(df, insideOf(tyT[k])), w);
+            *sum = hn::Add(*sum, hn::Mul(w, hn::Sub(aoT[k], p.centre)));
+            *wsum = hn::Add(*wsum, w);
+            continue;
+        }
+        const auto dT = hn::Load(df, row(f.depth, f.stride, y) + x);
+        const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), p.d0, p.invSpread, p.slope, hn::Set(df, 0.0f), dT, p.n0x, p.n0y, p.n0z,
+                                 hn::Load(df, row(f.nx, f.stride, y) + x), hn::Load(df, row(f.ny, f.stride, y) + x),
+                                 hn::Load(df, row(f.nz, f.stride, y) + x));
+        *sum = hn::Add(*sum, hn::Mul(w, hn::Sub(aoT[k], p.centre)));
+        *wsum = hn::Add(*wsum, w);
+    }
+    return true;
+}
+
+// One separable half: horizontal (aoRaw -> aoTmp) or vertical (aoTmp -> aoBlur).
+// The depth slope along the pass direction is the smaller one-sided difference.
+template <bool kHorizontal>
+void BlurPass(const AoFrame& f, int y0, int y1) {
+    const DF df;
+    const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df);
+    float* inPlane = kHorizontal ? f.aoRaw : f.aoTmp;
+    float* outPlane = kHorizontal ? f.aoTmp : f.aoBlur;
     for (int y = y0; y < y1; ++y) {
-        float* out = row(f.aoBlur, f.stride, y);
-        const float* in0 = row(f.aoTmp, f.stride, y);
+        const float* in = row(inPlane, f.stride, y);
+        float* out = row(outPlane, f.stride, y);
         if (f.blurMode == AoBlurMode::kOff) {
-            std::copy(in0, in0 + f.w, out);
+            std::copy(in, in + f.w, out);
             continue;
         }
         const float* d = row(f.depth, f.stride, y);
@@ -239,79 +269,47 @@ void BlurV(const AoFrame& f, int y0, int y1) {
         const float* nyr = row(f.ny, f.stride, y);
         const float* nzr = row(f.nz, f.stride, y);
         TapRows taps;
-        taps.build(f, f.aoTmp, y, /*shiftX=*/false);
+        taps.build(f, inPlane, y, /*shiftX=*/kHorizontal);
         for (int x = 0; x < f.w; x += int(N)) {
-            const auto centre = hn::Load(df, in0 + x);
-            const auto d0 = hn::Load(df, d + x);
-            if (backgroundOnly(d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, centre))) {
-                hn::Store(clampedCentre(centre), df, out + x);
+            BlurPixel p;
+            p.x = x;
+            p.y = y;
+            p.centre = hn::Load(df, in + x);
+            p.d0 = hn::Load(df, d + x);
+            if (backgroundOnly(p.d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, p.centre))) {
+                hn::Store(clampedCentre(p.centre), df, out + x);
                 continue;
             }
-            auto du = hn::Sub(d0, hn::Load(df, dUp + x)), dd = hn::Sub(hn::Load(df, dDown + x), d0);
-            if (y == 0) du = dd;
-            if (y == f.h - 1) dd = du;
-            const auto slope = hn::IfThenElse(hn::Abs(du) < hn::Abs(dd), du, dd);
-            const auto invSpread = inverseSpread(f, d0);
-            const auto n0x = hn::Load(df, nxr + x), n0y = hn::Load(df, nyr + x), n0z = hn::Load(df, nzr + x);
+            hn::Vec<DF> before, after;  // one-sided differences
+            if constexpr (kHorizontal) {
+                before = hn::Sub(p.d0, hn::LoadU(df, d + x - 1));
+                after = hn::Sub(hn::LoadU(df, d + x + 1), p.d0);
+            } else {
+                before = hn::Sub(p.d0, hn::Load(df, dUp + x));
+                after = hn::Sub(hn::Load(df, dDown + x), p.d0);
+                if (y == 0) before = after;
+                if (y == f.h - 1) after = before;
+            }
+            p.slope = hn::IfThenElse(hn::Abs(before) < hn::Abs(after), before, after);
+            p.invSpread = inverseSpread(f, p.d0);
+            p.n0x = hn::Load(df, nxr + x);
+            p.n0y = hn::Load(df, nyr + x);
+            p.n0z = hn::Load(df, nzr + x);
+            // Accumulated relative to the centre, so a constant image stays exactly constant.
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
-                accumulateTaps(f, taps, x, d0, invSpread, slope, n0x, n0y, n0z, centre, &sum, &wsum);
-            } else {
-                alignas(64) int32_t phase[64];
-                for (size_t l = 0; l < N; ++l) phase[l] = jitterPhase(y, x + int(l) + 7919, f.blurStride);
-                // The AO taps first (as in BlurH). Lanes whose tap leaves the image
-                // get weight +0 below, so they need not match.
-                hn::Vec<DF> aoT[kMaxTaps];
-                hn::Vec<DI> idxT[kMaxTaps], tyT[kMaxTaps];
-                auto same = hn::Eq(centre, centre);
-                for (int k = 0; k < f.numTaps; ++k) {
-                    const int o = f.tapOffset[k];
-                    if (o != 0) {
-                        // Per-lane rows: gather, and drop taps that leave the image.
-                        tyT[k] = hn::Add(hn::Set(di, y + o), hn::Load(di, phase));
-                        const auto inside = hn::And(tyT[k] > hn::Set(di, -1), tyT[k] < hn::Set(di, f.h));
-                        const auto tyc = hn::Min(hn::Max(tyT[k], hn::Zero(di)), hn::Set(di, f.h - 1));
-                        idxT[k] = hn::Add(hn::Mul(tyc, hn::Set(di, f.stride)), hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
-                        aoT[k] = hn::GatherIndex(df, f.aoTmp, idxT[k]);
-                        same = hn::And(same, hn::Or(hn::Eq(aoT[k], centre), hn::Not(hn::RebindMask(df, inside))));
-                    } else if (y + o >= 0 && y + o < f.h) {
-                        aoT[k] = hn::Load(df, row(f.aoTmp, f.stride, y + o) + x);
-                        same = hn::And(same, hn::Eq(aoT[k], centre));
-                    }
-                }
-                if (hn::AllTrue(df, same)) {
-                    hn::Store(clampedCentre(centre), df, out + x);
-                    continue;
-                }
-                for (int k = 0; k < f.numTaps; ++k) {
-                    const int o = f.tapOffset[k];
-                    if (o != 0) {
-                        const auto ty = tyT[k];
-                        const auto inside = hn::And(ty > hn::Set(di, -1), ty < hn::Set(di, f.h));
-                        const auto idx = idxT[k];
-                        const auto dT = hn::GatherIndex(df, f.depth, idx);
-                        auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, hn::ConvertTo(df, hn::Sub(ty, hn::Set(di, y))), dT,
-                                           n0x, n0y, n0z, hn::GatherIndex(df, f.nx, idx), hn::GatherIndex(df, f.ny, idx),
-                                           hn::GatherIndex(df, f.nz, idx));
-                        w = hn::IfThenElseZero(hn::RebindMask(df, inside), w);
-                        sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT[k], centre)));
-                        wsum = hn::Add(wsum, w);
-                        continue;
-                    }
-                    const int ty = y + o;
-                    if (ty < 0 || ty >= f.h) continue;
-                    const auto dT = hn::Load(df, row(f.depth, f.stride, ty) + x);
-                    const auto w = tapWeight(f, hn::Set(df, f.tapWeight[k]), d0, invSpread, slope, hn::Set(df, float(o)), dT, n0x, n0y, n0z,
-                                             hn::Load(df, row(f.nx, f.stride, ty) + x), hn::Load(df, row(f.ny, f.stride, ty) + x),
-                                             hn::Load(df, row(f.nz, f.stride, ty) + x));
-                    sum = hn::Add(sum, hn::Mul(w, hn::Sub(aoT[k], centre)));
-                    wsum = hn::Add(wsum, w);
-                }
+                accumulateTaps(f, taps, x, p.d0, p.invSpread, p.slope, p.n0x, p.n0y, p.n0z, p.centre, &sum, &wsum);
+            } else if (!(kHorizontal ? jitteredTapsH(f, in, p, &sum, &wsum) : jitteredTapsV(f, inPlane, p, &sum, &wsum))) {
+                hn::Store(clampedCentre(p.centre), df, out + x);
+                continue;
             }
-            hn::Store(blurred(centre, sum, wsum), df, out + x);
+            hn::Store(blurred(p.centre, sum, wsum), df, out + x);
         }
     }
 }
+
+void BlurH(const AoFrame& f, int y0, int y1) { BlurPass<true>(f, y0, y1); }
+void BlurV(const AoFrame& f, int y0, int y1) { BlurPass<false>(f, y0, y1); }
 
 }  // namespace HWY_NAMESPACE
 }  // namespace obscura::detail
