@@ -374,10 +374,12 @@ TEST(AoSimd, EveryTargetMatchesScalarBitForBit) {
     // tail, so a tail handled differently from the body shows up.
     const GBuffer gb = randomGBuffer(141, 67, 42);
     const GBuffer corner = cornerScene(141, 67);
+    // A floor under an empty sky: the passes' background-only vectors beside mixed ones.
+    const GBuffer floorAndSky = castPlanes(141, 67, {{0, 1, 0, -1}});
     for (SimdTarget t : {SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
         if (!simdTargetSupported(t)) continue;
         AoPipeline simd(t);
-        for (const GBuffer* g : {&gb, &corner})
+        for (const GBuffer* g : {&gb, &corner, &floorAndSky})
             for (const AoSettings& s : settingVariants()) {
                 ASSERT_TRUE(scalar.run(g->view(), {kFocal, kFocal}, s, sched).ok());
                 ASSERT_TRUE(simd.run(g->view(), {kFocal, kFocal}, s, sched).ok());

@@ -23,7 +23,8 @@ struct Inputs {
 
 // Random normals, albedos and AO, with runs of equal and of nearby values (the
 // composite's shortcuts for uniform vectors and for indices within one table
-// window) as well as scattered ones, and some background pixels.
+// window) as well as scattered ones, and background pixels, scattered and in
+// whole rows.
 Inputs randomInputs(int w, int h, uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -40,7 +41,7 @@ Inputs randomInputs(int w, int h, uint32_t seed) {
             v.normal[i] = encodeOctahedral(glm::normalize(n));
             v.albedo[i] = band == 1 ? 0xFF6080A0u : band == 0 ? 0xFF000000u | uint32_t(x % 256) * 0x010101u : uint32_t(rng()) | 0xFF000000u;
             in.ao[size_t(y) * size_t(w) + size_t(x)] = band == 1 ? 0.75f : band == 0 ? 0.5f + 0.5f * fx : u(rng);
-            const bool background = rng() % 13 == 0;
+            const bool background = y % 8 == 7 || rng() % 13 == 0;  // whole rows too: background-only vectors
             v.depth[i] = background ? 0.0f : 1.0f + u(rng);
             v.primId[i] = background ? kNoPrimitive : 7u;
         }
