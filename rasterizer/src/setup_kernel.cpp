@@ -244,14 +244,6 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         };
         const auto flags = hn::Or(hn::IfThenElseZero(under(kSmallTrianglePixels), hn::Set(di, int32_t(kSmallTriangle))),
                                   hn::IfThenElseZero(under(kDirectShadingPixels), hn::Set(di, int32_t(kDirectShading))));
-        alignas(64) int32_t bounds[4][kMaxLanes], flagOut[kMaxLanes], kept[kMaxLanes];
-        hn::Store(minX, di, bounds[0]);
-        hn::Store(minY, di, bounds[1]);
-        hn::Store(maxX, di, bounds[2]);
-        hn::Store(maxY, di, bounds[3]);
-        hn::Store(flags, di, flagOut);
-        hn::Store(hn::IfThenElseZero(keep, hn::Set(di, 1)), di, kept);
-
         const size_t lanes = std::min(N, count - i0);
 #if HWY_TARGET != HWY_SCALAR
         if constexpr (!kTextured && hn::MaxLanes(DD()) == 8) {
@@ -265,7 +257,14 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
             }
         }
 #endif
-        // Transposed into the set-up records, in submission order.
+        // Transposed into the set-up records field by field, in submission order.
+        alignas(64) int32_t bounds[4][kMaxLanes], flagOut[kMaxLanes], kept[kMaxLanes];
+        hn::Store(minX, di, bounds[0]);
+        hn::Store(minY, di, bounds[1]);
+        hn::Store(maxX, di, bounds[2]);
+        hn::Store(maxY, di, bounds[3]);
+        hn::Store(flags, di, flagOut);
+        hn::Store(hn::IfThenElseZero(keep, hn::Set(di, 1)), di, kept);
         for (size_t l = 0; l < lanes; ++l) {
             if (!kept[l]) continue;
             SetupTri& t = sink.push();
