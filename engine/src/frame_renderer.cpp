@@ -6,6 +6,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "obscura/detail/large_alloc.h"
+
 namespace obscura {
 namespace {
 
@@ -134,7 +136,7 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     const auto frameStart = std::chrono::steady_clock::now();
     FrameTimings t;
     if (mGBuffer.width() != w || mGBuffer.height() != h) mGBuffer.resize(w, h);
-    if (!target) mImage.resize(size_t(w) * h);
+    if (!target) detail::resizeWithHugePages(mImage, size_t(w) * h);
 
     RasterFrame frame;
     frame.draws = mDraws.data();

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <vector>
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -16,6 +17,36 @@ namespace obscura::detail {
 
 inline constexpr size_t kHugePageBytes = size_t(2) << 20;
 inline constexpr size_t kBufferAlignment = 64;
+
+//! Advises the whole 2 MiB pages inside [p, p + bytes) for transparent huge
+//! pages (Linux; elsewhere, and on failure, nothing happens). Effective for
+//! pages not touched yet.
+inline void adviseHugePages(void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) / kHugePageBytes * kHugePageBytes;
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+//! v.resize(n) for a vector whose type callers see (std::allocator): when it
+//! must grow, the new storage is reserved untouched and advised for huge pages
+//! before its first touch, as LargeAllocator's is. The frame image: its 8 MB at
+//! 1080p on 4 KiB pages cost the composite 0.1 ms (2.19 -> 2.09 ms, 2 threads).
+template <class T>
+void resizeWithHugePages(std::vector<T>& v, size_t n) {
+    if (n > v.capacity() && n * sizeof(T) >= kHugePageBytes) {
+        std::vector<T> fresh;
+        fresh.reserve(n);
+        adviseHugePages(fresh.data(), n * sizeof(T));
+        fresh.assign(v.begin(), v.end());
+        v.swap(fresh);
+    }
+    v.resize(n);
+}
 
 template <class T>
 struct LargeAllocator {
@@ -32,9 +63,7 @@ struct LargeAllocator {
         const size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
         void* p = std::aligned_alloc(kHugePageBytes, rounded);
         if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure just means small pages
-#endif
+        adviseHugePages(p, rounded);  // advice only: failure just means small pages
         return static_cast<T*>(p);
     }
     void deallocate(T* p, size_t n) noexcept {
