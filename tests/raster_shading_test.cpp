@@ -98,6 +98,75 @@ TEST(Shading, NearerSurfaceWinsAndTiesKeepTheFirst) {
     for (int i = 0; i < W * H; ++i) ASSERT_LT(tie.view().primId[i], 2u) << "equal depth must keep the first draw";
 }
 
+// Binning stores each tile's triangles as runs of consecutive ones (a run
+// ends at a tile change, a multi-tile triangle or a change of shading pass).
+// One coplanar layer drawn twice over makes every pixel's winner the first
+// triangle covering it, so any misordered, lost or doubled run changes the
+// planes. Expected: the same triangles as one draw each (a chunk of one
+// triangle: no run longer than one), which must give the same planes.
+TEST(Shading, BinRunsKeepSubmissionOrder) {
+    constexpr int kW = 256, kH = 192;
+    const glm::mat4 proj = glm::perspective(glm::radians(60.0f), float(kW) / kH, 0.1f, 100.0f);
+    const float pixel = 2.0f * 2.0f * std::tan(glm::radians(30.0f)) / kH;  // world units per pixel at z = -2
+    Geometry all;
+    std::vector<Geometry> single;
+    auto add = [&](float x0, float y0, float x1, float y1, float x2, float y2, float z) {
+        const float p[3][2] = {{x0, y0}, {x1, y1}, {x2, y2}};
+        Geometry one;
+        for (const auto& v : p) {
+            all.vertex(v[0] * pixel, v[1] * pixel, z);
+            one.vertex(v[0] * pixel, v[1] * pixel, z);
+            all.normals.insert(all.normals.end(), {v[0] / kW, v[1] / kH, 1.0f});
+            one.normals.insert(one.normals.end(), {v[0] / kW, v[1] / kH, 1.0f});
+        }
+        const uint32_t b = uint32_t(all.positions.size() / 3 - 3);
+        all.tri(b, b + 1, b + 2);
+        one.tri(0, 1, 2);
+        single.push_back(one);
+    };
+    uint32_t seed = 12345u;
+    auto rnd = [&](float lo, float hi) {
+        seed = seed * 1664525u + 1013904223u;
+        return lo + (hi - lo) * float(seed >> 8) / float(1u << 24);
+    };
+    // Pixel coordinates centred on the image, y up.
+    for (int layer = 0; layer < 2; ++layer) {
+        for (int row = 0; row < 12; ++row) {
+            for (int col = 0; col < 40; ++col) {
+                // A strip of ~3 px cells (runs within a tile), with a large
+                // (deferred, multi-tile) and a medium triangle every few cells.
+                const float x = -120.0f + float(col) * 6.0f + rnd(0, 1), y = -90.0f + float(row) * 15.0f + rnd(0, 1);
+                add(x, y, x + 6.0f, y, x, y + 5.0f, -2.0f);
+                add(x + 6.0f, y, x + 6.0f, y + 5.0f, x, y + 5.0f, -2.0f);
+                if (col % 7 == 3) add(x, y, x + rnd(70, 140), y + rnd(-20, 20), x + rnd(-20, 20), y + rnd(70, 120), -2.0f);
+                if (col % 5 == 1) add(x, y, x + rnd(8, 30), y + rnd(-5, 5), x + rnd(-5, 5), y + rnd(8, 30), -2.0f);
+                if (col % 9 == 0) add(x, y + 2, x + 2, y + 2, x + 1, y + 4, rnd(-2.5f, -1.5f));  // tiny, at another depth
+            }
+        }
+    }
+    std::vector<DrawCall> separate;
+    for (const Geometry& g : single) separate.push_back(g.draw());
+    SerialScheduler sched;
+    TbbScheduler tbb(3);
+    const GBuffer one = test::renderDraws({all.draw()}, kW, kH, proj, sched);
+    const GBuffer oneThreaded = test::renderDraws({all.draw()}, kW, kH, proj, tbb);
+    const GBuffer each = test::renderDraws(separate, kW, kH, proj, sched);
+    ASSERT_GT(all.indices.size() / 3, 2048u) << "the draw should span two set-up chunks";
+    size_t covered = 0, secondLayer = 0;
+    const uint32_t layerSize = uint32_t(all.indices.size() / 6);
+    for (int i = 0; i < kW * kH; ++i) {
+        ASSERT_EQ(one.view().primId[i], each.view().primId[i]) << "pixel " << i;
+        ASSERT_EQ(one.view().primId[i], oneThreaded.view().primId[i]) << "pixel " << i;
+        ASSERT_EQ(one.view().depth[i], each.view().depth[i]) << "pixel " << i;
+        ASSERT_EQ(one.view().normal[i], each.view().normal[i]) << "pixel " << i;
+        covered += one.view().primId[i] != kNoPrimitive;
+        secondLayer += one.view().primId[i] != kNoPrimitive && one.view().primId[i] >= layerSize;
+    }
+    EXPECT_GT(covered, size_t(kW * kH) / 2);
+    // Only the off-plane tiny triangles of the second layer can win (nearer).
+    EXPECT_LT(secondLayer, covered / 20);
+}
+
 TEST(Shading, CullingAndDoubleSidedNormals) {
     Geometry ccw, cw;
     for (Geometry* g : {&ccw, &cw}) {

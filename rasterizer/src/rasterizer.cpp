@@ -61,8 +61,8 @@ struct Range {
 struct TileRange {
     const SetupTri* tris;
     const detail::SetupTex* texs;
-    const uint32_t* list;  // bin entries
-    uint32_t count;
+    const detail::BinRun* runs;
+    uint32_t numRuns;
 };
 
 struct Chunk {
@@ -71,10 +71,12 @@ struct Chunk {
     std::vector<SetupTri> overflow;  // only when clipping emits more triangles than came in
     std::vector<detail::SetupTex> texs;
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
-    std::vector<uint32_t> bins;       // local triangle indices, grouped by tile, in submission order
+    std::vector<detail::BinRun> bins; // runs of local triangle indices, grouped by tile, in submission order
+    std::vector<uint32_t> tileExpect; // binning scratch: per tile, the entry that would extend its last run
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     std::vector<uint32_t> multiTiles; // binning scratch: the tiles (and shading bit) of each multi-tile triangle, ~0u after each
     std::vector<uint32_t> usedTiles;  // the tiles with bin entries, ascending
+    uint64_t entries = 0;             // triangle-tile pairs
     uint32_t rejected = 0;
 };
 
@@ -246,40 +248,48 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
-    // Counting pass. Most triangles touch one tile: set-up gave its tile with the
-    // bin entry's shading bit (binCode), so neither pass reads such a triangle
-    // (kMultiTile: walk the range). Consecutive triangles mostly share a tile, so
-    // both passes keep the current tile's count or cursor in a register: a
+    // Counting pass, of runs (detail::BinRun): a triangle extends its tile's last
+    // run when it is the next triangle after it, with the same shading bit, which
+    // per tile is the test entry == expect[tile]. Most triangles touch one tile:
+    // set-up gave its tile with the shading bit (binCode), so neither pass reads
+    // such a triangle (kMultiTile: walk the range). Consecutive triangles mostly
+    // share a tile, so both passes keep the current tile's run in registers: a
     // counter in memory made every triangle wait on the previous one's store.
-    // Measured on the default scene at 1080p, 1 thread: binning 1.25 -> x ms.
     const uint32_t* codes = chunk.binCodes.data();
     uint32_t* tileStart = chunk.tileStart.data();
     constexpr uint32_t kNone = ~0u;
-    uint32_t runTile = kNone, runLength = 0;
+    chunk.tileExpect.assign(numTiles, kNone);
+    uint32_t* expect = chunk.tileExpect.data();
+    uint32_t runTile = kNone, runExpect = kNone;
+    uint64_t multiEntries = 0;
     chunk.multiTiles.clear();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
         const uint32_t code = codes[local];
         if (code != detail::kMultiTile) {
-            const uint32_t tile = code & detail::kBinIndexMask;
-            if (tile == runTile) {
-                ++runLength;
-                continue;
+            const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
+            if (tile != runTile || entry != runExpect) {
+                if (runTile != kNone) expect[runTile] = runExpect;
+                tileStart[tile + 1] += entry != expect[tile] ? 1u : 0u;
+                runTile = tile;
             }
-            if (runTile != kNone) tileStart[runTile + 1] += runLength;
-            runTile = tile;
-            runLength = 1;
+            runExpect = entry + 1;
         } else {
             // The walk tests edges against every tile of the box: done once, its
             // tiles kept (with the shading bit) for the filling pass.
+            if (runTile != kNone) expect[runTile] = runExpect;
+            runTile = kNone;
             const uint32_t deferred = (chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
+            const uint32_t entry = local | deferred;
             forEachTile(chunk.tris[local], [&](uint32_t tile) {
-                ++tileStart[tile + 1];
+                tileStart[tile + 1] += entry != expect[tile] ? 1u : 0u;
+                expect[tile] = entry + 1;
                 chunk.multiTiles.push_back(tile | deferred);
+                ++multiEntries;
             });
             chunk.multiTiles.push_back(kNone);
         }
     }
-    if (runTile != kNone) tileStart[runTile + 1] += runLength;
+    chunk.entries = chunk.numTris - (chunk.multiTiles.size() - multiEntries) + multiEntries;
     // The non-empty tiles, listed here in parallel: the serial tile-range build
     // then visits a chunk's few tiles, not all of them.
     chunk.usedTiles.resize(numTiles);
@@ -292,28 +302,53 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     }
     chunk.usedTiles.resize(numUsed);
     chunk.bins.resize(tileStart[numTiles]);
-    uint32_t* bins = chunk.bins.data();
-    // The start offsets themselves serve as cursors, restored after filling.
-    uint32_t cursorTile = kNone, cursor = 0;
+    detail::BinRun* bins = chunk.bins.data();
+    // Filling pass: the same runs. The start offsets serve as cursors (the
+    // tile's last run is the one before its cursor), restored after filling.
+    std::fill(expect, expect + numTiles, kNone);
+    uint32_t runSlot = 0, runCount = 0;
+    runTile = kNone;
+    runExpect = kNone;
+    auto endRun = [&] {
+        if (runTile == kNone) return;
+        bins[runSlot].count = runCount;
+        expect[runTile] = runExpect;
+    };
     const uint32_t* multi = chunk.multiTiles.data();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
         const uint32_t code = codes[local];
         if (code != detail::kMultiTile) {
-            const uint32_t tile = code & detail::kBinIndexMask;
-            if (tile != cursorTile) {
-                if (cursorTile != kNone) tileStart[cursorTile] = cursor;
-                cursorTile = tile;
-                cursor = tileStart[tile];
+            const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
+            if (tile == runTile && entry == runExpect) {
+                ++runCount;
+            } else {
+                endRun();
+                if (entry == expect[tile]) {
+                    runSlot = tileStart[tile] - 1;
+                    runCount = bins[runSlot].count + 1;
+                } else {
+                    runSlot = tileStart[tile]++;
+                    bins[runSlot].first = entry;
+                    runCount = 1;
+                }
+                runTile = tile;
             }
-            bins[cursor++] = local | (code & detail::kDeferredShading);
+            runExpect = entry + 1;
             continue;
         }
-        if (cursorTile != kNone) tileStart[cursorTile] = cursor;  // the tiles below may include it
-        cursorTile = kNone;
-        for (uint32_t entry; (entry = *multi++) != kNone;)
-            bins[tileStart[entry & detail::kBinIndexMask]++] = local | (entry & detail::kDeferredShading);
+        endRun();
+        runTile = kNone;
+        for (uint32_t m; (m = *multi++) != kNone;) {
+            const uint32_t tile = m & detail::kBinIndexMask, entry = local | (m & detail::kDeferredShading);
+            if (entry == expect[tile]) {
+                ++bins[tileStart[tile] - 1].count;
+            } else {
+                bins[tileStart[tile]++] = {entry, 1};
+            }
+            expect[tile] = entry + 1;
+        }
     }
-    if (cursorTile != kNone) tileStart[cursorTile] = cursor;
+    endRun();
     for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
     chunk.tileStart[0] = 0;
 }
@@ -342,7 +377,8 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
     const uint32_t numRanges = tileRangeStart[tile + 1] - tileRangeStart[tile];
     bool anyDeferred = false;
     for (uint32_t r = 0; r < numRanges && !anyDeferred; ++r)
-        anyDeferred = std::any_of(ranges[r].list, ranges[r].list + ranges[r].count, [](uint32_t e) { return (e & detail::kDeferredShading) != 0; });
+        anyDeferred = std::any_of(ranges[r].runs, ranges[r].runs + ranges[r].numRuns,
+                                  [](const detail::BinRun& run) { return (run.first & detail::kDeferredShading) != 0; });
     // Cleared also because it brings the lines into cache before the masked stores.
     if (anyDeferred) std::fill(buf.winner, buf.winner + kPixels, ~0u);
     uint32_t seq = 0;
@@ -351,21 +387,18 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
             // The kernel prefetches ahead within its range; the next range's first
             // triangles would otherwise start cold.
             const TileRange& next = ranges[r + 1];
-            for (uint32_t i = 0; i < std::min<uint32_t>(next.count, 4); ++i) {
-                const char* p = reinterpret_cast<const char*>(&next.tris[next.list[i] & detail::kBinIndexMask]);
-                __builtin_prefetch(p);
-                __builtin_prefetch(p + 64);
+            const SetupTri* first = next.tris + (next.runs[0].first & detail::kBinIndexMask);
+            for (uint32_t i = 0; i < std::min<uint32_t>(next.runs[0].count, 4); ++i) {
+                __builtin_prefetch(first + i);
+                __builtin_prefetch(reinterpret_cast<const char*>(first + i) + 64);
             }
         }
-        kernels.rasterTris(ranges[r].tris, ranges[r].texs, ranges[r].list, ranges[r].count, seq, anyDeferred, tileX, tileY, buf);
-        seq += ranges[r].count;
+        seq += kernels.rasterTris(ranges[r].tris, ranges[r].texs, ranges[r].runs, ranges[r].numRuns, seq, anyDeferred, tileX, tileY, buf);
     }
     if (anyDeferred) {
         seq = 0;
-        for (uint32_t r = 0; r < numRanges; ++r) {
-            kernels.shadeTris(ranges[r].tris, ranges[r].texs, ranges[r].list, ranges[r].count, seq, tileX, tileY, buf);
-            seq += ranges[r].count;
-        }
+        for (uint32_t r = 0; r < numRanges; ++r)
+            seq += kernels.shadeTris(ranges[r].tris, ranges[r].texs, ranges[r].runs, ranges[r].numRuns, seq, tileX, tileY, buf);
     }
     const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
@@ -494,11 +527,11 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
         const Chunk& chunk = m.chunks[c];
         stats.trianglesSetUp += chunk.numTris;
-        stats.binEntries += chunk.bins.size();
+        stats.binEntries += chunk.entries;
         stats.rejectedTriangles += chunk.rejected;
         const uint32_t* start = chunk.tileStart.data();
         for (const uint32_t t : chunk.usedTiles) {
-            m.tileLoad[t] += start[t + 1] - start[t];
+            for (uint32_t run = start[t]; run < start[t + 1]; ++run) m.tileLoad[t] += chunk.bins[run].count;
             ++m.tileRangeStart[t + 1];
         }
     }

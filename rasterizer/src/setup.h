@@ -81,6 +81,17 @@ inline constexpr uint32_t kNoTexture = 0xFFFFFFFFu;
 //! visibility pass), so the shading pass skips those without loading them.
 inline constexpr uint32_t kDeferredShading = 0x80000000u;
 inline constexpr uint32_t kBinIndexMask = 0x7FFFFFFFu;
+
+//! A tile's bin is a list of runs: `count` consecutive triangles of the chunk
+//! from index first & kBinIndexMask on, all with first's kDeferredShading bit.
+//! Neighbouring triangles of a mesh mostly fall in the same tile, so a run
+//! holds ~15 triangles on the default scene at 1080p and ~90 on the 1-4 px
+//! mesh: binning writes, and the tile kernels read, one entry per run, and the
+//! kernels walk the set-up records in address order.
+struct BinRun {
+    uint32_t first;
+    uint32_t count;
+};
 //! binCode of a triangle whose box spans several tiles.
 inline constexpr uint32_t kMultiTile = ~0u;
 

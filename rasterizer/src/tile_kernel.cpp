@@ -260,146 +260,167 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
     }
 }
 
-template <bool kTrackWinners>
-void RasterTrisT(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
-                 TileBuffer tile) {
-    constexpr uint32_t kPrefetchDistance = 4;  // set-up data is cold: written by set-up, read once per tile
-    for (uint32_t i = 0; i < count; ++i) {
-        if (i + kPrefetchDistance < count) {
-            const char* next = reinterpret_cast<const char*>(&tris[list[i + kPrefetchDistance] & kBinIndexMask]);
-            hwy::Prefetch(next);
-            hwy::Prefetch(next + 64);
-            hwy::Prefetch(next + 128);
-        }
-        const SetupTri& t = tris[list[i] & kBinIndexMask];
-        const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
-        const uint32_t seq = seqBase + i;
-        const int x0 = std::max(int(t.minX), tileX), x1 = std::min(int(t.maxX), tileX + kTile - 1);
-        const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
-        if (x0 > x1 || y0 > y1) continue;
+// Set-up records are cold (written by set-up, read once per tile): each is
+// prefetched this many triangles ahead, across the end of a run into the next.
+constexpr uint32_t kPrefetchDistance = 4;
 
-        if (t.flags & kSmallTriangle) {
-            // Small-triangle path: the block-aligned 8-wide windows over the
-            // bounding box rows, no block classification. Aligned windows keep every
-            // load the exact size and address of an earlier store (store forwarding).
-            // Pairs of block columns share one row loop (fewer mispredicted exits).
-            const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
-            for (int wx = wx0; wx <= x1;) {
-                int64_t v[3];
-                const bool all[3] = {true, true, true};
-                for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
-                EdgeRows edges;
-                prepareEdges(t, v, all, &edges);
-                if (wx + kBlock <= x1) {
-                    shadeWindowAny<true, kTrackWinners, 2>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
-                    wx += 2 * kBlock;
-                } else {
-                    shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
-                    wx += kBlock;
-                }
-            }
-            continue;
-        }
-
-        // Hierarchical descent: classify each 8x8 block of the bounding box.
-        int64_t tileValue[3];
-        for (int e = 0; e < 3; ++e)
-            tileValue[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * tileX + int64_t(t.edgeB[e]) * tileY;
-        const int bx0 = (x0 - tileX) / kBlock, bx1 = (x1 - tileX) / kBlock;
-        const int by0 = (y0 - tileY) / kBlock, by1 = (y1 - tileY) / kBlock;
-        for (int by = by0; by <= by1; ++by) {
-            const int rowFirst = std::max(by * kBlock, y0 - tileY);
-            const int rowLast = std::min(by * kBlock + kBlock - 1, y1 - tileY);
-            for (int bx = bx0; bx <= bx1; ++bx) {
-                int64_t v[3];
-                bool crosses[3];
-                bool rejected = false, partial = false;
-                for (int e = 0; e < 3; ++e) {
-                    const int64_t A = t.edgeA[e], B = t.edgeB[e];
-                    v[e] = tileValue[e] + A * (bx * kBlock) + B * rowFirst;
-                    const int64_t span = kBlock - 1;
-                    const int64_t rowsSpan = rowLast - rowFirst;
-                    const int64_t lo = v[e] + std::min<int64_t>(A, 0) * span + std::min<int64_t>(B, 0) * rowsSpan;
-                    const int64_t hi = v[e] + std::max<int64_t>(A, 0) * span + std::max<int64_t>(B, 0) * rowsSpan;
-                    if (hi < 0) rejected = true;
-                    crosses[e] = lo < 0;
-                    partial = partial || crosses[e];
-                }
-                if (rejected) continue;
-                EdgeRows edges{};
-                const int lx = bx * kBlock, rows = rowLast - rowFirst + 1;
-                if (partial) {
-                    prepareEdges(t, v, crosses, &edges);
-                    shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
-                } else {
-                    shadeWindowAny<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
-                }
-            }
-        }
-    }
+HWY_INLINE void prefetchRecord(const SetupTri* t) {
+    const char* p = reinterpret_cast<const char*>(t);
+    hwy::Prefetch(p);
+    hwy::Prefetch(p + 64);
 }
 
-void RasterTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase,
-                bool trackWinners, int tileX, int tileY, TileBuffer tile) {
-    if (trackWinners) {
-        RasterTrisT<true>(tris, texs, list, count, seqBase, tileX, tileY, tile);
-    } else {
-        RasterTrisT<false>(tris, texs, list, count, seqBase, tileX, tileY, tile);
+// At a run's start: the first records of the next run, which the prefetches
+// inside this run do not reach.
+HWY_INLINE void prefetchNextRun(const SetupTri* tris, const BinRun* runs, uint32_t r, uint32_t numRuns) {
+    if (r + 1 >= numRuns) return;
+    const SetupTri* next = tris + (runs[r + 1].first & kBinIndexMask);
+    for (uint32_t i = 0; i < std::min(runs[r + 1].count, kPrefetchDistance); ++i) prefetchRecord(next + i);
+}
+
+template <bool kTrackWinners>
+uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase, int tileX,
+                     int tileY, TileBuffer tile) {
+    uint32_t runSeq = seqBase;
+    for (uint32_t r = 0; r < numRuns; runSeq += runs[r].count, ++r) {
+        prefetchNextRun(tris, runs, r, numRuns);
+        const SetupTri* run = tris + (runs[r].first & kBinIndexMask);
+        const uint32_t count = runs[r].count;
+        for (uint32_t i = 0; i < count; ++i) {
+            if (i + kPrefetchDistance < count) prefetchRecord(run + i + kPrefetchDistance);
+            const SetupTri& t = run[i];
+            const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
+            const uint32_t seq = runSeq + i;
+            const int x0 = std::max(int(t.minX), tileX), x1 = std::min(int(t.maxX), tileX + kTile - 1);
+            const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
+            if (x0 > x1 || y0 > y1) continue;
+
+            if (t.flags & kSmallTriangle) {
+                // Small-triangle path: the block-aligned 8-wide windows over the
+                // bounding box rows, no block classification. Aligned windows keep every
+                // load the exact size and address of an earlier store (store forwarding).
+                // Pairs of block columns share one row loop (fewer mispredicted exits).
+                const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
+                for (int wx = wx0; wx <= x1;) {
+                    int64_t v[3];
+                    const bool all[3] = {true, true, true};
+                    for (int e = 0; e < 3; ++e) v[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * wx + int64_t(t.edgeB[e]) * y0;
+                    EdgeRows edges;
+                    prepareEdges(t, v, all, &edges);
+                    if (wx + kBlock <= x1) {
+                        shadeWindowAny<true, kTrackWinners, 2>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                        wx += 2 * kBlock;
+                    } else {
+                        shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                        wx += kBlock;
+                    }
+                }
+                continue;
+            }
+
+            // Hierarchical descent: classify each 8x8 block of the bounding box.
+            int64_t tileValue[3];
+            for (int e = 0; e < 3; ++e)
+                tileValue[e] = t.edgeQ[e] + int64_t(t.edgeA[e]) * tileX + int64_t(t.edgeB[e]) * tileY;
+            const int bx0 = (x0 - tileX) / kBlock, bx1 = (x1 - tileX) / kBlock;
+            const int by0 = (y0 - tileY) / kBlock, by1 = (y1 - tileY) / kBlock;
+            for (int by = by0; by <= by1; ++by) {
+                const int rowFirst = std::max(by * kBlock, y0 - tileY);
+                const int rowLast = std::min(by * kBlock + kBlock - 1, y1 - tileY);
+                for (int bx = bx0; bx <= bx1; ++bx) {
+                    int64_t v[3];
+                    bool crosses[3];
+                    bool rejected = false, partial = false;
+                    for (int e = 0; e < 3; ++e) {
+                        const int64_t A = t.edgeA[e], B = t.edgeB[e];
+                        v[e] = tileValue[e] + A * (bx * kBlock) + B * rowFirst;
+                        const int64_t span = kBlock - 1;
+                        const int64_t rowsSpan = rowLast - rowFirst;
+                        const int64_t lo = v[e] + std::min<int64_t>(A, 0) * span + std::min<int64_t>(B, 0) * rowsSpan;
+                        const int64_t hi = v[e] + std::max<int64_t>(A, 0) * span + std::max<int64_t>(B, 0) * rowsSpan;
+                        if (hi < 0) rejected = true;
+                        crosses[e] = lo < 0;
+                        partial = partial || crosses[e];
+                    }
+                    if (rejected) continue;
+                    EdgeRows edges{};
+                    const int lx = bx * kBlock, rows = rowLast - rowFirst + 1;
+                    if (partial) {
+                        prepareEdges(t, v, crosses, &edges);
+                        shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    } else {
+                        shadeWindowAny<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    }
+                }
+            }
+        }
     }
+    return runSeq - seqBase;
+}
+
+uint32_t RasterTris(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase,
+                    bool trackWinners, int tileX, int tileY, TileBuffer tile) {
+    return trackWinners ? RasterTrisT<true>(tris, texs, runs, numRuns, seqBase, tileX, tileY, tile)
+                        : RasterTrisT<false>(tris, texs, runs, numRuns, seqBase, tileX, tileY, tile);
 }
 
 // Shading pass: each triangle scans the block-aligned 8-wide windows of its
 // bounding box in the tile and shades the lanes it won in the visibility pass,
 // with the same per-pixel plane evaluation as a direct write would use.
-void ShadeTris(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX, int tileY,
-               TileBuffer tile) {
+uint32_t ShadeTris(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase, int tileX,
+                   int tileY, TileBuffer tile) {
     const DF df;
     const DI di;
     const DU du;
     const LaneLayout L;
     const size_t N = L.lanes;
     const int R = L.rowsPerVector;
-    for (uint32_t i = 0; i < count; ++i) {
-        if (!(list[i] & kDeferredShading)) continue;  // shaded by the visibility pass
-        const SetupTri& t = tris[list[i] & kBinIndexMask];
-        const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
-        const auto seqV = hn::Set(du, seqBase + i);
-        const int x0 = std::max(int(t.minX), tileX), x1 = std::min(int(t.maxX), tileX + kTile - 1);
-        const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
-        if (x0 > x1 || y0 > y1) continue;
-        const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
-        const int wx0 = (x0 - tileX) & ~(kBlock - 1);
-        // Only this triangle's pixels hold its sequence number, so lanes of rows
-        // outside [y0, y1] never match and need no mask.
-        for (int gy = (y0 - tileY) & ~(R - 1); gy <= y1 - tileY; gy += R) {
-            const auto laneY = hn::Add(L.row, hn::Set(di, tileY + gy));
-            const auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, laneY), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
-            for (int lx = wx0; lx <= x1 - tileX; lx += kBlock) {
-                const size_t groupOffset = tileOffset(lx, gy);
-                for (size_t col = 0; col < L.vectorsPerRow; ++col) {
-                    const size_t off = groupOffset + col * N;
-                    const auto won = hn::Eq(hn::Load(du, tile.winner + off), seqV);
-                    if (hn::AllFalse(du, won)) continue;
-                    const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(col * N)), L.col);
-                    const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
-                    auto eval = [&](const Plane& p) {
-                        return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
-                    };
-                    auto albedo = albedoV;
-                    if (x) {
-                        const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
-                        albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), won);
+    uint32_t runSeq = seqBase;
+    for (uint32_t r = 0; r < numRuns; runSeq += runs[r].count, ++r) {
+        if (!(runs[r].first & kDeferredShading)) continue;  // shaded by the visibility pass
+        const SetupTri* run = tris + (runs[r].first & kBinIndexMask);
+        for (uint32_t i = 0; i < runs[r].count; ++i) {
+            const SetupTri& t = run[i];
+            const SetupTex* x = t.tex == kNoTexture ? nullptr : &texs[t.tex];
+            const auto seqV = hn::Set(du, runSeq + i);
+            const int x0 = std::max(int(t.minX), tileX), x1 = std::min(int(t.maxX), tileX + kTile - 1);
+            const int y0 = std::max(int(t.minY), tileY), y1 = std::min(int(t.maxY), tileY + kTile - 1);
+            if (x0 > x1 || y0 > y1) continue;
+            const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
+            const int wx0 = (x0 - tileX) & ~(kBlock - 1);
+            // Only this triangle's pixels hold its sequence number, so lanes of rows
+            // outside [y0, y1] never match and need no mask.
+            for (int gy = (y0 - tileY) & ~(R - 1); gy <= y1 - tileY; gy += R) {
+                const auto laneY = hn::Add(L.row, hn::Set(di, tileY + gy));
+                const auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, laneY), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
+                for (int lx = wx0; lx <= x1 - tileX; lx += kBlock) {
+                    const size_t groupOffset = tileOffset(lx, gy);
+                    for (size_t col = 0; col < L.vectorsPerRow; ++col) {
+                        const size_t off = groupOffset + col * N;
+                        const auto won = hn::Eq(hn::Load(du, tile.winner + off), seqV);
+                        if (hn::AllFalse(du, won)) continue;
+                        const auto px = hn::Add(hn::Set(di, tileX + lx + int32_t(col * N)), L.col);
+                        const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
+                        auto eval = [&](const Plane& p) {
+                            return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
+                        };
+                        auto albedo = albedoV;
+                        if (x) {
+                            const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
+                            albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), won);
+                        }
+                        hn::BlendedStore(primIdV, won, du, tile.primId + off);
+                        hn::BlendedStore(albedo, won, du, tile.albedo + off);
+                        const auto wonF = hn::RebindMask(df, won);
+                        hn::BlendedStore(eval(t.nx), wonF, df, tile.normalX + off);
+                        hn::BlendedStore(eval(t.ny), wonF, df, tile.normalY + off);
+                        hn::BlendedStore(eval(t.nz), wonF, df, tile.normalZ + off);
                     }
-                    hn::BlendedStore(primIdV, won, du, tile.primId + off);
-                    hn::BlendedStore(albedo, won, du, tile.albedo + off);
-                    const auto wonF = hn::RebindMask(df, won);
-                    hn::BlendedStore(eval(t.nx), wonF, df, tile.normalX + off);
-                    hn::BlendedStore(eval(t.ny), wonF, df, tile.normalY + off);
-                    hn::BlendedStore(eval(t.nz), wonF, df, tile.normalZ + off);
                 }
             }
         }
     }
+    return runSeq - seqBase;
 }
 
 // The values a vector of tile pixels copies out: depth, primitive id, encoded

@@ -23,18 +23,20 @@ struct TileBuffer {
 //! Planes of a TileBuffer (each kTile * kTile 32-bit values).
 inline constexpr size_t kTilePlanes = 7;
 
-//! Visibility pass: rasterizes tris[list[i]], i in [0, count), into the tile whose
-//! top-left pixel is (tileX, tileY), in list order, keeping depth and the winner's
-//! sequence number seqBase + i. Alpha-masked textured fragments are tested here.
-//! trackWinners = false (no triangle of the tile needs the shading pass): no
-//! winner is written.
-using RasterTrisFn = void (*)(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase,
-                              bool trackWinners, int tileX, int tileY, TileBuffer tile);
+//! Visibility pass: rasterizes the triangles of runs[0, numRuns) (setup.h's
+//! BinRun: indices into tris) into the tile whose top-left pixel is (tileX,
+//! tileY), in order, keeping depth and the winner's sequence number: seqBase
+//! plus the triangle's position in that order. Alpha-masked textured fragments
+//! are tested here. trackWinners = false (no triangle of the tile needs the
+//! shading pass): no winner is written. Returns the number of triangles.
+using RasterTrisFn = uint32_t (*)(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase,
+                                  bool trackWinners, int tileX, int tileY, TileBuffer tile);
 
 //! Shading pass: for the same sequence, writes primId, albedo and normal of the
-//! pixels each triangle won, so overdrawn fragments are never shaded.
-using ShadeTrisFn = void (*)(const SetupTri* tris, const SetupTex* texs, const uint32_t* list, uint32_t count, uint32_t seqBase, int tileX,
-                             int tileY, TileBuffer tile);
+//! pixels each triangle won, so overdrawn fragments are never shaded. Returns
+//! the number of triangles.
+using ShadeTrisFn = uint32_t (*)(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase,
+                                 int tileX, int tileY, TileBuffer tile);
 
 //! Copies the tile's first `width` x `height` pixels into the G-buffer
 //! (depth = 1 / invW, the normal octahedral-encoded; where empty: depth 0, no
