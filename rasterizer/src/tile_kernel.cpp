@@ -262,7 +262,10 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
 
 // Set-up records are cold (written by set-up, read once per tile): each is
 // prefetched this many triangles ahead, across the end of a run into the next.
-constexpr uint32_t kPrefetchDistance = 4;
+// 8 rather than 4 since bins are runs (records in address order): raster 9.57
+// -> 9.26 ms at 1080p on 1 thread, the 1-4 px mesh 20.0 -> 19.5 (8 and 4
+// alternated runs).
+constexpr uint32_t kPrefetchDistance = 8;
 
 HWY_INLINE void prefetchRecord(const SetupTri* t) {
     const char* p = reinterpret_cast<const char*>(t);
