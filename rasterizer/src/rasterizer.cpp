@@ -261,6 +261,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     chunk.tileExpect.assign(numTiles, kNone);
     uint32_t* expect = chunk.tileExpect.data();
     uint32_t runTile = kNone, runExpect = kNone;
+    uint32_t multiTris = 0;
     uint64_t multiEntries = 0;
     chunk.multiTiles.clear();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
@@ -287,9 +288,10 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
                 ++multiEntries;
             });
             chunk.multiTiles.push_back(kNone);
+            ++multiTris;
         }
     }
-    chunk.entries = chunk.numTris - (chunk.multiTiles.size() - multiEntries) + multiEntries;
+    chunk.entries = (chunk.numTris - multiTris) + multiEntries;
     // The non-empty tiles, listed here in parallel: the serial tile-range build
     // then visits a chunk's few tiles, not all of them.
     chunk.usedTiles.resize(numTiles);
