@@ -35,7 +35,7 @@ inline void adviseHugePages(void* p, size_t bytes) {
 //! v.resize(n) for a vector whose type callers see (std::allocator): when it
 //! must grow, the new storage is reserved untouched and advised for huge pages
 //! before its first touch, as LargeAllocator's is. The frame image: its 8 MB at
-//! 1080p on 4 KiB pages cost the composite 0.1 ms (2.19 -> 2.09 ms, 2 threads).
+//! 1080p on 4 KiB pages cost the composite ~0.07 ms (2.56 -> 2.49 ms, 2 threads).
 template <class T>
 void resizeWithHugePages(std::vector<T>& v, size_t n) {
     if (n > v.capacity() && n * sizeof(T) >= kHugePageBytes) {
