@@ -65,6 +65,11 @@ struct TileRange {
     uint32_t numRuns;
 };
 
+struct TiledRun {
+    uint32_t tile;
+    detail::BinRun run;
+};
+
 struct Chunk {
     const SetupTri* tris = nullptr;  // numTris set-up triangles, in the arena or in overflow
     uint32_t numTris = 0;
@@ -73,8 +78,9 @@ struct Chunk {
     std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
     std::vector<detail::BinRun> bins; // runs of local triangle indices, grouped by tile, in submission order
     std::vector<uint32_t> tileExpect; // binning scratch: per tile, the entry that would extend its last run
+    std::vector<uint32_t> tileLastRun;// binning scratch: per tile, its last run in `runs`
+    std::vector<TiledRun> runs;       // binning scratch: the runs in the order they start
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
-    std::vector<uint32_t> multiTiles; // binning scratch: the tiles (and shading bit) of each multi-tile triangle, ~0u after each
     std::vector<uint32_t> usedTiles;  // the tiles with bin entries, ascending
     uint64_t entries = 0;             // triangle-tile pairs
     uint32_t rejected = 0;
@@ -248,49 +254,70 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
-    // Counting pass, of runs (detail::BinRun): a triangle extends its tile's last
-    // run when it is the next triangle after it, with the same shading bit, which
-    // per tile is the test entry == expect[tile]. Most triangles touch one tile:
-    // set-up gave its tile with the shading bit (binCode), so neither pass reads
-    // such a triangle (kMultiTile: walk the range). Consecutive triangles mostly
-    // share a tile, so both passes keep the current tile's run in registers: a
-    // counter in memory made every triangle wait on the previous one's store.
+    // One pass over the triangles builds the runs (detail::BinRun) in the order
+    // they start: a triangle extends its tile's last run when it is the next
+    // triangle after it, with the same shading bit, which per tile is the test
+    // entry == expect[tile]. A counting sort of the runs by tile (1/15 as many
+    // as the triangles on the default scene) then keeps every tile's list in
+    // submission order. Most triangles touch one tile: set-up gave its tile with
+    // the shading bit (binCode), so the pass does not read such a triangle
+    // (kMultiTile: walk the box). Consecutive triangles mostly share a tile, so
+    // the current run stays in registers: a counter in memory made every
+    // triangle wait on the previous one's store.
     const uint32_t* codes = chunk.binCodes.data();
-    uint32_t* tileStart = chunk.tileStart.data();
+    uint32_t* tileStart = chunk.tileStart.data();  // run counts at [tile + 1] first
     constexpr uint32_t kNone = ~0u;
     chunk.tileExpect.assign(numTiles, kNone);
+    chunk.tileLastRun.resize(numTiles);
     uint32_t* expect = chunk.tileExpect.data();
-    uint32_t runTile = kNone, runExpect = kNone;
+    uint32_t* lastRun = chunk.tileLastRun.data();  // read only where expect[tile] != kNone
+    std::vector<TiledRun>& runs = chunk.runs;
+    runs.clear();
+    uint32_t runTile = kNone, runExpect = kNone, runIndex = 0, runCount = 0;
+    auto endRun = [&] {
+        if (runTile == kNone) return;
+        runs[runIndex].run.count = runCount;
+        expect[runTile] = runExpect;
+    };
+    // Appends `entry` to the tile's last run or starts one; returns the run.
+    auto addToTile = [&](uint32_t tile, uint32_t entry) {
+        if (entry == expect[tile]) {
+            ++runs[lastRun[tile]].run.count;
+        } else {
+            lastRun[tile] = uint32_t(runs.size());
+            runs.push_back({tile, {entry, 1}});
+            ++tileStart[tile + 1];
+        }
+        expect[tile] = entry + 1;
+        return lastRun[tile];
+    };
     uint32_t multiTris = 0;
     uint64_t multiEntries = 0;
-    chunk.multiTiles.clear();
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
         const uint32_t code = codes[local];
         if (code != detail::kMultiTile) {
             const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
-            if (tile != runTile || entry != runExpect) {
-                if (runTile != kNone) expect[runTile] = runExpect;
-                tileStart[tile + 1] += entry != expect[tile] ? 1u : 0u;
+            if (tile == runTile && entry == runExpect) {
+                ++runCount;
+            } else {
+                endRun();
+                runIndex = addToTile(tile, entry);
+                runCount = runs[runIndex].run.count;
                 runTile = tile;
             }
             runExpect = entry + 1;
-        } else {
-            // The walk tests edges against every tile of the box: done once, its
-            // tiles kept (with the shading bit) for the filling pass.
-            if (runTile != kNone) expect[runTile] = runExpect;
-            runTile = kNone;
-            const uint32_t deferred = (chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading;
-            const uint32_t entry = local | deferred;
-            forEachTile(chunk.tris[local], [&](uint32_t tile) {
-                tileStart[tile + 1] += entry != expect[tile] ? 1u : 0u;
-                expect[tile] = entry + 1;
-                chunk.multiTiles.push_back(tile | deferred);
-                ++multiEntries;
-            });
-            chunk.multiTiles.push_back(kNone);
-            ++multiTris;
+            continue;
         }
+        endRun();
+        runTile = kNone;
+        const uint32_t entry = local | ((chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading);
+        forEachTile(chunk.tris[local], [&](uint32_t tile) {
+            addToTile(tile, entry);
+            ++multiEntries;
+        });
+        ++multiTris;
     }
+    endRun();
     chunk.entries = (chunk.numTris - multiTris) + multiEntries;
     // The non-empty tiles, listed here in parallel: the serial tile-range build
     // then visits a chunk's few tiles, not all of them.
@@ -304,53 +331,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     }
     chunk.usedTiles.resize(numUsed);
     chunk.bins.resize(tileStart[numTiles]);
-    detail::BinRun* bins = chunk.bins.data();
-    // Filling pass: the same runs. The start offsets serve as cursors (the
-    // tile's last run is the one before its cursor), restored after filling.
-    std::fill(expect, expect + numTiles, kNone);
-    uint32_t runSlot = 0, runCount = 0;
-    runTile = kNone;
-    runExpect = kNone;
-    auto endRun = [&] {
-        if (runTile == kNone) return;
-        bins[runSlot].count = runCount;
-        expect[runTile] = runExpect;
-    };
-    const uint32_t* multi = chunk.multiTiles.data();
-    for (uint32_t local = 0; local < chunk.numTris; ++local) {
-        const uint32_t code = codes[local];
-        if (code != detail::kMultiTile) {
-            const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
-            if (tile == runTile && entry == runExpect) {
-                ++runCount;
-            } else {
-                endRun();
-                if (entry == expect[tile]) {
-                    runSlot = tileStart[tile] - 1;
-                    runCount = bins[runSlot].count + 1;
-                } else {
-                    runSlot = tileStart[tile]++;
-                    bins[runSlot].first = entry;
-                    runCount = 1;
-                }
-                runTile = tile;
-            }
-            runExpect = entry + 1;
-            continue;
-        }
-        endRun();
-        runTile = kNone;
-        for (uint32_t m; (m = *multi++) != kNone;) {
-            const uint32_t tile = m & detail::kBinIndexMask, entry = local | (m & detail::kDeferredShading);
-            if (entry == expect[tile]) {
-                ++bins[tileStart[tile] - 1].count;
-            } else {
-                bins[tileStart[tile]++] = {entry, 1};
-            }
-            expect[tile] = entry + 1;
-        }
-    }
-    endRun();
+    // The start offsets serve as cursors, restored below.
+    for (const TiledRun& tiled : runs) chunk.bins[tileStart[tiled.tile]++] = tiled.run;
     for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
     chunk.tileStart[0] = 0;
 }
