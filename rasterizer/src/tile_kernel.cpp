@@ -281,6 +281,14 @@ HWY_INLINE void prefetchNextRun(const SetupTri* tris, const BinRun* runs, uint32
     for (uint32_t i = 0; i < std::min(runs[r + 1].count, kPrefetchDistance); ++i) prefetchRecord(next + i);
 }
 
+// No hierarchical depth (a far bound per 8x8 block to skip hidden triangles):
+// on the default scene at 1080p, 24% of the small triangles' tile visits pass
+// no depth test, but a bound refreshed per chunk range caught 10% of them (an
+// exact test: the plane's largest value over the box is at one corner, by
+// monotonic rounding), and the ~30 instructions of the test on every triangle
+// cost more than the skipped ones saved: raster on 1 thread, alternated runs,
+// the 1-4 px mesh 16.3, 16.6 -> 19.0, 19.5 ms (nothing there to skip), the
+// default scene slower in 3 of 4 pairs (session 7).
 template <bool kTrackWinners>
 uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase, int tileX,
                      int tileY, TileBuffer tile) {
