@@ -77,6 +77,34 @@ TEST(Ao, FlatPlaneIsOpenWithFlippedKernelOnly) {
     EXPECT_LT(meanAo(ao.aoRaw(), 16, 16, 80, 80), 0.7) << "without the flip half the kernel lies behind the plane";
 }
 
+// The flat plane of the test above, cut at the image's middle column: beside it is
+// sky (depth 0). Samples of the pixels near the cut land on the sky, which must
+// never occlude: every plane pixel stays exactly open, at full and half resolution.
+TEST(Ao, SkyBesideASurfaceNeverOccludes) {
+    GBuffer gb = castPlanes(96, 96, {{0, 0, 1, -4}});
+    const auto v = gb.view();
+    for (int y = 0; y < 96; ++y)
+        for (int x = 48; x < 96; ++x) {
+            const size_t i = size_t(y) * 96 + x;
+            v.depth[i] = 0.0f;
+            v.normal[i] = 0;
+            v.primId[i] = kNoPrimitive;
+        }
+    SerialScheduler sched;
+    AoPipeline ao;
+    for (const AoResolution res : {AoResolution::kFull, AoResolution::kHalf}) {
+        AoSettings s = rawSettings();
+        s.resolution = res;
+        s.radius = 2.0f;  // reaches well across the cut
+        ASSERT_TRUE(ao.run(gb.view(), {kFocal, kFocal}, s, sched).ok());
+        const PlaneView raw = ao.aoRaw();
+        const int planeColumns = 48 / int(res);
+        for (int y = 0; y < raw.height; ++y)
+            for (int x = 0; x < planeColumns; ++x)
+                ASSERT_EQ(raw.data[size_t(y) * raw.stride + x], 1.0f) << "resolution " << int(res) << " at " << x << "," << y;
+    }
+}
+
 // Floor y = -1 (normal +y) and a back wall z = -6 (normal +z): a 90 degree inside corner.
 GBuffer cornerScene(int w, int h) { return castPlanes(w, h, {{0, 1, 0, -1}, {0, 0, 1, -6}}); }
 
@@ -129,11 +157,13 @@ struct Frame {
         f.factor = factor;
         f.stride = detail::kMargin + (w + detail::kPad - 1) / detail::kPad * detail::kPad + detail::kMargin;
         const size_t plane = size_t(f.stride) * h;
-        storage = hwy::AllocateAligned<float>(plane * 7);
+        storage = hwy::AllocateAligned<float>(plane * 8);
         std::fill(storage.get(), storage.get() + plane * 7, 0.0f);
+        std::fill(storage.get() + plane * 7, storage.get() + plane * 8, std::numeric_limits<float>::infinity());
         float* b = storage.get() + detail::kMargin;
         f.depth = b; f.nx = b + plane; f.ny = b + 2 * plane; f.nz = b + 3 * plane;
         f.aoRaw = b + 4 * plane; f.aoTmp = b + 5 * plane; f.aoBlur = b + 6 * plane;
+        f.occluders = b + 7 * plane;
         f.blurMode = s.blurMode;
         f.blurStride = s.blurStride;
         f.blurJitter = s.blurJitter;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "ao_passes.h"
@@ -35,6 +36,7 @@ void Downsample(const AoFrame& f, int y0, int y1) {
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df);
     const auto fullWMax = hn::Set(di, f.fullW - 1);
+    const auto infinity = hn::Set(df, std::numeric_limits<float>::infinity());
     for (int y = y0; y < y1; ++y) {
         for (int x = 0; x < f.w; x += int(N)) {
             const auto lx = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
@@ -79,6 +81,7 @@ void Downsample(const AoFrame& f, int y0, int y1) {
             best = hn::IfThenElseZero(hn::RebindMask(df, lx < hn::Set(di, f.w)), best);
             hn::Store(best, df, row(f.depth, f.stride, y) + x);
             const auto covered = best > zero;
+            hn::Store(hn::IfThenElse(covered, best, infinity), df, row(f.occluders, f.stride, y) + x);
             if (hn::AllFalse(df, covered)) {  // background only: zero normals, without decoding
                 for (float* plane : {f.nx, f.ny, f.nz}) hn::Store(zero, df, row(plane, f.stride, y) + x);
                 continue;
@@ -136,6 +139,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
     const auto invScaleX = hn::Set(df, 1.0f / scaleX), invScaleY = hn::Set(df, 1.0f / scaleY), invRadius = hn::Set(df, 1.0f / f.radius);
     const auto strideI = hn::Set(di, f.stride), minusOne = hn::Set(di, -1);
+    const auto magicIndexBias = hn::Set(di, int32_t(uint32_t(0x4B400000) * uint32_t(f.stride + 1)));
     const auto signBit = hn::BitCast(df, hn::Set(di, int32_t(0x80000000u)));
     const auto tiny = hn::Set(df, 1e-6f);
     // Per sample: the scaled depth offset, and for the 4x4 tile the rotated,
@@ -281,33 +285,37 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     }
                     const auto u = hn::Mul(hn::Add(xd, px), invZ);
                     const auto v = hn::Mul(hn::Sub(yd, py), invZ);
-                    const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
-                    const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
                     hn::Vec<DI> index;
                     hn::Mask<DF> inside;
                     if constexpr (kAllOnScreen) {
-                        index = hn::Add(hn::Mul(iv, strideI), iu);
+                        // (iv' - m) stride + (iu' - m) with the bias m of both folded into one
+                        // constant: the same index (int32 arithmetic wraps alike).
+                        index = hn::Add(hn::Mul(hn::BitCast(di, hn::Add(v, magic)), strideI),
+                                        hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicIndexBias));
                     } else {
+                        const auto iu = hn::Sub(hn::BitCast(di, hn::Add(u, magic)), magicBits);
+                        const auto iv = hn::Sub(hn::BitCast(di, hn::Add(v, magic)), magicBits);
                         const auto onScreen = hn::And(hn::BitCast(du, iu) < widthU, hn::BitCast(du, iv) < heightU);
                         if constexpr (kAllInFront) {
                             inside = hn::RebindMask(df, onScreen);
                         } else {
                             inside = hn::And(hn::RebindMask(df, onScreen), hn::And(inFront, valid));
                         }
-                        // Rejected samples read x = -1 of row 0: the row margin's background
-                        // zero, which no test below counts as an occluder.
+                        // Rejected samples read x = -1 of row 0: the row margin's +inf,
+                        // which the test below never counts as an occluder.
                         index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
                     }
-                    const auto scene = hn::GatherIndex(df, f.depth, index);
-                    // Occluded: a covered surface lies in front of the sample point (by more than the bias).
-                    const auto occluded = hn::And(scene > zero, scene < hn::Sub(sampleDepth, bias));
+                    const auto scene = hn::GatherIndex(df, f.occluders, index);
+                    // Occluded: a covered surface lies in front of the sample point (by more than
+                    // the bias); background reads +inf, in front of nothing.
+                    const auto occluded = scene < hn::Sub(sampleDepth, bias);
                     // Range check (no halos): occluders far in front of the receiver fade out.
                     // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
                     // max(radius, tiny)): the same values (exactly 1 where gap < radius),
                     // one operation fewer.
                     const auto t = hn::Div(radius, hn::Max(hn::Abs(hn::Sub(depth, scene)), radiusOrTiny));
                     const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
-                    occlusion = hn::Add(occlusion, hn::IfThenElseZero(occluded, smooth));
+                    occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
                 }
                 if constexpr (kAllOnScreen) count = hn::Set(df, float(numSamples));

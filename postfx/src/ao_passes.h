@@ -7,9 +7,9 @@
 
 namespace obscura::detail {
 
-//! Low-resolution planes carry kMargin zero floats left and right of every row
-//! (background for the blur's taps, and for the AO pass's rejected samples,
-//! which read x = -1 of row 0) and a row length padded to kPad lanes.
+//! Low-resolution planes carry kMargin zero floats (+inf for occluders) left and
+//! right of every row (background for the blur's taps, and for the AO pass's
+//! rejected samples, which read x = -1 of row 0) and a row length padded to kPad lanes.
 inline constexpr int kMargin = 64;
 inline constexpr int kPad = 16;
 inline constexpr int kMaxTaps = 31;
@@ -26,6 +26,9 @@ struct AoFrame {
     int w, h, stride, factor;
     float *depth, *nx, *ny, *nz;
     float *aoRaw, *aoTmp, *aoBlur;
+    //! The depth plane with background (and margins) +inf instead of 0: the AO
+    //! pass gathers its taps from it, and no tap needs a coverage test then.
+    float* occluders;
     float* aoFull;  // fullW x fullH, stride fullW
     // Constants from the settings (makeConstants in ao_pipeline.cpp).
     float focalX, focalY, invFocalX, invFocalY;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ namespace obscura {
 namespace {
 
 using detail::AoFrame;
+
+// depth, nx, ny, nz, aoRaw, aoTmp, aoBlur, occluders (the last one's margins are +inf).
+constexpr size_t kLowPlanes = 8;
 
 double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -115,7 +119,7 @@ struct AoPipeline::Impl {
     uint32_t frameIndex = 0;
     detail::AoKernels kernels{};
     float rotCos[detail::kNumRotations], rotSin[detail::kNumRotations];
-    std::vector<float, detail::LargeAllocator<float>> lowPlanes;  // depth, nx, ny, nz, aoRaw, aoTmp, aoBlur
+    std::vector<float, detail::LargeAllocator<float>> lowPlanes;  // kLowPlanes planes
     uint64_t lowLayout = 0;  // stride and height the margins were cleared for
     // Full size and low-resolution layout whose output planes hold all ones (AO
     // off): refilling them every frame cost 0.6 ms at 1080p, on one thread.
@@ -160,16 +164,19 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     f.h = (gb.height + factor - 1) / factor;
     f.stride = detail::kMargin + (f.w + detail::kPad - 1) / detail::kPad * detail::kPad + detail::kMargin;
     const size_t planeSize = size_t(f.stride) * size_t(f.h);
-    if (m.lowPlanes.size() < planeSize * 7) {
-        m.lowPlanes.resize(planeSize * 7);
+    if (m.lowPlanes.size() < planeSize * kLowPlanes) {
+        m.lowPlanes.resize(planeSize * kLowPlanes);
         m.lowLayout = 0;
     }
-    // Margins must read as background (depth 0). The passes never store into
+    // Margins must read as background (depth 0; +inf in the occluder plane, which
+    // the AO pass's rejected taps read). The passes never store into
     // them (rows are padded to kPad >= any vector length), so clearing once per
     // layout is enough.
     const uint64_t layout = (uint64_t(f.stride) << 32) | uint64_t(f.h);
     if (m.lowLayout != layout) {
-        std::fill(m.lowPlanes.data(), m.lowPlanes.data() + planeSize * 7, 0.0f);
+        std::fill(m.lowPlanes.data(), m.lowPlanes.data() + planeSize * (kLowPlanes - 1), 0.0f);
+        std::fill(m.lowPlanes.data() + planeSize * (kLowPlanes - 1), m.lowPlanes.data() + planeSize * kLowPlanes,
+                  std::numeric_limits<float>::infinity());
         m.lowLayout = layout;
     }
     float* base = m.lowPlanes.data() + detail::kMargin;
@@ -180,6 +187,7 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     f.aoRaw = base + 4 * planeSize;
     f.aoTmp = base + 5 * planeSize;
     f.aoBlur = base + 6 * planeSize;
+    f.occluders = base + 7 * planeSize;
     m.full.resize(size_t(gb.width) * size_t(gb.height));
     f.aoFull = m.full.data();
 
