@@ -131,7 +131,9 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
 // kTestEdges = false: the window is inside the triangle. kBlocks = 2: the
 // window is two block columns wide (lx and lx + 8), walked in one row loop:
 // small triangles' loop exits are mispredicted branches, one per row loop.
-template <bool kTestEdges, bool kTrackWinners, bool kTextured, int kBlocks = 1>
+// kAllEdges: every edge of the triangle is tested (none dropped as not
+// crossing the window).
+template <bool kTestEdges, bool kTrackWinners, bool kTextured, int kBlocks = 1, bool kAllEdges = false>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             const EdgeRows& edges, TileBuffer tile) {
     const DI di;
@@ -188,11 +190,16 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     for (int p = 0; p < kPlanes; ++p) planeB[p] = hn::Set(df, planes[p]->b);
 
     for (int gy = firstGroup; gy <= lastRow; gy += R) {
+        const size_t groupOffset = tileOffset(lx, gy);
         const auto laneY = hn::Add(L.row, hn::Set(di, gy));
         const auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, hn::Add(laneY, hn::Set(di, tileY))), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
-        // Lanes of rows outside [ly, lastRow] (only when a vector spans rows).
+        // Lanes of rows outside [ly, lastRow] (only when a vector spans rows). When
+        // all three edges are tested (kAllEdges: small triangles) they need no
+        // mask: such rows lie outside the triangle's bounding box (ly > 0 only
+        // where the box starts, lastRow < 63 only where it ends), so no lane of
+        // them is inside all three edges. A block's window drops the edges that
+        // do not cross its rows, which may cross the rows beside them.
         const auto rowsValid = hn::RebindMask(df, hn::And(laneY > hn::Set(di, ly - 1), laneY < hn::Set(di, lastRow + 1)));
-        const size_t groupOffset = tileOffset(lx, gy);
         for (size_t col = 0; col < numCols; ++col) {
             const size_t off = groupOffset + colOffset(col);
             auto eval = [&](int p) { return hn::Add(colPart[p][col], hn::Mul(planeB[p], dy)); };
@@ -200,7 +207,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             float* depthPtr = tile.invW + off;
             const auto oldZ = hn::Load(df, depthPtr);
             auto pass = z > oldZ;
-            if (R > 1) pass = hn::And(pass, rowsValid);
+            if (R > 1 && !kAllEdges) pass = hn::And(pass, rowsValid);
             if constexpr (kTestEdges) {
                 const auto any = hn::Or(hn::Or(edge[0][col], edge[1][col]), edge[2][col]);
                 pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
@@ -240,13 +247,13 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     }
 }
 
-template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1>
+template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1, bool kAllEdges = false>
 HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                                const EdgeRows& edges, TileBuffer tile) {
     if (x) {
-        shadeWindow<kTestEdges, kTrackWinners, true, kBlocks>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+        shadeWindow<kTestEdges, kTrackWinners, true, kBlocks, kAllEdges>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     } else {
-        shadeWindow<kTestEdges, kTrackWinners, false, kBlocks>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+        shadeWindow<kTestEdges, kTrackWinners, false, kBlocks, kAllEdges>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     }
 }
 
@@ -319,10 +326,10 @@ uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* r
                     EdgeRows edges;
                     prepareEdges(t, v, all, &edges);
                     if (wx + kBlock <= x1) {
-                        shadeWindowAny<true, kTrackWinners, 2>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                        shadeWindowAny<true, kTrackWinners, 2, true>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
                         wx += 2 * kBlock;
                     } else {
-                        shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
+                        shadeWindowAny<true, kTrackWinners, 1, true>(t, x, seq, tileX, tileY, wx - tileX, y0 - tileY, y1 - y0 + 1, edges, tile);
                         wx += kBlock;
                     }
                 }
