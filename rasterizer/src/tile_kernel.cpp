@@ -189,10 +189,13 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     VF planeB[kPlanes];
     for (int p = 0; p < kPlanes; ++p) planeB[p] = hn::Set(df, planes[p]->b);
 
-    for (int gy = firstGroup; gy <= lastRow; gy += R) {
+    // dy = (pixel row + 1/2) - y0 is exact in float (multiples of 1/256 below 2^16
+    // in magnitude: 24 bits), so stepping it by R gives the bits of computing it.
+    auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, hn::Add(L.row, hn::Set(di, tileY + firstGroup))), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
+    const auto dyStep = hn::Set(df, float(R));
+    for (int gy = firstGroup; gy <= lastRow; gy += R, dy = hn::Add(dy, dyStep)) {
         const size_t groupOffset = tileOffset(lx, gy);
         const auto laneY = hn::Add(L.row, hn::Set(di, gy));
-        const auto dy = hn::Sub(hn::Add(hn::ConvertTo(df, hn::Add(laneY, hn::Set(di, tileY))), hn::Set(df, 0.5f)), hn::Set(df, t.y0));
         // Lanes of rows outside [ly, lastRow] (only when a vector spans rows). When
         // all three edges are tested (kAllEdges: small triangles) they need no
         // mask: such rows lie outside the triangle's bounding box (ly > 0 only
@@ -210,7 +213,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             if (R > 1 && !kAllEdges) pass = hn::And(pass, rowsValid);
             if constexpr (kTestEdges) {
                 const auto any = hn::Or(hn::Or(edge[0][col], edge[1][col]), edge[2][col]);
-                pass = hn::And(pass, hn::RebindMask(df, hn::Not(any < zeroI)));
+                pass = hn::AndNot(hn::RebindMask(df, any < zeroI), pass);
             }
             if (skipEmpty && hn::AllFalse(df, pass)) continue;
             if (alphaTested) {
