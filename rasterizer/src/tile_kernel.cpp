@@ -131,9 +131,10 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
 // kTestEdges = false: the window is inside the triangle. kBlocks = 2: the
 // window is two block columns wide (lx and lx + 8), walked in one row loop:
 // small triangles' loop exits are mispredicted branches, one per row loop.
-// kAllEdges: every edge of the triangle is tested (none dropped as not
-// crossing the window).
-template <bool kTestEdges, bool kTrackWinners, bool kTextured, int kBlocks = 1, bool kAllEdges = false>
+// kUnmaskedRows: lanes of rows outside [ly, ly + rows) need no mask, since every
+// edge is tested there (small triangles: the rows beside the window's lie
+// outside the bounding box) or there are no such lanes (whole vector groups).
+template <bool kTestEdges, bool kTrackWinners, bool kTextured, int kBlocks = 1, bool kUnmaskedRows = false>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             const EdgeRows& edges, TileBuffer tile) {
     const DI di;
@@ -197,11 +198,11 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         const size_t groupOffset = tileOffset(lx, gy);
         const auto laneY = hn::Add(L.row, hn::Set(di, gy));
         // Lanes of rows outside [ly, lastRow] (only when a vector spans rows). When
-        // all three edges are tested (kAllEdges: small triangles) they need no
-        // mask: such rows lie outside the triangle's bounding box (ly > 0 only
-        // where the box starts, lastRow < 63 only where it ends), so no lane of
-        // them is inside all three edges. A block's window drops the edges that
-        // do not cross its rows, which may cross the rows beside them.
+        // all three edges are tested (small triangles) they need no mask: such rows
+        // lie outside the triangle's bounding box (ly > 0 only where the box
+        // starts, lastRow < 63 only where it ends), so no lane of them is inside
+        // all three edges. A block's window drops the edges that do not cross its
+        // rows, which may cross the rows beside them.
         const auto rowsValid = hn::RebindMask(df, hn::And(laneY > hn::Set(di, ly - 1), laneY < hn::Set(di, lastRow + 1)));
         for (size_t col = 0; col < numCols; ++col) {
             const size_t off = groupOffset + colOffset(col);
@@ -210,7 +211,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             float* depthPtr = tile.invW + off;
             const auto oldZ = hn::Load(df, depthPtr);
             auto pass = z > oldZ;
-            if (R > 1 && !kAllEdges) pass = hn::And(pass, rowsValid);
+            if (R > 1 && !kUnmaskedRows) pass = hn::And(pass, rowsValid);
             if constexpr (kTestEdges) {
                 const auto any = hn::Or(hn::Or(edge[0][col], edge[1][col]), edge[2][col]);
                 pass = hn::AndNot(hn::RebindMask(df, any < zeroI), pass);
@@ -250,13 +251,13 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     }
 }
 
-template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1, bool kAllEdges = false>
+template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1, bool kUnmaskedRows = false>
 HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                                const EdgeRows& edges, TileBuffer tile) {
     if (x) {
-        shadeWindow<kTestEdges, kTrackWinners, true, kBlocks, kAllEdges>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+        shadeWindow<kTestEdges, kTrackWinners, true, kBlocks, kUnmaskedRows>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     } else {
-        shadeWindow<kTestEdges, kTrackWinners, false, kBlocks, kAllEdges>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
+        shadeWindow<kTestEdges, kTrackWinners, false, kBlocks, kUnmaskedRows>(t, x, seq, tileX, tileY, lx, ly, rows, edges, tile);
     }
 }
 
@@ -369,6 +370,12 @@ uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* r
                     if (partial) {
                         prepareEdges(t, v, crosses, &edges);
                         shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
+                    } else if (rowFirst % LaneLayout::rowsPerVector == 0 && rows % LaneLayout::rowsPerVector == 0) {
+                        // Whole vector groups (a block's full height): no row mask. The fill
+                        // scene's raster on 1 thread 6.69 -> 6.49 and 6.75 -> 6.53 ms (medians of
+                        // 10 alternated runs, twice); a run-time test in the loop instead cost
+                        // the default scene 5%.
+                        shadeWindowAny<false, kTrackWinners, 1, true>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                     } else {
                         shadeWindowAny<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                     }
