@@ -46,7 +46,10 @@ HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V invSpread, V slope, V 
         const auto wd = hn::IfThenElseZero(t < hn::Set(df, 3.0f), hn::Div(one, hn::Add(one, hn::Mul(t, t))));
         w = hn::Mul(hn::Mul(gauss, wd), dotn);
     }
-    return hn::IfThenElseZero(dTap > zero, w);  // background taps never count
+    // Background taps (depth 0) never count: their normals are exactly 0 (the
+    // downsample's, and the margins'), so dotn and with it w is +0 in both modes
+    // (wd is in [0, 1]): no test needed.
+    return w;
 }
 
 // Per-pixel phase of the tap comb when jittering: a hash of the pixel position,
