@@ -99,7 +99,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                     const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
                     const auto decoded = uniform ? hn::Set(df, j.decode[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, j.decode, code);
                     const auto lin = hn::Mul(decoded, lightC);
-                    const auto idx = hn::Min(hn::Max(integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(lin, one), scale), half))), hn::Zero(di)), hn::Set(di, 4096));
+                    // lin clamped to [0, 1] keeps the index in [0, 4096] (the same index as
+                    // clamping it, for every lin but NaN, which does not occur).
+                    const auto idx = integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(lin, zero), one), scale), half)));
                     result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, encode(idx)), 8 * c));
                 }
             }
