@@ -41,15 +41,17 @@ void Downsample(const AoFrame& f, int y0, int y1) {
         for (int x = 0; x < f.w; x += int(N)) {
             const auto lx = hn::Add(hn::Set(di, x), hn::Iota(di, 0));
             const auto parity = hn::And(hn::Add(lx, hn::Set(di, y)), hn::Set(di, 1));
-            // factor 1: a single candidate, the choice does not matter.
-            const auto wantNearest = hn::RebindMask(df, hn::Eq(parity, hn::Zero(di)));
-            auto best = zero;
+            // factor 1: a single candidate, the choice does not matter. Lanes that keep
+            // the farthest compare negated depths (exact), so "better" is one compare
+            // for both choices: flipped is -best there, best elsewhere.
+            const auto flipSign = hn::BitCast(df, hn::ShiftLeft<31>(parity));
+            auto flipped = zero;
             hn::Vec<DI> packed;
             // The same choice, in the same candidate order, as the loop below.
             auto consider = [&](hn::Vec<DF> v) {
-                const auto better = hn::Or(hn::And(wantNearest, v < best), hn::AndNot(wantNearest, v > best));
-                const auto take = hn::And(v > zero, hn::Or(best == zero, better));
-                best = hn::IfThenElse(take, v, best);
+                const auto vFlipped = hn::Xor(v, flipSign);
+                const auto take = hn::And(v > zero, hn::Or(flipped == zero, vFlipped < flipped));
+                flipped = hn::IfThenElse(take, vFlipped, flipped);
                 return take;
             };
             if (f.factor == 2 && 2 * (x + int(N)) <= f.fullW) {
@@ -78,7 +80,8 @@ void Downsample(const AoFrame& f, int y0, int y1) {
                 packed = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(f.fullNormal), bestIndex);
             }
             // Lanes past the row end stay background: the blur reads them as taps.
-            best = hn::IfThenElseZero(hn::RebindMask(df, lx < hn::Set(di, f.w)), best);
+            // |flipped| is the depth taken (> 0), or +0 where none was.
+            const auto best = hn::IfThenElseZero(hn::RebindMask(df, lx < hn::Set(di, f.w)), hn::Abs(flipped));
             hn::Store(best, df, row(f.depth, f.stride, y) + x);
             const auto covered = best > zero;
             hn::Store(hn::IfThenElse(covered, best, infinity), df, row(f.occluders, f.stride, y) + x);
