@@ -2,7 +2,12 @@
 // SIMD target, for built-in scenes and a real glTF file, AO included.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <thread>
@@ -75,6 +80,40 @@ TEST(Determinism, SameHashesForEveryThreadCountAndSimdTarget) {
                 }
         }
     }
+}
+
+// The same pixels give the same file bytes, whenever they are written: image
+// writers like to stamp the time (OpenEXR's capDate did), which the one-second
+// gap between the two writes would show.
+TEST(Determinism, SameFileBytesWrittenASecondApart) {
+    const int w = 5, h = 3;
+    std::vector<uint32_t> rgba(size_t(w) * h);
+    std::vector<float> depth(size_t(w) * h);
+    for (size_t i = 0; i < rgba.size(); ++i) {
+        rgba[i] = 0xFF000000u | uint32_t(i * 40503u);
+        depth[i] = 1.0f + float(i) / 7.0f;
+    }
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("obscura-bytes-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    auto writeAll = [&](const std::string& tag) {
+        EXPECT_TRUE(writeRgba8((dir / (tag + ".png")).string(), w, h, rgba.data(), w).ok());
+        EXPECT_TRUE(writeRgba8((dir / (tag + ".rgba.exr")).string(), w, h, rgba.data(), w).ok());
+        EXPECT_TRUE(writeFloat((dir / (tag + ".depth.exr")).string(), w, h, 1, depth.data()).ok());
+        EXPECT_TRUE(writeFloat((dir / (tag + ".depth.tif")).string(), w, h, 1, depth.data()).ok());
+    };
+    auto bytes = [](const std::filesystem::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    writeAll("a");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    writeAll("b");
+    for (const char* suffix : {".png", ".rgba.exr", ".depth.exr", ".depth.tif"}) {
+        const std::string a = bytes(dir / (std::string("a") + suffix)), b = bytes(dir / (std::string("b") + suffix));
+        EXPECT_FALSE(a.empty()) << suffix;
+        EXPECT_EQ(a, b) << suffix << " differs between two writes of the same pixels";
+    }
+    std::filesystem::remove_all(dir);
 }
 
 // No global mutable state: two renderers on two threads render what each renders alone.

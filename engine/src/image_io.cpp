@@ -29,8 +29,11 @@ std::string extensionOf(const std::string& path) {
 // Writes through a temporary name beside `path`, renamed only after a
 // successful close; the temporary keeps the real extension so that
 // OpenImageIO picks the right format.
-Status writeAtomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc format,
+Status writeAtomically(const std::string& path, OIIO::ImageSpec spec, OIIO::TypeDesc format,
                        const void* data, OIIO::stride_t yStride) {
+    // A fixed date: OpenImageIO stamps files with the time of writing where the
+    // spec has none (an EXR's capDate), so two runs' files differed in bytes.
+    spec.attribute("DateTime", "1970:01:01 00:00:00");
     const fs::path target(path);
     const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
     std::error_code ec;
