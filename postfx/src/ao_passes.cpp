@@ -368,6 +368,11 @@ void Ao(const AoFrame& f, int y0, int y1) {
     else AoT<false, false>(f, y0, y1);
 }
 
+// Not the divider but its ~110 vector operations per 16 pixels bound this
+// weighting: one division per pixel instead of nine (the four depth terms
+// over a common denominator, the relative gap as a product with one
+// reciprocal) measured no faster (session 8, 1 thread, alternated: 2.69-2.75
+// vs 2.73-3.7 ms), and it would change bits.
 // The weighting of the four low-resolution samples for one vector of
 // full-resolution pixels; fetch(k, plane) returns sample k (0: (xA, yA),
 // 1: (xB, yA), 2: (xA, yB), 3: (xB, yB)) of a low-resolution plane, whether

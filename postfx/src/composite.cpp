@@ -65,6 +65,10 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         int x = 0;
         // Flat, evenly lit runs give one code for the whole vector: looked up once
         // (the same table entry, so the same bits); gathers are the pass's cost.
+        // Looking the codes up in registers whenever a vector's indices fall in a
+        // window of 2N entries (two loads, two permutes, a blend) instead of
+        // gathering measured slower (session 8: 2 threads 2.12 -> 2.22 ms, faster in
+        // 2 of 8 alternated runs; 1 thread 4.08 -> 4.24, 2 of 10).
         auto encode = [&](hn::Vec<decltype(di)> idx) {
             const int32_t first = hn::GetLane(idx);
             return hn::AllTrue(di, hn::Eq(idx, hn::Set(di, first))) ? hn::Set(di, j.encode[first]) : hn::GatherIndex(di, j.encode, idx);

@@ -173,6 +173,15 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // Triangles that need no clipping are staged and set up a vector at a time
     // (setup_kernel.h); clipped ones go through emitFacing, after the staged
     // ones so that the order stays the submission order.
+    // The culls themselves stay scalar. Culling 8 triangles per vector (indices
+    // loaded interleaved, each vertex's outcodes and X, Y gathered as 64-bit
+    // words, the survivors compressed into the batch and their other fields
+    // gathered per vector of survivors; same bits) measured slower, session 8:
+    // set-up at 1080p on 2 threads 2.88 -> 3.2 ms (alternated, twice). On this
+    // CPU an 8-lane 64-bit gather costs about what eight scalar loads do, so
+    // it saves no loads, and Highway 1.0.3 compresses 64-bit lanes of 512-bit
+    // vectors through a 2 KB table it copies per call and builds Iota through
+    // memory (both worked around; still slower without the per-vector branches).
     detail::SetupBatch batch;
     uint32_t primId = 0;
     auto flush = [&] {
