@@ -88,5 +88,46 @@ TEST(Api, BadDrawsAreRejectedAndTheFrameCompletes) {
     EXPECT_EQ(imageHash(r.image(), 64, 48), imageHash(clean.image(), 64, 48)) << "the good draws render as without the bad ones";
 }
 
+TEST(Api, DegenerateCamerasAreClearErrors) {
+    const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
+    FrameSettings s;
+    s.width = 32;
+    s.height = 24;
+    FrameRenderer r(s);
+    ASSERT_TRUE(r.setScene(scene).ok());
+    SerialScheduler serial;
+    const Camera good = *scene.defaultCamera;
+    ASSERT_TRUE(r.render(good, serial).ok());
+    EXPECT_EQ(cameraProblem(good), nullptr);
+    auto expectError = [&](const Camera& c, const char* words) {
+        const Status st = r.render(c, serial);
+        EXPECT_EQ(st.code, StatusCode::kInvalidArgument) << words;
+        EXPECT_NE(st.message.find(words), std::string::npos) << "message: " << st.message;
+    };
+    Camera c = good;
+    c.target = c.eye;
+    expectError(c, "eye and target are the same point");
+    c = good;
+    c.up = glm::vec3(0.0f);
+    expectError(c, "up is zero or parallel");
+    c = good;
+    c.up = 3.0f * (c.target - c.eye);  // looking straight along up
+    expectError(c, "up is zero or parallel");
+    c = good;
+    c.eye.y = std::nanf("");
+    expectError(c, "must be finite");
+    c = good;
+    c.nearPlane = c.farPlane;
+    expectError(c, "nearPlane");
+    c = good;
+    c.fovYDegrees = 180.0f;
+    expectError(c, "fovYDegrees");
+    // Looking straight down with a sideways up is fine.
+    c = good;
+    c.target = c.eye - glm::vec3(0.0f, 1.0f, 0.0f);
+    c.up = glm::vec3(0.0f, 0.0f, -1.0f);
+    EXPECT_TRUE(r.render(c, serial).ok());
+}
+
 }  // namespace
 }  // namespace obscura

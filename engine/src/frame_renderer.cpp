@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "obscura/detail/large_alloc.h"
@@ -23,6 +24,22 @@ uint32_t packAlbedo(const glm::vec4& linear) {
 }
 
 }  // namespace
+
+const char* cameraProblem(const Camera& c) {
+    auto finite = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    if (!finite(c.eye) || !finite(c.target) || !finite(c.up)) return "Camera: eye, target and up must be finite";
+    // Relative to the coordinates' magnitude: glm::lookAt normalizes the view
+    // direction and the cross product with up, which must not vanish in float.
+    const glm::vec3 dir = c.target - c.eye;
+    const float scale = std::max({1.0f, glm::length(c.eye), glm::length(c.target)});
+    if (!(glm::length(dir) > 1e-6f * scale)) return "Camera: eye and target are the same point (no view direction)";
+    const float upLength = glm::length(c.up);
+    if (!(upLength > 0.0f) || !(glm::length(glm::cross(dir / glm::length(dir), c.up / upLength)) > 1e-6f))
+        return "Camera: up is zero or parallel to the view direction (target - eye)";
+    if (!(c.nearPlane > 0.0f) || !(c.farPlane > c.nearPlane)) return "Camera: needs 0 < nearPlane < farPlane";
+    if (!(c.fovYDegrees > 0.0f) || !(c.fovYDegrees < 180.0f)) return "Camera: needs 0 < fovYDegrees < 180";
+    return nullptr;
+}
 
 glm::mat4 viewMatrix(const Camera& camera) { return glm::lookAt(camera.eye, camera.target, camera.up); }
 
@@ -130,9 +147,7 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
         return Status::error(StatusCode::kInvalidArgument, "RgbaTarget: null pixels or stride < width");
     uint32_t rejected = 0;
     if (Status b = buildDraws(draws, numDraws, &rejected); !b.ok()) return b;
-    if (!(camera.nearPlane > 0.0f) || !(camera.farPlane > camera.nearPlane) || !(camera.fovYDegrees > 0.0f) ||
-        !(camera.fovYDegrees < 180.0f))
-        return Status::error(StatusCode::kInvalidArgument, "camera needs 0 < near < far and 0 < fov < 180");
+    if (const char* problem = cameraProblem(camera)) return Status::error(StatusCode::kInvalidArgument, problem);
     const auto frameStart = std::chrono::steady_clock::now();
     FrameTimings t;
     if (mGBuffer.width() != w || mGBuffer.height() != h) mGBuffer.resize(w, h);

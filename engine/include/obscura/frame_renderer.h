@@ -41,6 +41,11 @@ struct RgbaTarget {
     int stride = 0;
 };
 
+//! Why `camera` cannot be rendered (names the field and the problem), or
+//! null: eye, target and up finite; eye and target apart; up neither zero nor
+//! parallel to the view direction; 0 < near < far; 0 < fov < 180.
+const char* cameraProblem(const Camera& camera);
+
 glm::mat4 viewMatrix(const Camera& camera);
 glm::mat4 projectionMatrix(const Camera& camera, int width, int height);
 
