@@ -14,6 +14,13 @@
 namespace obscura {
 namespace {
 
+FrameSettings sized(int width, int height) {
+    FrameSettings s;
+    s.width = width;
+    s.height = height;
+    return s;
+}
+
 std::string imageHash(const std::vector<uint32_t>& image, int w, int h) {
     return pixelHash(w, h, "rgba8", image.data(), size_t(w) * 4, size_t(w) * 4);
 }
@@ -24,9 +31,7 @@ TEST(Api, DrawListMatchesTheSceneWithTheSameInstances) {
     // The same scene with the ball moved, as a scene of its own...
     Scene moved = scene;
     moved.instances[1].world = glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0.0f, -0.5f));
-    FrameSettings s;
-    s.width = 96;
-    s.height = 64;
+    const FrameSettings s = sized(96, 64);
     FrameRenderer a(s), b(s);
     ASSERT_TRUE(a.setScene(moved).ok());
     test::ThreadPool pool(1);
@@ -42,9 +47,7 @@ TEST(Api, DrawListMatchesTheSceneWithTheSameInstances) {
 
 TEST(Api, ResizeAndCallerOwnedImage) {
     const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
-    FrameSettings s;
-    s.width = 64;
-    s.height = 48;
+    const FrameSettings s = sized(64, 48);
     FrameRenderer r(s);
     ASSERT_TRUE(r.setScene(scene).ok());
     SerialScheduler serial;
@@ -68,9 +71,7 @@ TEST(Api, ResizeAndCallerOwnedImage) {
 
 TEST(Api, BadDrawsAreRejectedAndTheFrameCompletes) {
     const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
-    FrameSettings s;
-    s.width = 64;
-    s.height = 48;
+    const FrameSettings s = sized(64, 48);
     FrameRenderer r(s);
     ASSERT_TRUE(r.setScene(scene).ok());
     std::vector<Instance> draws = scene.instances;
@@ -90,9 +91,7 @@ TEST(Api, BadDrawsAreRejectedAndTheFrameCompletes) {
 
 TEST(Api, DegenerateCamerasAreClearErrors) {
     const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
-    FrameSettings s;
-    s.width = 32;
-    s.height = 24;
+    const FrameSettings s = sized(32, 24);
     FrameRenderer r(s);
     ASSERT_TRUE(r.setScene(scene).ok());
     SerialScheduler serial;
