@@ -27,7 +27,16 @@ using detail::kTile;
 using detail::SetupTri;
 
 constexpr uint32_t kVerticesPerTask = 8192;
+// Set-up chunks: kChunksPerWorker per worker thread, for load balance, but no
+// smaller than kMinTrianglesPerChunk. Each chunk costs set-up and binning work
+// per screen tile (its bin offsets, ~500 tiles at 1080p) and every tile a range
+// per chunk. Measured (session 8, default scene at 1080p, 2 threads, 5
+// alternated runs each against 2048 triangles per chunk): 1024 slower in 5 of 5
+// (G-buffer 8.00 -> 8.41 ms), 4096 faster in 3, 8192 in 5 of 5 (7.84 -> 7.55
+// ms: set-up 2.84 -> 2.66, raster 4.65 -> 4.49); against 8192, 16384 mixed
+// (set-up faster, raster not) and 32768 slower (1 of 5: too few chunks).
 constexpr uint32_t kMinTrianglesPerChunk = 2048;
+constexpr uint32_t kChunksPerWorker = 32;
 constexpr uint32_t kMaxChunks = 4096;  // bounds the per-tile loop over chunks
 
 double msSince(std::chrono::steady_clock::time_point start) {
@@ -477,9 +486,11 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
     stats.vertexMs = msSince(t0);
 
-    // Set-up chunks: enough for load balance, few enough for the chunk id bits.
+    // Set-up chunks (see kChunksPerWorker); the chunk does not change any result.
     t0 = std::chrono::steady_clock::now();
-    const uint32_t perChunk = std::max<uint32_t>(kMinTrianglesPerChunk, uint32_t((totalTris + kMaxChunks - 1) / kMaxChunks));
+    const uint64_t workers = std::max<uint32_t>(1, scheduler.concurrency());
+    const uint32_t perChunk = uint32_t(std::max<uint64_t>({kMinTrianglesPerChunk, totalTris / (kChunksPerWorker * workers),
+                                                           (totalTris + kMaxChunks - 1) / kMaxChunks}));
     m.triangleTasks.clear();
     uint32_t arenaSize = 0;
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
