@@ -279,7 +279,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // as the triangles on the default scene) then keeps every tile's list in
     // submission order. Most triangles touch one tile: set-up gave its tile with
     // the shading bit (binCode), so the pass does not read such a triangle
-    // (kMultiTile: walk the box). Consecutive triangles mostly share a tile, so
+    // (kMultiTile: walk the box, in the first cache line of its record).
+    // Consecutive triangles mostly share a tile, so
     // the current run stays in registers: a counter in memory made every
     // triangle wait on the previous one's store.
     const uint32_t* codes = chunk.binCodes.data();
@@ -313,8 +314,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     uint64_t multiEntries = 0;
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
         const uint32_t code = codes[local];
-        if (code != detail::kMultiTile) {
-            const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
+        const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
+        if (tile != detail::kMultiTile) {
             if (tile == runTile && entry == runExpect) {
                 ++runCount;
             } else {
@@ -328,9 +329,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
         endRun();
         runTile = kNone;
-        const uint32_t entry = local | ((chunk.tris[local].flags & detail::kDirectShading) ? 0u : detail::kDeferredShading);
-        forEachTile(chunk.tris[local], [&](uint32_t tile) {
-            addToTile(tile, entry);
+        forEachTile(chunk.tris[local], [&](uint32_t covered) {
+            addToTile(covered, entry);
             ++multiEntries;
         });
         ++multiTris;

@@ -92,16 +92,20 @@ struct BinRun {
     uint32_t first;
     uint32_t count;
 };
-//! binCode of a triangle whose box spans several tiles.
-inline constexpr uint32_t kMultiTile = ~0u;
+//! The tile field of the binCode of a triangle whose box spans several tiles
+//! (no tile has this index: at most 256 x 256 tiles).
+inline constexpr uint32_t kMultiTile = kBinIndexMask;
 
 //! What binning needs of a set-up triangle, computed by set-up while its box is
 //! in registers (binning would otherwise read both cache lines of every
-//! SetupTri back): its tile and shading bit when the box lies in one tile.
+//! SetupTri back): its tile, or kMultiTile when the box spans several, and its
+//! shading bit (so that binning reads only the first cache line of a record
+//! that spans tiles: reading its flags missed the cache, 14% of binning).
 inline uint32_t binCode(int minX, int minY, int maxX, int maxY, uint32_t flags, int tilesX) {
     const int tx0 = minX / kTile, ty0 = minY / kTile;
-    if (tx0 != maxX / kTile || ty0 != maxY / kTile) return kMultiTile;
-    return uint32_t(ty0 * tilesX + tx0) | ((flags & kDirectShading) ? 0u : kDeferredShading);
+    const uint32_t shading = (flags & kDirectShading) ? 0u : kDeferredShading;
+    if (tx0 != maxX / kTile || ty0 != maxY / kTile) return kMultiTile | shading;
+    return uint32_t(ty0 * tilesX + tx0) | shading;
 }
 
 //! Texturing data of a textured triangle, beside its SetupTri.

@@ -94,8 +94,8 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     const auto single = hn::And(hn::Eq(tx0, hn::ShiftRight<6>(maxX)), hn::Eq(ty0, hn::ShiftRight<6>(maxY)));
     const auto deferred = hn::IfThenZeroElse(hn::Ne(hn::And(flags, hn::Set(di, int32_t(kDirectShading))), hn::Zero(di)),
                                              hn::Set(di, int32_t(kDeferredShading)));
-    const auto tile = hn::Or(hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), deferred);
-    const auto code = hn::BitCast(du, hn::IfThenElse(single, tile, hn::Set(di, int32_t(kMultiTile))));
+    const auto tile = hn::IfThenElse(single, hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), hn::Set(di, int32_t(kMultiTile)));
+    const auto code = hn::BitCast(du, hn::Or(tile, deferred));
 
     SetupTri* dst = sink.slice + sink.count;
     for (int l = 0; l < 8; ++l) {
