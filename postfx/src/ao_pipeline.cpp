@@ -126,6 +126,9 @@ struct AoPipeline::Impl {
     uint64_t onesFullSize = 0, onesLowLayout = 0;
     std::vector<float, detail::LargeAllocator<float>> full;
     AoFrame frame{};
+    // Rows per task. 4, 16 and 32 measured against 8 (session 8, 1080p, 2
+    // threads, 5 alternated runs): none faster; 4 slower in blur and upsample,
+    // 32 in the AO pass (3.45 -> 3.58 ms).
     int bandRows = 8;
     bool haveOutput = false;
     bool lastTemporal = false;

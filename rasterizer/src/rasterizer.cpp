@@ -26,7 +26,7 @@ using detail::PostVertex;
 using detail::kTile;
 using detail::SetupTri;
 
-constexpr uint32_t kVerticesPerTask = 8192;
+constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slower in 4 of 5 (session 8)
 // Set-up chunks: kChunksPerWorker per worker thread, for load balance, but no
 // smaller than kMinTrianglesPerChunk. Each chunk costs set-up and binning work
 // per screen tile (its bin offsets, ~500 tiles at 1080p) and every tile a range
@@ -272,6 +272,10 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
+    // (Binning each batch right after its set-up, while its records are in
+    // cache, measured slower, session 8: set-up 2.63 -> 2.72 ms on 2 threads,
+    // 0 of 6; so was prefetching the vertices of the triangle 8, 16 or 32
+    // ahead in the cull loop.)
     // One pass over the triangles builds the runs (detail::BinRun) in the order
     // they start: a triangle extends its tile's last run when it is the next
     // triangle after it, with the same shading bit, which per tile is the test

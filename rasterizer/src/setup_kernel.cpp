@@ -112,6 +112,9 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
         return;
     }
     // Some lanes cover no pixel centre (or are padding): keep the others, in order.
+    // (Session 8: packing the kept lanes with Compress before the transpose was
+    // slower, 3.06 -> 3.27 ms set-up on 2 threads; storing each record straight
+    // at its kept slot was level over 10 alternated runs.)
     alignas(32) int32_t keptLane[8];
     hn::Store(hn::IfThenElseZero(kept, hn::Set(di, 1)), di, keptLane);
     uint32_t n = 0;

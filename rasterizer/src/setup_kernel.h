@@ -12,7 +12,10 @@
 
 namespace obscura::detail {
 
-inline constexpr size_t kSetupBatch = 64;  //!< a multiple of every target's lane count
+//! A multiple of every target's lane count. Set-up at 1080p on 2 threads, 5
+//! alternated runs against 64 (session 8): 32 level, 128 slower in 5 of 5
+//! (2.58 -> 2.78 ms), 256 slower (2.65 -> 3.13): the staging arrays leave L1.
+inline constexpr size_t kSetupBatch = 64;
 
 //! Unclipped triangles of one draw that passed the culls, counter-clockwise on
 //! screen (as emitFacing receives them), in submission order.
