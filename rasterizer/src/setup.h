@@ -100,7 +100,7 @@ inline constexpr uint32_t kMultiTile = kBinIndexMask;
 //! in registers (binning would otherwise read both cache lines of every
 //! SetupTri back): its tile, or kMultiTile when the box spans several, and its
 //! shading bit (so that binning reads only the first cache line of a record
-//! that spans tiles: reading its flags missed the cache, 14% of binning).
+//! that spans tiles: reading its flags missed the cache, 14% of setupChunk in perf).
 inline uint32_t binCode(int minX, int minY, int maxX, int maxY, uint32_t flags, int tilesX) {
     const int tx0 = minX / kTile, ty0 = minY / kTile;
     const uint32_t shading = (flags & kDirectShading) ? 0u : kDeferredShading;

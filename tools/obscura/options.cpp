@@ -291,13 +291,10 @@ bool resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) 
     if (o.fov) c.fovYDegrees = *o.fov;
     if (o.nearPlane) c.nearPlane = *o.nearPlane;
     if (o.farPlane) c.farPlane = *o.farPlane;
-    if (!(c.nearPlane > 0.0f) || !(c.farPlane > c.nearPlane)) {
-        std::fprintf(stderr, "obscura: camera needs 0 < near < far (got --near %g --far %g)\n", c.nearPlane, c.farPlane);
-        return false;
-    }
     if (const char* problem = cameraProblem(c)) {
-        std::fprintf(stderr, "obscura: %s (got --eye %g,%g,%g --target %g,%g,%g --up %g,%g,%g)\n", problem, c.eye.x, c.eye.y, c.eye.z,
-                     c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z);
+        std::fprintf(stderr, "obscura: %s (got --eye %g,%g,%g --target %g,%g,%g --up %g,%g,%g --fov %g --near %g --far %g)\n", problem,
+                     c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z, c.fovYDegrees, c.nearPlane,
+                     c.farPlane);
         return false;
     }
     *out = c;
