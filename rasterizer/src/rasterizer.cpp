@@ -91,6 +91,7 @@ struct Chunk {
     std::vector<TiledRun> runs;       // binning scratch: the runs in the order they start
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     std::vector<uint32_t> usedTiles;  // the tiles with bin entries, ascending
+    std::vector<uint32_t> usedLoad;   // per used tile, its triangle entries (the raster's load balance)
     uint64_t entries = 0;             // triangle-tile pairs
     uint32_t rejected = 0;
 };
@@ -341,17 +342,26 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     }
     endRun();
     chunk.entries = (chunk.numTris - multiTris) + multiEntries;
-    // The non-empty tiles, listed here in parallel: the serial tile-range build
-    // then visits a chunk's few tiles, not all of them.
+    // Per tile, its triangle entries (in the binning scratch, free now).
+    uint32_t* load = expect;
+    std::fill(load, load + numTiles, 0u);
+    for (const TiledRun& tiled : runs) load[tiled.tile] += tiled.run.count;
+    // The non-empty tiles and their loads, listed here in parallel: the serial
+    // tile-range build then visits a chunk's few tiles, not all of them, nor
+    // its runs (summing those there took ~40% of that serial step).
     chunk.usedTiles.resize(numTiles);
+    chunk.usedLoad.resize(numTiles);
     uint32_t* used = chunk.usedTiles.data();
+    uint32_t* usedLoad = chunk.usedLoad.data();
     uint32_t numUsed = 0;
     for (uint32_t i = 0; i < numTiles; ++i) {
         used[numUsed] = i;
+        usedLoad[numUsed] = load[i];
         numUsed += tileStart[i + 1] != 0 ? 1u : 0u;
         tileStart[i + 1] += tileStart[i];
     }
     chunk.usedTiles.resize(numUsed);
+    chunk.usedLoad.resize(numUsed);
     chunk.bins.resize(tileStart[numTiles]);
     // The start offsets serve as cursors, restored below.
     for (const TiledRun& tiled : runs) chunk.bins[tileStart[tiled.tile]++] = tiled.run;
@@ -537,9 +547,9 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         stats.trianglesSetUp += chunk.numTris;
         stats.binEntries += chunk.entries;
         stats.rejectedTriangles += chunk.rejected;
-        const uint32_t* start = chunk.tileStart.data();
-        for (const uint32_t t : chunk.usedTiles) {
-            for (uint32_t run = start[t]; run < start[t + 1]; ++run) m.tileLoad[t] += chunk.bins[run].count;
+        for (size_t k = 0; k < chunk.usedTiles.size(); ++k) {
+            const uint32_t t = chunk.usedTiles[k];
+            m.tileLoad[t] += chunk.usedLoad[k];
             ++m.tileRangeStart[t + 1];
         }
     }
