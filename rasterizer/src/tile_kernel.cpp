@@ -277,7 +277,9 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
 // -> 9.26 ms at 1080p on 1 thread, the 1-4 px mesh 20.0 -> 19.5 (8 and 4
 // alternated runs).
 // Session 8: 12 and 16 level with 8; the next run's first 4 records instead
-// of 8 slower in 6 of 6 (raster 5.23 -> 5.53 ms, 2 threads).
+// of 8 slower in 6 of 6 (raster 5.23 -> 5.53 ms, 2 threads); one prefetch per
+// triangle from a cursor 8 records ahead across runs, instead of a burst at
+// each run's start, slower in 7 of 8 (4.40 -> 4.52 ms).
 constexpr uint32_t kPrefetchDistance = 8;
 
 HWY_INLINE void prefetchRecord(const SetupTri* t) {
