@@ -285,9 +285,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // submission order. Most triangles touch one tile: set-up gave its tile with
     // the shading bit (binCode), so the pass does not read such a triangle
     // (kMultiTile: walk the box, in the first cache line of its record).
-    // Consecutive triangles mostly share a tile, so
-    // the current run stays in registers: a counter in memory made every
-    // triangle wait on the previous one's store.
+    // Consecutive triangles mostly share a tile, so the current run stays in
+    // registers: a counter in memory made every triangle wait on the previous
+    // one's store.
     const uint32_t* codes = chunk.binCodes.data();
     uint32_t* tileStart = chunk.tileStart.data();  // run counts at [tile + 1] first
     constexpr uint32_t kNone = ~0u;
