@@ -68,7 +68,11 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         // Looking the codes up in registers whenever a vector's indices fall in a
         // window of 2N entries (two loads, two permutes, a blend) instead of
         // gathering measured slower (session 8: 2 threads 2.12 -> 2.22 ms, faster in
-        // 2 of 8 alternated runs; 1 thread 4.08 -> 4.24, 2 of 10).
+        // 2 of 8 alternated runs; 1 thread 4.08 -> 4.24, 2 of 10). So did a
+        // degree-7 polynomial in sqrt(lin) for every vector (within 0.018 codes of
+        // the formula, 1.15% of codes one off the nearest against the table's
+        // 1.55%; session 9, 2 threads, 4 alternated runs: 2.24-2.41 -> 2.60-2.67 ms):
+        // the pass is bound by its arithmetic, and the gathers overlap it.
         auto encode = [&](hn::Vec<decltype(di)> idx) {
             const int32_t first = hn::GetLane(idx);
             return hn::AllTrue(di, hn::Eq(idx, hn::Set(di, first))) ? hn::Set(di, j.encode[first]) : hn::GatherIndex(di, j.encode, idx);
