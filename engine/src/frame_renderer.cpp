@@ -79,6 +79,12 @@ Status FrameRenderer::setScene(const Scene& scene) {
         v.minNearest = t.minNearest;
         v.mipmapped = t.mipmapped;
     }
+    mClusters.assign(scene.meshes.size(), {});
+    if (mSettings.clusterCulling)
+        for (size_t i = 0; i < scene.meshes.size(); ++i) {
+            const Mesh& mesh = scene.meshes[i];
+            mClusters[i] = buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(), uint32_t(mesh.indices.size()));
+        }
     uint32_t rejected = 0;
     if (Status s = buildDraws(scene.instances.data(), uint32_t(scene.instances.size()), &rejected); !s.ok()) return s;
     if (rejected) return Status::error(StatusCode::kBadInput, std::to_string(rejected) + " instance(s) name a missing mesh");
@@ -114,6 +120,10 @@ Status FrameRenderer::buildDraws(const Instance* draws, uint32_t numDraws, uint3
             d.texcoords = mesh.texcoords.data();
         }
         d.materialId = inst.material;
+        if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
+            d.clusters = mClusters[inst.mesh].data();
+            d.numClusters = uint32_t(mClusters[inst.mesh].size());
+        }
         mDraws.push_back(d);
     }
     return Status::success();

@@ -14,6 +14,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <hwy/aligned_allocator.h>
 
+#include "clusters.h"
 #include "setup.h"
 #include "setup_kernel.h"
 #include "tile_kernel.h"
@@ -38,6 +39,10 @@ constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slo
 constexpr uint32_t kMinTrianglesPerChunk = 2048;
 constexpr uint32_t kChunksPerWorker = 32;
 constexpr uint32_t kMaxChunks = 4096;  // bounds the per-tile loop over chunks
+constexpr uint32_t kClustersPerTask = 1024;
+// Vertex ranges of surviving clusters closer than this merge into one (fewer,
+// longer vertex tasks; the vertices between are transformed for nothing).
+constexpr uint32_t kVertexGap = 64;
 
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -58,11 +63,19 @@ struct DrawInfo {
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
     glm::mat4 clipFromObject{1.0f};
     glm::mat3 viewNormalFromObject{1.0f};
+    bool clustered = false;     // its clusters are valid and are culled
+    uint32_t firstCluster = 0;  // into Impl::clusterCulled
 };
 
 struct Range {
     uint32_t draw, begin, end;
     uint32_t arena;  // triangle tasks: first slot of the chunk's slice of the set-up arena
+    // Triangle tasks: the chunk's runs of triangles, Impl::chunkRuns[begin, end)
+    // (begin and end above then count runs, not triangles).
+};
+
+struct TriangleRun {
+    uint32_t begin, end;
 };
 
 // One chunk's triangles in one tile: the tile's list is its ranges in chunk
@@ -111,6 +124,10 @@ struct Rasterizer::Impl {
 
     // Scratch, grown to the largest frame seen and reused.
     std::vector<DrawInfo> draws;
+    std::vector<Range> clusterTasks;     // draw, clusters [begin, end)
+    std::vector<uint8_t> clusterCulled;  // per cluster of the clustered draws
+    std::vector<Range> drawRanges;       // per valid draw, its runs of triangles to set up
+    std::vector<TriangleRun> chunkRuns;  // the set-up chunks' runs, chunk by chunk
     std::vector<Range> vertexTasks;
     std::vector<Range> triangleTasks;
     std::vector<PostVertex, detail::LargeAllocator<PostVertex>> vertices;
@@ -129,6 +146,7 @@ struct Rasterizer::Impl {
     uint32_t numScratch = 0;
     std::atomic<uint64_t> freeScratch{0};
 
+    void cullClusters(uint32_t task);
     void transformVertices(uint32_t task);
     void setupChunk(uint32_t chunk);
     void rasterTile(uint32_t tile);
@@ -143,6 +161,14 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
 }
 
 Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::Impl::cullClusters(uint32_t task) {
+    const Range& r = clusterTasks[task];
+    const DrawCall& d = frame->draws[r.draw];
+    const DrawInfo& info = draws[r.draw];
+    const detail::ClusterCuller culler(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
+    for (uint32_t i = r.begin; i < r.end; ++i) clusterCulled[info.firstCluster + i] = culler.culled(d.clusters[i]) ? 1 : 0;
+}
 
 void Rasterizer::Impl::transformVertices(uint32_t task) {
     const Range& r = vertexTasks[task];
@@ -167,7 +193,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     chunk.texs.clear();
     chunk.rejected = 0;
     chunk.binCodes.clear();
-    detail::SetupSink sink{triArena.data() + r.arena, r.end - r.begin, &chunk.overflow, &chunk.texs, &chunk.binCodes};
+    uint32_t chunkTris = 0;
+    for (uint32_t k = r.begin; k < r.end; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
+    detail::SetupSink sink{triArena.data() + r.arena, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
     // The clip-space vertex, recomputed for the few triangles that need clipping
@@ -220,7 +248,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         flush();
         detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, d.albedo, shading, viewport, sink);
     };
-    for (uint32_t tri = r.begin; tri < r.end; ++tri) {
+    for (uint32_t k = r.begin; k < r.end; ++k)
+    for (uint32_t tri = chunkRuns[k].begin; tri < chunkRuns[k].end; ++tri) {
         const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
         if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
             ++chunk.rejected;
@@ -451,7 +480,8 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     // Draw preparation (serial, per draw).
     m.draws.resize(frame.numDraws);
     m.vertexTasks.clear();
-    uint32_t numVertices = 0, numPrims = 0;
+    m.clusterTasks.clear();
+    uint32_t numVertices = 0, numPrims = 0, numClusters = 0;
     bool anyTextured = false;
     uint64_t totalTris = 0;
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
@@ -485,15 +515,79 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         const glm::mat4 viewFromObject = frame.view * d.world;
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
-        for (uint32_t v = 0; v < d.numVertices; v += kVerticesPerTask)
-            m.vertexTasks.push_back({i, v, std::min(d.numVertices, v + kVerticesPerTask), 0});
+        info.clustered = detail::clustersValid(d.clusters, d.numClusters, d.numIndices / 3, d.numVertices);
+        if (info.clustered) {
+            info.firstCluster = numClusters;
+            for (uint32_t c = 0; c < d.numClusters; c += kClustersPerTask)
+                m.clusterTasks.push_back({i, c, std::min(d.numClusters, c + kClustersPerTask), 0});
+            numClusters += d.numClusters;
+        }
         numVertices += d.numVertices;
         totalTris += d.numIndices / 3;
     }
     stats.trianglesIn = totalTris;
-    stats.verticesIn = numVertices;
 
     auto t0 = std::chrono::steady_clock::now();
+    // Cluster culling, then per draw the runs of triangles of its surviving
+    // clusters and the merged vertex ranges they use (only those are transformed).
+    if (m.clusterCulled.size() < numClusters) m.clusterCulled.resize(numClusters);
+    scheduler.parallelFor(uint32_t(m.clusterTasks.size()),
+                          [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->cullClusters(i); }, &m);
+    m.drawRanges.clear();
+    uint64_t survivingTris = 0, transformed = 0;
+    for (uint32_t i = 0; i < frame.numDraws; ++i) {
+        const DrawInfo& info = m.draws[i];
+        const DrawCall& d = frame.draws[i];
+        if (!info.valid) continue;
+        auto addVertices = [&](uint32_t begin, uint32_t end) {
+            for (uint32_t v = begin; v < end; v += kVerticesPerTask)
+                m.vertexTasks.push_back({i, v, std::min(end, v + kVerticesPerTask), 0});
+            transformed += end - begin;
+        };
+        if (!info.clustered) {
+            addVertices(0, d.numVertices);
+            m.drawRanges.push_back({i, 0, d.numIndices / 3, 0});
+            survivingTris += d.numIndices / 3;
+            continue;
+        }
+        stats.clustersIn += d.numClusters;
+        // Triangle runs: consecutive surviving clusters merge. Vertex ranges:
+        // merged while they overlap or nearly touch (ranges of consecutive
+        // clusters mostly overlap; a new task starts when they do not).
+        uint32_t runBegin = 0, runEnd = 0, vBegin = 0, vEnd = 0;
+        bool open = false, vOpen = false;
+        for (uint32_t c = 0; c < d.numClusters; ++c) {
+            const TriangleCluster& cl = d.clusters[c];
+            if (m.clusterCulled[info.firstCluster + c]) {
+                ++stats.clustersCulled;
+                stats.trianglesInCulledClusters += cl.numTriangles;
+                continue;
+            }
+            if (open && cl.firstTriangle == runEnd) {
+                runEnd += cl.numTriangles;
+            } else {
+                if (open) m.drawRanges.push_back({i, runBegin, runEnd, 0});
+                runBegin = cl.firstTriangle;
+                runEnd = cl.firstTriangle + cl.numTriangles;
+                open = true;
+            }
+            survivingTris += cl.numTriangles;
+            const uint32_t a = cl.firstVertex, b = cl.firstVertex + cl.numVertices;
+            if (vOpen && a <= vEnd + kVertexGap && b + kVertexGap >= vBegin) {
+                vBegin = std::min(vBegin, a);
+                vEnd = std::max(vEnd, b);
+            } else {
+                if (vOpen) addVertices(vBegin, vEnd);
+                vBegin = a;
+                vEnd = b;
+                vOpen = true;
+            }
+        }
+        if (open) m.drawRanges.push_back({i, runBegin, runEnd, 0});
+        if (vOpen) addVertices(vBegin, vEnd);
+    }
+    stats.verticesIn = transformed;
+
     if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);
     if (anyTextured && m.vertexUv.size() < 2 * size_t(numVertices)) m.vertexUv.resize(2 * size_t(numVertices));
     scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
@@ -503,17 +597,27 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     // Set-up chunks (see kChunksPerWorker); the chunk does not change any result.
     t0 = std::chrono::steady_clock::now();
     const uint64_t workers = std::max<uint32_t>(1, scheduler.concurrency());
-    const uint32_t perChunk = uint32_t(std::max<uint64_t>({kMinTrianglesPerChunk, totalTris / (kChunksPerWorker * workers),
-                                                           (totalTris + kMaxChunks - 1) / kMaxChunks}));
+    const uint32_t perChunk = uint32_t(std::max<uint64_t>({kMinTrianglesPerChunk, survivingTris / (kChunksPerWorker * workers),
+                                                           (survivingTris + kMaxChunks - 1) / kMaxChunks}));
     m.triangleTasks.clear();
+    m.chunkRuns.clear();
     uint32_t arenaSize = 0;
-    for (uint32_t i = 0; i < frame.numDraws; ++i) {
-        if (!m.draws[i].valid) continue;
-        const uint32_t tris = frame.draws[i].numIndices / 3;
-        for (uint32_t b = 0; b < tris; b += perChunk) {
-            const uint32_t e = std::min(tris, b + perChunk);
-            m.triangleTasks.push_back({i, b, e, arenaSize});
+    // Chunks of up to perChunk triangles of one draw, from one or more runs
+    // (clusters culled between them), in submission order.
+    uint32_t chunkTris = 0;
+    for (const Range& run : m.drawRanges) {
+        for (uint32_t b = run.begin; b < run.end;) {
+            if (m.triangleTasks.empty() || m.triangleTasks.back().draw != run.draw || chunkTris == perChunk) {
+                const uint32_t firstRun = uint32_t(m.chunkRuns.size());
+                m.triangleTasks.push_back({run.draw, firstRun, firstRun, arenaSize});
+                chunkTris = 0;
+            }
+            const uint32_t e = std::min(run.end, b + (perChunk - chunkTris));
+            m.chunkRuns.push_back({b, e});
+            ++m.triangleTasks.back().end;
+            chunkTris += e - b;
             arenaSize += e - b;
+            b = e;
         }
     }
     if (m.triArena.size() < arenaSize) m.triArena.resize(arenaSize);  // no zeroing: SetupTri() is empty

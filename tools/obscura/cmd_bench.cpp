@@ -94,6 +94,9 @@ int runBench(int argc, char** argv) {
                 scene->name.c_str(), opt.width, opt.height, (unsigned long long)t.raster.verticesIn, tris, (unsigned long long)t.raster.trianglesSetUp,
                 (unsigned long long)t.raster.binEntries, threads, simdTargetName(resolveSimdTarget(opt.simd)),
                 bench.frames);
+    std::printf("clusters: %llu of %llu culled (%llu triangles skipped before set-up); vertices: those transformed\n",
+                (unsigned long long)t.raster.clustersCulled, (unsigned long long)t.raster.clustersIn,
+                (unsigned long long)t.raster.trianglesInCulledClusters);
     struct Row {
         const char* name;
         const std::vector<double>* samples;

@@ -20,6 +20,7 @@ struct FrameSettings {
     SimdTarget simd = SimdTarget::kBest;  //!< kernel target for every stage
     CompositeSettings composite;          //!< lighting of the final image
     AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 5% of the scene's bounding radius
+    bool clusterCulling = true;           //!< cull clusters of 32 triangles (frustum, back faces) before vertex processing; never changes a pixel
 };
 
 //! Wall time of each stage of the last frame, milliseconds.
@@ -95,6 +96,7 @@ private:
 
     const Scene* mScene = nullptr;
     std::vector<DrawCall> mDraws;
+    std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
 };
 

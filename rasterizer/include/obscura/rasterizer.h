@@ -23,8 +23,10 @@
 // number of threads or on how the scheduler orders tasks.
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 
 #include "obscura/gbuffer.h"
 #include "obscura/scheduler.h"
@@ -40,6 +42,30 @@ enum class CullMode : uint8_t {
     kFront,  //!< counter-clockwise triangles are discarded
 };
 
+//! A run of consecutive triangles of a draw, with object-space bounds, so that
+//! a run wholly outside the view, or wholly facing away from it, skips vertex
+//! processing and set-up. Culling a cluster never changes a pixel: it drops
+//! only triangles that set-up would have culled one by one.
+struct TriangleCluster {
+    uint32_t firstTriangle = 0;  //!< index into the draw's triangles (indices / 3)
+    uint32_t numTriangles = 0;
+    uint32_t firstVertex = 0;    //!< every index of these triangles is in [firstVertex, firstVertex + numVertices)
+    uint32_t numVertices = 0;
+    glm::vec3 center{0.0f};      //!< object-space box of their vertices: centre
+    glm::vec3 halfExtent{0.0f};  //!< and half size (>= 0)
+    glm::vec3 coneAxis{0.0f};    //!< unit axis of the cone holding every face normal (winding order,
+                                 //!< counter-clockwise front); zero: no cone, never culled as back-facing
+    float coneSinHalfAngle = 1.0f;  //!< sin of the cone's half angle, in [0, 1)
+};
+
+//! Clusters of consecutive triangles (kClusterTriangles each, the last one
+//! shorter) of an indexed triangle list, with their boxes and normal cones.
+//! A triangle of zero area (before snapping) leaves its cluster without a cone.
+std::vector<TriangleCluster> buildTriangleClusters(const float* positions, uint32_t numVertices, const uint32_t* indices,
+                                                   uint32_t numIndices);
+//! Triangles per cluster of buildTriangleClusters.
+inline constexpr uint32_t kClusterTriangles = 32;
+
 //! One mesh instance. All pointers are borrowed for the duration of render().
 struct DrawCall {
     const float* positions = nullptr;  //!< xyz per vertex, object space, numVertices * 3 floats
@@ -54,6 +80,10 @@ struct DrawCall {
     const float* texcoords = nullptr;  //!< uv per vertex (texture space, transforms applied); needed for a texture
     const TextureView* baseColorTexture = nullptr;  //!< multiplied (in linear space) by albedo; nullptr = none
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
+    //! Optional: clusters covering the draw's triangles in order, contiguous, from
+    //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).
+    const TriangleCluster* clusters = nullptr;
+    uint32_t numClusters = 0;
 };
 
 struct RasterFrame {
@@ -78,6 +108,9 @@ struct RasterStats {
     uint64_t binEntries = 0;      //!< triangle-tile pairs
     uint32_t rejectedDraws = 0;   //!< draws refused (bad pointers, non-finite transform)
     uint64_t rejectedTriangles = 0;  //!< triangles with an out-of-range index
+    uint64_t clustersIn = 0;         //!< clusters of the valid draws
+    uint64_t clustersCulled = 0;     //!< of those, wholly outside the view or facing away
+    uint64_t trianglesInCulledClusters = 0;  //!< triangles skipped with them (counted in trianglesIn)
 };
 
 class Rasterizer {

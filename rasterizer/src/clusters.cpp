@@ -1,0 +1,161 @@
+#include "clusters.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+namespace obscura {
+
+// The margin widening every normal cone: a triangle culled as back-facing
+// here is at least this angle (radians) past edge-on, so snapping its
+// vertices to 1/256 pixel cannot turn it front-facing unless it is under
+// ~0.1 pixel across (and then it covers no pixel centre but by a fluke of
+// well under one in a thousand).
+constexpr double kConeMargin = 0.05;
+
+std::vector<TriangleCluster> buildTriangleClusters(const float* positions, uint32_t numVertices, const uint32_t* indices,
+                                                   uint32_t numIndices) {
+    std::vector<TriangleCluster> out;
+    const uint32_t numTriangles = numIndices / 3;
+    out.reserve((numTriangles + kClusterTriangles - 1) / kClusterTriangles);
+    auto position = [&](uint32_t i) {
+        return glm::dvec3(positions[3 * size_t(i)], positions[3 * size_t(i) + 1], positions[3 * size_t(i) + 2]);
+    };
+    for (uint32_t first = 0; first < numTriangles; first += kClusterTriangles) {
+        TriangleCluster c;
+        c.firstTriangle = first;
+        c.numTriangles = std::min(kClusterTriangles, numTriangles - first);
+        uint32_t lo = ~0u, hi = 0;
+        glm::dvec3 boxLo(INFINITY), boxHi(-INFINITY), normalSum(0.0);
+        bool cone = true, inRange = true;
+        glm::dvec3 normals[kClusterTriangles];
+        for (uint32_t t = 0; t < c.numTriangles; ++t) {
+            const uint32_t* tri = indices + 3 * size_t(first + t);
+            for (int k = 0; k < 3; ++k) {
+                inRange = inRange && tri[k] < numVertices;
+                if (!inRange) break;
+                lo = std::min(lo, tri[k]);
+                hi = std::max(hi, tri[k]);
+                boxLo = glm::min(boxLo, position(tri[k]));
+                boxHi = glm::max(boxHi, position(tri[k]));
+            }
+            if (!inRange) break;
+            const glm::dvec3 n = glm::cross(position(tri[1]) - position(tri[0]), position(tri[2]) - position(tri[0]));
+            const double length = glm::length(n);
+            cone = cone && length > 0.0 && std::isfinite(length);
+            normals[t] = cone ? n / length : glm::dvec3(0.0);
+            normalSum += normals[t];
+        }
+        if (!inRange || !(glm::all(glm::lessThanEqual(boxLo, boxHi)))) {
+            // An index out of range (set-up rejects that triangle) or a non-finite
+            // position: a box that is never culled, over every vertex.
+            c.firstVertex = 0;
+            c.numVertices = numVertices;
+            c.halfExtent = glm::vec3(INFINITY);
+            out.push_back(c);
+            continue;
+        }
+        c.firstVertex = lo;
+        c.numVertices = hi - lo + 1;
+        const glm::dvec3 centre = 0.5 * (boxLo + boxHi), half = 0.5 * (boxHi - boxLo);
+        c.center = glm::vec3(centre);
+        // Rounded outwards: the float box must hold every vertex.
+        c.halfExtent = glm::vec3(half * (1.0 + 1e-6) + glm::abs(centre) * 1e-6);
+        const double sumLength = glm::length(normalSum);
+        if (cone && sumLength > 0.0) {
+            const glm::dvec3 axis = normalSum / sumLength;
+            double minDot = 1.0;
+            for (uint32_t t = 0; t < c.numTriangles; ++t) minDot = std::min(minDot, glm::dot(normals[t], axis));
+            const double halfAngle = std::acos(std::clamp(minDot, -1.0, 1.0)) + kConeMargin;
+            if (halfAngle < 1.5) {  // comfortably below a right angle, or no cone
+                c.coneAxis = glm::vec3(axis);
+                c.coneSinHalfAngle = float(std::sin(halfAngle) + 1e-6);  // rounded up: the test stays conservative
+            }
+        }
+        out.push_back(c);
+    }
+    return out;
+}
+
+namespace detail {
+
+ClusterCuller::ClusterCuller(const glm::mat4& clipFromObject, const glm::mat4& viewFromObject, const glm::mat4& projection,
+                             CullMode cull) {
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+            mRow[r][c] = clipFromObject[c][r];
+            mAbsRow[r][c] = std::fabs(clipFromObject[c][r]);
+        }
+    for (int k = 0; k < 7; ++k)
+        for (int c = 0; c < 3; ++c) {
+            const float w = mRow[3][c], other = k < 6 ? mRow[k / 2][c] : 0.0f;
+            mAbsPlane[k][c] = std::fabs(k % 2 == 0 ? w - other : w + other);
+        }
+    // Cones need viewFromObject to keep angles and orientation (a rotation
+    // times a positive scale: the test below is scale-invariant), and a
+    // projection that does not mirror the image.
+    const glm::vec3 c0(viewFromObject[0]), c1(viewFromObject[1]), c2(viewFromObject[2]);
+    const float l0 = glm::length(c0), l1 = glm::length(c1), l2 = glm::length(c2);
+    const float tolerance = 1e-4f * l0;
+    const bool similarity = l0 > 0.0f && std::fabs(l1 - l0) < tolerance && std::fabs(l2 - l0) < tolerance &&
+                            std::fabs(glm::dot(c0, c1)) < tolerance * l0 && std::fabs(glm::dot(c0, c2)) < tolerance * l0 &&
+                            std::fabs(glm::dot(c1, c2)) < tolerance * l0 && glm::dot(glm::cross(c0, c1), c2) > 0.0f;
+    mCones = cull == CullMode::kBack && similarity && projection[0][0] > 0.0f && projection[1][1] > 0.0f;
+    if (mCones) mEye = glm::vec3(glm::inverse(viewFromObject) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+}
+
+bool ClusterCuller::culled(const TriangleCluster& cl) const {
+    const glm::vec3 c = cl.center, e = cl.halfExtent;
+    if (!std::isfinite(e.x + e.y + e.z)) return false;
+    // Per clip row: the value at the centre, its reach over the box, and the
+    // sum of the magnitudes of its terms (the vertex kernel's rounding is a
+    // few ulp of that; the margin is 1e-4 of it).
+    float centre[4], reach[4], size[4];
+    for (int r = 0; r < 4; ++r) {
+        const float* m = mRow[r];
+        const float* a = mAbsRow[r];
+        centre[r] = m[0] * c.x + m[1] * c.y + m[2] * c.z + m[3];
+        reach[r] = a[0] * e.x + a[1] * e.y + a[2] * e.z;
+        size[r] = a[0] * std::fabs(c.x) + a[1] * std::fabs(c.y) + a[2] * std::fabs(c.z) + a[3] + reach[r];
+    }
+    // Outside plane w - x >= 0 (say) when its largest value over the box,
+    // (centre_w - centre_x) + |row_w - row_x| . e, is below 0.
+    auto outside = [&](int k, float value, float magnitude, float limit) {
+        const float span = mAbsPlane[k][0] * e.x + mAbsPlane[k][1] * e.y + mAbsPlane[k][2] * e.z;
+        return value + span + 1e-4f * magnitude < limit;
+    };
+    constexpr int kW = 3;
+    for (int r = 0; r < 3; ++r) {
+        const float magnitude = size[kW] + size[r];
+        if (outside(2 * r, centre[kW] - centre[r], magnitude, 0.0f) || outside(2 * r + 1, centre[kW] + centre[r], magnitude, 0.0f))
+            return true;
+    }
+    if (outside(6, centre[kW], size[kW], 1e-6f)) return true;  // behind the eye (w < 1e-6)
+    if (!mCones || cl.coneSinHalfAngle >= 1.0f || !(glm::dot(cl.coneAxis, cl.coneAxis) > 0.5f)) return false;
+    // Every face normal n is within the cone's half angle a of its axis; every
+    // point p of the box within its bounding sphere (centre q, radius r). All
+    // faces are back faces (dot(n, p - eye) > 0) when the axis makes at most
+    // 90 degrees - a with every p - eye, which holds if
+    // dot(axis, q - eye) - r >= sin(a) (|q - eye| + r).
+    const glm::vec3 v = c - mEye;
+    const float radius = glm::length(e) * 1.0001f;
+    const float s = cl.coneSinHalfAngle;
+    return glm::dot(cl.coneAxis, v) - radius >= s * (glm::length(v) + radius);
+}
+
+bool clustersValid(const TriangleCluster* clusters, uint32_t numClusters, uint32_t numTriangles, uint32_t numVertices) {
+    if (!clusters || numClusters == 0) return false;
+    uint32_t next = 0;
+    for (uint32_t i = 0; i < numClusters; ++i) {
+        const TriangleCluster& c = clusters[i];
+        if (c.firstTriangle != next || c.numTriangles == 0 || c.numTriangles > numTriangles - next) return false;
+        if (c.firstVertex > numVertices || c.numVertices > numVertices - c.firstVertex) return false;
+        next += c.numTriangles;
+    }
+    return next == numTriangles;
+}
+
+}  // namespace detail
+}  // namespace obscura

@@ -1,0 +1,119 @@
+// Cluster culling: clusters hold what they claim (boxes hold their vertices,
+// cones their face normals), and culling them changes no pixel of any plane,
+// from views that cull many (inside the room) and views that test the
+// margins (outside a wall, grazing, mirrored and stretched instances).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "obscura/builtin_scenes.h"
+#include "obscura/frame_renderer.h"
+
+namespace obscura {
+namespace {
+
+TEST(Clusters, BoxesHoldTheirVerticesAndConesTheirNormals) {
+    const Scene scene = *makeBuiltinScene("default", 0.1f);
+    size_t withCone = 0, total = 0;
+    for (const Mesh& mesh : scene.meshes) {
+        const std::vector<TriangleCluster> clusters =
+            buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(), uint32_t(mesh.indices.size()));
+        uint32_t next = 0;
+        for (const TriangleCluster& c : clusters) {
+            ASSERT_EQ(c.firstTriangle, next);
+            next += c.numTriangles;
+            ++total;
+            const bool cone = glm::length(c.coneAxis) > 0.5f;
+            withCone += cone ? 1 : 0;
+            for (uint32_t t = c.firstTriangle; t < c.firstTriangle + c.numTriangles; ++t) {
+                glm::vec3 p[3];
+                for (int k = 0; k < 3; ++k) {
+                    const uint32_t i = mesh.indices[3 * size_t(t) + size_t(k)];
+                    ASSERT_GE(i, c.firstVertex);
+                    ASSERT_LT(i, c.firstVertex + c.numVertices);
+                    p[k] = glm::vec3(mesh.positions[3 * size_t(i)], mesh.positions[3 * size_t(i) + 1], mesh.positions[3 * size_t(i) + 2]);
+                    for (int a = 0; a < 3; ++a) ASSERT_LE(std::fabs(p[k][a] - c.center[a]), c.halfExtent[a]);
+                }
+                if (!cone) continue;
+                // Within the half angle, whose sine is stored: cos = sqrt(1 - sin^2).
+                const glm::vec3 n = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+                const float cosHalf = std::sqrt(1.0f - c.coneSinHalfAngle * c.coneSinHalfAngle);
+                EXPECT_GE(glm::dot(n, c.coneAxis), cosHalf - 1e-5f);
+            }
+        }
+        EXPECT_EQ(next, mesh.numTriangles());
+    }
+    EXPECT_GT(withCone, total / 2);  // flat and gently curved runs have cones
+}
+
+struct Planes {
+    std::vector<float> depth;
+    std::vector<uint32_t> normal, albedo, primId;
+    uint64_t culled = 0;
+};
+
+Planes render(const Scene& scene, const Camera& cam, const std::vector<Instance>& draws, bool clusters) {
+    FrameSettings s;
+    s.width = 320;
+    s.height = 180;
+    s.clusterCulling = clusters;
+    FrameRenderer r(s);
+    EXPECT_TRUE(r.setScene(scene).ok());
+    SerialScheduler serial;
+    FrameTimings t;
+    EXPECT_TRUE(r.renderDraws(cam, draws.data(), uint32_t(draws.size()), serial, &t).ok());
+    const GBufferConstView v = r.gbuffer().view();
+    const size_t n = size_t(v.stride) * size_t(v.height);
+    return {std::vector<float>(v.depth, v.depth + n), std::vector<uint32_t>(v.normal, v.normal + n),
+            std::vector<uint32_t>(v.albedo, v.albedo + n), std::vector<uint32_t>(v.primId, v.primId + n), t.raster.clustersCulled};
+}
+
+TEST(Clusters, CullingChangesNoPixel) {
+    const Scene scene = *makeBuiltinScene("default", 0.25f);
+    std::vector<Instance> draws = scene.instances;
+    // A stretched, a mirrored and a scaled copy of the spheres (no cone test
+    // for the first two: their transforms do not keep angles or orientation).
+    for (const glm::mat4& m : {glm::scale(glm::translate(glm::mat4(1.0f), {0, 0, 3}), {1.0f, 2.5f, 1.0f}),
+                               glm::scale(glm::translate(glm::mat4(1.0f), {0, 0, -3}), {-1.0f, 1.0f, 1.0f}),
+                               glm::scale(glm::translate(glm::mat4(1.0f), {2, 0, 5}), {0.5f, 0.5f, 0.5f})}) {
+        Instance copy = scene.instances[6];  // the gold spheres
+        copy.world = m;
+        draws.push_back(copy);
+    }
+    auto camera = [](glm::vec3 eye, glm::vec3 target) {
+        Camera c;
+        c.eye = eye;
+        c.target = target;
+        c.fovYDegrees = 60.0f;
+        c.nearPlane = 0.1f;
+        c.farPlane = 60.0f;
+        return c;
+    };
+    const Camera cameras[] = {
+        *scene.defaultCamera,
+        camera({0.0f, 1.0f, 6.0f}, {0.5f, 0.9f, 0.0f}),       // close to the big sphere
+        camera({0.0f, 4.0f, 30.0f}, {0.0f, 3.0f, 0.0f}),      // outside the front wall: the walls' backs face it
+        camera({-11.5f, 8.5f, 9.5f}, {11.0f, 0.2f, -9.0f}),   // a corner, looking across the room
+        camera({5.0f, 0.05f, 2.0f}, {-5.0f, 0.05f, -1.0f}),   // grazing the floor
+        camera({-6.0f, 3.0f, -2.0f}, {-6.0f, 0.0f, -2.01f}),  // straight down
+    };
+    for (size_t i = 0; i < std::size(cameras); ++i) {
+        const Planes off = render(scene, cameras[i], draws, false);
+        const Planes on = render(scene, cameras[i], draws, true);
+        EXPECT_EQ(off.culled, 0u);
+        if (i == 0) {
+            EXPECT_GT(on.culled, 100u);  // the default view culls a fair share
+        }
+        EXPECT_TRUE(on.depth == off.depth) << "camera " << i;
+        EXPECT_TRUE(on.normal == off.normal) << "camera " << i;
+        EXPECT_TRUE(on.albedo == off.albedo) << "camera " << i;
+        EXPECT_TRUE(on.primId == off.primId) << "camera " << i;
+    }
+}
+
+}  // namespace
+}  // namespace obscura
