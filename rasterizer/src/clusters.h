@@ -4,6 +4,13 @@
 // from the eye, is dropped whole. Both tests are conservative with margins
 // far above float rounding, so only triangles set-up would have culled one by
 // one are dropped, and no pixel changes (tests/cluster_test.cpp).
+//
+// Cost: ~19 ns per cluster on one thread, scalar (box against 7 planes with
+// its rounding margin, then the cone): 0.12 ms of the 1080p default frame on
+// 2 threads for 13173 clusters, as much as set-up saves on the 172k triangles
+// culled with them (session 9, alternated: set-up 2.63 -> 2.47 ms, vertex
+// 0.39 -> 0.51, G-buffer level). Left to do: the same test on 16 clusters per
+// vector (Highway, clusters in structure-of-arrays form); then on by default.
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 

@@ -110,6 +110,8 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             out.hash = true;
         } else if (a == "--no-ao") {
             out.ao.enabled = false;
+        } else if (a == "--cluster-culling") {
+            out.clusterCulling = true;
         } else if (a == "--ao-temporal") {
             out.ao.temporal = true;
         } else if (a == "--blur-jitter") {
@@ -221,6 +223,7 @@ const char* commonOptionsHelp() {
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"
+           "  --cluster-culling     cull 32-triangle clusters before vertex processing (same pixels)\n"
            "  --ao ssao|reference   reference: ray-traced ground truth (Embree) instead of SSAO\n"
            "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
            "  --preset quality|balanced|low   AO resolution, samples and blur taps (later flags override)\n"
@@ -307,6 +310,7 @@ FrameSettings frameSettings(const CommonOptions& opt) {
     settings.height = opt.height;
     settings.simd = opt.simd;
     settings.ao = opt.ao;
+    settings.clusterCulling = opt.clusterCulling;
     settings.composite.aoOnly = opt.aoOnly;
     return settings;
 }

@@ -20,7 +20,10 @@ struct FrameSettings {
     SimdTarget simd = SimdTarget::kBest;  //!< kernel target for every stage
     CompositeSettings composite;          //!< lighting of the final image
     AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 5% of the scene's bounding radius
-    bool clusterCulling = true;           //!< cull clusters of 32 triangles (frustum, back faces) before vertex processing; never changes a pixel
+    //! Cull clusters of 32 triangles (frustum, back faces) before vertex processing;
+    //! never changes a pixel. Off by default: on the default scene at 1080p on 2
+    //! threads its scalar cull (~0.12 ms) costs what set-up saves.
+    bool clusterCulling = false;
 };
 
 //! Wall time of each stage of the last frame, milliseconds.
