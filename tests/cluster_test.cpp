@@ -12,6 +12,7 @@
 
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
+#include "clusters.h"
 
 namespace obscura {
 namespace {
@@ -48,6 +49,36 @@ TEST(Clusters, BoxesHoldTheirVerticesAndConesTheirNormals) {
         EXPECT_EQ(next, mesh.numTriangles());
     }
     EXPECT_GT(withCone, total / 2);  // flat and gently curved runs have cones
+}
+
+// The kernel decides like the scalar test, on every target, cluster for
+// cluster (the counts of the default view are in the note in clusters.h).
+TEST(Clusters, EveryTargetDecidesLikeTheScalarTest) {
+    const Scene scene = *makeBuiltinScene("default", 0.25f);
+    const Camera cam = *scene.defaultCamera;
+    const glm::mat4 view = viewMatrix(cam), proj = projectionMatrix(cam, 320, 180);
+    const glm::mat4 worlds[] = {glm::mat4(1.0f), glm::scale(glm::mat4(1.0f), {1.0f, 2.0f, 1.0f}),
+                                glm::rotate(glm::translate(glm::mat4(1.0f), {1, 0, 2}), 0.7f, glm::vec3(0, 1, 0))};
+    size_t culled = 0, total = 0;
+    for (const Mesh& mesh : scene.meshes) {
+        const std::vector<TriangleCluster> clusters =
+            buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(), uint32_t(mesh.indices.size()));
+        for (const glm::mat4& world : worlds) {
+            const detail::ClusterCullParams p = detail::makeClusterCullParams(proj * view * world, view * world, proj, CullMode::kBack);
+            std::vector<uint8_t> expected(clusters.size());
+            for (size_t i = 0; i < clusters.size(); ++i) expected[i] = detail::clusterCulled(p, clusters[i]) ? 1 : 0;
+            for (size_t i = 0; i < clusters.size(); ++i) culled += expected[i];
+            total += clusters.size();
+            for (SimdTarget t : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+                if (!simdTargetSupported(t)) continue;
+                std::vector<uint8_t> got(clusters.size(), 7);
+                detail::clusterKernel(t)(p, clusters.data(), uint32_t(clusters.size()), got.data());
+                EXPECT_EQ(got, expected) << simdTargetName(t);
+            }
+        }
+    }
+    EXPECT_GT(culled, total / 10);  // both outcomes occur
+    EXPECT_LT(culled, total);
 }
 
 struct Planes {

@@ -81,17 +81,18 @@ std::vector<TriangleCluster> buildTriangleClusters(const float* positions, uint3
 
 namespace detail {
 
-ClusterCuller::ClusterCuller(const glm::mat4& clipFromObject, const glm::mat4& viewFromObject, const glm::mat4& projection,
-                             CullMode cull) {
+ClusterCullParams makeClusterCullParams(const glm::mat4& clipFromObject, const glm::mat4& viewFromObject, const glm::mat4& projection,
+                                        CullMode cull) {
+    ClusterCullParams p{};
     for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) {
-            mRow[r][c] = clipFromObject[c][r];
-            mAbsRow[r][c] = std::fabs(clipFromObject[c][r]);
+            p.row[r][c] = clipFromObject[c][r];
+            p.absRow[r][c] = std::fabs(clipFromObject[c][r]);
         }
     for (int k = 0; k < 7; ++k)
         for (int c = 0; c < 3; ++c) {
-            const float w = mRow[3][c], other = k < 6 ? mRow[k / 2][c] : 0.0f;
-            mAbsPlane[k][c] = std::fabs(k % 2 == 0 ? w - other : w + other);
+            const float w = p.row[3][c], other = k < 6 ? p.row[k / 2][c] : 0.0f;
+            p.absPlane[k][c] = std::fabs(k % 2 == 0 ? w - other : w + other);
         }
     // Cones need viewFromObject to keep angles and orientation (a rotation
     // times a positive scale: the test below is scale-invariant), and a
@@ -102,47 +103,54 @@ ClusterCuller::ClusterCuller(const glm::mat4& clipFromObject, const glm::mat4& v
     const bool similarity = l0 > 0.0f && std::fabs(l1 - l0) < tolerance && std::fabs(l2 - l0) < tolerance &&
                             std::fabs(glm::dot(c0, c1)) < tolerance * l0 && std::fabs(glm::dot(c0, c2)) < tolerance * l0 &&
                             std::fabs(glm::dot(c1, c2)) < tolerance * l0 && glm::dot(glm::cross(c0, c1), c2) > 0.0f;
-    mCones = cull == CullMode::kBack && similarity && projection[0][0] > 0.0f && projection[1][1] > 0.0f;
-    if (mCones) mEye = glm::vec3(glm::inverse(viewFromObject) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    p.cones = cull == CullMode::kBack && similarity && projection[0][0] > 0.0f && projection[1][1] > 0.0f;
+    if (p.cones) {
+        const glm::vec3 eye(glm::inverse(viewFromObject) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        for (int k = 0; k < 3; ++k) p.eye[k] = eye[k];
+    }
+    return p;
 }
 
-bool ClusterCuller::culled(const TriangleCluster& cl) const {
-    const glm::vec3 c = cl.center, e = cl.halfExtent;
-    if (!std::isfinite(e.x + e.y + e.z)) return false;
-    // Per clip row: the value at the centre, its reach over the box, and the
-    // sum of the magnitudes of its terms (the vertex kernel's rounding is a
-    // few ulp of that; the margin is 1e-4 of it).
-    float centre[4], reach[4], size[4];
+// The kernel (cluster_kernel.cpp) repeats these operations in this order.
+bool clusterCulled(const ClusterCullParams& p, const TriangleCluster& cl) {
+    const float cx = cl.center.x, cy = cl.center.y, cz = cl.center.z;
+    const float ex = cl.halfExtent.x, ey = cl.halfExtent.y, ez = cl.halfExtent.z;
+    if (!std::isfinite((ex + ey) + ez)) return false;
+    // Per clip row: the value at the centre, and the sum of the magnitudes of
+    // its terms over the box (the vertex kernel's rounding is a few ulp of
+    // that; the margin is 1e-4 of it).
+    float centre[4], size[4];
     for (int r = 0; r < 4; ++r) {
-        const float* m = mRow[r];
-        const float* a = mAbsRow[r];
-        centre[r] = m[0] * c.x + m[1] * c.y + m[2] * c.z + m[3];
-        reach[r] = a[0] * e.x + a[1] * e.y + a[2] * e.z;
-        size[r] = a[0] * std::fabs(c.x) + a[1] * std::fabs(c.y) + a[2] * std::fabs(c.z) + a[3] + reach[r];
+        const float* m = p.row[r];
+        const float* a = p.absRow[r];
+        centre[r] = ((m[0] * cx + m[1] * cy) + m[2] * cz) + m[3];
+        const float reach = (a[0] * ex + a[1] * ey) + a[2] * ez;
+        size[r] = (((a[0] * std::fabs(cx) + a[1] * std::fabs(cy)) + a[2] * std::fabs(cz)) + a[3]) + reach;
     }
     // Outside plane w - x >= 0 (say) when its largest value over the box,
     // (centre_w - centre_x) + |row_w - row_x| . e, is below 0.
-    auto outside = [&](int k, float value, float magnitude, float limit) {
-        const float span = mAbsPlane[k][0] * e.x + mAbsPlane[k][1] * e.y + mAbsPlane[k][2] * e.z;
-        return value + span + 1e-4f * magnitude < limit;
-    };
-    constexpr int kW = 3;
-    for (int r = 0; r < 3; ++r) {
-        const float magnitude = size[kW] + size[r];
-        if (outside(2 * r, centre[kW] - centre[r], magnitude, 0.0f) || outside(2 * r + 1, centre[kW] + centre[r], magnitude, 0.0f))
-            return true;
+    bool outside = false;
+    for (int k = 0; k < 7; ++k) {
+        const float* a = p.absPlane[k];
+        const float span = (a[0] * ex + a[1] * ey) + a[2] * ez;
+        const int r = k / 2;
+        const float value = k == 6 ? centre[3] : k % 2 == 0 ? centre[3] - centre[r] : centre[3] + centre[r];
+        const float magnitude = k == 6 ? size[3] : size[3] + size[r];
+        const float limit = k == 6 ? 1e-6f : 0.0f;  // plane 6: behind the eye (w < 1e-6)
+        outside = outside || (value + span) + 1e-4f * magnitude < limit;
     }
-    if (outside(6, centre[kW], size[kW], 1e-6f)) return true;  // behind the eye (w < 1e-6)
-    if (!mCones || cl.coneSinHalfAngle >= 1.0f || !(glm::dot(cl.coneAxis, cl.coneAxis) > 0.5f)) return false;
+    if (outside) return true;
+    const float ax = cl.coneAxis.x, ay = cl.coneAxis.y, az = cl.coneAxis.z, s = cl.coneSinHalfAngle;
+    if (!p.cones || !(s < 1.0f) || !((ax * ax + ay * ay) + az * az > 0.5f)) return false;
     // Every face normal n is within the cone's half angle a of its axis; every
-    // point p of the box within its bounding sphere (centre q, radius r). All
-    // faces are back faces (dot(n, p - eye) > 0) when the axis makes at most
-    // 90 degrees - a with every p - eye, which holds if
+    // point of the box within its bounding sphere (centre q, radius r). All
+    // faces are back faces (dot(n, x - eye) > 0) when the axis makes at most
+    // 90 degrees - a with every x - eye, which holds if
     // dot(axis, q - eye) - r >= sin(a) (|q - eye| + r).
-    const glm::vec3 v = c - mEye;
-    const float radius = glm::length(e) * 1.0001f;
-    const float s = cl.coneSinHalfAngle;
-    return glm::dot(cl.coneAxis, v) - radius >= s * (glm::length(v) + radius);
+    const float vx = cx - p.eye[0], vy = cy - p.eye[1], vz = cz - p.eye[2];
+    const float radius = std::sqrt((ex * ex + ey * ey) + ez * ez) * 1.0001f;
+    const float distance = std::sqrt((vx * vx + vy * vy) + vz * vz);
+    return ((ax * vx + ay * vy) + az * vz) - radius >= s * (distance + radius);
 }
 
 bool clustersValid(const TriangleCluster* clusters, uint32_t numClusters, uint32_t numTriangles, uint32_t numVertices) {

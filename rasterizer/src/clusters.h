@@ -5,34 +5,50 @@
 // far above float rounding, so only triangles set-up would have culled one by
 // one are dropped, and no pixel changes (tests/cluster_test.cpp).
 //
-// Cost: ~19 ns per cluster on one thread, scalar (box against 7 planes with
-// its rounding margin, then the cone): 0.12 ms of the 1080p default frame on
-// 2 threads for 13173 clusters, as much as set-up saves on the 172k triangles
-// culled with them (session 9, alternated: set-up 2.63 -> 2.47 ms, vertex
-// 0.39 -> 0.51, G-buffer level). Left to do: the same test on 16 clusters per
-// vector (Highway, clusters in structure-of-arrays form); then on by default.
+// The test is written twice, operation for operation: clusterCulled (scalar,
+// the reference) and the Highway kernel (cluster_kernel.cpp), 16 clusters per
+// AVX-512 vector, whose decisions a test compares with it on every target.
+//
+// Cost and gain (session 9, 1080p, 2 threads): the default view culls 5364 of
+// 13173 clusters (172k of 421k triangles, 40k of 224k vertices). The cull took
+// 0.13 ms scalar, 0.05-0.07 ms with the kernel, plus 0.03 ms for the serial
+// pass that merges the survivors into triangle runs and vertex ranges; the
+// vertex transform gets 0.05 ms and set-up 0.16-0.39 ms faster. G-buffer:
+// faster in 6 of 8 alternated runs (11.59 -> 11.25 ms, the VM in a slow state),
+// level with the scalar cull in a fast state (7.49 vs 7.52); the tiny-triangles
+// mesh (31250 clusters, 1374 culled) 17.9 -> 18.3 ms. Hence off by default
+// (FrameSettings::clusterCulling). Left to try: merging in the cull tasks,
+// bigger clusters where a mesh is flat, culling clusters of 32 x 8 first.
+#include <cstdint>
+
 #include <glm/mat4x4.hpp>
-#include <glm/vec4.hpp>
 
 #include "obscura/rasterizer.h"
+#include "obscura/simd.h"
 
 namespace obscura::detail {
 
-class ClusterCuller {
-public:
-    //! clipFromObject = projection * viewFromObject.
-    ClusterCuller(const glm::mat4& clipFromObject, const glm::mat4& viewFromObject, const glm::mat4& projection, CullMode cull);
-    bool culled(const TriangleCluster& c) const;
-
-private:
+//! One draw's cluster test, as plain data.
+struct ClusterCullParams {
     // Rows x, y, z, w of clipFromObject and their absolute values: the box's
     // clip coordinates are intervals centre +- reach per row, and the vertex
     // kernel's outcode planes (x > w, x < -w, ...) are sums of two rows.
-    float mRow[4][4], mAbsRow[4][4];
-    float mAbsPlane[7][3];  // |w - x|, |w + x|, ..., |w|: the exact reach of each plane over a box
-    bool mCones = false;  // back faces culled and viewFromObject a rotation times a positive scale
-    glm::vec3 mEye{0.0f};  // the eye in object space (cones keep their angles there)
+    float row[4][4];
+    float absRow[4][4];
+    float absPlane[7][3];  // |w - x|, |w + x|, |w - y|, |w + y|, |w - z|, |w + z|, |w|: each plane's reach over a box
+    int32_t cones;         // back faces culled and viewFromObject a rotation times a positive scale
+    float eye[3];          // the eye in object space (cones keep their angles there)
 };
+
+//! clipFromObject = projection * viewFromObject.
+ClusterCullParams makeClusterCullParams(const glm::mat4& clipFromObject, const glm::mat4& viewFromObject, const glm::mat4& projection,
+                                        CullMode cull);
+bool clusterCulled(const ClusterCullParams& p, const TriangleCluster& c);
+
+//! culled[i] = clusterCulled(p, clusters[i]) ? 1 : 0 for i < count.
+using CullClustersFn = void (*)(const ClusterCullParams& p, const TriangleCluster* clusters, uint32_t count, uint8_t* culled);
+//! The kernel for `target` (already resolved: not kBest, and supported).
+CullClustersFn clusterKernel(SimdTarget target);
 
 //! Whether `clusters` cover triangles [0, numTriangles) in order with vertex
 //! ranges inside [0, numVertices): otherwise the draw is drawn unclustered.

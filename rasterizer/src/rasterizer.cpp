@@ -115,6 +115,7 @@ struct Rasterizer::Impl {
     detail::TileKernels kernels{};
     detail::TransformVerticesFn transform = nullptr;
     detail::SetupTrianglesFn setupTriangles = nullptr;
+    detail::CullClustersFn cullClusterKernel = nullptr;
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -158,6 +159,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
     mImpl->kernels = detail::tileKernels(target);
     mImpl->transform = detail::vertexKernel(target);
     mImpl->setupTriangles = detail::setupKernel(target);
+    mImpl->cullClusterKernel = detail::clusterKernel(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -166,8 +168,8 @@ void Rasterizer::Impl::cullClusters(uint32_t task) {
     const Range& r = clusterTasks[task];
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
-    const detail::ClusterCuller culler(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
-    for (uint32_t i = r.begin; i < r.end; ++i) clusterCulled[info.firstCluster + i] = culler.culled(d.clusters[i]) ? 1 : 0;
+    const detail::ClusterCullParams params = detail::makeClusterCullParams(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
+    cullClusterKernel(params, d.clusters + r.begin, r.end - r.begin, clusterCulled.data() + info.firstCluster + r.begin);
 }
 
 void Rasterizer::Impl::transformVertices(uint32_t task) {
