@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -233,48 +234,70 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     };
     const float* uvs = info.textured ? vertexUv.data() + 2 * size_t(info.firstVertex) : nullptr;
     auto uvOf = [&](uint32_t i) { return glm::vec2(uvs[2 * size_t(i)], uvs[2 * size_t(i) + 1]); };
+    // The draw's fields in locals, and the loop compiled per vertex-normal and
+    // texturing kind: the stores into the batch could alias the draw, so the
+    // compiler reloaded its fields for every triangle and tested both kinds.
+    const uint32_t* const indices = d.indices;
+    const uint32_t numVertices = d.numVertices;
+    const CullMode cull = d.cull;
+    const uint32_t firstPrim = info.firstPrim;
+    uint32_t rejected = 0;
     // Culls (frustum first) and sets up one triangle unless it needs clipping
     // (returns false: the caller clips its clip-space vertices).
-    auto setUp = [&](const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1, uint32_t i2)
-                     __attribute__((always_inline)) {
+    auto setUp = [&](auto texturedTag, const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1,
+                     uint32_t i2) __attribute__((always_inline)) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
         if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
-        if (shading) {
-            detail::cullTriangle(v0.withUv(uvOf(i0)), v1.withUv(uvOf(i1)), v2.withUv(uvOf(i2)), d.cull, stage);
+        if constexpr (decltype(texturedTag)::value) {
+            detail::cullTriangle(v0.withUv(uvOf(i0)), v1.withUv(uvOf(i1)), v2.withUv(uvOf(i2)), cull, stage);
         } else {
-            detail::cullTriangle(v0, v1, v2, d.cull, stage);
+            detail::cullTriangle(v0, v1, v2, cull, stage);
         }
         return true;
     };
     auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2) {
         flush();
-        detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, d.albedo, shading, viewport, sink);
+        detail::setupClippedTriangle(c0, c1, c2, cull, primId, d.albedo, shading, viewport, sink);
     };
-    for (uint32_t k = r.begin; k < r.end; ++k)
-    for (uint32_t tri = chunkRuns[k].begin; tri < chunkRuns[k].end; ++tri) {
-        const uint32_t i0 = d.indices[3 * tri], i1 = d.indices[3 * tri + 1], i2 = d.indices[3 * tri + 2];
-        if (i0 >= d.numVertices || i1 >= d.numVertices || i2 >= d.numVertices) {
-            ++chunk.rejected;
-            continue;
+    auto cullLoop = [&](auto normalsTag, auto texturedTag) {
+        for (uint32_t k = r.begin; k < r.end; ++k) {
+            const uint32_t runEnd = chunkRuns[k].end;
+            for (uint32_t tri = chunkRuns[k].begin; tri < runEnd; ++tri) {
+                const uint32_t i0 = indices[3 * size_t(tri)], i1 = indices[3 * size_t(tri) + 1], i2 = indices[3 * size_t(tri) + 2];
+                if (i0 >= numVertices || i1 >= numVertices || i2 >= numVertices) {
+                    ++rejected;
+                    continue;
+                }
+                primId = firstPrim + tri;
+                if constexpr (decltype(normalsTag)::value) {
+                    if (setUp(texturedTag, base[i0], base[i1], base[i2], i0, i1, i2)) continue;
+                    clip(clipVertex(i0), clipVertex(i1), clipVertex(i2));
+                } else {
+                    // Flat shading: the face normal, CCW front, in view space.
+                    const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
+                    const glm::vec3 p1(d.positions[3 * i1], d.positions[3 * i1 + 1], d.positions[3 * i1 + 2]);
+                    const glm::vec3 p2(d.positions[3 * i2], d.positions[3 * i2 + 1], d.positions[3 * i2 + 2]);
+                    const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
+                    PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
+                    for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
+                    if (setUp(texturedTag, v0, v1, v2, i0, i1, i2)) continue;
+                    detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
+                    for (detail::ClipVertex& v : c) v.normal = n;
+                    clip(c[0], c[1], c[2]);
+                }
+            }
         }
-        primId = info.firstPrim + tri;
-        if (d.normals) {
-            if (setUp(base[i0], base[i1], base[i2], i0, i1, i2)) continue;
-            clip(clipVertex(i0), clipVertex(i1), clipVertex(i2));
-        } else {
-            // Flat shading: the face normal, CCW front, in view space.
-            const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
-            const glm::vec3 p1(d.positions[3 * i1], d.positions[3 * i1 + 1], d.positions[3 * i1 + 2]);
-            const glm::vec3 p2(d.positions[3 * i2], d.positions[3 * i2 + 1], d.positions[3 * i2 + 2]);
-            const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
-            PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
-            for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-            if (setUp(v0, v1, v2, i0, i1, i2)) continue;
-            detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
-            for (detail::ClipVertex& v : c) v.normal = n;
-            clip(c[0], c[1], c[2]);
-        }
+    };
+    using Yes = std::true_type;
+    using No = std::false_type;
+    if (d.normals) {
+        if (shading) cullLoop(Yes(), Yes());
+        else cullLoop(Yes(), No());
+    } else {
+        if (shading) cullLoop(No(), Yes());
+        else cullLoop(No(), No());
     }
+    chunk.rejected = rejected;
     flush();
 
     chunk.tris = sink.data();
