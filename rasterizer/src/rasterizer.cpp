@@ -228,12 +228,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     auto flush = [&] {
         if (batch.count) setupTriangles(batch, d.albedo, shading, viewport, sink);
     };
-    auto stage = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
-        batch.add(a, b, c, back, area, primId);
-        if (batch.count == detail::kSetupBatch) flush();
-    };
     const float* uvs = info.textured ? vertexUv.data() + 2 * size_t(info.firstVertex) : nullptr;
-    auto uvOf = [&](uint32_t i) { return glm::vec2(uvs[2 * size_t(i)], uvs[2 * size_t(i) + 1]); };
     // The draw's fields in locals, and the loop compiled per vertex-normal and
     // texturing kind: the stores into the batch could alias the draw, so the
     // compiler reloaded its fields for every triangle and tested both kinds.
@@ -244,14 +239,22 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     uint32_t rejected = 0;
     // Culls (frustum first) and sets up one triangle unless it needs clipping
     // (returns false: the caller clips its clip-space vertices).
+    // Everything the loop reads per triangle is passed in by value: variables
+    // the lambdas capture by reference live in memory, and the set-up call
+    // behind `stage` made the compiler reload them for every triangle.
     auto setUp = [&](auto texturedTag, const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1,
-                     uint32_t i2) __attribute__((always_inline)) {
+                     uint32_t i2, CullMode cullMode, const float* uv, uint32_t prim) __attribute__((always_inline)) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
         if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
+        auto emit = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
+            batch.add(a, b, c, back, area, prim);
+            if (batch.count == detail::kSetupBatch) flush();
+        };
         if constexpr (decltype(texturedTag)::value) {
-            detail::cullTriangle(v0.withUv(uvOf(i0)), v1.withUv(uvOf(i1)), v2.withUv(uvOf(i2)), cull, stage);
+            auto uvAt = [uv](uint32_t i) { return glm::vec2(uv[2 * size_t(i)], uv[2 * size_t(i) + 1]); };
+            detail::cullTriangle(v0.withUv(uvAt(i0)), v1.withUv(uvAt(i1)), v2.withUv(uvAt(i2)), cullMode, emit);
         } else {
-            detail::cullTriangle(v0, v1, v2, cull, stage);
+            detail::cullTriangle(v0, v1, v2, cullMode, emit);
         }
         return true;
     };
@@ -260,17 +263,23 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         detail::setupClippedTriangle(c0, c1, c2, cull, primId, d.albedo, shading, viewport, sink);
     };
     auto cullLoop = [&](auto normalsTag, auto texturedTag) {
+        const uint32_t* const idx = indices;
+        const uint32_t nv = numVertices, prim0 = firstPrim;
+        const PostVertex* const vb = base;
+        const CullMode cullMode = cull;
+        const float* const uv = uvs;
         for (uint32_t k = r.begin; k < r.end; ++k) {
             const uint32_t runEnd = chunkRuns[k].end;
             for (uint32_t tri = chunkRuns[k].begin; tri < runEnd; ++tri) {
-                const uint32_t i0 = indices[3 * size_t(tri)], i1 = indices[3 * size_t(tri) + 1], i2 = indices[3 * size_t(tri) + 2];
-                if (i0 >= numVertices || i1 >= numVertices || i2 >= numVertices) {
+                const uint32_t i0 = idx[3 * size_t(tri)], i1 = idx[3 * size_t(tri) + 1], i2 = idx[3 * size_t(tri) + 2];
+                if (i0 >= nv || i1 >= nv || i2 >= nv) {
                     ++rejected;
                     continue;
                 }
-                primId = firstPrim + tri;
+                const uint32_t prim = prim0 + tri;
+                primId = prim;  // for the clipped path
                 if constexpr (decltype(normalsTag)::value) {
-                    if (setUp(texturedTag, base[i0], base[i1], base[i2], i0, i1, i2)) continue;
+                    if (setUp(texturedTag, vb[i0], vb[i1], vb[i2], i0, i1, i2, cullMode, uv, prim)) continue;
                     clip(clipVertex(i0), clipVertex(i1), clipVertex(i2));
                 } else {
                     // Flat shading: the face normal, CCW front, in view space.
@@ -278,9 +287,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
                     const glm::vec3 p1(d.positions[3 * i1], d.positions[3 * i1 + 1], d.positions[3 * i1 + 2]);
                     const glm::vec3 p2(d.positions[3 * i2], d.positions[3 * i2 + 1], d.positions[3 * i2 + 2]);
                     const glm::vec3 n = info.viewNormalFromObject * glm::cross(p1 - p0, p2 - p0);
-                    PostVertex v0 = base[i0], v1 = base[i1], v2 = base[i2];
+                    PostVertex v0 = vb[i0], v1 = vb[i1], v2 = vb[i2];
                     for (PostVertex* v : {&v0, &v1, &v2}) detail::setFlatNormal(v, n);
-                    if (setUp(texturedTag, v0, v1, v2, i0, i1, i2)) continue;
+                    if (setUp(texturedTag, v0, v1, v2, i0, i1, i2, cullMode, uv, prim)) continue;
                     detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
                     for (detail::ClipVertex& v : c) v.normal = n;
                     clip(c[0], c[1], c[2]);
