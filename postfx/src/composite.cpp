@@ -58,6 +58,17 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
     const auto lx = hn::Set(df, j.light.x), ly = hn::Set(df, j.light.y), lz = hn::Set(df, j.light.z);
     const auto scale = hn::Set(df, 4096.0f), half = hn::Set(df, 0.5f);
     const auto mask8 = hn::Set(di, 0xFF);
+    // The settings as vectors and the tables in locals, before the loop: read
+    // through j inside it, they were loaded again for every vector (the stores
+    // to the image might alias them).
+    const float* const decodeTable = j.decode;
+    const int32_t* const encodeTable = j.encode;
+    const hn::Vec<decltype(df)> ambient[3] = {hn::Set(df, j.s->ambientColor[0]), hn::Set(df, j.s->ambientColor[1]),
+                                             hn::Set(df, j.s->ambientColor[2])};
+    const hn::Vec<decltype(df)> lightColor[3] = {hn::Set(df, j.s->lightColor[0]), hn::Set(df, j.s->lightColor[1]),
+                                                hn::Set(df, j.s->lightColor[2])};
+    const auto background = hn::Set(du, j.s->background);
+    const bool aoOnly = j.s->aoOnly;
     for (int y = y0; y < y1; ++y) {
         const size_t rowStart = size_t(y) * size_t(gb.stride);
         uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
@@ -75,19 +86,19 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         // the pass is bound by its arithmetic, and the gathers overlap it.
         auto encode = [&](hn::Vec<decltype(di)> idx) {
             const int32_t first = hn::GetLane(idx);
-            return hn::AllTrue(di, hn::Eq(idx, hn::Set(di, first))) ? hn::Set(di, j.encode[first]) : hn::GatherIndex(di, j.encode, idx);
+            return hn::AllTrue(di, hn::Eq(idx, hn::Set(di, first))) ? hn::Set(di, encodeTable[first]) : hn::GatherIndex(di, encodeTable, idx);
         };
         auto shade = [&](size_t count, auto loadU32, auto loadF32, auto store) {
             (void)count;
             const auto prim = loadU32(gb.primId + rowStart + size_t(x));
             const auto covered = hn::RebindMask(df, hn::Ne(prim, hn::Set(du, kNoPrimitive)));
             if (hn::AllFalse(df, covered)) {  // background only
-                store(hn::Set(du, j.s->background), out + x);
+                store(background, out + x);
                 return;
             }
             const auto ao = aoRow ? loadF32(aoRow + x) : one;
             hn::Vec<decltype(du)> result;
-            if (j.s->aoOnly) {
+            if (aoOnly) {
                 const auto code = encode(hn::Min(hn::Max(integralToInt(df, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
                 const auto g = hn::BitCast(du, code);
                 result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
@@ -103,9 +114,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 const bool uniform = hn::AllTrue(di, hn::Eq(albedo, hn::Set(di, int32_t(first))));
                 result = hn::Set(du, 0xFF000000u);
                 for (int c = 0; c < 3; ++c) {
-                    const auto lightC = hn::Add(hn::Mul(hn::Set(df, j.s->ambientColor[c]), ao), hn::Mul(hn::Set(df, j.s->lightColor[c]), diffuse));
+                    const auto lightC = hn::Add(hn::Mul(ambient[c], ao), hn::Mul(lightColor[c], diffuse));
                     const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
-                    const auto decoded = uniform ? hn::Set(df, j.decode[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, j.decode, code);
+                    const auto decoded = uniform ? hn::Set(df, decodeTable[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, decodeTable, code);
                     const auto lin = hn::Mul(decoded, lightC);
                     // lin clamped to [0, 1] keeps the index in [0, 4096] (the same index as
                     // clamping it, for every lin but NaN, which does not occur).
@@ -113,7 +124,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                     result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, encode(idx)), 8 * c));
                 }
             }
-            store(hn::IfThenElse(hn::RebindMask(du, covered), result, hn::Set(du, j.s->background)), out + x);
+            store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
         };
         for (; x + int(N) <= gb.width; x += int(N)) {
             shade(N, [&](const uint32_t* p) { return hn::LoadU(du, p); }, [&](const float* p) { return hn::LoadU(df, p); },
