@@ -170,6 +170,12 @@ void AoT(const AoFrame& f, int y0, int y1) {
         maxKernelXY = std::max(maxKernelXY, std::sqrt(f.kernel[3 * k] * f.kernel[3 * k] + f.kernel[3 * k + 1] * f.kernel[3 * k + 1]));
     const float maxOffX = std::fabs(scaleX) * maxKernelXY * 1.001f, maxOffY = std::fabs(scaleY) * maxKernelXY * 1.001f;
     constexpr bool tiled = kTiled;
+    // Row by row over the band. Walking it in column blocks of 64, 128 or 256
+    // pixels instead (so the occluders the taps gather stay in L1) measured
+    // level (session 9, 3 alternated rounds): a 16-lane gather costs ~5.8 ns
+    // from L1 and from L2 alike on this CPU (16 scalar loads cost the same),
+    // and a band's taps fit in L2. Dropping the range check's division (as a
+    // bound, not a change) saved 3%.
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
         const float* nxr = row(f.nx, f.stride, y);

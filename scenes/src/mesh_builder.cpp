@@ -16,6 +16,10 @@ uint32_t MeshBuilder::vertex(glm::vec3 p, glm::vec3 n) {
 
 void MeshBuilder::triangle(uint32_t a, uint32_t b, uint32_t c) { mMesh.indices.insert(mMesh.indices.end(), {a, b, c}); }
 
+// Cells are emitted row by row. In patches of 4x4, 8x8 or 16x16 cells instead
+// (grids, spheres and cylinders; a cache-friendlier order for the tile
+// kernels, one might think) the default scene's G-buffer measured slower or
+// level (session 9, 3 alternated rounds at 1080p on 2 threads).
 void MeshBuilder::grid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv) {
     nu = std::max(nu, 1);
     nv = std::max(nv, 1);
