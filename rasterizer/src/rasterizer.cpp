@@ -624,6 +624,11 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
 
     if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);
     if (anyTextured && m.vertexUv.size() < 2 * size_t(numVertices)) m.vertexUv.resize(2 * size_t(numVertices));
+    // A stage of its own. Transforming each set-up chunk's vertex range at the
+    // start of the chunk instead (no stage, no barrier, vertices hot in the core
+    // that culls them) measured slower, session 9, 6 alternated runs: vertex
+    // 0.40 -> 0 ms but set-up 2.85 -> 3.66 (chunks' ranges overlap, and the
+    // index pass that finds them costs too).
     scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
     stats.vertexMs = msSince(t0);
