@@ -112,7 +112,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 // (the same table entry, so the same bits) instead of gathering.
                 const uint32_t first = uint32_t(hn::GetLane(albedo));
                 const bool uniform = hn::AllTrue(di, hn::Eq(albedo, hn::Set(di, int32_t(first))));
-                result = hn::Set(du, 0xFF000000u);
+                hn::Vec<decltype(di)> idx[3];
                 for (int c = 0; c < 3; ++c) {
                     const auto lightC = hn::Add(hn::Mul(ambient[c], ao), hn::Mul(lightColor[c], diffuse));
                     const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
@@ -120,8 +120,20 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                     const auto lin = hn::Mul(decoded, lightC);
                     // lin clamped to [0, 1] keeps the index in [0, 4096] (the same index as
                     // clamping it, for every lin but NaN, which does not occur).
-                    const auto idx = integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(lin, zero), one), scale), half)));
-                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, encode(idx)), 8 * c));
+                    idx[c] = integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(lin, zero), one), scale), half)));
+                }
+                // One test for the three channels: evenly lit runs of one albedo give
+                // one index per channel, and the channels go together. Against a test
+                // and a branch per channel: 2.38 -> 2.26 ms at 1080p on 2 threads,
+                // faster in 10 of 10 alternated runs (session 9); same bits.
+                const int32_t i0 = hn::GetLane(idx[0]), i1 = hn::GetLane(idx[1]), i2 = hn::GetLane(idx[2]);
+                const auto same = hn::And(hn::And(hn::Eq(idx[0], hn::Set(di, i0)), hn::Eq(idx[1], hn::Set(di, i1))), hn::Eq(idx[2], hn::Set(di, i2)));
+                if (hn::AllTrue(di, same)) {
+                    result = hn::Set(du, 0xFF000000u | uint32_t(encodeTable[i0]) | (uint32_t(encodeTable[i1]) << 8) | (uint32_t(encodeTable[i2]) << 16));
+                } else {
+                    result = hn::Set(du, 0xFF000000u);
+                    for (int c = 0; c < 3; ++c)
+                        result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, hn::GatherIndex(di, encodeTable, idx[c])), 8 * c));
                 }
             }
             store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
