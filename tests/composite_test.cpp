@@ -23,8 +23,9 @@ struct Inputs {
 
 // Random normals, albedos and AO, with runs of equal and of nearby values (the
 // composite's shortcuts for uniform vectors and for indices within one table
-// window) as well as scattered ones, and background pixels, scattered and in
-// whole rows.
+// window) as well as scattered ones, flat rows (the reuse of the last uniform
+// vector's colour, and runs that must not reuse it), and background pixels,
+// scattered and in whole rows.
 Inputs randomInputs(int w, int h, uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -41,7 +42,16 @@ Inputs randomInputs(int w, int h, uint32_t seed) {
             v.normal[i] = encodeOctahedral(glm::normalize(n));
             v.albedo[i] = band == 1 ? 0xFF6080A0u : band == 0 ? 0xFF000000u | uint32_t(x % 256) * 0x010101u : uint32_t(rng()) | 0xFF000000u;
             in.ao[size_t(y) * size_t(w) + size_t(x)] = band == 1 ? 0.75f : band == 0 ? 0.5f + 0.5f * fx : u(rng);
-            const bool background = y % 8 == 7 || rng() % 13 == 0;  // whole rows too: background-only vectors
+            if (y % 8 == 3 || y % 8 == 5) {
+                // Flat rows: one normal, albedo and AO over runs of 32 pixels (the
+                // composite reuses the colour of the last uniform vector), then a run
+                // where only the AO (row 3) or only the normal (row 5) differs.
+                const bool odd = (x / 32) % 2 == 1;
+                v.normal[i] = encodeOctahedral(glm::normalize(glm::vec3(0.2f, (y % 8 == 5 && odd) ? 0.6f : 0.4f, 1.0f)));
+                v.albedo[i] = 0xFF4080C0u;
+                in.ao[size_t(y) * size_t(w) + size_t(x)] = (y % 8 == 3 && odd) ? 0.625f : 0.875f;
+            }
+            const bool background = y % 8 == 7 || (y % 8 != 3 && y % 8 != 5 && rng() % 13 == 0);  // whole rows too: background-only vectors
             v.depth[i] = background ? 0.0f : 1.0f + u(rng);
             v.primId[i] = background ? kNoPrimitive : 7u;
         }
