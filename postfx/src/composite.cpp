@@ -77,6 +77,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
     // bits computing it would.
     bool memoValid = false;
     uint32_t memoNormal = 0, memoAlbedo = 0, memoAo = 0, memoColour = 0;
+    bool diffuseValid = false;
+    uint32_t diffuseNormal = 0;
+    float diffuseValue = 0.0f;
     for (int y = y0; y < y1; ++y) {
         const size_t rowStart = size_t(y) * size_t(gb.stride);
         uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
@@ -122,10 +125,23 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 const auto g = hn::BitCast(du, code);
                 result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
             } else {
-                hn::Vec<decltype(df)> nx, ny, nz;
-                decodeOctahedralNormals(df, hn::BitCast(di, packedNormal), &nx, &ny, &nz);
-                const auto ndl = hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz));
-                const auto diffuse = hn::Max(ndl, zero);
+                // A vector of one normal has one diffuse term: reused while the
+                // normal stays (the same bits as decoding it again).
+                hn::Vec<decltype(df)> diffuse;
+                const bool uniformNormal = hn::AllTrue(du, hn::Eq(packedNormal, hn::Set(du, n0)));
+                if (uniformNormal && diffuseValid && n0 == diffuseNormal) {
+                    diffuse = hn::Set(df, diffuseValue);
+                } else {
+                    hn::Vec<decltype(df)> nx, ny, nz;
+                    decodeOctahedralNormals(df, hn::BitCast(di, packedNormal), &nx, &ny, &nz);
+                    const auto ndl = hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz));
+                    diffuse = hn::Max(ndl, zero);
+                    if (uniformNormal) {
+                        diffuseValid = true;
+                        diffuseNormal = n0;
+                        diffuseValue = hn::GetLane(diffuse);
+                    }
+                }
                 const auto albedo = hn::BitCast(di, albedoBits);
                 // Untextured surfaces give runs of one albedo: decode it once
                 // (the same table entry, so the same bits) instead of gathering.
