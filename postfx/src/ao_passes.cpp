@@ -26,6 +26,9 @@ HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* 
     decodeOctahedralNormals(DF(), packed, nx, ny, nz);
 }
 
+// (Reusing the decoded normal of the last vector of one packed normal, as the
+// composite does, measured level here and in the upsample, session 9: 7 of 10
+// and 7 of 12 alternated runs, within 0.3%. Their cost is elsewhere.)
 // Checkerboard min/max (depth-aware representative): on even (x + y) the
 // nearest covered full-resolution sample of the f x f block is kept, on odd the
 // farthest, so both sides of a silhouette survive in the low-resolution buffer.
