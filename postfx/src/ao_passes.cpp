@@ -101,9 +101,6 @@ void Downsample(const AoFrame& f, int y0, int y1) {
     }
 }
 
-// 4x4 ordered-dither (Bayer) order of the 16 tile rotations: neighbours get
-// rotations far apart, so a 4-wide blur sees evenly spread kernels.
-constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 
 // Projection without per-sample constants: with pixel units folded into the
 // offsets, the sample's pixel coordinates less half a pixel are
@@ -148,14 +145,9 @@ void AoT(const AoFrame& f, int y0, int y1) {
     const auto magicIndexBias = hn::Set(di, int32_t(uint32_t(0x4B400000) * uint32_t(f.stride + 1)));
     const auto signBit = hn::BitCast(df, hn::Set(di, int32_t(0x80000000u)));
     const auto tiny = hn::Set(df, 1e-6f);
-    // Per sample: the scaled depth offset, and for the 4x4 tile the rotated,
-    // scaled x and y offsets of the four rotations of a row, repeated over the
-    // lanes (the tile's period along x is 4, so every vector of a row sees the
-    // same lane pattern from phase x & 3).
-    constexpr int kLaneTable = 20;  // 16 lanes + 3 phases, padded
+    // Per sample: the scaled depth offset (the 4x4 tile's rotated offsets are
+    // in f.laneTables, built per frame by buildAoLaneTables with these values).
     alignas(64) float offZ[kMaxAoSamples], projZX[kMaxAoSamples], projZY[kMaxAoSamples];
-    alignas(64) float laneX[kMaxAoSamples][kLaneTable], laneY[kMaxAoSamples][kLaneTable];
-    alignas(64) float projX[kMaxAoSamples][kLaneTable], projY[kMaxAoSamples][kLaneTable];
     float maxOffZ = 0.0f;
     for (int k = 0; k < f.numSamples; ++k) {
         offZ[k] = f.radius * f.kernel[3 * k + 2];
@@ -187,27 +179,10 @@ void AoT(const AoFrame& f, int y0, int y1) {
         float* out = row(f.aoRaw, f.stride, y);
         const auto rowY = hn::Set(df, float(y));
         const float cy = 0.5f * float(f.h) - (float(y) + 0.5f);
-        if constexpr (tiled) {
-            // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
-            // and the quarter-step offset interleaves a second set of 16 between them.
-            const uint32_t shift = f.frameIndex * 7u, sub = (f.frameIndex >> 4) & 3u;
-            float c[4], sn[4];
-            for (int p = 0; p < 4; ++p) {
-                const int rot = int(((uint32_t(kBayer4[(y & 3) * 4 + p]) + shift) & 15u) * (kNumRotations / 16) + sub);
-                c[p] = f.rotCos[rot];
-                sn[p] = f.rotSin[rot];
-            }
-            for (int k = 0; k < f.numSamples; ++k) {
-                const float kx = f.kernel[3 * k], ky = f.kernel[3 * k + 1];
-                for (int j = 0; j < kLaneTable; ++j) {
-                    const int p = j & 3;
-                    laneX[k][j] = (c[p] * scaleX) * kx - (sn[p] * scaleX) * ky;
-                    laneY[k][j] = (sn[p] * scaleY) * kx + (c[p] * scaleY) * ky;
-                    projX[k][j] = laneX[k][j] - projZX[k];
-                    projY[k][j] = laneY[k][j] + projZY[k];
-                }
-            }
-        }
+        const float(*laneX)[kLaneTable] = tiled ? f.laneTables->laneX[y & 3] : nullptr;
+        const float(*laneY)[kLaneTable] = tiled ? f.laneTables->laneY[y & 3] : nullptr;
+        const float(*projX)[kLaneTable] = tiled ? f.laneTables->projX[y & 3] : nullptr;
+        const float(*projY)[kLaneTable] = tiled ? f.laneTables->projY[y & 3] : nullptr;
         for (int x = 0; x < f.w; x += int(N)) {
             const auto depth = hn::Load(df, d + x);
             const auto valid = depth > zero;
@@ -538,6 +513,38 @@ HWY_AFTER_NAMESPACE();
 #include "obscura/detail/simd_dispatch.h"
 
 namespace obscura::detail {
+
+// The operations of AoT's per-sample constants, in its order (same bits).
+void buildAoLaneTables(const AoFrame& f, AoLaneTables* out) {
+    const float originU = 0.5f * float(f.w) - 0.5f, originV = 0.5f * float(f.h) - 0.5f;
+    const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
+    // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
+    // and the quarter-step offset interleaves a second set of 16 between them.
+    const uint32_t shift = f.frameIndex * 7u, sub = (f.frameIndex >> 4) & 3u;
+    for (int phase = 0; phase < 4; ++phase) {
+        float c[4], sn[4];
+        for (int p = 0; p < 4; ++p) {
+            const int rot = int(((uint32_t(kBayer4[phase * 4 + p]) + shift) & 15u) * (kNumRotations / 16) + sub);
+            c[p] = f.rotCos[rot];
+            sn[p] = f.rotSin[rot];
+        }
+        for (int k = 0; k < f.numSamples; ++k) {
+            const float offZ = f.radius * f.kernel[3 * k + 2];
+            const float projZX = originU * offZ, projZY = originV * offZ;
+            const float kx = f.kernel[3 * k], ky = f.kernel[3 * k + 1];
+            for (int j = 0; j < kLaneTable; ++j) {
+                const int p = j & 3;
+                const float laneX = (c[p] * scaleX) * kx - (sn[p] * scaleX) * ky;
+                const float laneY = (sn[p] * scaleY) * kx + (c[p] * scaleY) * ky;
+                out->laneX[phase][k][j] = laneX;
+                out->laneY[phase][k][j] = laneY;
+                out->projX[phase][k][j] = laneX - projZX;
+                out->projY[phase][k][j] = laneY + projZY;
+            }
+        }
+    }
+}
+
 HWY_EXPORT(Downsample);
 HWY_EXPORT(Ao);
 HWY_EXPORT(Upsample);

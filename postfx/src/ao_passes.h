@@ -16,6 +16,8 @@ inline constexpr int kMaxTaps = 31;
 inline constexpr int kNumRotations = 64;
 inline constexpr int kMaxAoSamples = 64;  // the largest built-in kernel
 
+struct AoLaneTables;
+
 struct AoFrame {
     // Full-resolution input.
     int fullW, fullH, fullStride;
@@ -49,7 +51,28 @@ struct AoFrame {
     int normalSquarings;  // normal weight = dot^(2^n)
     AoUpsample upsample;
     uint32_t frameIndex;  // rotates the kernel per frame (temporal accumulation)
+    const AoLaneTables* laneTables;  // the 4x4 tile's rotated kernel (noise kTile4), built per frame
 };
+
+//! 4x4 ordered-dither (Bayer) order of the 16 tile rotations: neighbours get
+//! rotations far apart, so a 4-wide blur sees evenly spread kernels.
+inline constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
+inline constexpr int kLaneTable = 20;  // 16 lanes + 3 phases of x, padded
+
+//! For each row phase (y & 3) of the 4x4 tile and each sample: the rotated,
+//! scaled x and y offsets of the four rotations of a row, repeated over the
+//! lanes (the tile's period along x is 4, so every vector of a row sees the
+//! same lane pattern from phase x & 3), and the same less/plus the projection
+//! parts (see AoT). They depend on the frame, not the row: built once per
+//! frame instead of once per row: no faster (session 9, 4 and 7 of 10 alternated
+//! runs), but 20 KB less stack per AO task, for job systems with small stacks.
+struct AoLaneTables {
+    alignas(64) float laneX[4][kMaxAoSamples][kLaneTable];
+    alignas(64) float laneY[4][kMaxAoSamples][kLaneTable];
+    alignas(64) float projX[4][kMaxAoSamples][kLaneTable];
+    alignas(64) float projY[4][kMaxAoSamples][kLaneTable];
+};
+void buildAoLaneTables(const AoFrame& f, AoLaneTables* out);
 
 using AoRowsFn = void (*)(const AoFrame& f, int y0, int y1);
 

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -126,6 +127,7 @@ struct AoPipeline::Impl {
     uint64_t onesFullSize = 0, onesLowLayout = 0;
     std::vector<float, detail::LargeAllocator<float>> full;
     AoFrame frame{};
+    std::unique_ptr<detail::AoLaneTables> laneTables = std::make_unique<detail::AoLaneTables>();
     // Rows per task. 4, 16 and 32 measured against 8 (session 8, 1080p, 2
     // threads, 5 alternated runs): none faster; 4 slower in blur and upsample,
     // 32 in the AO pass (3.45 -> 3.58 ms).
@@ -217,6 +219,11 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     f.upsample = s.upsample;
     f.frameIndex = s.temporal ? m.frameIndex++ : 0;
     makeTaps(s, f);
+    f.laneTables = nullptr;
+    if (f.noise == AoNoise::kTile4) {
+        detail::buildAoLaneTables(f, m.laneTables.get());
+        f.laneTables = m.laneTables.get();
+    }
 
     struct Job {
         const AoFrame* f;
