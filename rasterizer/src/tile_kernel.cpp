@@ -251,6 +251,9 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     }
 }
 
+// Both kinds inline: the textured windows out of line (a noinline wrapper)
+// halved the triangle loop's code, 16 -> 7.5 KB, and measured level (session
+// 9: raster 4.13 vs 4.16 ms, 3 of 8 alternated runs).
 template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1, bool kUnmaskedRows = false>
 HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                                const EdgeRows& edges, TileBuffer tile) {
