@@ -87,6 +87,8 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         int x = 0;
         // Flat, evenly lit runs give one code for the whole vector: looked up once
         // (the same table entry, so the same bits); gathers are the pass's cost.
+        // (This per-vector test serves the AO-only view; the lit path below tests
+        // its three channels at once.)
         // Looking the codes up in registers whenever a vector's indices fall in a
         // window of 2N entries (two loads, two permutes, a blend) instead of
         // gathering measured slower (session 8: 2 threads 2.12 -> 2.22 ms, faster in

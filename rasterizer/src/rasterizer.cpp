@@ -229,19 +229,13 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         if (batch.count) setupTriangles(batch, d.albedo, shading, viewport, sink);
     };
     const float* uvs = info.textured ? vertexUv.data() + 2 * size_t(info.firstVertex) : nullptr;
-    // The draw's fields in locals, and the loop compiled per vertex-normal and
-    // texturing kind: the stores into the batch could alias the draw, so the
-    // compiler reloaded its fields for every triangle and tested both kinds.
-    const uint32_t* const indices = d.indices;
-    const uint32_t numVertices = d.numVertices;
-    const CullMode cull = d.cull;
-    const uint32_t firstPrim = info.firstPrim;
     uint32_t rejected = 0;
     // Culls (frustum first) and sets up one triangle unless it needs clipping
-    // (returns false: the caller clips its clip-space vertices).
-    // Everything the loop reads per triangle is passed in by value: variables
-    // the lambdas capture by reference live in memory, and the set-up call
-    // behind `stage` made the compiler reload them for every triangle.
+    // (returns false: the caller clips its clip-space vertices). Everything the
+    // loop reads per triangle reaches it by value, and the loop is compiled per
+    // vertex-normal and texturing kind: the vector stores into the batch may
+    // alias anything, so the draw's fields and variables the lambdas capture by
+    // reference were reloaded for every triangle, and both kinds tested.
     auto setUp = [&](auto texturedTag, const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1,
                      uint32_t i2, CullMode cullMode, const float* uv, uint32_t prim) __attribute__((always_inline)) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
@@ -260,13 +254,13 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     };
     auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2) {
         flush();
-        detail::setupClippedTriangle(c0, c1, c2, cull, primId, d.albedo, shading, viewport, sink);
+        detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, d.albedo, shading, viewport, sink);
     };
     auto cullLoop = [&](auto normalsTag, auto texturedTag) {
-        const uint32_t* const idx = indices;
-        const uint32_t nv = numVertices, prim0 = firstPrim;
+        const uint32_t* const idx = d.indices;
+        const uint32_t nv = d.numVertices, prim0 = info.firstPrim;
         const PostVertex* const vb = base;
-        const CullMode cullMode = cull;
+        const CullMode cullMode = d.cull;
         const float* const uv = uvs;
         for (uint32_t k = r.begin; k < r.end; ++k) {
             const uint32_t runEnd = chunkRuns[k].end;
