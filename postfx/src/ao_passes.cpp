@@ -299,8 +299,13 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // Range check (no halos): occluders far in front of the receiver fade out.
                     // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
                     // max(radius, tiny)): the same values (exactly 1 where gap < radius),
-                    // one operation fewer.
-                    const auto t = hn::Div(radius, hn::Max(hn::Abs(hn::Sub(depth, scene)), radiusOrTiny));
+                    // one operation fewer. The gap is signed, depth - scene: only occluded
+                    // lanes count, and an occluder behind the receiver is one in front of a
+                    // sample at most radius behind it (|oz| <= radius, bias >= 0), so there
+                    // |gap| < radius (give or take a rounding) and t = 1 either way. Without
+                    // the Abs, AO 1.3-3.7% faster (session 10, frames alternated in one
+                    // process, 33-36 of 40 pairs).
+                    const auto t = hn::Div(radius, hn::Max(hn::Sub(depth, scene), radiusOrTiny));
                     const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                     occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
