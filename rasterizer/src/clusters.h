@@ -17,8 +17,18 @@
 // faster in 6 of 8 alternated runs (11.59 -> 11.25 ms, the VM in a slow state),
 // level with the scalar cull in a fast state (7.49 vs 7.52); the tiny-triangles
 // mesh (31250 clusters, 1374 culled) 17.9 -> 18.3 ms. Hence off by default
-// (FrameSettings::clusterCulling). Left to try: merging in the cull tasks,
-// bigger clusters where a mesh is flat, culling clusters of 32 x 8 first.
+// (FrameSettings::clusterCulling).
+// Session 10, frames with and without culling alternated in one process (so
+// the VM's drift cancels), 30 pairs each: the default view's G-buffer -1.7%,
+// -1.0%, +0.4%, -0.4% in four sittings (set-up -2.5 to -7.6%, the vertex stage
+// +0.07 ms: the cull tasks' own barrier and the first wake of the worker land
+// there), the tiny-triangles mesh +0.9% and +1.4%; still off. The survivors'
+// runs and vertex ranges are now merged in the cull tasks (the serial step
+// only joins them at task boundaries): level on 2 threads, less serial work
+// for more. The kernel's ten gathers per 16 clusters are ~40% of its time
+// (replaced by plain loads as a bound: 0.08 -> 0.05 ms), too little to matter.
+// Left to try: bigger clusters where a mesh is flat, culling clusters of
+// 32 x 8 first, culling and transforming in one stage.
 #include <cstdint>
 
 #include <glm/mat4x4.hpp>

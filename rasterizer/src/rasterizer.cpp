@@ -45,6 +45,21 @@ constexpr uint32_t kClustersPerTask = 1024;
 // longer vertex tasks; the vertices between are transformed for nothing).
 constexpr uint32_t kVertexGap = 64;
 
+// Appends [v.begin, v.end) to a list of vertex ranges, merged into its last
+// range while they overlap or lie within kVertexGap of each other.
+template <class RangeT>
+void mergeVertexRange(std::vector<RangeT>* ranges, RangeT v) {
+    if (!ranges->empty()) {
+        RangeT& last = ranges->back();
+        if (v.begin <= last.end + kVertexGap && v.end + kVertexGap >= last.begin) {
+            last.begin = std::min(last.begin, v.begin);
+            last.end = std::max(last.end, v.end);
+            return;
+        }
+    }
+    ranges->push_back(v);
+}
+
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -77,6 +92,15 @@ struct Range {
 
 struct TriangleRun {
     uint32_t begin, end;
+};
+
+// What a cluster task leaves for the serial step: its draw's surviving
+// clusters as triangle runs (consecutive clusters merged) and vertex ranges
+// (merged while they overlap or nearly touch), in cluster order.
+struct ClusterTaskOut {
+    std::vector<TriangleRun> runs;
+    std::vector<TriangleRun> vertexRanges;
+    uint64_t clustersCulled = 0, trianglesCulled = 0, trianglesKept = 0;
 };
 
 // One chunk's triangles in one tile: the tile's list is its ranges in chunk
@@ -128,6 +152,8 @@ struct Rasterizer::Impl {
     std::vector<DrawInfo> draws;
     std::vector<Range> clusterTasks;     // draw, clusters [begin, end)
     std::vector<uint8_t> clusterCulled;  // per cluster of the clustered draws
+    std::vector<ClusterTaskOut> clusterOut;  // per cluster task (capacities kept across frames)
+    std::vector<TriangleRun> vertexRanges;   // one draw's merged vertex ranges (serial step)
     std::vector<Range> drawRanges;       // per valid draw, its runs of triangles to set up
     std::vector<TriangleRun> chunkRuns;  // the set-up chunks' runs, chunk by chunk
     std::vector<Range> vertexTasks;
@@ -170,7 +196,29 @@ void Rasterizer::Impl::cullClusters(uint32_t task) {
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
     const detail::ClusterCullParams params = detail::makeClusterCullParams(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
+    const uint8_t* culled = clusterCulled.data() + info.firstCluster;
     cullClusterKernel(params, d.clusters + r.begin, r.end - r.begin, clusterCulled.data() + info.firstCluster + r.begin);
+    // The survivors' runs and vertex ranges, here rather than in the serial step
+    // (which took 0.03 ms per 1080p frame for the default scene's 13k clusters).
+    ClusterTaskOut& out = clusterOut[task];
+    out.runs.clear();
+    out.vertexRanges.clear();
+    out.clustersCulled = out.trianglesCulled = out.trianglesKept = 0;
+    for (uint32_t c = r.begin; c < r.end; ++c) {
+        const TriangleCluster& cl = d.clusters[c];
+        if (culled[c]) {
+            ++out.clustersCulled;
+            out.trianglesCulled += cl.numTriangles;
+            continue;
+        }
+        out.trianglesKept += cl.numTriangles;
+        if (!out.runs.empty() && cl.firstTriangle == out.runs.back().end) {
+            out.runs.back().end += cl.numTriangles;
+        } else {
+            out.runs.push_back({cl.firstTriangle, cl.firstTriangle + cl.numTriangles});
+        }
+        mergeVertexRange(&out.vertexRanges, {cl.firstVertex, cl.firstVertex + cl.numVertices});
+    }
 }
 
 void Rasterizer::Impl::transformVertices(uint32_t task) {
@@ -559,10 +607,12 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     // Cluster culling, then per draw the runs of triangles of its surviving
     // clusters and the merged vertex ranges they use (only those are transformed).
     if (m.clusterCulled.size() < numClusters) m.clusterCulled.resize(numClusters);
+    if (m.clusterOut.size() < m.clusterTasks.size()) m.clusterOut.resize(m.clusterTasks.size());
     scheduler.parallelFor(uint32_t(m.clusterTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->cullClusters(i); }, &m);
     m.drawRanges.clear();
     uint64_t survivingTris = 0, transformed = 0;
+    size_t taskCursor = 0;  // the clustered draws' tasks, in draw order
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
         const DrawInfo& info = m.draws[i];
         const DrawCall& d = frame.draws[i];
@@ -579,40 +629,25 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
             continue;
         }
         stats.clustersIn += d.numClusters;
-        // Triangle runs: consecutive surviving clusters merge. Vertex ranges:
-        // merged while they overlap or nearly touch (ranges of consecutive
-        // clusters mostly overlap; a new task starts when they do not).
-        uint32_t runBegin = 0, runEnd = 0, vBegin = 0, vEnd = 0;
-        bool open = false, vOpen = false;
-        for (uint32_t c = 0; c < d.numClusters; ++c) {
-            const TriangleCluster& cl = d.clusters[c];
-            if (m.clusterCulled[info.firstCluster + c]) {
-                ++stats.clustersCulled;
-                stats.trianglesInCulledClusters += cl.numTriangles;
-                continue;
+        // The draw's tasks in order: runs and vertex ranges that meet across a
+        // task boundary merge as within a task.
+        const size_t firstRange = m.drawRanges.size();
+        m.vertexRanges.clear();
+        for (; taskCursor < m.clusterTasks.size() && m.clusterTasks[taskCursor].draw == i; ++taskCursor) {
+            const ClusterTaskOut& out = m.clusterOut[taskCursor];
+            stats.clustersCulled += out.clustersCulled;
+            stats.trianglesInCulledClusters += out.trianglesCulled;
+            survivingTris += out.trianglesKept;
+            for (const TriangleRun& run : out.runs) {
+                if (m.drawRanges.size() > firstRange && m.drawRanges.back().end == run.begin) {
+                    m.drawRanges.back().end = run.end;
+                } else {
+                    m.drawRanges.push_back({i, run.begin, run.end, 0});
+                }
             }
-            if (open && cl.firstTriangle == runEnd) {
-                runEnd += cl.numTriangles;
-            } else {
-                if (open) m.drawRanges.push_back({i, runBegin, runEnd, 0});
-                runBegin = cl.firstTriangle;
-                runEnd = cl.firstTriangle + cl.numTriangles;
-                open = true;
-            }
-            survivingTris += cl.numTriangles;
-            const uint32_t a = cl.firstVertex, b = cl.firstVertex + cl.numVertices;
-            if (vOpen && a <= vEnd + kVertexGap && b + kVertexGap >= vBegin) {
-                vBegin = std::min(vBegin, a);
-                vEnd = std::max(vEnd, b);
-            } else {
-                if (vOpen) addVertices(vBegin, vEnd);
-                vBegin = a;
-                vEnd = b;
-                vOpen = true;
-            }
+            for (const TriangleRun& v : out.vertexRanges) mergeVertexRange(&m.vertexRanges, v);
         }
-        if (open) m.drawRanges.push_back({i, runBegin, runEnd, 0});
-        if (vOpen) addVertices(vBegin, vEnd);
+        for (const TriangleRun& v : m.vertexRanges) addVertices(v.begin, v.end);
     }
     stats.verticesIn = transformed;
 
