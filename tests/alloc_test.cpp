@@ -87,6 +87,23 @@ TEST(Allocation, SteadyStateFramesAllocateNothing) {
     EXPECT_GT(gAllocations.load(), 0u);
 }
 
+TEST(Allocation, ClusterCullingSteadyState) {
+    const Scene scene = *makeBuiltinScene("default", 0.25f);
+    FrameSettings s;
+    s.width = 320;
+    s.height = 180;
+    s.clusterCulling = true;  // the cull tasks' run and vertex-range lists keep their capacity
+    FrameRenderer renderer(s);
+    ASSERT_TRUE(renderer.setScene(scene).ok());
+    test::ThreadPool pool(1);
+    for (int f = 0; f < 100; ++f) ASSERT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), pool).ok());
+    gAllocations = 0;
+    gCounting = true;
+    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), pool);
+    gCounting = false;
+    EXPECT_EQ(gAllocations.load(), 0u) << "allocations in 100 steady-state frames with cluster culling";
+}
+
 TEST(Allocation, TbbSchedulerSteadyState) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
     FrameSettings s;
