@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -13,6 +14,7 @@
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
 #include "clusters.h"
+#include "test_util.h"
 
 namespace obscura {
 namespace {
@@ -143,6 +145,76 @@ TEST(Clusters, CullingChangesNoPixel) {
         EXPECT_TRUE(on.normal == off.normal) << "camera " << i;
         EXPECT_TRUE(on.albedo == off.albedo) << "camera " << i;
         EXPECT_TRUE(on.primId == off.primId) << "camera " << i;
+    }
+}
+
+// Clusters that do not tile the draw's triangles exactly, or reach past its
+// vertices, are ignored (the draw is drawn unclustered): the cull tasks check
+// them, and the serial step the joins between tasks (a grid of 1058 clusters
+// takes two tasks of 1024).
+TEST(Clusters, InvalidClustersAreIgnored) {
+    test::Geometry g;
+    constexpr int kQuads = 130;
+    for (int y = 0; y <= kQuads; ++y)
+        for (int x = 0; x <= kQuads; ++x) g.vertex(-2.0f + 4.0f * float(x) / kQuads, -2.0f + 4.0f * float(y) / kQuads, -3.0f);
+    for (int y = 0; y < kQuads; ++y)
+        for (int x = 0; x < kQuads; ++x) {
+            const uint32_t a = uint32_t(y * (kQuads + 1) + x), b = a + 1, c = a + kQuads + 2, d = a + kQuads + 1;
+            g.tri(a, b, c);
+            g.tri(a, c, d);
+        }
+    const DrawCall plain = g.draw(CullMode::kBack);
+    const std::vector<TriangleCluster> good =
+        buildTriangleClusters(plain.positions, plain.numVertices, plain.indices, plain.numIndices);
+    ASSERT_GT(good.size(), 1024u);
+    SerialScheduler serial;
+    auto render = [&](const std::vector<TriangleCluster>* clusters, RasterStats* stats) {
+        DrawCall d = plain;
+        if (clusters) {
+            d.clusters = clusters->data();
+            d.numClusters = uint32_t(clusters->size());
+        }
+        Rasterizer r;
+        GBuffer gb(96, 64);
+        RasterFrame frame;
+        frame.draws = &d;
+        frame.numDraws = 1;
+        frame.projection = glm::perspective(1.0f, 1.5f, 0.1f, 10.0f);
+        EXPECT_TRUE(r.render(frame, gb.view(), serial, stats).ok());
+        const GBufferConstView v = gb.view();
+        const size_t n = size_t(v.stride) * size_t(v.height);
+        return Planes{std::vector<float>(v.depth, v.depth + n), std::vector<uint32_t>(v.normal, v.normal + n),
+                      std::vector<uint32_t>(v.albedo, v.albedo + n), std::vector<uint32_t>(v.primId, v.primId + n), stats->clustersCulled};
+    };
+    RasterStats stats;
+    const Planes reference = render(nullptr, &stats);
+    const Planes clustered = render(&good, &stats);
+    EXPECT_EQ(stats.clustersIn, good.size());
+    EXPECT_GT(stats.clustersCulled, 0u);  // the grid is wider than the view
+    EXPECT_TRUE(clustered.depth == reference.depth && clustered.primId == reference.primId);
+    const uint32_t numVertices = plain.numVertices;
+    const std::function<void(std::vector<TriangleCluster>&)> corruptions[] = {
+        [](auto& c) { c[5].firstTriangle += 1; },                 // a gap inside the first task
+        [](auto& c) { c[1024].firstTriangle -= 1; },              // an overlap where the second task starts
+        [](auto& c) { c.back().numTriangles -= 1; },              // short of the last triangle
+        [](auto& c) { c.back().numTriangles += 5; },              // past the last triangle
+        [](auto& c) { c[3].numTriangles = 0; },                   // an empty cluster
+        [=](auto& c) { c[7].numVertices = numVertices + 1; },     // vertices past the end
+        [=](auto& c) { c[1030].firstVertex = numVertices + 9; },  // in the second task
+        [](auto& c) { c.resize(1024); },                          // clusters for part of the draw
+        [](auto& c) {  // the second task consistent in itself, overlapping the first by a triangle
+            for (size_t i = 1024; i < c.size(); ++i) c[i].firstTriangle -= 1;
+            c.back().numTriangles += 1;
+        },
+    };
+    for (size_t k = 0; k < std::size(corruptions); ++k) {
+        std::vector<TriangleCluster> bad = good;
+        corruptions[k](bad);
+        const Planes got = render(&bad, &stats);
+        EXPECT_EQ(stats.clustersIn, 0u) << "corruption " << k;
+        EXPECT_EQ(stats.clustersCulled, 0u) << "corruption " << k;
+        EXPECT_TRUE(got.depth == reference.depth && got.primId == reference.primId && got.normal == reference.normal)
+            << "corruption " << k;
     }
 }
 

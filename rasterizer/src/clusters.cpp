@@ -153,17 +153,5 @@ bool clusterCulled(const ClusterCullParams& p, const TriangleCluster& cl) {
     return ((ax * vx + ay * vy) + az * vz) - radius >= s * (distance + radius);
 }
 
-bool clustersValid(const TriangleCluster* clusters, uint32_t numClusters, uint32_t numTriangles, uint32_t numVertices) {
-    if (!clusters || numClusters == 0) return false;
-    uint32_t next = 0;
-    for (uint32_t i = 0; i < numClusters; ++i) {
-        const TriangleCluster& c = clusters[i];
-        if (c.firstTriangle != next || c.numTriangles == 0 || c.numTriangles > numTriangles - next) return false;
-        if (c.firstVertex > numVertices || c.numVertices > numVertices - c.firstVertex) return false;
-        next += c.numTriangles;
-    }
-    return next == numTriangles;
-}
-
 }  // namespace detail
 }  // namespace obscura

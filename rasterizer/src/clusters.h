@@ -60,8 +60,5 @@ using CullClustersFn = void (*)(const ClusterCullParams& p, const TriangleCluste
 //! The kernel for `target` (already resolved: not kBest, and supported).
 CullClustersFn clusterKernel(SimdTarget target);
 
-//! Whether `clusters` cover triangles [0, numTriangles) in order with vertex
-//! ranges inside [0, numVertices): otherwise the draw is drawn unclustered.
-bool clustersValid(const TriangleCluster* clusters, uint32_t numClusters, uint32_t numTriangles, uint32_t numVertices);
 
 }  // namespace obscura::detail
