@@ -5,6 +5,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "cluster_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include <algorithm>
@@ -82,8 +83,22 @@ void CullClusters(const ClusterCullParams& p, const TriangleCluster* clusters, u
         hn::StoreMaskBits(df, m, bits);
         for (uint32_t l = 0; l < n; ++l) culled[first + l] = (bits[l / 8] >> (l % 8)) & 1u;
     };
+    // Whole groups: the flags as bytes of one vector (a loop over the mask's bits
+    // took a fifth of the kernel).
+    const DI di;
+    const hn::Rebind<uint8_t, DI> d8;
     uint32_t i = 0;
-    for (; i + N <= count; i += uint32_t(N)) write(cullGroup(p, clusters + i), i, uint32_t(N));
+    // Each group's gathers wait on memory (70% of the kernel's samples sat on the
+    // first one, at detail 8): the cache lines of the group two ahead are
+    // prefetched.
+    const char* bytes = reinterpret_cast<const char*>(clusters);
+    const size_t groupBytes = N * sizeof(TriangleCluster), totalBytes = size_t(count) * sizeof(TriangleCluster);
+    for (; i + N <= count; i += uint32_t(N)) {
+        const size_t ahead = (size_t(i) + 2 * N) * sizeof(TriangleCluster);
+        for (size_t b = ahead; b < std::min(ahead + groupBytes, totalBytes); b += 64) hwy::Prefetch(bytes + b);
+        const auto flags = hn::And(hn::BitCast(di, hn::VecFromMask(df, cullGroup(p, clusters + i))), hn::Set(di, 1));
+        hn::StoreU(hn::DemoteTo(d8, flags), d8, culled + i);
+    }
     if (i == count) return;
     // The tail through a padded copy: padding clusters have an infinite box (never culled).
     TriangleCluster pad[16];
