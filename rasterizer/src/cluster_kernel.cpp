@@ -83,8 +83,8 @@ void CullClusters(const ClusterCullParams& p, const TriangleCluster* clusters, u
         hn::StoreMaskBits(df, m, bits);
         for (uint32_t l = 0; l < n; ++l) culled[first + l] = (bits[l / 8] >> (l % 8)) & 1u;
     };
-    // Whole groups: the flags as bytes of one vector (a loop over the mask's bits
-    // took a fifth of the kernel).
+    // Whole groups: the flags as the bytes of one vector (instead of a loop over
+    // the mask's bits; measured level, but simpler).
     const DI di;
     const hn::Rebind<uint8_t, DI> d8;
     uint32_t i = 0;

@@ -112,6 +112,8 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             out.ao.enabled = false;
         } else if (a == "--cluster-culling") {
             out.clusterCulling = true;
+        } else if (a == "--no-cluster-culling") {
+            out.clusterCulling = false;
         } else if (a == "--ao-temporal") {
             out.ao.temporal = true;
         } else if (a == "--blur-jitter") {
@@ -223,7 +225,8 @@ const char* commonOptionsHelp() {
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"
-           "  --cluster-culling     cull 32-triangle clusters before vertex processing (same pixels)\n"
+           "  --no-cluster-culling  skip the cull of 32-triangle clusters before vertex processing\n"
+           "                        (on by default; --cluster-culling turns it back on; same pixels)\n"
            "  --ao ssao|reference   reference: ray-traced ground truth (Embree) instead of SSAO\n"
            "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
            "  --preset quality|balanced|low   AO resolution, samples and blur taps (later flags override)\n"

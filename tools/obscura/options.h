@@ -31,7 +31,7 @@ struct CommonOptions {
     bool aoOnly = false;   // --view ao
     std::vector<std::string> aovs;  // --aov LIST
     bool hash = false;     // --hash
-    bool clusterCulling = false;  // --cluster-culling
+    bool clusterCulling = true;  // --no-cluster-culling, --cluster-culling
     bool aoReference = false;  // --ao reference
     int referenceRays = 256;   // --ao-reference-rays
     int frames = 1;            // render --frames N (temporal accumulation)

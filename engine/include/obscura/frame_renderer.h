@@ -21,9 +21,11 @@ struct FrameSettings {
     CompositeSettings composite;          //!< lighting of the final image
     AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 5% of the scene's bounding radius
     //! Cull clusters of 32 triangles (frustum, back faces) before vertex processing;
-    //! never changes a pixel. Off by default: on the default scene at 1080p on 2
-    //! threads its scalar cull (~0.12 ms) costs what set-up saves.
-    bool clusterCulling = false;
+    //! never changes a pixel. On the default scene at 1080p on 2 threads the
+    //! G-buffer ~1% faster, at detail 8 (3.4M triangles) 6%; a flat 1M-triangle
+    //! grid facing the camera (nothing to cull) ~0.5% slower. Costs 56 bytes per
+    //! cluster and the cluster build in setScene (~20 ms per million triangles).
+    bool clusterCulling = true;
 };
 
 //! Wall time of each stage of the last frame, milliseconds.
