@@ -27,3 +27,19 @@ execute_process(COMMAND ${OBSCURA} render triangle -o ${OUT}/missing-dir/x.png R
 if(NOT rc EQUAL 4)
   message(FATAL_ERROR "unwritable output should exit 4, got ${rc}")
 endif()
+# `obscura bench` prints one BENCH line per stage; --compare prints both configurations' medians
+# and refuses options that would change the scene.
+execute_process(COMMAND ${OBSCURA} bench triangle --width 64 --height 48 --frames 2 --warmup 0
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "BENCH scene=triangle stage=gbuffer" OR NOT out MATCHES "BENCH scene=triangle stage=frame")
+  message(FATAL_ERROR "obscura bench (${rc}): ${out} ${err}")
+endif()
+execute_process(COMMAND ${OBSCURA} bench triangle --width 64 --height 48 --frames 2 --warmup 0 --compare "--no-ao --blur-stride 3"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "BENCHCMP scene=triangle stage=frame a_median_ms=[0-9.]+ b_median_ms=[0-9.]+")
+  message(FATAL_ERROR "obscura bench --compare (${rc}): ${out} ${err}")
+endif()
+execute_process(COMMAND ${OBSCURA} bench triangle --frames 2 --warmup 0 --compare "--detail 2" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "--compare changing the scene should exit 2, got ${rc}")
+endif()

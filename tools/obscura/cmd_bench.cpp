@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "commands.h"
@@ -14,11 +16,17 @@ namespace {
 struct BenchOptions {
     int frames = 30;
     int warmup = 5;
+    std::string compare;  // --compare "OPTIONS": a second configuration, frames alternated
 };
 
 int parseBenchOption(int argc, char** argv, int i, void* ctx) {
     auto* o = static_cast<BenchOptions*>(ctx);
     const std::string a = argv[i];
+    if (a == "--compare") {
+        if (i + 1 >= argc) return -1;
+        o->compare = argv[i + 1];
+        return 2;
+    }
     if (a != "--frames" && a != "--warmup") return 0;
     if (i + 1 >= argc) return -1;
     char* end = nullptr;
@@ -39,6 +47,91 @@ Summary summarize(std::vector<double> v) {
     return {v.front(), median, v.back()};
 }
 
+// One frame's stage times, in the order of kStageNames.
+constexpr int kStages = 11;
+constexpr const char* kStageNames[kStages] = {"vertex", "setup",    "raster",  "gbuffer",   "downsample", "ao",
+                                              "blur",   "upsample", "postfx",  "composite", "frame"};
+void appendStages(const FrameTimings& t, std::vector<double> (&out)[kStages]) {
+    const double v[kStages] = {t.vertexMs,       t.setupMs,   t.rasterMs,        t.gbufferMs,  t.ao.downsampleMs, t.ao.aoMs,
+                               t.ao.blurMs,      t.ao.upsampleMs, t.postfxMs,    t.compositeMs, t.frameMs};
+    for (int k = 0; k < kStages; ++k) out[k].push_back(v[k]);
+}
+
+// The base options with `compare`'s words appended (later flags override).
+std::string parseCompared(int argc, char** argv, const std::string& compare, CommonOptions* out) {
+    std::vector<std::string> words;
+    for (int i = 0; i < argc; ++i) {
+        if (i >= 2 && std::string(argv[i]) == "--compare") {
+            ++i;
+            continue;
+        }
+        words.emplace_back(argv[i]);
+    }
+    size_t start = words.size();
+    for (size_t p = 0; p <= compare.size(); ++p) {
+        if (p == compare.size() || compare[p] == ' ') {
+            if (p > 0 && compare[p - 1] != ' ') words.push_back(compare.substr(start, p - start));
+            start = p + 1;
+        } else if (p == 0 || compare[p - 1] == ' ') {
+            start = p;
+        }
+    }
+    std::vector<char*> args;
+    for (std::string& w : words) args.push_back(w.data());
+    BenchOptions ignored;
+    return parseCommon(int(args.size()), args.data(), 2, *out, parseBenchOption, &ignored);
+}
+
+// --compare: frames of the two configurations alternate (A B, then B A), so a
+// drift of the machine's speed reaches both alike; per stage, each one's
+// median and in how many frame pairs B was faster.
+int runComparison(const CommonOptions& optA, const CommonOptions& optB, const BenchOptions& bench, const LoadedScene& loaded) {
+    FrameRenderer a(frameSettings(optA)), b(frameSettings(optB));
+    for (FrameRenderer* r : {&a, &b}) {
+        if (Status s = r->setScene(loaded.scene); !s.ok()) {
+            std::fprintf(stderr, "obscura bench: %s\n", s.message.c_str());
+            return kExitBadInput;
+        }
+    }
+    Camera camA, camB;
+    if (!resolveCamera(loaded, optA, &camA) || !resolveCamera(loaded, optB, &camB)) return kExitUsage;
+    // One arena when the thread counts agree: with two, the workers move between
+    // arenas every frame, and B's first stage paid for it (+10-17% in vertex for
+    // two identical configurations).
+    TbbScheduler schedA(optA.threads);
+    std::optional<TbbScheduler> ownB;
+    if (optB.threads != optA.threads) ownB.emplace(optB.threads);
+    TbbScheduler& schedB = ownB ? *ownB : schedA;
+    std::vector<double> stagesA[kStages], stagesB[kStages];
+    FrameTimings t;
+    for (int i = 0; i < bench.warmup + bench.frames; ++i) {
+        for (int k = 0; k < 2; ++k) {
+            const bool runA = (k == 0) == (i % 2 == 0);
+            if (Status s = runA ? a.render(camA, schedA, &t) : b.render(camB, schedB, &t); !s.ok()) {
+                std::fprintf(stderr, "obscura bench: %s\n", s.message.c_str());
+                return kExitUsage;
+            }
+            if (i >= bench.warmup) appendStages(t, runA ? stagesA : stagesB);
+        }
+    }
+    std::printf("scene '%s': A = the options, B = the options then --compare '%s'; %d frame pairs, alternated\n",
+                loaded.scene.name.c_str(), bench.compare.c_str(), bench.frames);
+    std::printf("%-10s %11s %11s %8s %8s\n", "stage", "A median", "B median", "B/A", "B faster");
+    for (int k = 0; k < kStages; ++k) {
+        int faster = 0;
+        for (int f = 0; f < bench.frames; ++f) faster += stagesB[k][size_t(f)] < stagesA[k][size_t(f)] ? 1 : 0;
+        const double ma = summarize(stagesA[k]).median, mb = summarize(stagesB[k]).median;
+        std::printf("%-10s %11.3f %11.3f %+7.2f%% %5d/%d\n", kStageNames[k], ma, mb, ma > 0 ? 100.0 * (mb / ma - 1.0) : 0.0, faster,
+                    bench.frames);
+    }
+    for (int k = 0; k < kStages; ++k) {
+        const Summary sa = summarize(stagesA[k]), sb = summarize(stagesB[k]);
+        std::printf("BENCHCMP scene=%s stage=%s a_median_ms=%.3f b_median_ms=%.3f a_min_ms=%.3f b_min_ms=%.3f\n",
+                    loaded.scene.name.c_str(), kStageNames[k], sa.median, sb.median, sa.min, sb.min);
+    }
+    return kExitOk;
+}
+
 }  // namespace
 
 int runBench(int argc, char** argv) {
@@ -50,14 +143,31 @@ int runBench(int argc, char** argv) {
         return kExitUsage;
     }
     if (opt.help) {
-        std::printf("usage: obscura bench [SCENE] [options] [--frames N] [--warmup N]\n\n"
+        std::printf("usage: obscura bench [SCENE] [options] [--frames N] [--warmup N] [--compare \"OPTIONS\"]\n\n"
                     "Renders N frames (default 30) after warm-up frames (default 5) and prints\n"
-                    "min / median / max per stage, then one machine-readable BENCH line per stage.\n\n%s",
+                    "min / median / max per stage, then one machine-readable BENCH line per stage.\n"
+                    "--compare renders each frame twice, with the options (A) and with OPTIONS added (B),\n"
+                    "alternating which goes first, and prints both medians per stage and in how many\n"
+                    "frames B was faster (BENCHCMP lines): on a machine whose speed drifts, runs minutes\n"
+                    "apart compare the minutes. OPTIONS may not change the scene.\n\n%s",
                     commonOptionsHelp());
         return kExitOk;
     }
+    CommonOptions optB = opt;
+    if (!bench.compare.empty()) {
+        optB = CommonOptions{};
+        if (const std::string e = parseCompared(argc, argv, bench.compare, &optB); !e.empty()) {
+            std::fprintf(stderr, "obscura bench: --compare: %s\n", e.c_str());
+            return kExitUsage;
+        }
+        if (optB.scene != opt.scene || optB.gltfScene != opt.gltfScene || optB.detail != opt.detail) {
+            std::fprintf(stderr, "obscura bench: --compare: the options may not change the scene\n");
+            return kExitUsage;
+        }
+    }
     LoadedScene loaded;
     if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
+    if (!bench.compare.empty()) return runComparison(opt, optB, bench, loaded);
     const Scene* scene = &loaded.scene;
     FrameRenderer renderer(frameSettings(opt));
     if (Status s = renderer.setScene(*scene); !s.ok()) {
