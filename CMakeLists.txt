@@ -19,6 +19,9 @@ endif()
 
 # Determinism: no FMA contraction (GCC contracts by default in GNU mode, and
 # would make a scalar path differ from a SIMD one), no fast-math anywhere.
+# (Clang 14 builds the same images bit for bit; measured against GCC 12 at
+# 1080p on 2 threads, session 10: set-up 5% faster, raster 8% slower, the frame
+# slower. -flto: level.)
 add_compile_options(-ffp-contract=off -fno-fast-math)
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -292,6 +292,19 @@ void AoT(const AoFrame& f, int y0, int y1) {
                         // which the test below never counts as an occluder.
                         index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
                     }
+                    // The pass's cost is this gather (a plain load instead, as a bound: AO
+                    // 3.8 -> 2.8 ms) and the arithmetic around it. Measured and not kept,
+                    // session 10: a masked gather costs what a full one does, even with no
+                    // lane active (microbenchmark: 7.4 ns chained, 4.2 ns back to back), so
+                    // lanes cannot be left out. In the deinterleaved order (16 lanes of one
+                    // 4x4 phase, 4 pixels apart) a sample's 16 indices fit one 64-float
+                    // window in 33% of vectors and one of two windows (anchored at lanes 0
+                    // and 15) in 66%; two windows cost ~12 permutes and compares against
+                    // the gather's ~15 cycles, and the hit or miss is a branch that flips
+                    // in 21% of consecutive samples: no gain to expect. Skipping the range
+                    // check when no lane is occluded (a branch per sample): AO 4.4% slower.
+                    // The index bias folded into the gather's base pointer, 2t as t + t,
+                    // and the sample loop unrolled by 4: each within 1% (frames alternated).
                     const auto scene = hn::GatherIndex(df, f.occluders, index);
                     // Occluded: a covered surface lies in front of the sample point (by more than
                     // the bias); background reads +inf, in front of nothing.
@@ -494,6 +507,9 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 };
                 const auto even = pair(i - 1, hn::Set(df, 0.75f), dEven, nEven);
                 const auto odd = pair(i, hn::Set(df, 0.25f), dOdd, nOdd);
+                // Plain stores: streaming them (non-temporal, as the G-buffer's) made
+                // the upsample 2% faster and the composite, which reads them next,
+                // 3.3% slower (session 10, frames alternated): the planes stay in L3.
                 hn::StoreInterleaved2(even, odd, df, out + x);
             }
         }

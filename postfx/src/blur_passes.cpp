@@ -91,6 +91,9 @@ struct TapRows {
 };
 
 // Weighted sum (relative to the centre) and weight sum of a row's taps at x.
+// (The centre tap's depth term is exactly 1 when the slope is finite: computing
+// its weight without the division measured level, session 10, frames
+// alternated in one process; so did compile-time blur mode and normal power.)
 HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope, hn::Vec<DF> n0x,
                                hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;

@@ -168,6 +168,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 if (hn::AllTrue(di, same)) {
                     result = hn::Set(du, 0xFF000000u | uint32_t(encodeTable[i0]) | (uint32_t(encodeTable[i1]) << 8) | (uint32_t(encodeTable[i2]) << 16));
                 } else {
+                    // (One gather for the three channels when their indices agree in
+                    // every lane, grey surfaces: level, session 10; so were streaming
+                    // stores of the image.)
                     result = hn::Set(du, 0xFF000000u);
                     for (int c = 0; c < 3; ++c)
                         result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, hn::GatherIndex(di, encodeTable, idx[c])), 8 * c));

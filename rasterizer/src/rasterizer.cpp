@@ -400,7 +400,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // (Binning each batch right after its set-up, while its records are in
     // cache, measured slower, session 8: set-up 2.63 -> 2.72 ms on 2 threads,
     // 0 of 6; so was prefetching the vertices of the triangle 8, 16 or 32
-    // ahead in the cull loop.)
+    // ahead in the cull loop, again in session 10 with frames alternated in one
+    // process: 16 ahead +3%, 32 ahead +0.9%. Prefetching the record of the
+    // multi-tile triangle 16 ahead for the loop below: level.)
     // One pass over the triangles builds the runs (detail::BinRun) in the order
     // they start: a triangle extends its tile's last run when it is the next
     // triangle after it, with the same shading bit, which per tile is the test

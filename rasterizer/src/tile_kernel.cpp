@@ -165,7 +165,9 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         for (int p = 0; p < kPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
-            // Values at the first group's rows: the origin is (lx, ly).
+            // Values at the first group's rows: the origin is (lx, ly). (The second
+            // column as the first plus 8 stepX, two multiplies fewer per edge:
+            // level, session 10, frames alternated in one process.)
             const auto laneRow = hn::Add(L.row, hn::Set(di, firstGroup - ly));
             for (int k = 0; k < 3; ++k)
                 edge[k][col] = hn::Add(hn::Add(hn::Set(di, edges.rowStart[k]), hn::Mul(hn::Set(di, edges.stepX[k]), laneCol)),
