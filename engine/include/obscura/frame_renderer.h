@@ -62,7 +62,11 @@ public:
 
     //! Uploads a scene: its meshes, materials and textures are used by every
     //! later frame and must outlive the renderer's use of them (they are borrowed,
-    //! not copied). Its instances are the default draw list.
+    //! not copied). Its instances are the default draw list. With clusterCulling
+    //! (the default) the meshes' cluster bounds are computed here: after moving a
+    //! mesh's vertices in place, call setScene again (a stale box could cull
+    //! triangles that are now in view); index buffers that no longer match their
+    //! clusters are detected, and such a mesh is drawn unclustered.
     Status setScene(const Scene& scene);
     //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
     Status resize(int width, int height);
