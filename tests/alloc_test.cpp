@@ -65,21 +65,30 @@ Camera orbit(const Camera& base, int frame) {
     return c;
 }
 
-TEST(Allocation, SteadyStateFramesAllocateNothing) {
+// Allocations in 100 frames of a moving camera, after a first pass over the
+// same path has grown the scratch to its largest size.
+uint64_t steadyStateAllocations(const FrameSettings& settings, Scheduler& scheduler) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
+    FrameRenderer renderer(settings);
+    EXPECT_TRUE(renderer.setScene(scene).ok());
+    for (int f = 0; f < 100; ++f) EXPECT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), scheduler).ok());
+    gAllocations = 0;
+    gCounting = true;
+    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), scheduler);
+    gCounting = false;
+    return gAllocations.load();
+}
+
+FrameSettings smallFrames() {
     FrameSettings s;
     s.width = 320;
     s.height = 180;
-    FrameRenderer renderer(s);
-    ASSERT_TRUE(renderer.setScene(scene).ok());
+    return s;
+}
+
+TEST(Allocation, SteadyStateFramesAllocateNothing) {
     test::ThreadPool pool(1);  // the caller plus one worker
-    // First pass over the camera path: scratch grows to its largest size.
-    for (int f = 0; f < 100; ++f) ASSERT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), pool).ok());
-    gAllocations = 0;
-    gCounting = true;
-    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), pool);
-    gCounting = false;
-    EXPECT_EQ(gAllocations.load(), 0u) << "allocations in 100 steady-state frames of a moving camera";
+    EXPECT_EQ(steadyStateAllocations(smallFrames(), pool), 0u) << "allocations in 100 steady-state frames of a moving camera";
     // The counter works: a vector that grows allocates.
     gCounting = true;
     std::vector<int> v(1000);
@@ -87,37 +96,19 @@ TEST(Allocation, SteadyStateFramesAllocateNothing) {
     EXPECT_GT(gAllocations.load(), 0u);
 }
 
-TEST(Allocation, ClusterCullingSteadyState) {
-    const Scene scene = *makeBuiltinScene("default", 0.25f);
-    FrameSettings s;
-    s.width = 320;
-    s.height = 180;
-    s.clusterCulling = true;  // the cull tasks' run and vertex-range lists keep their capacity
-    FrameRenderer renderer(s);
-    ASSERT_TRUE(renderer.setScene(scene).ok());
+// Cluster culling is on by default; the cull tasks' run and vertex-range lists
+// keep their capacity (checked to fail when one drops it). Off, too.
+TEST(Allocation, WithoutClusterCullingToo) {
+    FrameSettings s = smallFrames();
+    s.clusterCulling = false;
     test::ThreadPool pool(1);
-    for (int f = 0; f < 100; ++f) ASSERT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), pool).ok());
-    gAllocations = 0;
-    gCounting = true;
-    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), pool);
-    gCounting = false;
-    EXPECT_EQ(gAllocations.load(), 0u) << "allocations in 100 steady-state frames with cluster culling";
+    EXPECT_EQ(steadyStateAllocations(s, pool), 0u) << "allocations in 100 steady-state frames without cluster culling";
 }
 
 TEST(Allocation, TbbSchedulerSteadyState) {
-    const Scene scene = *makeBuiltinScene("default", 0.25f);
-    FrameSettings s;
-    s.width = 320;
-    s.height = 180;
-    FrameRenderer renderer(s);
-    ASSERT_TRUE(renderer.setScene(scene).ok());
     TbbScheduler tbb(2);
-    for (int f = 0; f < 100; ++f) ASSERT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), tbb).ok());
-    gAllocations = 0;
-    gCounting = true;
-    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), tbb);
-    gCounting = false;
-    EXPECT_EQ(gAllocations.load(), 0u) << "oneTBB's task arena allocates nothing per parallel_for in steady state either";
+    EXPECT_EQ(steadyStateAllocations(smallFrames(), tbb), 0u)
+        << "oneTBB's task arena allocates nothing per parallel_for in steady state either";
 }
 
 }  // namespace

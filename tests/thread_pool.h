@@ -28,7 +28,12 @@ public:
     void parallelFor(uint32_t count, TaskFn fn, void* context) override {
         if (count == 0) return;
         {
-            std::lock_guard<std::mutex> lock(mMutex);
+            // A worker still in runTasks from the last call (woken late) could take
+            // an index of this one against the last one's count: run a task twice,
+            // overshoot mDone and leave this call waiting forever. So the fields
+            // change only while no worker is inside runTasks.
+            std::unique_lock<std::mutex> lock(mMutex);
+            mFinished.wait(lock, [&] { return mActive == 0; });
             mFn = fn;
             mContext = context;
             mCount = count;
@@ -39,7 +44,7 @@ public:
         mWake.notify_all();
         runTasks();  // the caller works too
         std::unique_lock<std::mutex> lock(mMutex);
-        mFinished.wait(lock, [&] { return mDone.load() == mCount; });
+        mFinished.wait(lock, [&] { return mDone.load() == mCount && mActive == 0; });
     }
     uint32_t concurrency() const override { return uint32_t(mThreads.size() + 1); }
 
@@ -63,8 +68,14 @@ private:
                 mWake.wait(lock, [&] { return mGeneration != seen; });
                 seen = mGeneration;
                 if (mQuit) return;
+                ++mActive;
             }
             runTasks();
+            {
+                std::lock_guard<std::mutex> lock(mMutex);
+                --mActive;
+            }
+            mFinished.notify_all();
         }
     }
 
@@ -76,6 +87,7 @@ private:
     uint32_t mCount = 0;
     std::atomic<uint32_t> mNext{0}, mDone{0};
     uint64_t mGeneration = 0;
+    unsigned mActive = 0;  // workers inside runTasks
     bool mQuit = false;
 };
 
