@@ -331,6 +331,11 @@ uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* r
                 // bounding box rows, no block classification. Aligned windows keep every
                 // load the exact size and address of an earlier store (store forwarding).
                 // Pairs of block columns share one row loop (fewer mispredicted exits).
+                // 37% of this path's vectors have no lane inside the triangle (default
+                // view, 1080p: 343k of 922k), but finding them costs more: per window, the
+                // rows each edge allows over the window's columns (int64, a division for
+                // a limiting edge) made the raster 11-12% slower, the test for wholly
+                // empty windows alone 20% slower (session 10, frames alternated).
                 const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
                 for (int wx = wx0; wx <= x1;) {
                     int64_t v[3];
