@@ -48,7 +48,7 @@ Summary summarize(std::vector<double> v) {
 }
 
 // One frame's stage times, in the order of kStageNames.
-constexpr int kStages = 11;
+constexpr int kStages = 11, kGbufferStage = 3;
 constexpr const char* kStageNames[kStages] = {"vertex", "setup",    "raster",  "gbuffer",   "downsample", "ao",
                                               "blur",   "upsample", "postfx",  "composite", "frame"};
 void appendStages(const FrameTimings& t, std::vector<double> (&out)[kStages]) {
@@ -178,25 +178,14 @@ int runBench(int argc, char** argv) {
     if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
     TbbScheduler scheduler(opt.threads);
 
-    std::vector<double> vertex, setup, raster, gbuffer, downsample, ao, blur, upsample, postfx, composite, frame;
+    std::vector<double> stages[kStages];
     FrameTimings t;
     for (int i = 0; i < bench.warmup + bench.frames; ++i) {
         if (Status s = renderer.render(camera, scheduler, &t); !s.ok()) {
             std::fprintf(stderr, "obscura bench: %s\n", s.message.c_str());
             return kExitUsage;
         }
-        if (i < bench.warmup) continue;
-        vertex.push_back(t.vertexMs);
-        setup.push_back(t.setupMs);
-        raster.push_back(t.rasterMs);
-        gbuffer.push_back(t.gbufferMs);
-        downsample.push_back(t.ao.downsampleMs);
-        ao.push_back(t.ao.aoMs);
-        blur.push_back(t.ao.blurMs);
-        upsample.push_back(t.ao.upsampleMs);
-        postfx.push_back(t.postfxMs);
-        composite.push_back(t.compositeMs);
-        frame.push_back(t.frameMs);
+        if (i >= bench.warmup) appendStages(t, stages);
     }
     const unsigned threads = scheduler.concurrency();
     const double tris = double(t.raster.trianglesIn), pixels = double(opt.width) * opt.height;
@@ -207,26 +196,18 @@ int runBench(int argc, char** argv) {
     std::printf("clusters: %llu of %llu culled (%llu triangles skipped before set-up); vertices: those transformed\n",
                 (unsigned long long)t.raster.clustersCulled, (unsigned long long)t.raster.clustersIn,
                 (unsigned long long)t.raster.trianglesInCulledClusters);
-    struct Row {
-        const char* name;
-        const std::vector<double>* samples;
-    };
-    const Row rows[] = {{"vertex", &vertex},         {"setup", &setup},   {"raster", &raster},
-                        {"gbuffer", &gbuffer},       {"downsample", &downsample}, {"ao", &ao},
-                        {"blur", &blur},             {"upsample", &upsample},     {"postfx", &postfx},
-                        {"composite", &composite},   {"frame", &frame}};
     std::printf("%-10s %9s %9s %9s\n", "stage", "min_ms", "median_ms", "max_ms");  // downsample..upsample: post-fx passes
-    for (const Row& r : rows) {
-        const Summary s = summarize(*r.samples);
-        std::printf("%-10s %9.3f %9.3f %9.3f\n", r.name, s.min, s.median, s.max);
+    for (int k = 0; k < kStages; ++k) {
+        const Summary s = summarize(stages[k]);
+        std::printf("%-10s %9.3f %9.3f %9.3f\n", kStageNames[k], s.min, s.median, s.max);
     }
-    const Summary g = summarize(gbuffer);
+    const Summary g = summarize(stages[kGbufferStage]);
     std::printf("throughput at median gbuffer: %.1f Mtri/s, %.1f Mpixel/s\n", tris / (g.median * 1e3),
                 pixels / (g.median * 1e3));
-    for (const Row& r : rows) {
-        const Summary s = summarize(*r.samples);
+    for (int k = 0; k < kStages; ++k) {
+        const Summary s = summarize(stages[k]);
         std::printf("BENCH scene=%s stage=%s width=%d height=%d threads=%u median_ms=%.3f min_ms=%.3f max_ms=%.3f\n",
-                    scene->name.c_str(), r.name, opt.width, opt.height, threads, s.median, s.min, s.max);
+                    scene->name.c_str(), kStageNames[k], opt.width, opt.height, threads, s.median, s.min, s.max);
     }
     return kExitOk;
 }
