@@ -148,6 +148,37 @@ TEST(Clusters, CullingChangesNoPixel) {
     }
 }
 
+// Cluster bounds come from setScene: vertices moved in place afterwards need
+// updateMesh, or a stale box culls what is now in view.
+TEST(Clusters, MovedVerticesNeedUpdateMesh) {
+    Scene scene = *makeBuiltinScene("default", 0.25f);
+    const uint32_t mesh = scene.instances[6].mesh;  // the gold spheres
+    std::vector<float>& positions = scene.meshes[mesh].positions;
+    const std::vector<float> original = positions;
+    for (size_t i = 1; i < positions.size(); i += 3) positions[i] += 1000.0f;  // far above the room
+    FrameSettings s;
+    s.width = 320;
+    s.height = 180;
+    FrameRenderer renderer(s);
+    ASSERT_TRUE(renderer.setScene(scene).ok());
+    SerialScheduler serial;
+    ASSERT_TRUE(renderer.render(*scene.defaultCamera, serial).ok());
+    positions = original;  // back in view, in place (same storage)
+    auto depthOf = [](const FrameRenderer& r) {
+        const GBufferConstView v = r.gbuffer().view();
+        return std::vector<float>(v.depth, v.depth + size_t(v.stride) * size_t(v.height));
+    };
+    FrameRenderer fresh(s);
+    ASSERT_TRUE(fresh.setScene(scene).ok());
+    ASSERT_TRUE(fresh.render(*scene.defaultCamera, serial).ok());
+    ASSERT_TRUE(renderer.render(*scene.defaultCamera, serial).ok());
+    EXPECT_FALSE(depthOf(renderer) == depthOf(fresh)) << "stale clusters should have culled the spheres";
+    ASSERT_TRUE(renderer.updateMesh(mesh).ok());
+    ASSERT_TRUE(renderer.render(*scene.defaultCamera, serial).ok());
+    EXPECT_TRUE(depthOf(renderer) == depthOf(fresh));
+    EXPECT_EQ(renderer.updateMesh(uint32_t(scene.meshes.size())).code, StatusCode::kInvalidArgument);
+}
+
 // Clusters that do not tile the draw's triangles exactly, or reach past its
 // vertices, are ignored (the draw is drawn unclustered): the cull tasks check
 // them, and the serial step the joins between tasks (a grid of 1058 clusters

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -80,14 +81,22 @@ Status FrameRenderer::setScene(const Scene& scene) {
         v.mipmapped = t.mipmapped;
     }
     mClusters.assign(scene.meshes.size(), {});
-    if (mSettings.clusterCulling)
-        for (size_t i = 0; i < scene.meshes.size(); ++i) {
-            const Mesh& mesh = scene.meshes[i];
-            mClusters[i] = buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(), uint32_t(mesh.indices.size()));
-        }
+    for (uint32_t i = 0; i < scene.meshes.size(); ++i) (void)updateMesh(i);
     uint32_t rejected = 0;
     if (Status s = buildDraws(scene.instances.data(), uint32_t(scene.instances.size()), &rejected); !s.ok()) return s;
     if (rejected) return Status::error(StatusCode::kBadInput, std::to_string(rejected) + " instance(s) name a missing mesh");
+    return Status::success();
+}
+
+Status FrameRenderer::updateMesh(uint32_t meshIndex) {
+    if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
+    if (meshIndex >= mScene->meshes.size())
+        return Status::error(StatusCode::kInvalidArgument, "updateMesh: mesh " + std::to_string(meshIndex) + " is not in the scene");
+    if (mClusters.size() < mScene->meshes.size()) mClusters.resize(mScene->meshes.size());
+    const Mesh& mesh = mScene->meshes[meshIndex];
+    mClusters[meshIndex] = mSettings.clusterCulling ? buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(),
+                                                                           uint32_t(mesh.indices.size()))
+                                                    : std::vector<TriangleCluster>{};
     return Status::success();
 }
 

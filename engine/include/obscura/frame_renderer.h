@@ -64,10 +64,13 @@ public:
     //! later frame and must outlive the renderer's use of them (they are borrowed,
     //! not copied). Its instances are the default draw list. With clusterCulling
     //! (the default) the meshes' cluster bounds are computed here: after moving a
-    //! mesh's vertices in place, call setScene again (a stale box could cull
+    //! mesh's vertices in place, call updateMesh (a stale box could cull
     //! triangles that are now in view); index buffers that no longer match their
     //! clusters are detected, and such a mesh is drawn unclustered.
     Status setScene(const Scene& scene);
+    //! Recomputes what setScene derived from one mesh of the uploaded scene (its
+    //! clusters), after its vertices or indices changed in place.
+    Status updateMesh(uint32_t mesh);
     //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
     Status resize(int width, int height);
     //! Changes AO (radius 0 = 5% of the scene's bounding radius) or lighting for the next frames.
