@@ -9,6 +9,11 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev clang
   assimp-testmodels fonts-dejavu-core
 )
+# Embree is optional at build time (the ray-traced reference AO); installed where Debian
+# ships it, so the reference and AO-quality tests run in CI instead of being skipped.
+case "$(dpkg --print-architecture 2>/dev/null || echo unknown)" in
+  amd64|arm64) packages+=(libembree-dev) ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
