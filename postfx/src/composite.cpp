@@ -115,8 +115,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             const auto albedoBits = loadU32(gb.albedo + rowStart + size_t(x));
             const auto aoBits = hn::BitCast(du, ao);
             const uint32_t n0 = hn::GetLane(packedNormal), a0 = hn::GetLane(albedoBits), o0 = hn::GetLane(aoBits);
+            const auto sameNormal = hn::Eq(packedNormal, hn::Set(du, n0));
             const bool uniformInputs =
-                !aoOnly && hn::AllTrue(du, hn::And(hn::And(hn::Eq(packedNormal, hn::Set(du, n0)), hn::Eq(albedoBits, hn::Set(du, a0))),
+                !aoOnly && hn::AllTrue(du, hn::And(hn::And(sameNormal, hn::Eq(albedoBits, hn::Set(du, a0))),
                                                    hn::And(hn::Eq(aoBits, hn::Set(du, o0)), hn::RebindMask(du, covered))));
             if (uniformInputs && memoValid && n0 == memoNormal && a0 == memoAlbedo && o0 == memoAo) {
                 store(hn::Set(du, memoColour), out + x);
@@ -130,7 +131,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 // A vector of one normal has one diffuse term: reused while the
                 // normal stays (the same bits as decoding it again).
                 hn::Vec<decltype(df)> diffuse;
-                const bool uniformNormal = hn::AllTrue(du, hn::Eq(packedNormal, hn::Set(du, n0)));
+                const bool uniformNormal = hn::AllTrue(du, sameNormal);
                 if (uniformNormal && diffuseValid && n0 == diffuseNormal) {
                     diffuse = hn::Set(df, diffuseValue);
                 } else {

@@ -79,8 +79,9 @@ struct DrawInfo {
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
     glm::mat4 clipFromObject{1.0f};
     glm::mat3 viewNormalFromObject{1.0f};
-    bool clustered = false;     // its clusters are valid and are culled
+    bool clustered = false;     // it has clusters, culled by Impl::clusterTasks[firstTask, endTask)
     uint32_t firstCluster = 0;  // into Impl::clusterCulled
+    uint32_t firstTask = 0, endTask = 0;
 };
 
 struct Range {
@@ -203,8 +204,8 @@ void Rasterizer::Impl::cullClusters(uint32_t task) {
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
     const detail::ClusterCullParams params = detail::makeClusterCullParams(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
-    const uint8_t* culled = clusterCulled.data() + info.firstCluster;
     cullClusterKernel(params, d.clusters + r.begin, r.end - r.begin, clusterCulled.data() + info.firstCluster + r.begin);
+    const uint8_t* culled = clusterCulled.data() + info.firstCluster;
     // The survivors' runs and vertex ranges, here rather than in the serial step
     // (which took 0.03 ms per 1080p frame for the default scene's 13k clusters).
     ClusterTaskOut& out = clusterOut[task];
@@ -617,8 +618,10 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
         info.clustered = d.clusters && d.numClusters > 0 && d.numIndices >= 3;
         if (info.clustered) {
             info.firstCluster = numClusters;
+            info.firstTask = uint32_t(m.clusterTasks.size());
             for (uint32_t c = 0; c < d.numClusters; c += kClustersPerTask)
                 m.clusterTasks.push_back({i, c, std::min(d.numClusters, c + kClustersPerTask), 0});
+            info.endTask = uint32_t(m.clusterTasks.size());
             numClusters += d.numClusters;
         }
         numVertices += d.numVertices;
@@ -635,7 +638,6 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->cullClusters(i); }, &m);
     m.drawRanges.clear();
     uint64_t survivingTris = 0, transformed = 0;
-    size_t taskCursor = 0;  // the clustered draws' tasks, in draw order
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
         const DrawInfo& info = m.draws[i];
         const DrawCall& d = frame.draws[i];
@@ -646,11 +648,10 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
             transformed += end - begin;
         };
         bool clustered = info.clustered;
-        const size_t firstTask = taskCursor;
         if (clustered) {
             uint32_t next = 0;
-            for (; taskCursor < m.clusterTasks.size() && m.clusterTasks[taskCursor].draw == i; ++taskCursor) {
-                const ClusterTaskOut& out = m.clusterOut[taskCursor];
+            for (uint32_t k = info.firstTask; k < info.endTask; ++k) {
+                const ClusterTaskOut& out = m.clusterOut[k];
                 clustered = clustered && out.valid && out.firstTriangle == next;
                 next = out.endTriangle;
             }
@@ -662,14 +663,13 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
             survivingTris += d.numIndices / 3;
             continue;
         }
-        taskCursor = firstTask;
         stats.clustersIn += d.numClusters;
         // The draw's tasks in order: runs and vertex ranges that meet across a
         // task boundary merge as within a task.
         const size_t firstRange = m.drawRanges.size();
         m.vertexRanges.clear();
-        for (; taskCursor < m.clusterTasks.size() && m.clusterTasks[taskCursor].draw == i; ++taskCursor) {
-            const ClusterTaskOut& out = m.clusterOut[taskCursor];
+        for (uint32_t k = info.firstTask; k < info.endTask; ++k) {
+            const ClusterTaskOut& out = m.clusterOut[k];
             stats.clustersCulled += out.clustersCulled;
             stats.trianglesInCulledClusters += out.trianglesCulled;
             survivingTris += out.trianglesKept;

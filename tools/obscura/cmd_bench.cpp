@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -67,15 +68,8 @@ std::string parseCompared(int argc, char** argv, const std::string& compare, Com
         }
         words.emplace_back(argv[i]);
     }
-    size_t start = words.size();
-    for (size_t p = 0; p <= compare.size(); ++p) {
-        if (p == compare.size() || compare[p] == ' ') {
-            if (p > 0 && compare[p - 1] != ' ') words.push_back(compare.substr(start, p - start));
-            start = p + 1;
-        } else if (p == 0 || compare[p - 1] == ' ') {
-            start = p;
-        }
-    }
+    std::istringstream split(compare);
+    for (std::string word; split >> word;) words.push_back(word);
     std::vector<char*> args;
     for (std::string& w : words) args.push_back(w.data());
     BenchOptions ignored;
