@@ -14,6 +14,15 @@ struct TbbScheduler::Impl {
 TbbScheduler::TbbScheduler(unsigned numThreads) : mImpl(std::make_unique<Impl>(numThreads)) {}
 TbbScheduler::~TbbScheduler() = default;
 
+// The auto partitioner splits the range into contiguous pieces, so neighbouring
+// bands of a pass run on one core, and the next pass finds its neighbours'
+// rows in that core's cache. Measured against it (session 11, 1080p on 2
+// threads, frames alternated in one process): both workers taking the next
+// index from an atomic counter (bands interleaved between the cores) made the
+// AO, blur and upsample passes 10-20% slower; the static partitioner the frame
+// 13% slower (uneven passes); an affinity partitioner per task count, level.
+// What the joins cost: per pass 0.01-0.04 ms of one worker idle at the end,
+// about 0.25 ms per frame over its ten passes.
 void TbbScheduler::parallelFor(uint32_t count, TaskFn fn, void* context) {
     if (count == 0) return;
     if (count == 1 || mImpl->arena.max_concurrency() == 1) {

@@ -543,6 +543,13 @@ void Rasterizer::Impl::rasterTile(uint32_t order) {
         for (uint32_t r = 0; r < numRanges; ++r)
             seq += kernels.shadeTris(ranges[r].tris, ranges[r].texs, ranges[r].runs, ranges[r].numRuns, seq, tileX, tileY, buf);
     }
+    // The copy-out's streaming stores are ~13% of the raster stage (1080p, 2
+    // threads: leaving them out, as a bound, 4.70 -> 4.10 ms). Hiding them behind
+    // the next tile's arithmetic did not work (session 11, frames alternated in
+    // one process): with two buffers per slot, copying a tile's block rows out
+    // one at a time between the next tile's bin runs made the raster 12-16%
+    // slower, copying it all out after the next tile 5-8% slower (its planes
+    // had left the cache by then).
     const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
     kernels.resolveTile(buf, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
