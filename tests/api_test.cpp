@@ -126,6 +126,33 @@ TEST(Api, DegenerateCamerasAreClearErrors) {
     c.target = c.eye - glm::vec3(0.0f, 1.0f, 0.0f);
     c.up = glm::vec3(0.0f, 0.0f, -1.0f);
     EXPECT_TRUE(r.render(c, serial).ok());
+    // Coordinates whose squares overflow a float: the view matrix cannot be built.
+    c = good;
+    c.eye = glm::vec3(0.0f, 0.0f, 1e20f);
+    c.target = glm::vec3(1e20f, 0.0f, 1e20f);
+    expectError(c, "too far out for a float view matrix");
+}
+
+// A mesh near 1e20: the squared distances overflow a float, the bounds must not
+// (the AO radius and the framing camera come from them).
+TEST(Api, BoundsOfFarGeometryStayFinite) {
+    Scene scene;
+    Mesh mesh;
+    mesh.positions = {0.0f, 0.0f, 1e20f, 1e20f, 0.0f, 1e20f, 0.0f, 1e20f, 1e20f};
+    mesh.indices = {0, 1, 2};
+    scene.meshes.push_back(mesh);
+    scene.instances.push_back(Instance{});
+    const BoundingSphere b = scene.bounds();
+    // Centre of the box (5e19, 5e19, 1e20); every vertex is sqrt(2) * 5e19 from it.
+    EXPECT_FLOAT_EQ(b.center.x, 5e19f);
+    EXPECT_FLOAT_EQ(b.center.y, 5e19f);
+    EXPECT_FLOAT_EQ(b.center.z, 1e20f);
+    EXPECT_NEAR(b.radius / 7.0710678e19f, 1.0f, 1e-6f);
+    // Beyond half the float range the box's centre and radius still come out finite.
+    scene.meshes[0].positions = {-3e38f, 0.0f, 0.0f, 3e38f, 0.0f, 0.0f, 0.0f, 3e38f, 0.0f};
+    const BoundingSphere huge = scene.bounds();
+    EXPECT_TRUE(std::isfinite(huge.center.x) && std::isfinite(huge.center.y) && std::isfinite(huge.radius));
+    EXPECT_EQ(huge.center.x, 0.0f);
 }
 
 }  // namespace

@@ -43,3 +43,22 @@ execute_process(COMMAND ${OBSCURA} bench triangle --frames 2 --warmup 0 --compar
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "--compare changing the scene should exit 2, got ${rc}")
 endif()
+# A file whose geometry lies near 1e20: the camera framing its bounds cannot be
+# built in float. That is bad input (3) naming the file, not bad usage, and
+# flags that give a camera render it.
+file(WRITE ${OUT}/far.gltf [=[{"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 1e+20], "max": [1e+20, 1e+20, 1e+20]}],
+ "bufferViews": [{"buffer": 0, "byteLength": 36}],
+ "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAADseK1g7HitYAAAAADseK1gAAAAAOx4rWDseK1g"}]}]=])
+execute_process(COMMAND ${OBSCURA} render ${OUT}/far.gltf -o ${OUT}/far.png --width 32 --height 24
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "far.gltf: no usable camera from the scene" OR EXISTS ${OUT}/far.png)
+  message(FATAL_ERROR "a scene too far out to frame should exit 3 naming the file (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${OBSCURA} render ${OUT}/far.gltf -o ${OUT}/far.png --width 32 --height 24
+                        --eye 0,0,0 --target 0,0,1 --near 1 --far 10
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${OUT}/far.png)
+  message(FATAL_ERROR "flags giving the camera should render the far scene (${rc}): ${err}")
+endif()

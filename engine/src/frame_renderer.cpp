@@ -31,14 +31,20 @@ const char* cameraProblem(const Camera& c) {
     if (!finite(c.eye) || !finite(c.target) || !finite(c.up)) return "Camera: eye, target and up must be finite";
     // Relative to the coordinates' magnitude: glm::lookAt normalizes the view
     // direction and the cross product with up, which must not vanish in float.
-    const glm::vec3 dir = c.target - c.eye;
-    const float scale = std::max({1.0f, glm::length(c.eye), glm::length(c.target)});
-    if (!(glm::length(dir) > 1e-6f * scale)) return "Camera: eye and target are the same point (no view direction)";
-    const float upLength = glm::length(c.up);
-    if (!(upLength > 0.0f) || !(glm::length(glm::cross(dir / glm::length(dir), c.up / upLength)) > 1e-6f))
+    // The tests in double, so that coordinates beyond 1e19 (whose squares
+    // overflow a float) get the message about their size below.
+    const glm::dvec3 eye(c.eye), target(c.target), up(c.up), dir = target - eye;
+    const double scale = std::max({1.0, glm::length(eye), glm::length(target)});
+    if (!(glm::length(dir) > 1e-6 * scale)) return "Camera: eye and target are the same point (no view direction)";
+    const double upLength = glm::length(up);
+    if (!(upLength > 0.0) || !(glm::length(glm::cross(dir / glm::length(dir), up / upLength)) > 1e-6))
         return "Camera: up is zero or parallel to the view direction (target - eye)";
     if (!(c.nearPlane > 0.0f) || !(c.farPlane > c.nearPlane)) return "Camera: needs 0 < nearPlane < farPlane";
     if (!(c.fovYDegrees > 0.0f) || !(c.fovYDegrees < 180.0f)) return "Camera: needs 0 < fovYDegrees < 180";
+    const glm::mat4 view = viewMatrix(c);
+    for (int i = 0; i < 4; ++i)
+        if (!finite(glm::vec3(view[i])) || !std::isfinite(view[i][3]))
+            return "Camera: eye or target too far out for a float view matrix (beyond ~1e19)";
     return nullptr;
 }
 

@@ -38,10 +38,23 @@ BoundingSphere Scene::bounds() const {
     });
     BoundingSphere s;
     if (!any) return s;
-    s.center = 0.5f * (lo + hi);
+    // Halves first: lo + hi overflows for coordinates beyond half the float range
+    // (the same bits otherwise, halving being exact).
+    s.center = 0.5f * lo + 0.5f * hi;
     float r2 = 0.0f;
     forEachVertex([&](const glm::vec3& p) { r2 = std::max(r2, glm::dot(p - s.center, p - s.center)); });
-    s.radius = std::sqrt(r2);
+    if (std::isfinite(r2)) {
+        s.radius = std::sqrt(r2);
+    } else {
+        // Coordinates beyond ~1e19 overflow the squared distance in float: again in
+        // double, the radius capped at the largest float.
+        double d2 = 0.0;
+        forEachVertex([&](const glm::vec3& p) {
+            const glm::dvec3 d = glm::dvec3(p) - glm::dvec3(s.center);
+            d2 = std::max(d2, glm::dot(d, d));
+        });
+        s.radius = float(std::min(std::sqrt(d2), double(std::numeric_limits<float>::max())));
+    }
     return s;
 }
 

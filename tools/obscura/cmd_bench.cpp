@@ -88,7 +88,8 @@ int runComparison(const CommonOptions& optA, const CommonOptions& optB, const Be
         }
     }
     Camera camA, camB;
-    if (!resolveCamera(loaded, optA, &camA) || !resolveCamera(loaded, optB, &camB)) return kExitUsage;
+    for (auto [o, c] : {std::pair{&optA, &camA}, std::pair{&optB, &camB}})
+        if (int rc = resolveCamera(loaded, *o, c); rc != kExitOk) return rc;
     // One arena when the thread counts agree: with two, the workers move between
     // arenas every frame, and B's first stage paid for it (+10-17% in vertex for
     // two identical configurations).
@@ -169,7 +170,7 @@ int runBench(int argc, char** argv) {
         return kExitBadInput;
     }
     Camera camera;
-    if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
+    if (int rc = resolveCamera(loaded, opt, &camera); rc != kExitOk) return rc;
     TbbScheduler scheduler(opt.threads);
 
     std::vector<double> stages[kStages];

@@ -34,7 +34,7 @@ int runGallery(int argc, char** argv) {
     LoadedScene loaded;
     if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
     Camera camera;
-    if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
+    if (int rc = resolveCamera(loaded, opt, &camera); rc != kExitOk) return rc;
     std::error_code ec;
     std::filesystem::create_directories(opt.output, ec);
     if (!std::filesystem::is_directory(opt.output, ec)) {

@@ -84,7 +84,7 @@ int runRender(int argc, char** argv) {
         return kExitBadInput;
     }
     Camera camera;
-    if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
+    if (int rc = resolveCamera(loaded, opt, &camera); rc != kExitOk) return rc;
     TbbScheduler scheduler(opt.threads);
     FrameTimings t;
     Status renderStatus;

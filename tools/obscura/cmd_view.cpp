@@ -80,7 +80,7 @@ int runView(int argc, char** argv) {
     LoadedScene loaded;
     if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
     Camera camera;
-    if (!resolveCamera(loaded, opt, &camera)) return kExitUsage;
+    if (int rc = resolveCamera(loaded, opt, &camera); rc != kExitOk) return rc;
 
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {
         std::fprintf(stderr, "obscura view: cannot open a display: %s\n", SDL_GetError());

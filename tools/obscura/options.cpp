@@ -278,18 +278,22 @@ int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings) {
     return kExitOk;
 }
 
-bool resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) {
+int resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) {
     const BoundingSphere sphere = s.scene.bounds();
     Camera c = s.scene.defaultCamera ? *s.scene.defaultCamera : frameSphere(sphere);
     if (opt.gltfCamera >= 0) {
         if (size_t(opt.gltfCamera) >= s.cameras.size()) {
             std::fprintf(stderr, "obscura: --camera %d: the scene has %zu camera(s)\n", opt.gltfCamera, s.cameras.size());
-            return false;
+            return kExitUsage;
         }
         c = s.cameras[size_t(opt.gltfCamera)].camera;
         if (!(c.farPlane > c.nearPlane))  // infinite in the file: enclose the scene
             c.farPlane = std::max(c.nearPlane * 2.0f, (glm::length(c.eye - sphere.center) + sphere.radius) * 1.01f);
     }
+    // A camera the scene gives (its own, or one framing its bounds) can be
+    // unusable: coordinates near the float range put the framing eye at
+    // infinity. That is the input's fault, not the flags'.
+    const char* fromScene = cameraProblem(c);
     const CameraOverrides& o = opt.camera;
     if (o.eye) c.eye = *o.eye;
     if (o.target) c.target = *o.target;
@@ -298,13 +302,20 @@ bool resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) 
     if (o.nearPlane) c.nearPlane = *o.nearPlane;
     if (o.farPlane) c.farPlane = *o.farPlane;
     if (const char* problem = cameraProblem(c)) {
+        if (fromScene) {
+            std::fprintf(stderr,
+                         "obscura: %s: no usable camera from the scene (%s; bounding sphere centre %g,%g,%g radius %g): "
+                         "give one with --eye, --target, --near and --far\n",
+                         opt.scene.c_str(), problem, sphere.center.x, sphere.center.y, sphere.center.z, sphere.radius);
+            return kExitBadInput;
+        }
         std::fprintf(stderr, "obscura: %s (got --eye %g,%g,%g --target %g,%g,%g --up %g,%g,%g --fov %g --near %g --far %g)\n", problem,
                      c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z, c.fovYDegrees, c.nearPlane,
                      c.farPlane);
-        return false;
+        return kExitUsage;
     }
     *out = c;
-    return true;
+    return kExitOk;
 }
 
 FrameSettings frameSettings(const CommonOptions& opt) {

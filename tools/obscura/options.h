@@ -60,9 +60,11 @@ struct LoadedScene {
 int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings = true);
 
 //! The chosen camera (--camera N, else the scene's default, else the
-//! bounding-sphere view) with the flag overrides applied. Returns false and
-//! prints an error if --camera names a camera the file does not have.
-bool resolveCamera(const LoadedScene& scene, const CommonOptions& opt, Camera* out);
+//! bounding-sphere view) with the flag overrides applied. Prints the error and
+//! returns the exit code: kExitUsage for --camera naming a camera the file does
+//! not have or flags giving an invalid camera, kExitBadInput when the scene's
+//! own camera is unusable and the flags do not replace it.
+int resolveCamera(const LoadedScene& scene, const CommonOptions& opt, Camera* out);
 
 //! The renderer settings the shared options describe (size, SIMD target, AO, view).
 FrameSettings frameSettings(const CommonOptions& opt);

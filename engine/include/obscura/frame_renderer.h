@@ -49,7 +49,8 @@ struct RgbaTarget {
 
 //! Why `camera` cannot be rendered (names the field and the problem), or
 //! null: eye, target and up finite; eye and target apart; up neither zero nor
-//! parallel to the view direction; 0 < near < far; 0 < fov < 180.
+//! parallel to the view direction; 0 < near < far; 0 < fov < 180; a finite
+//! view matrix (eye and target within ~1e19 of the origin).
 const char* cameraProblem(const Camera& camera);
 
 glm::mat4 viewMatrix(const Camera& camera);
