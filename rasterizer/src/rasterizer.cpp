@@ -137,7 +137,6 @@ struct Chunk {
     std::vector<TiledRun> runs;       // binning scratch: the runs in the order they start
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     std::vector<uint32_t> usedTiles;  // the tiles with bin entries, ascending
-    std::vector<uint32_t> usedLoad;   // per used tile, its triangle entries (the raster's load balance)
     uint64_t entries = 0;             // triangle-tile pairs
     uint32_t rejected = 0;
 };
@@ -170,8 +169,6 @@ struct Rasterizer::Impl {
     std::vector<float, detail::LargeAllocator<float>> vertexUv;  // texcoords / w, 2 per vertex (textured draws only)
     std::vector<SetupTri, detail::LargeAllocator<SetupTri>> triArena;  // one slot per input triangle
     std::vector<Chunk> chunks;
-    std::vector<uint32_t> tileOrder;
-    std::vector<uint32_t> tileLoad;
     std::vector<uint32_t> tileRangeStart;  // numTiles + 1 offsets into tileRanges
     std::vector<TileRange> tileRanges;
     // Tile scratch: one 112 KB buffer (invW, winner, primId, normal xyz, albedo planes)
@@ -469,26 +466,17 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     }
     endRun();
     chunk.entries = (chunk.numTris - multiTris) + multiEntries;
-    // Per tile, its triangle entries (in the binning scratch, free now).
-    uint32_t* load = expect;
-    std::fill(load, load + numTiles, 0u);
-    for (const TiledRun& tiled : runs) load[tiled.tile] += tiled.run.count;
-    // The non-empty tiles and their loads, listed here in parallel: the serial
-    // tile-range build then visits a chunk's few tiles, not all of them, nor
-    // its runs (summing those there took ~40% of that serial step).
+    // The non-empty tiles, listed here in parallel: the serial tile-range build
+    // then visits a chunk's few tiles, not all of them, nor its runs.
     chunk.usedTiles.resize(numTiles);
-    chunk.usedLoad.resize(numTiles);
     uint32_t* used = chunk.usedTiles.data();
-    uint32_t* usedLoad = chunk.usedLoad.data();
     uint32_t numUsed = 0;
     for (uint32_t i = 0; i < numTiles; ++i) {
         used[numUsed] = i;
-        usedLoad[numUsed] = load[i];
         numUsed += tileStart[i + 1] != 0 ? 1u : 0u;
         tileStart[i + 1] += tileStart[i];
     }
     chunk.usedTiles.resize(numUsed);
-    chunk.usedLoad.resize(numUsed);
     chunk.bins.resize(tileStart[numTiles]);
     // The start offsets serve as cursors, restored below.
     for (const TiledRun& tiled : runs) chunk.bins[tileStart[tiled.tile]++] = tiled.run;
@@ -496,8 +484,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     chunk.tileStart[0] = 0;
 }
 
-void Rasterizer::Impl::rasterTile(uint32_t order) {
-    const uint32_t tile = tileOrder[order];
+void Rasterizer::Impl::rasterTile(uint32_t tile) {
     const int tileX = int(tile % uint32_t(tilesX)) * kTile, tileY = int(tile / uint32_t(tilesX)) * kTile;
     constexpr size_t kPixels = size_t(kTile) * kTile;
     uint32_t slot = 0;
@@ -736,7 +723,15 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); }, &m);
     stats.setupMs = msSince(t0);
 
-    // Raster + resolve, heaviest tiles first (load balance only; results do not depend on order).
+    // Raster + resolve, tiles in row-major order (results do not depend on the
+    // order). The scheduler hands each worker contiguous runs of tiles, so
+    // consecutive tiles of a worker copy out neighbouring pieces of the same
+    // G-buffer rows. Against heaviest first (the order until session 11, for the
+    // load balance), frames alternated in one process, raster stage: default
+    // scene 1080p -6 to -8% on 2 threads and -7 to -14% on 1, 720p -5 to -7%,
+    // the 1-4 px mesh -9%, fill -1.7%. Column-major order instead: 5% slower than
+    // heaviest first; both workers taking the next tile from one counter
+    // (neighbouring tiles on different cores): 8% slower than row-major.
     t0 = std::chrono::steady_clock::now();
     const uint32_t slots = std::min<uint32_t>(64, std::max<uint32_t>(1, scheduler.concurrency()));
     if (m.numScratch < slots) {
@@ -754,18 +749,13 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     // (211 chunks: two cache lines each per tile, three times). Built from each
     // chunk's used tiles: over every (chunk, tile) pair this serial step took
     // 0.24 ms per 1080p frame.
-    m.tileLoad.assign(numTiles, 0);
     m.tileRangeStart.assign(numTiles + 1, 0);
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
         const Chunk& chunk = m.chunks[c];
         stats.trianglesSetUp += chunk.numTris;
         stats.binEntries += chunk.entries;
         stats.rejectedTriangles += chunk.rejected;
-        for (size_t k = 0; k < chunk.usedTiles.size(); ++k) {
-            const uint32_t t = chunk.usedTiles[k];
-            m.tileLoad[t] += chunk.usedLoad[k];
-            ++m.tileRangeStart[t + 1];
-        }
+        for (const uint32_t t : chunk.usedTiles) ++m.tileRangeStart[t + 1];
     }
     for (uint32_t t = 0; t < numTiles; ++t) m.tileRangeStart[t + 1] += m.tileRangeStart[t];
     m.tileRanges.resize(m.tileRangeStart[numTiles]);
@@ -777,11 +767,6 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     }
     for (uint32_t t = numTiles; t > 0; --t) m.tileRangeStart[t] = m.tileRangeStart[t - 1];
     m.tileRangeStart[0] = 0;
-    m.tileOrder.resize(numTiles);
-    for (uint32_t t = 0; t < numTiles; ++t) m.tileOrder[t] = t;
-    std::sort(m.tileOrder.begin(), m.tileOrder.end(), [&](uint32_t a, uint32_t b) {
-        return m.tileLoad[a] != m.tileLoad[b] ? m.tileLoad[a] > m.tileLoad[b] : a < b;
-    });
     scheduler.parallelFor(numTiles, [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, &m);
     stats.rasterMs = msSince(t0);
 

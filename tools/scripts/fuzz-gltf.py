@@ -10,9 +10,10 @@ Each case takes a seed file (.gltf from SEEDS, with the folder's .bin and images
 .glb), mutates it (JSON: fields deleted, numbers pushed to extremes or off by one, types swapped,
 arrays cut or repeated, embedded base64 payloads corrupted; binary: header and chunk lengths
 rewritten, bytes flipped, the file cut) and renders it at 64x48 on 2 threads. A case fails when
-the process dies by a signal, exits with a code the CLI does not document (0-4), prints a
-sanitizer report, runs past the timeout, or leaves an output that is not a whole PNG (outputs
-are written to a temporary file and renamed). Failing cases are copied to OUT with stderr.
+the process dies by a signal, exits with anything but 0 (rendered) or 3 (bad input: the command
+line is valid, so 1, 2 and 4 blame something else), prints a sanitizer report, runs past the
+timeout, or leaves an output that is not a whole PNG (outputs are written to a temporary file and
+renamed). Failing cases are copied to OUT with stderr.
 """
 import argparse
 import base64
@@ -154,7 +155,7 @@ def main():
         problem = None
         if code == "timeout":
             problem = "timed out"
-        elif code not in (0, 1, 2, 3, 4):
+        elif code not in (0, 3):
             problem = f"exit status {code}"
         elif "Sanitizer" in err or "runtime error" in err:
             problem = "sanitizer report"
