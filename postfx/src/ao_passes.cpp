@@ -305,6 +305,9 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // check when no lane is occluded (a branch per sample): AO 4.4% slower.
                     // The index bias folded into the gather's base pointer, 2t as t + t,
                     // and the sample loop unrolled by 4: each within 1% (frames alternated).
+                    // All 16 gathers first, into a stack array, then the arithmetic on
+                    // them (perf charges most cycles to the compare waiting on the
+                    // gather): AO 9-10% slower, session 11.
                     const auto scene = hn::GatherIndex(df, f.occluders, index);
                     // Occluded: a covered surface lies in front of the sample point (by more than
                     // the bias); background reads +inf, in front of nothing.

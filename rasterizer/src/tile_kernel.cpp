@@ -553,7 +553,10 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     };
     // 16-lane targets resolve two rows per vector (a block's rows y and y + 1 are
     // 16 consecutive tile pixels), each half streamed to its own G-buffer row:
-    // half the encode and division work per pixel.
+    // half the encode and division work per pixel. (Two blocks at a time, so that
+    // every streaming store writes one whole cache line: 1-2% slower, session 11,
+    // frames alternated in one process; the write-combining buffers already
+    // join the halves.)
     int y = 0;
 #if HWY_TARGET != HWY_SCALAR  // (it has no UpperHalf; its vectors are one lane anyway)
     const hn::CappedTag<float, 16> d16;
