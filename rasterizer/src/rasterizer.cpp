@@ -37,6 +37,8 @@ constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slo
 // (G-buffer 8.00 -> 8.41 ms), 4096 faster in 3, 8192 in 5 of 5 (7.84 -> 7.55
 // ms: set-up 2.84 -> 2.66, raster 4.65 -> 4.49); against 8192, 16384 mixed
 // (set-up faster, raster not) and 32768 slower (1 of 5: too few chunks).
+// Again with tiles in row-major order (session 11, frames alternated in one
+// process, both ways round): 4096 and 8192 level with 2048 (within 1.5%).
 constexpr uint32_t kMinTrianglesPerChunk = 2048;
 constexpr uint32_t kChunksPerWorker = 32;
 constexpr uint32_t kMaxChunks = 4096;  // bounds the per-tile loop over chunks
