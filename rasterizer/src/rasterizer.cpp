@@ -409,8 +409,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // entry == expect[tile]. A counting sort of the runs by tile (1/15 as many
     // as the triangles on the default scene) then keeps every tile's list in
     // submission order. Most triangles touch one tile: set-up gave its tile with
-    // the shading bit (binCode), so the pass does not read such a triangle
-    // (kMultiTile: walk the box, in the first cache line of its record).
+    // the shading bit (binCode), so the pass does not read such a triangle, nor
+    // one whose box touches 2 x 2 tiles or fewer (kMultiTile: walk the box, in
+    // the first cache line of its record).
     // Consecutive triangles mostly share a tile, so the current run stays in
     // registers: a counter in memory made every triangle wait on the previous
     // one's store.
@@ -446,7 +447,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     for (uint32_t local = 0; local < chunk.numTris; ++local) {
         const uint32_t code = codes[local];
         const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
-        if (tile != detail::kMultiTile) {
+        if (tile <= detail::kBinTileMask) {
             if (tile == runTile && entry == runExpect) {
                 ++runCount;
             } else {
@@ -460,6 +461,15 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
         endRun();
         runTile = kNone;
+        if (tile != detail::kMultiTile) {  // two or four tiles, each given the triangle
+            const uint32_t first = tile & detail::kBinTileMask, right = (tile & detail::kSpansRight) ? 1u : 0u;
+            const uint32_t down = (tile & detail::kSpansDown) ? 1u : 0u;
+            for (uint32_t dy = 0; dy <= down; ++dy)
+                for (uint32_t dx = 0; dx <= right; ++dx) addToTile(first + dy * uint32_t(tilesX) + dx, entry);
+            multiEntries += (1 + right) * (1 + down);
+            ++multiTris;
+            continue;
+        }
         forEachTile(chunk.tris[local], [&](uint32_t covered) {
             addToTile(covered, entry);
             ++multiEntries;

@@ -92,20 +92,31 @@ struct BinRun {
     uint32_t first;
     uint32_t count;
 };
-//! The tile field of the binCode of a triangle whose box spans several tiles
-//! (no tile has this index: at most 256 x 256 tiles).
+//! The tile field of a binCode: the index of the box's first tile (at most
+//! 256 x 256 tiles: 16 bits), plus these bits when the box reaches into the
+//! next tile column and/or row; or kMultiTile, which no such field equals, when
+//! the box spans more than 2 x 2 tiles.
+inline constexpr uint32_t kBinTileMask = 0xFFFFu;
+inline constexpr uint32_t kSpansRight = 1u << 16;
+inline constexpr uint32_t kSpansDown = 1u << 17;
 inline constexpr uint32_t kMultiTile = kBinIndexMask;
 
 //! What binning needs of a set-up triangle, computed by set-up while its box is
 //! in registers (binning would otherwise read both cache lines of every
-//! SetupTri back): its tile, or kMultiTile when the box spans several, and its
-//! shading bit (so that binning reads only the first cache line of a record
-//! that spans tiles: reading its flags missed the cache, 14% of setupChunk in perf).
+//! SetupTri back): the tiles its box touches when they are at most 2 x 2, or
+//! kMultiTile, and its shading bit (so that binning reads only the first cache
+//! line of a record that spans more tiles: reading its flags missed the cache,
+//! 14% of setupChunk in perf). A box of 2 or 4 tiles is binned into each of
+//! them without reading the record for an edge test: the tiles it misses
+//! (rare at that size) reject it in the tile kernel, and not reading the
+//! record made set-up 4.7% faster (session 12, frames alternated in one
+//! process, 35 of 40; the raster stage level; same pixels).
 inline uint32_t binCode(int minX, int minY, int maxX, int maxY, uint32_t flags, int tilesX) {
     const int tx0 = minX / kTile, ty0 = minY / kTile;
+    const int spanX = maxX / kTile - tx0, spanY = maxY / kTile - ty0;
     const uint32_t shading = (flags & kDirectShading) ? 0u : kDeferredShading;
-    if (tx0 != maxX / kTile || ty0 != maxY / kTile) return kMultiTile | shading;
-    return uint32_t(ty0 * tilesX + tx0) | shading;
+    if (spanX > 1 || spanY > 1) return kMultiTile | shading;
+    return uint32_t(ty0 * tilesX + tx0) | (spanX ? kSpansRight : 0u) | (spanY ? kSpansDown : 0u) | shading;
 }
 
 //! Texturing data of a textured triangle, beside its SetupTri.

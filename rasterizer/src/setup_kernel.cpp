@@ -91,10 +91,15 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     for (int block = 0; block < 4; ++block) Transpose8x8(di, rows + 8 * block);
 
     const auto tx0 = hn::ShiftRight<6>(minX), ty0 = hn::ShiftRight<6>(minY);
-    const auto single = hn::And(hn::Eq(tx0, hn::ShiftRight<6>(maxX)), hn::Eq(ty0, hn::ShiftRight<6>(maxY)));
+    const auto spanX = hn::Sub(hn::ShiftRight<6>(maxX), tx0), spanY = hn::Sub(hn::ShiftRight<6>(maxY), ty0);  // >= 0
+    const auto two = hn::Set(di, 2);
+    const auto fewTiles = hn::And(hn::Lt(spanX, two), hn::Lt(spanY, two));
     const auto deferred = hn::IfThenZeroElse(hn::Ne(hn::And(flags, hn::Set(di, int32_t(kDirectShading))), hn::Zero(di)),
                                              hn::Set(di, int32_t(kDeferredShading)));
-    const auto tile = hn::IfThenElse(single, hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), hn::Set(di, int32_t(kMultiTile)));
+    // spanX, spanY are 0 or 1 where fewTiles: the kSpansRight and kSpansDown bits.
+    static_assert(kSpansRight == 1u << 16 && kSpansDown == 1u << 17, "the span bits are shifted into place");
+    const auto tiles = hn::Or(hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), hn::Or(hn::ShiftLeft<16>(spanX), hn::ShiftLeft<17>(spanY)));
+    const auto tile = hn::IfThenElse(fewTiles, tiles, hn::Set(di, int32_t(kMultiTile)));
     const auto code = hn::BitCast(du, hn::Or(tile, deferred));
 
     SetupTri* dst = sink.slice + sink.count;

@@ -105,7 +105,7 @@ struct RasterStats {
     uint64_t verticesIn = 0;      //!< vertices transformed
     uint64_t trianglesIn = 0;     //!< triangles submitted
     uint64_t trianglesSetUp = 0;  //!< triangles (after clipping) that reached binning
-    uint64_t binEntries = 0;      //!< triangle-tile pairs
+    uint64_t binEntries = 0;      //!< triangle-tile pairs (a box of up to 2 x 2 tiles counts each of them)
     uint32_t rejectedDraws = 0;   //!< draws refused (bad pointers, non-finite transform)
     uint64_t rejectedTriangles = 0;  //!< triangles with an out-of-range index
     uint64_t clustersIn = 0;         //!< clusters of the valid draws
