@@ -29,6 +29,11 @@ HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* 
 // (Reusing the decoded normal of the last vector of one packed normal, as the
 // composite does, measured level here and in the upsample, session 9: 7 of 10
 // and 7 of 12 alternated runs, within 0.3%. Their cost is elsewhere.)
+// (The factor-2 downsample fused into the rasterizer's copy-out, each tile's
+// resolved depth and normals kept in a cached 64 x 64 buffer and reduced there,
+// session 12, frames alternated in one process, 1080p, 2 threads: post-fx
+// -7.4%, but the raster stage +11%, and the frame level, 21 of 40: the pass
+// costs its arithmetic wherever it runs, not its reads of the G-buffer.)
 // Checkerboard min/max (depth-aware representative): on even (x + y) the
 // nearest covered full-resolution sample of the f x f block is kept, on odd the
 // farthest, so both sides of a silhouette survive in the low-resolution buffer.
@@ -307,7 +312,12 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // and the sample loop unrolled by 4: each within 1% (frames alternated).
                     // All 16 gathers first, into a stack array, then the arithmetic on
                     // them (perf charges most cycles to the compare waiting on the
-                    // gather): AO 9-10% slower, session 11.
+                    // gather): AO 9-10% slower, session 11. Session 12: 16 scalar
+                    // loads and inserts instead of the gather, level (+0.8%). In a
+                    // microbenchmark a 16-lane gather takes ~21 cycles back to back,
+                    // and arithmetic after it does not overlap it (each vector
+                    // operation adds ~0.5 cycle): at ~41 cycles per sample vector,
+                    // this loop costs the gather plus its ~31 other operations.
                     const auto scene = hn::GatherIndex(df, f.occluders, index);
                     // Occluded: a covered surface lies in front of the sample point (by more than
                     // the bias); background reads +inf, in front of nothing.
@@ -322,6 +332,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // the Abs, AO 1.3-3.7% faster (session 10, frames alternated in one
                     // process, 33-36 of 40 pairs).
                     const auto t = hn::Div(radius, hn::Max(hn::Sub(depth, scene), radiusOrTiny));
+                    // (A linear ramp instead, 1 - (gap - r) / 2r clamped, no division:
+                    // AO 3.8% faster, session 12; not kept, it changes the AO.)
                     const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                     occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
@@ -377,7 +389,9 @@ void Ao(const AoFrame& f, int y0, int y1) {
 // weighting: one division per pixel instead of nine (the four depth terms
 // over a common denominator, the relative gap as a product with one
 // reciprocal) measured no faster (session 8, 1 thread, alternated: 2.69-2.75
-// vs 2.73-3.7 ms), and it would change bits.
+// vs 2.73-3.7 ms), and it would change bits. Session 12, as a bound: its eight
+// divisions (and the blur's per tap) made multiplications, upsample -3.6% and
+// blur -2.4% (frames alternated in one process).
 // The weighting of the four low-resolution samples for one vector of
 // full-resolution pixels; fetch(k, plane) returns sample k (0: (xA, yA),
 // 1: (xB, yA), 2: (xA, yB), 3: (xB, yB)) of a low-resolution plane, whether

@@ -94,6 +94,12 @@ struct TapRows {
 // (The centre tap's depth term is exactly 1 when the slope is finite: computing
 // its weight without the division measured level, session 10, frames
 // alternated in one process; so did compile-time blur mode and normal power.)
+// Left to try: the normal term is symmetric in the pair of pixels (the same
+// products, in the same order), so a tap at -o could reuse what the pixel o to
+// its left computed for +o. As a bound (session 12), one load in place of the
+// normal term of the taps left of the centre: blur -11.7%. Only the horizontal
+// pass could have it for free; the vertical one, in 8-row bands, would compute
+// the pairs for the 8 rows above each band again, no fewer than it does now.
 HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope, hn::Vec<DF> n0x,
                                hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;

@@ -290,6 +290,13 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // it saves no loads, and Highway 1.0.3 compresses 64-bit lanes of 512-bit
     // vectors through a 2 KB table it copies per call and builds Iota through
     // memory (both worked around; still slower without the per-vector branches).
+    // Session 12, frames alternated in one process (1080p, 2 threads): the cull
+    // without branches (every triangle written to the batch's next slot, the
+    // count advanced by its keep bit, b and c chosen by mask) made set-up 13%
+    // slower (4 of 40 faster): the branches predict well. Where set-up's time
+    // goes, as bounds taken the same way: this cull loop alone is 40% of it
+    // (1.30 of 3.28 ms), binning 13% (19% before the 2 x 2 codes), the kernel
+    // the rest; without the kernel's record stores, set-up is only 1.3% faster.
     detail::SetupBatch batch;
     uint32_t primId = 0;
     auto flush = [&] {

@@ -70,7 +70,9 @@ inline constexpr uint32_t kSmallTriangle = 1u;
 //! measured again (session 4, raster stage): 32 px 4.88 ms, 64 px 4.56, 128 px
 //! 4.43, every triangle 4.42 on 2 threads; 9.5 -> 8.3 ms on 1 thread at 64 px;
 //! the fill scene 3.2 ms at every threshold. 64 px keeps big overlapping
-//! triangles on the shading pass.
+//! triangles on the shading pass. Session 12, frames alternated in one process
+//! (raster stage, 1080p, 2 threads): 128 px -0.7%, 256 px +0.4%, every triangle
+//! +0.4%; kSmallTrianglePixels 48 -0.8%: all within noise, kept.
 inline constexpr uint32_t kDirectShading = 2u;
 inline constexpr int kDirectShadingPixels = 64;
 
