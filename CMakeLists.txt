@@ -66,6 +66,11 @@ foreach(lib IN LISTS OBSCURA_EXPORTED)
   string(REPLACE "obscura_" "" short ${lib})
   add_library(Obscura::${short} ALIAS ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
+  if(OBSCURA_SANITIZE)
+    # Instrumented static libraries: whatever links them needs the sanitizer
+    # runtimes too (the installed package's consumers included).
+    target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+  endif()
 endforeach()
 install(TARGETS ${OBSCURA_EXPORTED} EXPORT ObscuraTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
