@@ -332,8 +332,10 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // the Abs, AO 1.3-3.7% faster (session 10, frames alternated in one
                     // process, 33-36 of 40 pairs).
                     const auto t = hn::Div(radius, hn::Max(hn::Sub(depth, scene), radiusOrTiny));
-                    // (A linear ramp instead, 1 - (gap - r) / 2r clamped, no division:
-                    // AO 3.8% faster, session 12; not kept, it changes the AO.)
+                    // (A linear ramp instead, 1 at gap <= r to 0 at 3r, no division: AO
+                    // 3.8% faster, session 12, but against the ray-traced reference at
+                    // 720p (docs/ao-sweep.md) the room's fit RMSE 0.0554 -> 0.0572
+                    // (ramp to 2r: 0.0583, 4r: 0.0564), sphere-plane's 0.0289 -> 0.0254.)
                     const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                     occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
