@@ -21,7 +21,8 @@ endif()
 # would make a scalar path differ from a SIMD one), no fast-math anywhere.
 # (Clang 14 builds the same images bit for bit; measured against GCC 12 at
 # 1080p on 2 threads, session 10: set-up 5% faster, raster 8% slower, the frame
-# slower. -flto: level.)
+# slower. -flto: level. Session 12, -mtune=native (znver3 for GCC 12 on this
+# Zen 5), two builds alternated: set-up 19-25% and the frame 13% slower.)
 add_compile_options(-ffp-contract=off -fno-fast-math)
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
