@@ -23,7 +23,8 @@ endif()
 # 1080p on 2 threads, session 10: set-up 5% faster, raster 8% slower, the frame
 # slower. -flto: level. Session 12, -mtune=native (znver3 for GCC 12 on this
 # Zen 5), two builds alternated: set-up 19-25% and the frame 13% slower; -O2
-# instead of -O3: the frame 35% slower, raster 78%.)
+# instead of -O3: the frame 35% slower, raster 78%; -fno-math-errno
+# -fno-trapping-math: level, same pixels.)
 add_compile_options(-ffp-contract=off -fno-fast-math)
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
