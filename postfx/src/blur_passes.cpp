@@ -100,6 +100,12 @@ struct TapRows {
 // normal term of the taps left of the centre: blur -11.7%. Only the horizontal
 // pass could have it for free; the vertical one, in 8-row bands, would compute
 // the pairs for the 8 rows above each band again, no fewer than it does now.
+// Built for the horizontal pass (session 13): each +o term stored in a ring
+// per tap, the -o taps loading it back while the run of vectors that filled it
+// was unbroken (same bits): blur +4.5% and +5% (frames alternated in one
+// process, 40 pairs, twice). The -o load straddles the stores of two vectors
+// and cannot be forwarded from them; keeping the terms in registers instead
+// (two permutes and a blend per tap) needs the tap count at compile time.
 HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope, hn::Vec<DF> n0x,
                                hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;
