@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -113,8 +114,56 @@ TEST(Composite, MatchesTheShadingFormula) {
             }
             EXPECT_EQ(got >> 24, 0xFFu);
         }
-    // The composite quantizes linear values to 1/4096 before its sRGB table: within one code.
+    // The lighting in float against this double evaluation, and the encode's
+    // 0.004 (below): within one code.
     EXPECT_LE(worst, 1);
+}
+
+// The sRGB encode alone, through the AO-only view (the code of the AO value in
+// every channel), against the transfer function: the nearest code except where
+// the exact code value lies within 0.004 of a half (the encode is a polynomial
+// within 0.0036 of it), and never further off than one code.
+TEST(Composite, EncodesTheNearestSrgbCode) {
+    const int w = 256, h = 64;
+    Inputs in(w, h);
+    const GBufferView v = in.gb.view();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<float> values;
+    for (int i = 0; i < w * h; ++i) {
+        // Evenly spread, log-spread down to 2^-20 (the linear segment and every
+        // octave of the power one), the segment's end and the ends of [0, 1].
+        float value = i % 3 == 0 ? u(rng) : i % 3 == 1 ? std::exp2(-20.0f * u(rng)) : 0.0031308f * (0.99f + 0.02f * u(rng));
+        if (i < 4) value = std::array<float, 4>{0.0f, 1.0f, 1e-30f, 0.99999994f}[size_t(i)];
+        values.push_back(value);
+    }
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t i = size_t(y) * size_t(v.stride) + size_t(x);
+            v.normal[i] = encodeOctahedral({0.0f, 0.0f, 1.0f});
+            v.albedo[i] = 0xFFFFFFFFu;
+            v.depth[i] = 1.0f;
+            v.primId[i] = 1u;
+            in.ao[size_t(y) * size_t(w) + size_t(x)] = values[size_t(y) * size_t(w) + size_t(x)];
+        }
+    CompositeSettings s;
+    s.aoOnly = true;
+    for (SimdTarget t : {SimdTarget::kScalar, SimdTarget::kBest}) {
+        const std::vector<uint32_t> out = run(in, s, t);
+        int offByOne = 0;
+        for (size_t i = 0; i < values.size(); ++i) {
+            const double linear = values[i];
+            const double exact = 255.0 * (linear <= 0.0031308 ? linear * 12.92 : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055);
+            const int expected = int(std::lround(exact));
+            const int actual = int(out[i] & 0xFFu);
+            EXPECT_EQ(out[i], 0xFF000000u | uint32_t(actual) * 0x010101u) << "value " << values[i];
+            if (actual == expected) continue;
+            ++offByOne;
+            EXPECT_EQ(std::abs(actual - expected), 1) << "value " << values[i];
+            EXPECT_LT(std::fabs(exact - std::floor(exact) - 0.5), 0.004) << "value " << values[i] << " code " << actual;
+        }
+        EXPECT_LT(offByOne, int(values.size()) / 100) << simdTargetName(t);
+    }
 }
 
 }  // namespace

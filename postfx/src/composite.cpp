@@ -1,5 +1,6 @@
 // Final shading, written once with Highway: albedo x (ambient x AO + direct
-// diffuse), sRGB in and out through tables (exact to the nearest code).
+// diffuse); sRGB in through a table, out through a polynomial per octave
+// (within 0.003 of the transfer function's code, see srgbCodes).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "composite.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -28,8 +29,15 @@ struct CompositeJob {
     int outStride;
     int rowsPerTask;
     const float* decode;   // 256 entries: sRGB code -> linear
-    const int32_t* encode; // 4097 entries: linear * 4096 -> sRGB code
 };
+
+// Scale of each octave of srgbCodes' power segment, 255 * 1.055 * 2^((e - 127) / 2.4)
+// for lin in [2^(e-127), 2^(e-126)), by the low 4 bits of the float exponent e:
+// 118 (lin >= 2^-9) to 127 (lin = 1) at 6 to 15; the linear segment takes the rest.
+alignas(64) inline constexpr float kSrgbOctaveScale[16] = {0.0f,        0.0f,        0.0f,        0.0f,        0.0f,
+                                                           0.0f,        19.9954033f, 26.6906605f, 35.627758f,  47.5573502f,
+                                                           63.4814453f, 84.7375641f, 113.111076f, 150.985184f, 201.541031f,
+                                                           269.024994f};
 
 }  // namespace obscura::detail
 #endif
@@ -39,13 +47,59 @@ namespace obscura::detail {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// ConvertTo for floats that hold integers of magnitude below 2^22 (results of
-// Floor on bounded values): adding 1.5 * 2^23 puts the integer in the low
-// mantissa bits exactly. The same values, without ConvertTo's overflow fix-up.
+// The nearest integer (ties to even) of floats of magnitude below 2^22:
+// adding 1.5 * 2^23 rounds them into the low mantissa bits. One addition and
+// one subtraction, where Round and ConvertTo would be two operations and an
+// overflow fix-up.
 template <class D>
-HWY_INLINE hn::Vec<hn::RebindToSigned<D>> integralToInt(D d, hn::Vec<D> x) {
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> nearestInt(D d, hn::Vec<D> x) {
     const hn::RebindToSigned<D> di;
     return hn::Sub(hn::BitCast(di, hn::Add(x, hn::Set(d, 12582912.0f))), hn::Set(di, 0x4B400000));
+}
+
+// table[idx] for idx in [0, 16), the same values on every target: from
+// registers where a vector holds 8 or 16 lanes, loaded lane by lane elsewhere.
+template <class D>
+HWY_INLINE hn::Vec<D> lookup16(D d, const float* table, hn::Vec<hn::RebindToSigned<D>> idx) {
+    if constexpr (hn::MaxLanes(d) >= 16) {
+        return hn::TableLookupLanes(hn::LoadU(d, table), hn::IndicesFromVec(d, idx));
+    } else if constexpr (hn::MaxLanes(d) == 8) {
+        const hn::RebindToSigned<D> di;
+        const auto low = hn::IndicesFromVec(d, hn::And(idx, hn::Set(di, 7)));
+        return hn::IfThenElse(hn::RebindMask(d, idx > hn::Set(di, 7)), hn::TableLookupLanes(hn::LoadU(d, table + 8), low),
+                              hn::TableLookupLanes(hn::LoadU(d, table), low));
+    } else {
+        return hn::GatherIndex(d, table, idx);
+    }
+}
+
+// The sRGB code (0..255) of linear values in [0, 1], without a table: the
+// linear segment as it is, the power segment as lin = 2^e x with x in [1, 2):
+// 255 (1.055 lin^(1/2.4) - 0.055) = scale(e) x^(5/12) - 14.025, x^(5/12) a
+// degree-4 polynomial in x - 1.5 (Chebyshev nodes). Against the transfer
+// function in double, over every float in [0, 1]: within 0.0027 of its code
+// value, so the nearest code in all but 0.06% of values, which sit within
+// 0.003 of a half (tests/composite_test.cpp). The 4097-entry table it replaces
+// (lin quantized to 1/4096, then gathered) was one code off in 6% of floats,
+// and its three gathers per vector were 35% of the pass.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {
+    const hn::RebindToSigned<D> di;
+    const auto bits = hn::BitCast(di, lin);
+    const auto octave = hn::And(hn::ShiftRight<23>(bits), hn::Set(di, 15));
+    const auto x = hn::BitCast(df, hn::Or(hn::And(bits, hn::Set(di, 0x7FFFFF)), hn::Set(di, 0x3F800000)));
+    const auto u = hn::Sub(x, hn::Set(df, 1.5f));
+    auto p = hn::Set(df, -0.01048321f);
+    p = hn::Add(hn::Mul(p, u), hn::Set(df, 0.0240542851f));
+    p = hn::Add(hn::Mul(p, u), hn::Set(df, -0.0639029071f));
+    p = hn::Add(hn::Mul(p, u), hn::Set(df, 0.328805089f));
+    p = hn::Add(hn::Mul(p, u), hn::Set(df, 1.18405354f));
+    const auto power = hn::Sub(hn::Mul(lookup16(df, kSrgbOctaveScale, octave), p), hn::Set(df, 14.025f));
+    const auto linear = hn::Mul(lin, hn::Set(df, 3294.6001f));  // 255 * 12.92
+    const auto code = hn::IfThenElse(lin <= hn::Set(df, 0.0031308f), linear, power);
+    // code is in [0, 255.003]: to the nearest integer (ties to even) by the
+    // float addition itself, in [0, 255].
+    return nearestInt(df, code);
 }
 
 void CompositeRows(const CompositeJob& j, int y0, int y1) {
@@ -56,13 +110,11 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
     const GBufferConstView& gb = *j.gb;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto lx = hn::Set(df, j.light.x), ly = hn::Set(df, j.light.y), lz = hn::Set(df, j.light.z);
-    const auto scale = hn::Set(df, 4096.0f), half = hn::Set(df, 0.5f);
     const auto mask8 = hn::Set(di, 0xFF);
     // The settings as vectors and the tables in locals, before the loop: read
     // through j inside it, they were loaded again for every vector (the stores
     // to the image might alias them).
     const float* const decodeTable = j.decode;
-    const int32_t* const encodeTable = j.encode;
     const hn::Vec<decltype(df)> ambient[3] = {hn::Set(df, j.s->ambientColor[0]), hn::Set(df, j.s->ambientColor[1]),
                                              hn::Set(df, j.s->ambientColor[2])};
     const hn::Vec<decltype(df)> lightColor[3] = {hn::Set(df, j.s->lightColor[0]), hn::Set(df, j.s->lightColor[1]),
@@ -85,22 +137,6 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
         const float* aoRow = j.ao ? j.ao + size_t(y) * size_t(j.aoStride) : nullptr;
         int x = 0;
-        // Flat, evenly lit runs give one code for the whole vector: looked up once
-        // (the same table entry, so the same bits); gathers are the pass's cost.
-        // (This per-vector test serves the AO-only view; the lit path below tests
-        // its three channels at once.)
-        // Looking the codes up in registers whenever a vector's indices fall in a
-        // window of 2N entries (two loads, two permutes, a blend) instead of
-        // gathering measured slower (session 8: 2 threads 2.12 -> 2.22 ms, faster in
-        // 2 of 8 alternated runs; 1 thread 4.08 -> 4.24, 2 of 10). So did a
-        // degree-7 polynomial in sqrt(lin) for every vector (within 0.018 codes of
-        // the formula, 1.15% of codes one off the nearest against the table's
-        // 1.55%; session 9, 2 threads, 4 alternated runs: 2.24-2.41 -> 2.60-2.67 ms):
-        // the pass is bound by its arithmetic, and the gathers overlap it.
-        auto encode = [&](hn::Vec<decltype(di)> idx) {
-            const int32_t first = hn::GetLane(idx);
-            return hn::AllTrue(di, hn::Eq(idx, hn::Set(di, first))) ? hn::Set(di, encodeTable[first]) : hn::GatherIndex(di, encodeTable, idx);
-        };
         auto shade = [&](size_t count, auto loadU32, auto loadF32, auto store) {
             (void)count;
             const auto prim = loadU32(gb.primId + rowStart + size_t(x));
@@ -124,8 +160,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 return;
             }
             if (aoOnly) {
-                const auto code = encode(hn::Min(hn::Max(integralToInt(df, hn::Floor(hn::Add(hn::Mul(ao, scale), half))), hn::Zero(di)), hn::Set(di, 4096)));
-                const auto g = hn::BitCast(du, code);
+                const auto g = hn::BitCast(du, srgbCodes(df, hn::Min(hn::Max(ao, zero), one)));
                 result = hn::Or(hn::Or(g, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(g), hn::Set(du, 0xFF000000u)));
             } else {
                 // A vector of one normal has one diffuse term: reused while the
@@ -150,31 +185,13 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 // (the same table entry, so the same bits) instead of gathering.
                 const uint32_t first = uint32_t(hn::GetLane(albedo));
                 const bool uniform = hn::AllTrue(di, hn::Eq(albedo, hn::Set(di, int32_t(first))));
-                hn::Vec<decltype(di)> idx[3];
+                result = hn::Set(du, 0xFF000000u);
                 for (int c = 0; c < 3; ++c) {
                     const auto lightC = hn::Add(hn::Mul(ambient[c], ao), hn::Mul(lightColor[c], diffuse));
                     const auto code = hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8);
                     const auto decoded = uniform ? hn::Set(df, decodeTable[(first >> (8 * c)) & 0xFFu]) : hn::GatherIndex(df, decodeTable, code);
-                    const auto lin = hn::Mul(decoded, lightC);
-                    // lin clamped to [0, 1] keeps the index in [0, 4096] (the same index as
-                    // clamping it, for every lin but NaN, which does not occur).
-                    idx[c] = integralToInt(df, hn::Floor(hn::Add(hn::Mul(hn::Min(hn::Max(lin, zero), one), scale), half)));
-                }
-                // One test for the three channels: evenly lit runs of one albedo give
-                // one index per channel, and the channels go together. Against a test
-                // and a branch per channel: 2.38 -> 2.26 ms at 1080p on 2 threads,
-                // faster in 10 of 10 alternated runs (session 9); same bits.
-                const int32_t i0 = hn::GetLane(idx[0]), i1 = hn::GetLane(idx[1]), i2 = hn::GetLane(idx[2]);
-                const auto same = hn::And(hn::And(hn::Eq(idx[0], hn::Set(di, i0)), hn::Eq(idx[1], hn::Set(di, i1))), hn::Eq(idx[2], hn::Set(di, i2)));
-                if (hn::AllTrue(di, same)) {
-                    result = hn::Set(du, 0xFF000000u | uint32_t(encodeTable[i0]) | (uint32_t(encodeTable[i1]) << 8) | (uint32_t(encodeTable[i2]) << 16));
-                } else {
-                    // (One gather for the three channels when their indices agree in
-                    // every lane, grey surfaces: level, session 10; so were streaming
-                    // stores of the image.)
-                    result = hn::Set(du, 0xFF000000u);
-                    for (int c = 0; c < 3; ++c)
-                        result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, hn::GatherIndex(di, encodeTable, idx[c])), 8 * c));
+                    const auto lin = hn::Min(hn::Max(hn::Mul(decoded, lightC), zero), one);
+                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, srgbCodes(df, lin)), 8 * c));
                 }
             }
             if (uniformInputs) {  // every lane covered and alike: lane 0 is the colour
@@ -236,10 +253,8 @@ namespace {
 // Built once, immutable afterwards.
 struct Tables {
     std::array<float, 256> decode;
-    std::array<int32_t, 4097> encode;  // 4096 steps are finer than sRGB's smallest code step
     Tables() {
         for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbToLinear(float(i) / 255.0f);
-        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = int32_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
     }
 };
 const Tables& tables() {
@@ -258,8 +273,7 @@ void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, c
     };
     SimdTarget target = resolveSimdTarget(simd);
     if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
-    Ctx ctx{{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16, t.decode.data(),
-             t.encode.data()},
+    Ctx ctx{{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16, t.decode.data()},
             detail::pickKernel(HWY_DISPATCH_TABLE(detail::CompositeRows), target)};
     const uint32_t tasks = uint32_t((gbuffer.height + ctx.job.rowsPerTask - 1) / ctx.job.rowsPerTask);
     scheduler.parallelFor(
