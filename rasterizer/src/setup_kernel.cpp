@@ -121,7 +121,12 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     // Some lanes cover no pixel centre (or are padding): keep the others, in order.
     // (Session 8: packing the kept lanes with Compress before the transpose was
     // slower, 3.06 -> 3.27 ms set-up on 2 threads; storing each record straight
-    // at its kept slot was level over 10 alternated runs.)
+    // at its kept slot was level over 10 alternated runs. Session 13: those
+    // stores non-temporal (a record is two cache lines), set-up -6% with frames
+    // alternated in one process, but level to +1% (1080p, 2 threads) and +9%
+    // (1 thread) with builds alternated: in one process the two renderers'
+    // record arenas evict each other, which flatters a change that keeps the
+    // records out of the cache; compare such changes with ab-bench.sh.)
     alignas(32) int32_t keptLane[8];
     hn::Store(hn::IfThenElseZero(kept, hn::Set(di, 1)), di, keptLane);
     uint32_t n = 0;
