@@ -335,7 +335,13 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // (A linear ramp instead, 1 at gap <= r to 0 at 3r, no division: AO
                     // 3.8% faster, session 12, but against the ray-traced reference at
                     // 720p (docs/ao-sweep.md) the room's fit RMSE 0.0554 -> 0.0572
-                    // (ramp to 2r: 0.0583, 4r: 0.0564), sphere-plane's 0.0289 -> 0.0254.)
+                    // (ramp to 2r: 0.0583, 4r: 0.0564), sphere-plane's 0.0289 -> 0.0254.
+                    // Session 13, t^2 instead of the smoothstep (three operations
+                    // fewer): AO -2.5% and -4.2% (frames alternated in one process);
+                    // room fit RMSE 0.0554 -> 0.0565 but RMSE 0.0600 -> 0.0576 and SSIM
+                    // 0.923 -> 0.926, sphere-plane fit 0.0289 -> 0.0276, SSIM 0.982 ->
+                    // 0.985: a different look for mid-range occluders (half as dark at
+                    // twice the radius), not clearly better; not kept.)
                     const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
                     occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
