@@ -203,6 +203,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             }
             store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
         };
+        // (Streaming stores of the image: level in session 10, and again with the
+        // table-free encode, session 13: 1.049 -> 1.044 ms at 1080p, +6% at 720p,
+        // builds alternated.)
         for (; x + int(N) <= gb.width; x += int(N)) {
             shade(N, [&](const uint32_t* p) { return hn::LoadU(du, p); }, [&](const float* p) { return hn::LoadU(df, p); },
                   [&](hn::Vec<decltype(du)> v, uint32_t* p) { hn::StoreU(v, du, p); });
