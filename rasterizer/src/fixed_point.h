@@ -34,6 +34,10 @@ namespace obscura::detail {
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int kSubpixelScale = 1 << kSubpixelBits;
 inline constexpr int kGuardBandPixels = 8192;
+// 64: a tile's seven planes (112 KB) live in L2, not L1, but 32 x 32 tiles
+// (28 KB, same pixels) measured slower (session 13, builds alternated, raster
+// at 1080p on 2 threads +10%, 720p +18%, the 1-4 px mesh +18%: 230k bin entries
+// for 200k, and four times the per-tile work).
 inline constexpr int kTile = 64;
 inline constexpr int kBlock = 8;
 inline constexpr int kBlocksPerTile = kTile / kBlock;
