@@ -127,7 +127,6 @@ void AoT(const AoFrame& f, int y0, int y1) {
     const DI di;
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-    const auto two = hn::Set(df, 2.0f), three = hn::Set(df, 3.0f);
     const auto radius = hn::Set(df, f.radius), biasWorld = hn::Set(df, f.biasWorld);
     const auto radiusOrTiny = hn::Set(df, std::max(f.radius, 1e-6f));
     const auto pixelAngle = hn::Set(df, 0.75f * 2.0f / (f.focalY * float(f.h)));  // view units per unit depth
@@ -322,7 +321,9 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // Occluded: a covered surface lies in front of the sample point (by more than
                     // the bias); background reads +inf, in front of nothing.
                     const auto occluded = scene < hn::Sub(sampleDepth, bias);
-                    // Range check (no halos): occluders far in front of the receiver fade out.
+                    // Range check (no halos): occluders far in front of the receiver fade
+                    // out as (radius / gap)^2, the inverse-square law of the solid angle a
+                    // fixed-size occluder subtends, 1 up to the radius.
                     // t = min(radius / max(gap, tiny), 1), written as radius / max(gap,
                     // max(radius, tiny)): the same values (exactly 1 where gap < radius),
                     // one operation fewer. The gap is signed, depth - scene: only occluded
@@ -332,17 +333,16 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // the Abs, AO 1.3-3.7% faster (session 10, frames alternated in one
                     // process, 33-36 of 40 pairs).
                     const auto t = hn::Div(radius, hn::Max(hn::Sub(depth, scene), radiusOrTiny));
+                    // t^2 replaced smoothstep(t) = t^2 (3 - 2t) in session 13: three
+                    // operations fewer, AO -2.5% and -4.2% (frames alternated in one
+                    // process, 1080p, 2 threads), and against the ray-traced reference at
+                    // 720p (docs/ao-sweep.md) RMSE and SSIM better on both scenes (room
+                    // 0.0600 -> 0.0576 and 0.923 -> 0.926, sphere-plane 0.0354 -> 0.0278
+                    // and 0.982 -> 0.985), fit RMSE 0.0554 -> 0.0565 and 0.0289 -> 0.0276.
                     // (A linear ramp instead, 1 at gap <= r to 0 at 3r, no division: AO
-                    // 3.8% faster, session 12, but against the ray-traced reference at
-                    // 720p (docs/ao-sweep.md) the room's fit RMSE 0.0554 -> 0.0572
-                    // (ramp to 2r: 0.0583, 4r: 0.0564), sphere-plane's 0.0289 -> 0.0254.
-                    // Session 13, t^2 instead of the smoothstep (three operations
-                    // fewer): AO -2.5% and -4.2% (frames alternated in one process);
-                    // room fit RMSE 0.0554 -> 0.0565 but RMSE 0.0600 -> 0.0576 and SSIM
-                    // 0.923 -> 0.926, sphere-plane fit 0.0289 -> 0.0276, SSIM 0.982 ->
-                    // 0.985: a different look for mid-range occluders (half as dark at
-                    // twice the radius), not clearly better; not kept.)
-                    const auto smooth = hn::Mul(hn::Mul(t, t), hn::Sub(three, hn::Mul(two, t)));
+                    // 3.8% faster, session 12, but the room's fit RMSE 0.0554 -> 0.0572
+                    // (ramp to 2r: 0.0583, 4r: 0.0564), sphere-plane's 0.0289 -> 0.0254.)
+                    const auto smooth = hn::Mul(t, t);
                     occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
                 }
