@@ -239,18 +239,22 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
                     albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
                 }
-                // The stores are the cost here (session 13, bounds with frames
-                // alternated in one process, 1080p, 2 threads): without the three
-                // normal stores and their plane evaluations the raster stage is
-                // 14% faster, with the evaluations replaced by constants only 1-2%;
-                // one store of a per-triangle constant instead of the three, 7%.
-                // Encoding the normal here to store one word instead: +26-32% (the
-                // encode's division on every passing vector, overdraw included).
-                // Full stores of blends with the loaded plane instead of masked
-                // stores: +5.5-8.5%. (Triangles with one normal at every vertex,
-                // the tessellated walls and floor, could store a packed normal they
-                // carry from set-up, with a marker the resolve tests: 2 stores for
-                // 3 and no evaluations, ~3% by these bounds; not built.)
+                // Bounds (session 13, 1080p, 2 threads, frames alternated in one
+                // process unless said): without the three normal stores and their
+                // plane evaluations the raster stage is 14% faster (7% with builds
+                // alternated: the one-process figure flatters a change in what the
+                // stores leave in the caches), with the evaluations replaced by
+                // constants 1-2%. Encoding the normal here to store one word instead:
+                // +26-32% (the encode's division on every passing vector, overdraw
+                // included). Full stores of blends with the loaded plane instead of
+                // masked stores: +5.5-8.5%. Built and measured: triangles with one
+                // normal code at all three vertices (the vertex stage encoding each
+                // vertex's normal; half of the default view's triangles, the
+                // tessellated walls and floor) storing that code, one word, with a
+                // marker bit in the tile's primId that the resolve tests instead of
+                // encoding: the same pixels bit for bit, but the raster stage 4%
+                // slower with builds alternated (8 pairs; -19% in one process).
+                // The branches and the resolve's test cost what the stores saved.
                 hn::BlendedStore(primIdV, passU, du, tile.primId + off);
                 hn::BlendedStore(albedo, passU, du, tile.albedo + off);
                 hn::BlendedStore(eval(1), pass, df, tile.normalX + off);
