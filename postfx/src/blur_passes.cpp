@@ -29,11 +29,14 @@ HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V invSpread, V slope, V 
     const DF df;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto predicted = hn::Add(d0, hn::Mul(slope, offset));
-    const auto t = hn::Mul(hn::Abs(hn::Sub(dTap, predicted)), invSpread);
+    // Signed: only its square matters to the bilateral weight (the same square
+    // as of |t|, multiplication being symmetric in sign), and t < 3 is exactly
+    // t^2 < 9 for every float t >= 0 (checked over all of them): no Abs.
+    const auto t = hn::Mul(hn::Sub(dTap, predicted), invSpread);
     auto dotn = hn::Add(hn::Add(hn::Mul(n0x, nx), hn::Mul(n0y, ny)), hn::Mul(n0z, nz));
     V w;
     if (f.blurMode == AoBlurMode::kDiscard) {
-        const auto keep = hn::And(t < one, dotn > hn::Set(df, 0.9f));
+        const auto keep = hn::And(hn::Abs(t) < one, dotn > hn::Set(df, 0.9f));
         w = hn::IfThenElseZero(keep, gauss);
     } else {
         dotn = hn::Max(dotn, zero);
@@ -43,7 +46,8 @@ HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V invSpread, V slope, V 
         if (n > 1) dotn = hn::Mul(dotn, dotn);
         if (n > 2) dotn = hn::Mul(dotn, dotn);
         if (n > 3) dotn = hn::Mul(dotn, dotn);
-        const auto wd = hn::IfThenElseZero(t < hn::Set(df, 3.0f), hn::Div(one, hn::Add(one, hn::Mul(t, t))));
+        const auto t2 = hn::Mul(t, t);
+        const auto wd = hn::IfThenElseZero(t2 < hn::Set(df, 9.0f), hn::Div(one, hn::Add(one, t2)));
         w = hn::Mul(hn::Mul(gauss, wd), dotn);
     }
     // Background taps (depth 0) never count: their normals are exactly 0 (the
