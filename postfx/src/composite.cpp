@@ -137,10 +137,14 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         uint32_t* out = j.out + size_t(y) * size_t(j.outStride);
         const float* aoRow = j.ao ? j.ao + size_t(y) * size_t(j.aoStride) : nullptr;
         int x = 0;
-        auto shade = [&](size_t count, auto loadU32, auto loadF32, auto store) {
+        // Coverage from the depth plane (0 = background, as primId's kNoPrimitive):
+        // the upsample has just read it, so it is likelier in cache than primId,
+        // which nothing reads since the resolve wrote it. Composite at 1080p on 2
+        // threads -1.5% and -4% (builds alternated, 8 and 6 pairs; session 13).
+        // The pass reads 37 MB and writes 8 MB a frame there: it is bound by memory.
+        auto shade = [&](size_t count, auto loadU32, auto loadF32, auto loadDepth, auto store) {
             (void)count;
-            const auto prim = loadU32(gb.primId + rowStart + size_t(x));
-            const auto covered = hn::RebindMask(df, hn::Ne(prim, hn::Set(du, kNoPrimitive)));
+            const auto covered = loadDepth(gb.depth + rowStart + size_t(x)) > zero;
             if (hn::AllFalse(df, covered)) {  // background only
                 store(background, out + x);
                 return;
@@ -208,25 +212,26 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         // builds alternated.)
         for (; x + int(N) <= gb.width; x += int(N)) {
             shade(N, [&](const uint32_t* p) { return hn::LoadU(du, p); }, [&](const float* p) { return hn::LoadU(df, p); },
-                  [&](hn::Vec<decltype(du)> v, uint32_t* p) { hn::StoreU(v, du, p); });
+                  [&](const float* p) { return hn::LoadU(df, p); }, [&](hn::Vec<decltype(du)> v, uint32_t* p) { hn::StoreU(v, du, p); });
         }
         // Tail: pad into a small buffer so the same vector code shades it.
         if (x < gb.width) {
             const int rest = gb.width - x;
-            alignas(64) uint32_t tp[64] = {}, tn[64] = {}, ta[64] = {}, to[64];
-            alignas(64) float tao[64];
+            alignas(64) uint32_t tn[64] = {}, ta[64] = {}, to[64];
+            alignas(64) float tao[64], td[64] = {};
             for (int i = 0; i < int(N); ++i) {
-                tp[i] = i < rest ? gb.primId[rowStart + size_t(x + i)] : kNoPrimitive;
+                td[i] = i < rest ? gb.depth[rowStart + size_t(x + i)] : 0.0f;
                 tn[i] = i < rest ? gb.normal[rowStart + size_t(x + i)] : 0u;
                 ta[i] = i < rest ? gb.albedo[rowStart + size_t(x + i)] : 0u;
                 tao[i] = (aoRow && i < rest) ? aoRow[x + i] : 1.0f;
             }
             const int base = x;
             auto pick = [&](const uint32_t* p) {
-                const uint32_t* src = p == gb.primId + rowStart + size_t(base) ? tp : p == gb.normal + rowStart + size_t(base) ? tn : ta;
+                const uint32_t* src = p == gb.normal + rowStart + size_t(base) ? tn : ta;
                 return hn::Load(du, src);
             };
-            shade(N, pick, [&](const float*) { return hn::Load(df, tao); }, [&](hn::Vec<decltype(du)> v, uint32_t*) { hn::Store(v, du, to); });
+            shade(N, pick, [&](const float*) { return hn::Load(df, tao); }, [&](const float*) { return hn::Load(df, td); },
+                  [&](hn::Vec<decltype(du)> v, uint32_t*) { hn::Store(v, du, to); });
             for (int i = 0; i < rest; ++i) out[x + i] = to[i];
         }
     }

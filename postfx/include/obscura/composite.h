@@ -1,6 +1,7 @@
 #pragma once
 // Final shading: albedo x (ambient x AO + direct diffuse from one directional
-// light), written as RGBA8 sRGB. Reads the G-buffer planes only.
+// light), written as RGBA8 sRGB. Reads the G-buffer's depth (coverage), normal
+// and albedo planes only.
 #include <cstdint>
 
 #include <glm/vec3.hpp>
@@ -15,7 +16,7 @@ struct CompositeSettings {
     glm::vec3 lightDirView{0.35f, 0.8f, 0.5f};  //!< direction towards the light, view space (normalized internally)
     glm::vec3 lightColor{0.85f, 0.82f, 0.78f};  //!< linear radiance scale of the direct term
     glm::vec3 ambientColor{0.45f, 0.47f, 0.52f};//!< linear ambient term, multiplied by AO
-    uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels
+    uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels (depth 0)
     bool aoOnly = false;                        //!< show AO as grey instead of the lit image
 };
 
