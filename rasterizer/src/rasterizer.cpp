@@ -298,7 +298,6 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // (1.30 of 3.28 ms), binning 13% (19% before the 2 x 2 codes), the kernel
     // the rest; without the kernel's record stores, set-up is only 1.3% faster.
     detail::SetupBatch batch;
-    uint32_t primId = 0;
     auto flush = [&] {
         if (batch.count) setupTriangles(batch, d.albedo, shading, viewport, sink);
     };
@@ -326,7 +325,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
         return true;
     };
-    auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2) {
+    auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2, uint32_t primId) {
         flush();
         detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, d.albedo, shading, viewport, sink);
     };
@@ -345,10 +344,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
                     continue;
                 }
                 const uint32_t prim = prim0 + tri;
-                primId = prim;  // for the clipped path
                 if constexpr (decltype(normalsTag)::value) {
                     if (setUp(texturedTag, vb[i0], vb[i1], vb[i2], i0, i1, i2, cullMode, uv, prim)) continue;
-                    clip(clipVertex(i0), clipVertex(i1), clipVertex(i2));
+                    clip(clipVertex(i0), clipVertex(i1), clipVertex(i2), prim);
                 } else {
                     // Flat shading: the face normal, CCW front, in view space.
                     const glm::vec3 p0(d.positions[3 * i0], d.positions[3 * i0 + 1], d.positions[3 * i0 + 2]);
@@ -360,7 +358,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
                     if (setUp(texturedTag, v0, v1, v2, i0, i1, i2, cullMode, uv, prim)) continue;
                     detail::ClipVertex c[3] = {clipVertex(i0), clipVertex(i1), clipVertex(i2)};
                     for (detail::ClipVertex& v : c) v.normal = n;
-                    clip(c[0], c[1], c[2]);
+                    clip(c[0], c[1], c[2], prim);
                 }
             }
         }
