@@ -522,7 +522,9 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     // would not stay in cache anyway, and they skip the read for ownership).
     // Measured back to back at 1080p on 2 threads, raster stage: default scene
     // 6.59 -> 5.99 ms, fill 3.85 -> 3.52 ms, tiny-triangles unchanged; post-fx
-    // (which reads the planes next) unchanged.
+    // (which reads the planes next) unchanged. Session 13, depth and normal
+    // stored cached for the downsample and upsample that read them (builds
+    // alternated, 8 pairs): raster +6%, downsample -2%, upsample -1%, frame +1%.
     const size_t alignBytes = N * sizeof(float);
     auto isAligned = [&](const void* p) { return reinterpret_cast<uintptr_t>(p) % alignBytes == 0; };
     const bool aligned = (stride * sizeof(float)) % alignBytes == 0 && isAligned(depth) && isAligned(primId) && isAligned(normal) && isAligned(albedo);
