@@ -142,7 +142,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         // which nothing reads since the resolve wrote it. Composite at 1080p on 2
         // threads -1.5% and -4% (builds alternated, 8 and 6 pairs; session 13).
         // The pass reads four planes (33 MB) and writes 8 MB a frame there: it is
-        // bound by memory since its sRGB encode lost its gathers.
+        // bound by memory since its sRGB encode lost its gathers. (Its bands in
+        // reverse order, so that the rows the upsample wrote last come first while
+        // cached: +7%, 1 of 8 faster.)
         auto shade = [&](size_t count, auto loadU32, auto loadF32, auto loadDepth, auto store) {
             (void)count;
             const auto covered = loadDepth(gb.depth + rowStart + size_t(x)) > zero;
