@@ -1,6 +1,6 @@
 // Final shading, written once with Highway: albedo x (ambient x AO + direct
 // diffuse); sRGB in through a table, out through a polynomial per octave
-// (within 0.003 of the transfer function's code, see srgbCodes).
+// (within 0.004 of the transfer function's code value, see srgbCodes).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "composite.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -77,11 +77,15 @@ HWY_INLINE hn::Vec<D> lookup16(D d, const float* table, hn::Vec<hn::RebindToSign
 // linear segment as it is, the power segment as lin = 2^e x with x in [1, 2):
 // 255 (1.055 lin^(1/2.4) - 0.055) = scale(e) x^(5/12) - 14.025, x^(5/12) a
 // degree-4 polynomial in x - 1.5 (Chebyshev nodes). Against the transfer
-// function in double, over every float in [0, 1]: within 0.0027 of its code
-// value, so the nearest code in all but 0.06% of values, which sit within
-// 0.003 of a half (tests/composite_test.cpp). The 4097-entry table it replaces
-// (lin quantized to 1/4096, then gathered) was one code off in 6% of floats,
-// and its three gathers per vector were 35% of the pass.
+// function in double, over every float in [0, 1]: within 0.0036 of its code
+// value, so the nearest code but for 0.004% of them, whose code values lie
+// within 0.004 of a half (tests/composite_test.cpp), and monotonic. The
+// 4097-entry table it replaced (lin quantized to 1/4096, then gathered) was one
+// code off in 6% of the floats, and its three gathers per vector were 35% of
+// the pass: composite 1.64 -> 1.26 ms at 1080p on 2 threads (session 13, builds
+// alternated). Measured before against the table, and slower: codes looked up
+// in registers when a vector's indices fell in a window of 2N entries (session
+// 8), a degree-7 polynomial in sqrt(lin) (session 9; the square root costs).
 template <class D>
 HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {
     const hn::RebindToSigned<D> di;
