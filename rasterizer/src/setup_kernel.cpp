@@ -63,27 +63,25 @@ static_assert(kTile == 64, "emitTransposed finds the tile with a shift by 6");
 template <class DI, class M>
 HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M keep, hn::Vec<DI> minX, hn::Vec<DI> minY,
                                hn::Vec<DI> maxX, hn::Vec<DI> maxY, hn::Vec<DI> flags, uint32_t albedo,
-                               const int32_t (*edgeA)[8], const int32_t (*edgeB)[8], const int64_t (*edgeQ)[8],
-                               const float (*planes)[8], const ViewportParams& vp, SetupSink& sink) {
+                               const hn::Vec<DI>* edgeA, const hn::Vec<DI>* edgeB, const hn::Vec<hn::Rebind<int64_t, DI>>* edgeQ,
+                               const hn::Vec<hn::Rebind<float, DI>>* planes, const ViewportParams& vp, SetupSink& sink) {
     const DI di;
-    const hn::Rebind<float, DI> df;
     const hn::Rebind<uint32_t, DI> du;
-    const hn::Rebind<int64_t, DI> dl;
     const hn::Rebind<uint64_t, DI> dq;
     hn::Vec<DI> rows[32];
     for (int e = 0; e < 3; ++e) {
-        rows[e] = hn::Load(di, edgeA[e]);
-        rows[3 + e] = hn::Load(di, edgeB[e]);
-        const auto q = hn::BitCast(dq, hn::Load(dl, edgeQ[e]));  // little-endian: low word first
+        rows[e] = edgeA[e];
+        rows[3 + e] = edgeB[e];
+        const auto q = hn::BitCast(dq, edgeQ[e]);  // little-endian: low word first
         rows[6 + 2 * e] = hn::BitCast(di, hn::TruncateTo(du, q));
         rows[7 + 2 * e] = hn::BitCast(di, hn::TruncateTo(du, hn::ShiftRight<32>(q)));
     }
     const auto low16 = hn::Set(di, 0xFFFF);
     rows[12] = hn::Or(hn::And(minX, low16), hn::ShiftLeft<16>(minY));  // minX, minY as int16 (kept: in [0, 16384))
     rows[13] = hn::Or(hn::And(maxX, low16), hn::ShiftLeft<16>(maxY));
-    rows[14] = hn::BitCast(di, hn::Load(df, planes[12]));  // x0, y0
-    rows[15] = hn::BitCast(di, hn::Load(df, planes[13]));
-    for (int k = 0; k < 12; ++k) rows[16 + k] = hn::BitCast(di, hn::Load(df, planes[k]));  // invW, nx, ny, nz
+    rows[14] = hn::BitCast(di, planes[12]);  // x0, y0
+    rows[15] = hn::BitCast(di, planes[13]);
+    for (int k = 0; k < 12; ++k) rows[16 + k] = hn::BitCast(di, planes[k]);  // invW, nx, ny, nz
     rows[28] = hn::BitCast(di, hn::Load(du, b.primId + i0));
     rows[29] = hn::Set(di, int32_t(albedo));
     rows[30] = hn::Set(di, int32_t(kNoTexture));
@@ -189,18 +187,20 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         if (hn::AllFalse(di, keep)) continue;
 
         const VD invArea = hn::Div(hn::Set(dd, 65536.0), hn::Load(dd, b.area + i0));
-        alignas(64) int32_t edgeA[3][kMaxLanes], edgeB[3][kMaxLanes];
-        alignas(64) int64_t edgeQ[3][kMaxLanes];
+        // In registers: the transposing path takes them as they are, the other
+        // stores them for its per-lane copies.
+        VI edgeA[3], edgeB[3];
+        hn::Vec<DL> edgeQ[3];
         for (int e = 0; e < 3; ++e) {
             const int p = (e + 1) % 3, q = (e + 2) % 3;
             const VI A = hn::Sub(Y[p], Y[q]), B = hn::Sub(X[q], X[p]);
-            hn::Store(A, di, edgeA[e]);
-            hn::Store(B, di, edgeB[e]);
+            edgeA[e] = A;
+            edgeB[e] = B;
             const VD a = hn::PromoteTo(dd, A), bb = hn::PromoteTo(dd, B);
             const VD C = hn::Neg(hn::Add(hn::Mul(a, hn::PromoteTo(dd, X[p])), hn::Mul(bb, hn::PromoteTo(dd, Y[p]))));
             const auto topLeft = hn::Or(a > zeroD, hn::And(hn::Eq(a, zeroD), bb > zeroD));
             const VD K = hn::Add(hn::Add(hn::Add(hn::Mul(a, halfD), hn::Mul(bb, halfD)), C), hn::IfThenZeroElse(topLeft, hn::Set(dd, -1.0)));
-            hn::Store(hn::ConvertTo(dl, hn::Floor(hn::Mul(K, sub))), dl, edgeQ[e]);
+            edgeQ[e] = hn::ConvertTo(dl, hn::Floor(hn::Mul(K, sub)));
         }
 
         const VD x0 = hn::Mul(hn::PromoteTo(dd, X[0]), sub), y0 = hn::Mul(hn::PromoteTo(dd, Y[0]), sub);
@@ -208,7 +208,7 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         const VD dx2 = hn::Sub(hn::Mul(hn::PromoteTo(dd, X[2]), sub), x0), dy2 = hn::Sub(hn::Mul(hn::PromoteTo(dd, Y[2]), sub), y0);
         const auto flip = hn::RebindMask(df, hn::Ne(hn::Load(du, b.backFacing + i0), hn::Zero(du)));
         // Plane rows: invW, nx, ny, nz, each a, b, c; then x0, y0.
-        alignas(64) float planes[14][kMaxLanes];
+        hn::Vec<DF> planes[14];
         const float(*attrs[4])[kSetupBatch] = {b.invW, b.nx, b.ny, b.nz};
         for (int p = 0; p < 4; ++p) {
             const auto f0f = hn::Load(df, attrs[p][0] + i0);
@@ -223,12 +223,12 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
                 pb = hn::IfThenElse(flip, hn::Neg(pb), pb);
                 pc = hn::IfThenElse(flip, hn::Neg(pc), pc);
             }
-            hn::Store(pa, df, planes[3 * p]);
-            hn::Store(pb, df, planes[3 * p + 1]);
-            hn::Store(pc, df, planes[3 * p + 2]);
+            planes[3 * p] = pa;
+            planes[3 * p + 1] = pb;
+            planes[3 * p + 2] = pc;
         }
-        hn::Store(hn::DemoteTo(df, x0), df, planes[12]);
-        hn::Store(hn::DemoteTo(df, y0), df, planes[13]);
+        planes[12] = hn::DemoteTo(df, x0);
+        planes[13] = hn::DemoteTo(df, y0);
         // Textured: the u and v planes, and the two areas of the mip level choice
         // (the log2 stays scalar, per triangle, as in emitFacing).
         [[maybe_unused]] alignas(64) float uvPlanes[kTextured ? 6 : 1][kMaxLanes];
@@ -273,6 +273,15 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         }
 #endif
         // Transposed into the set-up records field by field, in submission order.
+        alignas(64) int32_t edgeAOut[3][kMaxLanes], edgeBOut[3][kMaxLanes];
+        alignas(64) int64_t edgeQOut[3][kMaxLanes];
+        alignas(64) float planeOut[14][kMaxLanes];
+        for (int e = 0; e < 3; ++e) {
+            hn::Store(edgeA[e], di, edgeAOut[e]);
+            hn::Store(edgeB[e], di, edgeBOut[e]);
+            hn::Store(edgeQ[e], dl, edgeQOut[e]);
+        }
+        for (int k = 0; k < 14; ++k) hn::Store(planes[k], df, planeOut[k]);
         alignas(64) int32_t bounds[4][kMaxLanes], flagOut[kMaxLanes], kept[kMaxLanes];
         hn::Store(minX, di, bounds[0]);
         hn::Store(minY, di, bounds[1]);
@@ -284,18 +293,18 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
             if (!kept[l]) continue;
             SetupTri& t = sink.push();
             for (int e = 0; e < 3; ++e) {
-                t.edgeA[e] = edgeA[e][l];
-                t.edgeB[e] = edgeB[e][l];
-                t.edgeQ[e] = edgeQ[e][l];
+                t.edgeA[e] = edgeAOut[e][l];
+                t.edgeB[e] = edgeBOut[e][l];
+                t.edgeQ[e] = edgeQOut[e][l];
             }
             t.minX = int16_t(bounds[0][l]);
             t.minY = int16_t(bounds[1][l]);
             t.maxX = int16_t(bounds[2][l]);
             t.maxY = int16_t(bounds[3][l]);
-            t.x0 = planes[12][l];
-            t.y0 = planes[13][l];
+            t.x0 = planeOut[12][l];
+            t.y0 = planeOut[13][l];
             Plane* out[4] = {&t.invW, &t.nx, &t.ny, &t.nz};
-            for (int p = 0; p < 4; ++p) *out[p] = {planes[3 * p][l], planes[3 * p + 1][l], planes[3 * p + 2][l]};
+            for (int p = 0; p < 4; ++p) *out[p] = {planeOut[3 * p][l], planeOut[3 * p + 1][l], planeOut[3 * p + 2][l]};
             t.primId = b.primId[i0 + l];
             t.albedo = albedo;
             t.tex = kNoTexture;
