@@ -3,9 +3,12 @@
 // the mip level), on every SIMD target this CPU has: random
 // triangles of every size up to the guard band, vertices on pixel centres and
 // tile edges, axis-aligned edges (the top-left tie-break), both facings, and
-// triangles that cover no pixel centre (both must drop them).
+// triangles that cover no pixel centre (both must drop them); and the drop of
+// small boxes against coverage computed from the vertices.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <climits>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -142,6 +145,81 @@ TEST(SetupKernel, EveryTargetMatchesTheScalarSetUpBitForBit) {
                 expectSameTexturing(got, expected);
             }
         }
+    }
+}
+
+// Whether pixel centre (px, py) is inside, computed from the vertices alone:
+// the edge functions in fixed point at the centre, a zero counting for top
+// and left edges only.
+bool coversCentre(const Triangle& t, int px, int py) {
+    const int64_t x = int64_t(px) * 256 + 128, y = int64_t(py) * 256 + 128;
+    for (int e = 0; e < 3; ++e) {
+        const ScreenVertex &p = t.v[(e + 1) % 3], &q = t.v[(e + 2) % 3];
+        const int64_t A = int64_t(p.Y) - q.Y, B = int64_t(q.X) - p.X;
+        const int64_t value = A * (x - p.X) + B * (y - p.Y);
+        const bool topLeft = A > 0 || (A == 0 && B > 0);
+        if (value < 0 || (value == 0 && !topLeft)) return false;
+    }
+    return true;
+}
+
+TEST(SetupKernel, DropsSmallBoxesThatCoverNoPixelCentre) {
+    // Triangles under 3 pixels across, anywhere on a small viewport (edges and
+    // corners included): both set-ups keep every one that covers a pixel centre
+    // and drop every one whose box holds at most 2 x 2 centres but covers none.
+    const ViewportParams vp = makeViewport(23, 17);
+    std::mt19937 rng(11);
+    std::vector<Triangle> tris;
+    while (tris.size() < 20000) {
+        const int32_t spread = 64 + int32_t(rng() % 320);
+        const int32_t cx = int32_t(rng() % uint32_t(vp.width * 256 + 512)) - 256;
+        const int32_t cy = int32_t(rng() % uint32_t(vp.height * 256 + 512)) - 256;
+        ScreenVertex v[3];
+        for (ScreenVertex& s : v) s = randomVertex(rng, cx, cy, spread, 1 << 20);
+        const uint32_t primId = uint32_t(tris.size());
+        cullTriangle(v[0], v[1], v[2], CullMode::kNone, [&](const ScreenVertex& p, const ScreenVertex& q, const ScreenVertex& r, bool back, int64_t) {
+            tris.push_back({{p, q, r}, back, primId});
+        });
+    }
+    std::vector<char> mustKeep(tris.size()), mustDrop(tris.size());
+    size_t dropped = 0, kept = 0;
+    for (const Triangle& t : tris) {
+        int x0 = INT32_MAX, x1 = INT32_MIN, y0 = INT32_MAX, y1 = INT32_MIN;  // pixel centres inside the box and the viewport
+        bool covers = false;
+        for (int py = -2; py < vp.height + 2; ++py)
+            for (int px = -2; px < vp.width + 2; ++px) {
+                const int64_t x = int64_t(px) * 256 + 128, y = int64_t(py) * 256 + 128;
+                auto within = [&](int64_t c, int32_t a, int32_t b, int32_t d) { return c >= std::min({a, b, d}) && c <= std::max({a, b, d}); };
+                if (px < 0 || py < 0 || px >= vp.width || py >= vp.height || !within(x, t.v[0].X, t.v[1].X, t.v[2].X) ||
+                    !within(y, t.v[0].Y, t.v[1].Y, t.v[2].Y))
+                    continue;
+                x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+                covers = covers || coversCentre(t, px, py);
+            }
+        mustKeep[t.primId] = covers;
+        mustDrop[t.primId] = !covers && (x0 > x1 || (x1 - x0 <= 1 && y1 - y0 <= 1));
+        dropped += mustDrop[t.primId] && x0 <= x1;
+        kept += covers;
+    }
+    ASSERT_GT(dropped, tris.size() / 10) << "too few small boxes that cover no centre to test much";
+    ASSERT_GT(kept, tris.size() / 10);
+    auto check = [&](const Output& out) {
+        std::vector<char> present(tris.size());
+        for (const SetupTri& t : out.tris) present[t.primId] = 1;
+        for (size_t i = 0; i < tris.size(); ++i) {
+            if (mustKeep[i]) {
+                ASSERT_TRUE(present[i]) << "triangle " << i << " covers a pixel centre but was dropped";
+            }
+            if (mustDrop[i]) {
+                ASSERT_FALSE(present[i]) << "triangle " << i << " covers no pixel centre of its small box but was kept";
+            }
+        }
+    };
+    check(scalarSetUp(tris, vp, 0xFFFFFFFFu, nullptr));
+    for (SimdTarget target : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+        if (!simdTargetSupported(target)) continue;
+        SCOPED_TRACE(simdTargetName(target));
+        check(batchedSetUp(setupKernel(target), tris, vp, 0xFFFFFFFFu, nullptr));
     }
 }
 

@@ -103,11 +103,8 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
     const int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
     const int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
     if (minX > maxX || minY > maxY) return;
-    // Written in place (SetupTri's constructor initializes nothing). Filling a local
-    // and copying it in stalled on store forwarding (the copy's wide loads read the
-    // local's narrow stores): a quarter of set-up on the tiny-triangles scene.
-    SetupTri& t = sink.push();
     const ScreenVertex* v[3] = {&a, &b, &c};
+    int64_t edgeA[3], edgeB[3], edgeQ[3];
     for (int e = 0; e < 3; ++e) {
         // Edge e runs from vertex e+1 to e+2 and faces vertex e.
         const ScreenVertex& p = *v[(e + 1) % 3];
@@ -119,9 +116,19 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
         // a top edge (y down) has A == 0 and B > 0. Others exclude their centres.
         const bool topLeft = A > 0 || (A == 0 && B > 0);
         const int64_t K = A * kHalf + B * kHalf + C + (topLeft ? 0 : -1);
-        t.edgeA[e] = int32_t(A);
-        t.edgeB[e] = int32_t(B);
-        t.edgeQ[e] = K >> kSubpixelBits;  // arithmetic shift = floor division
+        edgeA[e] = A;
+        edgeB[e] = B;
+        edgeQ[e] = K >> kSubpixelBits;  // arithmetic shift = floor division
+    }
+    if (!coversACentreOfSmallBox(edgeA, edgeB, edgeQ, minX, minY, maxX, maxY)) return;
+    // Written in place (SetupTri's constructor initializes nothing). Filling a local
+    // and copying it in stalled on store forwarding (the copy's wide loads read the
+    // local's narrow stores): a quarter of set-up on the tiny-triangles scene.
+    SetupTri& t = sink.push();
+    for (int e = 0; e < 3; ++e) {
+        t.edgeA[e] = int32_t(edgeA[e]);
+        t.edgeB[e] = int32_t(edgeB[e]);
+        t.edgeQ[e] = edgeQ[e];
     }
     t.minX = int16_t(minX); t.minY = int16_t(minY); t.maxX = int16_t(maxX); t.maxY = int16_t(maxY);
 

@@ -13,7 +13,6 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
-#include <cstring>
 #include <vector>
 
 #include "setup_kernel.h"
@@ -86,10 +85,6 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     rows[29] = hn::Set(di, int32_t(albedo));
     rows[30] = hn::Set(di, int32_t(kNoTexture));
     rows[31] = flags;
-    // (Each block of 8 rows built, transposed and stored before the next, for
-    // fewer live vectors: level, set-up +1% at 1080p, session 12.)
-    for (int block = 0; block < 4; ++block) Transpose8x8(di, rows + 8 * block);
-
     const auto tx0 = hn::ShiftRight<6>(minX), ty0 = hn::ShiftRight<6>(minY);
     const auto spanX = hn::Sub(hn::ShiftRight<6>(maxX), tx0), spanY = hn::Sub(hn::ShiftRight<6>(maxY), ty0);  // >= 0
     const auto two = hn::Set(di, 2);
@@ -101,41 +96,37 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     const auto tiles = hn::Or(hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), hn::Or(hn::ShiftLeft<16>(spanX), hn::ShiftLeft<17>(spanY)));
     const auto tile = hn::IfThenElse(fewTiles, tiles, hn::Set(di, int32_t(kMultiTile)));
     const auto code = hn::BitCast(du, hn::Or(tile, deferred));
-
+    // (Each block of 8 rows built, transposed and stored before the next, for
+    // fewer live vectors: level, set-up +1% at 1080p, session 12.)
+    for (int block = 0; block < 4; ++block) Transpose8x8(di, rows + 8 * block);
+    // Only the kept lanes (some cover no pixel centre, or are padding), in order,
+    // without branches: every lane's record goes to the next free slot, which
+    // only a kept one claims, so a later lane's record overwrites a dropped
+    // one's. Writing all eight and moving the kept ones down over the gaps
+    // (a copy of each record after the first gap, whose wide loads could not
+    // be forwarded from the narrower stores) cost the tiny-triangles scene 20%
+    // of its set-up once uncovered small boxes were dropped too (session 14).
+    // (Session 13: the record stores non-temporal (a record is two cache
+    // lines), set-up -6% with frames alternated in one process, but level to
+    // +1% (1080p, 2 threads) and +9% (1 thread) with builds alternated: in one
+    // process the two renderers' record arenas evict each other, which
+    // flatters a change that keeps the records out of the cache; compare such
+    // changes with ab-bench.sh.)
+    const auto kept = hn::And(keep, hn::FirstN(di, lanes));
+    uint8_t keptBytes[8] = {};
+    hn::StoreMaskBits(di, kept, keptBytes);
+    const uint32_t keptBits = keptBytes[0];
     SetupTri* dst = sink.slice + sink.count;
+    uint32_t n = 0;
     for (int l = 0; l < 8; ++l) {
-        int32_t* words = reinterpret_cast<int32_t*>(dst + l);
+        int32_t* words = reinterpret_cast<int32_t*>(dst + n);
         for (int block = 0; block < 4; ++block) hn::StoreU(rows[8 * block + l], di, words + 8 * block);
+        n += uint32_t(keptBits >> l) & 1u;
     }
     std::vector<uint32_t>& codes = *sink.binCodes;
     const size_t first = codes.size();
     codes.resize(first + 8);
-    hn::StoreU(code, du, codes.data() + first);
-    const auto kept = hn::And(keep, hn::FirstN(di, lanes));
-    if (hn::AllTrue(di, kept)) {
-        sink.count += 8;
-        return;
-    }
-    // Some lanes cover no pixel centre (or are padding): keep the others, in order.
-    // (Session 8: packing the kept lanes with Compress before the transpose was
-    // slower, 3.06 -> 3.27 ms set-up on 2 threads; storing each record straight
-    // at its kept slot was level over 10 alternated runs. Session 13: those
-    // stores non-temporal (a record is two cache lines), set-up -6% with frames
-    // alternated in one process, but level to +1% (1080p, 2 threads) and +9%
-    // (1 thread) with builds alternated: in one process the two renderers'
-    // record arenas evict each other, which flatters a change that keeps the
-    // records out of the cache; compare such changes with ab-bench.sh.)
-    alignas(32) int32_t keptLane[8];
-    hn::Store(hn::IfThenElseZero(kept, hn::Set(di, 1)), di, keptLane);
-    uint32_t n = 0;
-    for (uint32_t l = 0; l < 8; ++l) {
-        if (!keptLane[l]) continue;
-        if (n != l) {
-            std::memcpy(static_cast<void*>(dst + n), dst + l, sizeof(SetupTri));
-            codes[first + n] = codes[first + l];
-        }
-        ++n;
-    }
+    hn::CompressStore(code, hn::RebindMask(du, kept), du, codes.data() + first);
     codes.resize(first + n);
     sink.count += n;
 }
@@ -183,7 +174,7 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         auto lastCentre = [&](VI v) { return hn::ShiftRight<kSubpixelBits>(hn::Sub(v, hn::Set(di, kHalf))); };
         const auto minX = hn::Max(firstCentre(minXf), zeroI), maxX = hn::Min(lastCentre(maxXf), hn::Set(di, vp.width - 1));
         const auto minY = hn::Max(firstCentre(minYf), zeroI), maxY = hn::Min(lastCentre(maxYf), hn::Set(di, vp.height - 1));
-        const auto keep = hn::And(hn::Not(minX > maxX), hn::Not(minY > maxY));
+        auto keep = hn::And(hn::Not(minX > maxX), hn::Not(minY > maxY));
         if (hn::AllFalse(di, keep)) continue;
 
         const VD invArea = hn::Div(hn::Set(dd, 65536.0), hn::Load(dd, b.area + i0));
@@ -191,6 +182,7 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         // stores them for its per-lane copies.
         VI edgeA[3], edgeB[3];
         hn::Vec<DL> edgeQ[3];
+        VD aD[3], bD[3], qD[3];
         for (int e = 0; e < 3; ++e) {
             const int p = (e + 1) % 3, q = (e + 2) % 3;
             const VI A = hn::Sub(Y[p], Y[q]), B = hn::Sub(X[q], X[p]);
@@ -200,7 +192,34 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
             const VD C = hn::Neg(hn::Add(hn::Mul(a, hn::PromoteTo(dd, X[p])), hn::Mul(bb, hn::PromoteTo(dd, Y[p]))));
             const auto topLeft = hn::Or(a > zeroD, hn::And(hn::Eq(a, zeroD), bb > zeroD));
             const VD K = hn::Add(hn::Add(hn::Add(hn::Mul(a, halfD), hn::Mul(bb, halfD)), C), hn::IfThenZeroElse(topLeft, hn::Set(dd, -1.0)));
-            edgeQ[e] = hn::ConvertTo(dl, hn::Floor(hn::Mul(K, sub)));
+            aD[e] = a;
+            bD[e] = bb;
+            qD[e] = hn::Floor(hn::Mul(K, sub));
+            edgeQ[e] = hn::ConvertTo(dl, qD[e]);
+        }
+        // coversACentreOfSmallBox (setup.h): the edge values at the box's centres,
+        // exact in double (integers below 2^50). Masks of double lanes are not
+        // those of int32 lanes: the box tests run on promoted values.
+        const auto spanX = hn::Sub(maxX, minX), spanY = hn::Sub(maxY, minY);
+        const auto one = hn::Set(di, 1);
+        const auto smallBox = hn::And(keep, hn::And(hn::Not(spanX > one), hn::Not(spanY > one)));
+        if (!hn::AllFalse(di, smallBox)) {
+            const VD cx = hn::PromoteTo(dd, minX), cy = hn::PromoteTo(dd, minY);
+            auto in00 = hn::PromoteTo(dd, hn::VecFromMask(di, smallBox)) < zeroD;  // -1 where set
+            auto in10 = in00, in01 = in00, in11 = in00;
+            for (int e = 0; e < 3; ++e) {
+                const VD v00 = hn::Add(hn::Add(qD[e], hn::Mul(aD[e], cx)), hn::Mul(bD[e], cy));
+                const VD v01 = hn::Add(v00, bD[e]);
+                in00 = hn::And(in00, v00 >= zeroD);
+                in10 = hn::And(in10, hn::Add(v00, aD[e]) >= zeroD);
+                in01 = hn::And(in01, v01 >= zeroD);
+                in11 = hn::And(in11, hn::Add(v01, aD[e]) >= zeroD);
+            }
+            const auto hasX = hn::PromoteTo(dd, spanX) > zeroD, hasY = hn::PromoteTo(dd, spanY) > zeroD;
+            const auto covered = hn::Or(hn::Or(in00, hn::And(in10, hasX)), hn::Or(hn::And(in01, hasY), hn::And(in11, hn::And(hasX, hasY))));
+            const auto coveredI = hn::DemoteTo(di, hn::IfThenElseZero(covered, hn::Set(dd, 1.0))) > hn::Zero(di);
+            keep = hn::AndNot(hn::AndNot(coveredI, smallBox), keep);
+            if (hn::AllFalse(di, keep)) continue;
         }
 
         const VD x0 = hn::Mul(hn::PromoteTo(dd, X[0]), sub), y0 = hn::Mul(hn::PromoteTo(dd, Y[0]), sub);
