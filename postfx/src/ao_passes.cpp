@@ -183,8 +183,6 @@ void AoT(const AoFrame& f, int y0, int y1) {
         float* out = row(f.aoRaw, f.stride, y);
         const auto rowY = hn::Set(df, float(y));
         const float cy = 0.5f * float(f.h) - (float(y) + 0.5f);
-        const float(*laneX)[kLaneTable] = tiled ? f.laneTables->laneX[y & 3] : nullptr;
-        const float(*laneY)[kLaneTable] = tiled ? f.laneTables->laneY[y & 3] : nullptr;
         const float(*projX)[kLaneTable] = tiled ? f.laneTables->projX[y & 3] : nullptr;
         const float(*projY)[kLaneTable] = tiled ? f.laneTables->projY[y & 3] : nullptr;
         for (int x = 0; x < f.w; x += int(N)) {
@@ -198,6 +196,15 @@ void AoT(const AoFrame& f, int y0, int y1) {
             const auto xd = hn::Mul(hn::ConvertTo(df, xi), depth), yd = hn::Mul(rowY, depth);
             const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
             const auto snx = hn::Mul(nx, invScaleX), sny = hn::Mul(ny, invScaleY), snz = hn::Mul(nz, invRadius);
+            // The flip's dot product from the projection offsets: with ox = px +
+            // originU oz and oy = py - originV oz, dot(o, n') = px n'x + py n'y + oz
+            // (originU n'x - originV n'y + n'z), so the tiled kernel loads neither ox
+            // nor oy (its gathers already keep the load ports busy). Only the sign
+            // is used, and it differs from the direct product's only where the
+            // offset is within rounding of the tangent plane (no golden's AO
+            // changed a bit). AO -0.8% and -2.3% at 1080p on 2 threads (frames
+            // alternated in one process, 27 and 28 of 40 faster; session 14).
+            const auto snzProj = hn::Add(hn::Sub(hn::Mul(hn::Set(df, originU), snx), hn::Mul(hn::Set(df, originV), sny)), snz);
 
             // Kernel rotation about the view axis, per pixel, for the noise kinds
             // that are not periodic along the row.
@@ -243,8 +250,6 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 for (int k = 0; k < numSamples; ++k) {
                     hn::Vec<DF> ox, oy, px, py;
                     if constexpr (tiled) {
-                        ox = hn::LoadU(df, laneX[k] + (x & 3));
-                        oy = hn::LoadU(df, laneY[k] + (x & 3));
                         px = hn::LoadU(df, projX[k] + (x & 3));
                         py = hn::LoadU(df, projY[k] + (x & 3));
                     } else {
@@ -256,7 +261,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     }
                     auto oz = hn::Set(df, offZ[k]);
                     if constexpr (flip) {
-                        const auto dotn = hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
+                        const auto dotn = tiled ? hn::Add(hn::Add(hn::Mul(px, snx), hn::Mul(py, sny)), hn::Mul(oz, snzProj))
+                                                : hn::Add(hn::Add(hn::Mul(ox, snx), hn::Mul(oy, sny)), hn::Mul(oz, snz));
                         // Negation by copying the dot product's sign bit onto the offset: the
                         // same values as IfThenElse(dot < 0, Neg(o), o), in fewer operations.
                         const auto flipBits = hn::And(dotn, signBit);  // -0 flips too: harmless
@@ -582,8 +588,6 @@ void buildAoLaneTables(const AoFrame& f, AoLaneTables* out) {
                 const int p = j & 3;
                 const float laneX = (c[p] * scaleX) * kx - (sn[p] * scaleX) * ky;
                 const float laneY = (sn[p] * scaleY) * kx + (c[p] * scaleY) * ky;
-                out->laneX[phase][k][j] = laneX;
-                out->laneY[phase][k][j] = laneY;
                 out->projX[phase][k][j] = laneX - projZX;
                 out->projY[phase][k][j] = laneY + projZY;
             }

@@ -60,15 +60,14 @@ inline constexpr int kBayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 
 inline constexpr int kLaneTable = 20;  // 16 lanes + 3 phases of x, padded
 
 //! For each row phase (y & 3) of the 4x4 tile and each sample: the rotated,
-//! scaled x and y offsets of the four rotations of a row, repeated over the
-//! lanes (the tile's period along x is 4, so every vector of a row sees the
-//! same lane pattern from phase x & 3), and the same less/plus the projection
-//! parts (see AoT). They depend on the frame, not the row: built once per
-//! frame instead of once per row: no faster (session 9, 4 and 7 of 10 alternated
-//! runs), but 20 KB less stack per AO task, for job systems with small stacks.
+//! scaled x and y offsets of the four rotations of a row less/plus their
+//! projection parts (see AoT), repeated over the lanes (the tile's period along
+//! x is 4, so every vector of a row sees the same lane pattern from phase x & 3).
+//! They depend on the frame, not the row: built once per frame instead of once
+//! per row: no faster (session 9, 4 and 7 of 10 alternated runs), but 20 KB less
+//! stack per AO task, for job systems with small stacks. (The offsets themselves
+//! were tables too until the flip's dot product was taken from these, session 14.)
 struct AoLaneTables {
-    alignas(64) float laneX[4][kMaxAoSamples][kLaneTable];
-    alignas(64) float laneY[4][kMaxAoSamples][kLaneTable];
     alignas(64) float projX[4][kMaxAoSamples][kLaneTable];
     alignas(64) float projY[4][kMaxAoSamples][kLaneTable];
 };
