@@ -409,8 +409,16 @@ TEST(AoSimd, EveryTargetMatchesScalarBitForBit) {
     for (SimdTarget t : {SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
         if (!simdTargetSupported(t)) continue;
         AoPipeline simd(t);
+        // Plus the default blur at every stride: the 16-lane horizontal pass
+        // takes the -o taps' normal terms from the +o taps' (shifted lanes).
+        std::vector<AoSettings> variants = settingVariants();
+        for (int stride = 1; stride <= 4; ++stride) {
+            AoSettings s;
+            s.blurStride = stride;
+            variants.push_back(s);
+        }
         for (const GBuffer* g : {&gb, &corner, &floorAndSky})
-            for (const AoSettings& s : settingVariants()) {
+            for (const AoSettings& s : variants) {
                 ASSERT_TRUE(scalar.run(g->view(), {kFocal, kFocal}, s, sched).ok());
                 ASSERT_TRUE(simd.run(g->view(), {kFocal, kFocal}, s, sched).ok());
                 auto same = [](const PlaneView& a, const PlaneView& b) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 
 #include "ao_passes.h"
 
@@ -19,41 +20,58 @@ namespace hn = hwy::HWY_NAMESPACE;
 using DF = hn::ScalableTag<float>;
 using DI = hn::RebindToSigned<DF>;
 
+// The bilateral normal term, max(dot(n0, n), 0)^(2^n).
+template <class V>
+HWY_INLINE V normalTerm(const AoFrame& f, V n0x, V n0y, V n0z, V nx, V ny, V nz) {
+    const DF df;
+    auto dotn = hn::Max(hn::Add(hn::Add(hn::Mul(n0x, nx), hn::Mul(n0y, ny)), hn::Mul(n0z, nz)), hn::Zero(df));
+    // Unrolled (n <= 4, power 1 to 16): a counted loop here costs more than the multiplies.
+    const int n = f.normalSquarings;
+    if (n > 0) dotn = hn::Mul(dotn, dotn);
+    if (n > 1) dotn = hn::Mul(dotn, dotn);
+    if (n > 2) dotn = hn::Mul(dotn, dotn);
+    if (n > 3) dotn = hn::Mul(dotn, dotn);
+    return dotn;
+}
+
+// The relative distance of a tap from the local plane (the centre's depth plus
+// its slope times the offset), over sigma.
+template <class V>
+HWY_INLINE V planeDistance(V d0, V invSpread, V slope, V offset, V dTap) {
+    // Signed: only its square matters to the bilateral weight (the same square
+    // as of |t|, multiplication being symmetric in sign), and t < 3 is exactly
+    // t^2 < 9 for every float t >= 0 (checked over all of them): no Abs.
+    return hn::Mul(hn::Sub(dTap, hn::Add(d0, hn::Mul(slope, offset))), invSpread);
+}
+
+// Bilateral weight from the plane distance t and the normal term:
+// Gaussian x 1 / (1 + t^2), cut to 0 past t = 3, x the normal term.
+template <class V>
+HWY_INLINE V bilateralWeight(V gauss, V t, V normal) {
+    const DF df;
+    const auto one = hn::Set(df, 1.0f);
+    const auto t2 = hn::Mul(t, t);
+    const auto wd = hn::IfThenElseZero(t2 < hn::Set(df, 9.0f), hn::Div(one, hn::Add(one, t2)));
+    return hn::Mul(hn::Mul(gauss, wd), normal);
+}
+
 // Weight of a tap: Gaussian (from the tap table) x depth similarity to the
-// local plane (the centre's depth plus its slope times the offset) x normal
-// similarity. Bilateral: 1 / (1 + t^2) with t the relative plane distance over
-// sigma, cut to 0 past t = 3, and dot^(2^n). Discard: 1 when t < 1 and dot > 0.9.
+// local plane x normal similarity. Bilateral: bilateralWeight, normalTerm.
+// Discard: 1 when t < 1 and dot > 0.9.
 template <class V>
 HWY_INLINE V tapWeight(const AoFrame& f, V gauss, V d0, V invSpread, V slope, V offset, V dTap, V n0x, V n0y, V n0z, V nx, V ny,
                        V nz) {
     const DF df;
-    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-    const auto predicted = hn::Add(d0, hn::Mul(slope, offset));
-    // Signed: only its square matters to the bilateral weight (the same square
-    // as of |t|, multiplication being symmetric in sign), and t < 3 is exactly
-    // t^2 < 9 for every float t >= 0 (checked over all of them): no Abs.
-    const auto t = hn::Mul(hn::Sub(dTap, predicted), invSpread);
-    auto dotn = hn::Add(hn::Add(hn::Mul(n0x, nx), hn::Mul(n0y, ny)), hn::Mul(n0z, nz));
-    V w;
-    if (f.blurMode == AoBlurMode::kDiscard) {
-        const auto keep = hn::And(hn::Abs(t) < one, dotn > hn::Set(df, 0.9f));
-        w = hn::IfThenElseZero(keep, gauss);
-    } else {
-        dotn = hn::Max(dotn, zero);
-        // Unrolled (n <= 4, power 1 to 16): a counted loop here costs more than the multiplies.
-        const int n = f.normalSquarings;
-        if (n > 0) dotn = hn::Mul(dotn, dotn);
-        if (n > 1) dotn = hn::Mul(dotn, dotn);
-        if (n > 2) dotn = hn::Mul(dotn, dotn);
-        if (n > 3) dotn = hn::Mul(dotn, dotn);
-        const auto t2 = hn::Mul(t, t);
-        const auto wd = hn::IfThenElseZero(t2 < hn::Set(df, 9.0f), hn::Div(one, hn::Add(one, t2)));
-        w = hn::Mul(hn::Mul(gauss, wd), dotn);
-    }
+    const auto t = planeDistance(d0, invSpread, slope, offset, dTap);
     // Background taps (depth 0) never count: their normals are exactly 0 (the
     // downsample's, and the margins'), so dotn and with it w is +0 in both modes
     // (wd is in [0, 1]): no test needed.
-    return w;
+    if (f.blurMode == AoBlurMode::kDiscard) {
+        const auto dotn = hn::Add(hn::Add(hn::Mul(n0x, nx), hn::Mul(n0y, ny)), hn::Mul(n0z, nz));
+        const auto keep = hn::And(hn::Abs(t) < hn::Set(df, 1.0f), dotn > hn::Set(df, 0.9f));
+        return hn::IfThenElseZero(keep, gauss);
+    }
+    return bilateralWeight(gauss, t, normalTerm(f, n0x, n0y, n0z, nx, ny, nz));
 }
 
 // Per-pixel phase of the tap comb when jittering: a hash of the pixel position,
@@ -121,6 +139,82 @@ HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn:
         *wsum = hn::Add(*wsum, w);
     }
 }
+
+// 16-lane x86 targets: a full-vector lane shift (valignd) without a table.
+#undef OBSCURA_BLUR_SHARED_TERMS
+#define OBSCURA_BLUR_SHARED_TERMS (HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3)
+#if OBSCURA_BLUR_SHARED_TERMS
+// The horizontal pass's normal terms are symmetric in the pair of pixels (the
+// same products in the same order, multiplication commuting), so the term of a
+// tap at -o of pixel i is the term of the tap at +o of pixel i - o: for a
+// vector at x, lanes of the +o terms of the vectors at x - 16 and x, shifted by
+// o lanes (valignd). Same bits as computing them. As a bound (session 14),
+// without the -o taps' normal terms the blur was 7.5-9.3% faster (frames
+// alternated in one process); this, with the shifts known at compile time,
+// 5.5-9% (the same shifts picked by a switch at run time: 5-6% slower), and
+// with builds alternated -6.8% at 1080p and -8.3% at 720p on 2 threads. Only
+// the horizontal pass: the vertical one's bands of 8 rows would start cold
+// every 8 rows (as a bound, -5% for its -o taps).
+template <int kLanes>
+HWY_INLINE hn::Vec<DF> alignLanes(hn::Vec<DF> hi, hn::Vec<DF> lo) {
+    static_assert(kLanes >= 0 && kLanes < 16, "lanes x - o .. x - o + 15 for o in [1, 16]");
+    if constexpr (kLanes == 0) {
+        return lo;
+    } else {
+        return hn::Vec<DF>{_mm512_castsi512_ps(_mm512_alignr_epi32(_mm512_castps_si512(hi.raw), _mm512_castps_si512(lo.raw), kLanes))};
+    }
+}
+
+// The +o taps' normal terms of the vector 16 pixels to the left, when it was
+// weighted (not a shortcut) in this row.
+struct NormalTermsBehind {
+    hn::Vec<DF> term[9];
+    bool valid = false;
+};
+
+// The stride when the taps are the default comb of 9 (offsets -4S .. 4S, S in
+// 1 .. 4, bilateral, not jittered): what accumulateTapsShared handles, with
+// the shifts known at compile time; 0 otherwise.
+inline int sharedTapStride(const AoFrame& f) {
+    if (f.blurMode != AoBlurMode::kBilateral || f.blurJitter || f.numTaps != 9) return 0;
+    const int stride = f.tapOffset[5];
+    if (stride < 1 || stride > 4) return 0;
+    for (int k = 0; k < 9; ++k)
+        if (f.tapOffset[k] != (k - 4) * stride) return 0;
+    return stride;
+}
+
+// accumulateTaps for the horizontal pass with the comb of sharedTapStride:
+// the same weights in the same order, the -o taps' normal terms taken from
+// `behind` where it is valid; leaves this vector's +o terms there.
+template <int kStride>
+HWY_INLINE void accumulateTapsShared(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope,
+                                     hn::Vec<DF> n0x, hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum,
+                                     NormalTermsBehind* behind) {
+    const DF df;
+    hn::Vec<DF> term[9];
+    auto direct = [&](int k) {
+        return normalTerm(f, n0x, n0y, n0z, hn::LoadU(df, taps.nx[k] + x), hn::LoadU(df, taps.ny[k] + x), hn::LoadU(df, taps.nz[k] + x));
+    };
+    for (int k = 4; k < 9; ++k) term[k] = direct(k);
+    if (behind->valid) {
+        term[0] = alignLanes<16 - 4 * kStride>(term[8], behind->term[8]);
+        term[1] = alignLanes<16 - 3 * kStride>(term[7], behind->term[7]);
+        term[2] = alignLanes<16 - 2 * kStride>(term[6], behind->term[6]);
+        term[3] = alignLanes<16 - kStride>(term[5], behind->term[5]);
+    } else {
+        for (int k = 0; k < 4; ++k) term[k] = direct(k);
+    }
+    for (int k = 0; k < 9; ++k) {
+        const auto t = planeDistance(d0, invSpread, slope, hn::Set(df, taps.offset[k]), hn::LoadU(df, taps.depth[k] + x));
+        const auto w = bilateralWeight(hn::Set(df, taps.weight[k]), t, term[k]);
+        *sum = hn::Add(*sum, hn::Mul(w, hn::Sub(hn::LoadU(df, taps.ao[k] + x), centre)));
+        *wsum = hn::Add(*wsum, w);
+    }
+    for (int k = 5; k < 9; ++k) behind->term[k] = term[k];
+    behind->valid = true;
+}
+#endif
 
 // Exact shortcut for a vector whose taps all equal its centre: every term
 // w * (tap - centre) is then +0 (weights are finite and >= 0, values finite),
@@ -275,6 +369,9 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
     const DF df;
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df);
+#if OBSCURA_BLUR_SHARED_TERMS
+    const int sharedStride = kHorizontal ? sharedTapStride(f) : 0;
+#endif
     float* inPlane = kHorizontal ? f.aoRaw : f.aoTmp;
     float* outPlane = kHorizontal ? f.aoTmp : f.aoBlur;
     for (int y = y0; y < y1; ++y) {
@@ -292,6 +389,9 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
         const float* nzr = row(f.nz, f.stride, y);
         TapRows taps;
         taps.build(f, inPlane, y, /*shiftX=*/kHorizontal);
+#if OBSCURA_BLUR_SHARED_TERMS
+        NormalTermsBehind behind;
+#endif
         for (int x = 0; x < f.w; x += int(N)) {
             BlurPixel p;
             p.x = x;
@@ -300,6 +400,9 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
             p.d0 = hn::Load(df, d + x);
             if (backgroundOnly(p.d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, p.centre))) {
                 hn::Store(clampedCentre(p.centre), df, out + x);
+#if OBSCURA_BLUR_SHARED_TERMS
+                behind.valid = false;
+#endif
                 continue;
             }
             hn::Vec<DF> before, after;  // one-sided differences
@@ -320,6 +423,18 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
             // Accumulated relative to the centre, so a constant image stays exactly constant.
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
+#if OBSCURA_BLUR_SHARED_TERMS
+                if (sharedStride != 0) {
+                    auto shared = [&](auto strideTag) {
+                        accumulateTapsShared<decltype(strideTag)::value>(f, taps, x, p.d0, p.invSpread, p.slope, p.n0x, p.n0y, p.n0z,
+                                                                         p.centre, &sum, &wsum, &behind);
+                    };
+                    if (sharedStride == 2) shared(std::integral_constant<int, 2>());
+                    else if (sharedStride == 1) shared(std::integral_constant<int, 1>());
+                    else if (sharedStride == 3) shared(std::integral_constant<int, 3>());
+                    else shared(std::integral_constant<int, 4>());
+                } else
+#endif
                 accumulateTaps(f, taps, x, p.d0, p.invSpread, p.slope, p.n0x, p.n0y, p.n0z, p.centre, &sum, &wsum);
             } else if (!(kHorizontal ? jitteredTapsH(f, in, p, &sum, &wsum) : jitteredTapsV(f, inPlane, p, &sum, &wsum))) {
                 hn::Store(clampedCentre(p.centre), df, out + x);
