@@ -205,7 +205,7 @@ struct SetupSink {
 //! inside test: every edge value A x + B y + Q >= 0); true otherwise. Set-up
 //! drops such triangles: they make no fragment. They are most of a dense
 //! mesh's sub-pixel triangles: on the default view at 1080p, 23k of the 174k
-//! triangles set up cover no pixel centre, 17k of them in a box of 1 or 2.
+//! triangles set up covered no pixel centre, 18k of them in such a box.
 inline bool coversACentreOfSmallBox(const int64_t* edgeA, const int64_t* edgeB, const int64_t* edgeQ, int minX, int minY, int maxX,
                                     int maxY) {
     if (maxX - minX > 1 || maxY - minY > 1) return true;
