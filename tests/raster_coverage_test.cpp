@@ -123,7 +123,7 @@ TEST_P(CoverageTest, RandomTrianglesMatchReferenceExactly) {
         } else if (kind == 2) {  // huge and partly off-screen (inside the guard band)
             std::uniform_real_distribution<float> c(-3000.0f, 3000.0f);
             for (int i = 0; i < 3; ++i) { px[i] = c(rng); py[i] = c(rng); }
-        } else if (kind == 3) {  // vertices on pixel centres and tile edges
+        } else if (kind == 3) {  // vertices on pixel centres, block edges (64) and tile edges (128)
             std::uniform_int_distribution<int> c(0, 140);
             for (int i = 0; i < 3; ++i) {
                 px[i] = float(c(rng)) + ((iter / 6) % 2 ? 0.5f : 0.0f);

@@ -31,7 +31,7 @@ using detail::SetupTri;
 constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slower in 4 of 5 (session 8)
 // Set-up chunks: kChunksPerWorker per worker thread, for load balance, but no
 // smaller than kMinTrianglesPerChunk. Each chunk costs set-up and binning work
-// per screen tile (its bin offsets, ~500 tiles at 1080p) and every tile a range
+// per screen tile (its bin offsets, 135 tiles at 1080p) and every tile a range
 // per chunk. Measured (session 8, default scene at 1080p, 2 threads, 5
 // alternated runs each against 2048 triangles per chunk): 1024 slower in 5 of 5
 // (G-buffer 8.00 -> 8.41 ms), 4096 faster in 3, 8192 in 5 of 5 (7.84 -> 7.55
@@ -173,7 +173,7 @@ struct Rasterizer::Impl {
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileRangeStart;  // numTiles + 1 offsets into tileRanges
     std::vector<TileRange> tileRanges;
-    // Tile scratch: one 112 KB buffer (invW, winner, primId, normal xyz, albedo planes)
+    // Tile scratch: one 448 KB buffer (invW, winner, primId, normal xyz, albedo planes)
     // per concurrently running tile task, taken from a free mask and given back,
     // so it stays in the worker's cache instead of streaming a frame-sized
     // scratch through memory. Which buffer a tile gets never changes its pixels.

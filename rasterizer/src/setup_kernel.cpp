@@ -13,6 +13,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <bit>
 #include <vector>
 
 #include "setup_kernel.h"
@@ -55,7 +56,8 @@ HWY_INLINE void Transpose8x8(D d, hn::Vec<D>* r) {
 }
 
 static_assert(sizeof(SetupTri) == 32 * sizeof(int32_t), "emitTransposed writes 32 words per record");
-static_assert(kTile == 64, "emitTransposed finds the tile with a shift by 6");
+constexpr int kTileShift = std::countr_zero(unsigned(kTile));
+static_assert((1 << kTileShift) == kTile, "emitTransposed finds the tile with a shift");
 
 // The records of eight untextured triangles (one per lane of the 8-lane
 // vectors), in the word order of SetupTri, and their bin codes (binCode).
@@ -85,8 +87,8 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     rows[29] = hn::Set(di, int32_t(albedo));
     rows[30] = hn::Set(di, int32_t(kNoTexture));
     rows[31] = flags;
-    const auto tx0 = hn::ShiftRight<6>(minX), ty0 = hn::ShiftRight<6>(minY);
-    const auto spanX = hn::Sub(hn::ShiftRight<6>(maxX), tx0), spanY = hn::Sub(hn::ShiftRight<6>(maxY), ty0);  // >= 0
+    const auto tx0 = hn::ShiftRight<kTileShift>(minX), ty0 = hn::ShiftRight<kTileShift>(minY);
+    const auto spanX = hn::Sub(hn::ShiftRight<kTileShift>(maxX), tx0), spanY = hn::Sub(hn::ShiftRight<kTileShift>(maxY), ty0);  // >= 0
     const auto two = hn::Set(di, 2);
     const auto fewTiles = hn::And(hn::Lt(spanX, two), hn::Lt(spanY, two));
     const auto deferred = hn::IfThenZeroElse(hn::Ne(hn::And(flags, hn::Set(di, int32_t(kDirectShading))), hn::Zero(di)),

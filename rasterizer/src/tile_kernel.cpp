@@ -202,7 +202,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         // Lanes of rows outside [ly, lastRow] (only when a vector spans rows). When
         // all three edges are tested (small triangles) they need no mask: such rows
         // lie outside the triangle's bounding box (ly > 0 only where the box
-        // starts, lastRow < 63 only where it ends), so no lane of them is inside
+        // starts, lastRow < kTile - 1 only where it ends), so no lane of them is inside
         // all three edges. A block's window drops the edges that do not cross its
         // rows, which may cross the rows beside them.
         const auto rowsValid = hn::RebindMask(df, hn::And(laneY > hn::Set(di, ly - 1), laneY < hn::Set(di, lastRow + 1)));

@@ -7,7 +7,7 @@
 
 namespace obscura::detail {
 
-//! Storage of one 64x64 tile, row-major planes, 64-byte aligned. Attributes
+//! Storage of one kTile x kTile tile, block-linear planes, 64-byte aligned. Attributes
 //! are written by every fragment that passes the depth test (shading at
 //! rasterization time, in SIMD), so the copy-out needs no triangle look-ups.
 struct TileBuffer {
