@@ -40,7 +40,8 @@ inline constexpr int kGuardBandPixels = 8192;
 // -> 168k, set-up -5.9%, raster -2.4%), 720p -6.6%, 1080p on 1 thread -2.9%,
 // the 1-4 px mesh -2.5%, fill -1.5%; same pixels. The price is fewer tiles to
 // balance: 135 at 1080p, 60 at 720p (64: 510 and 240), which many-core
-// machines may feel (not measured: no such machine in that session). 32 x 32
+// machines may feel (not measured: no such machine in that session). 256:
+// raster +20% (its 1.8 MB of planes leave L2; 4 alternated pairs). 32 x 32
 // tiles measured slower still (session 13: raster at 1080p on 2 threads +10%,
 // 720p +18%, the 1-4 px mesh +18%, against 64).
 inline constexpr int kTile = 128;
