@@ -116,18 +116,11 @@ struct TapRows {
 // (The centre tap's depth term is exactly 1 when the slope is finite: computing
 // its weight without the division measured level, session 10, frames
 // alternated in one process; so did compile-time blur mode and normal power.)
-// Left to try: the normal term is symmetric in the pair of pixels (the same
-// products, in the same order), so a tap at -o could reuse what the pixel o to
-// its left computed for +o. As a bound (session 12), one load in place of the
-// normal term of the taps left of the centre: blur -11.7%. Only the horizontal
-// pass could have it for free; the vertical one, in 8-row bands, would compute
-// the pairs for the 8 rows above each band again, no fewer than it does now.
-// Built for the horizontal pass (session 13): each +o term stored in a ring
-// per tap, the -o taps loading it back while the run of vectors that filled it
-// was unbroken (same bits): blur +4.5% and +5% (frames alternated in one
-// process, 40 pairs, twice). The -o load straddles the stores of two vectors
-// and cannot be forwarded from them; keeping the terms in registers instead
-// (two permutes and a blend per tap) needs the tap count at compile time.
+// The horizontal pass on 16-lane targets takes accumulateTapsShared instead
+// (the -o taps' normal terms from the +o taps'). Tried before it (session 13):
+// each +o term stored in a ring per tap and the -o taps loading it back (same
+// bits): blur +4.5% and +5%, since the -o load straddles the stores of two
+// vectors and cannot be forwarded from them.
 HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope, hn::Vec<DF> n0x,
                                hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;
