@@ -19,6 +19,11 @@ execute_process(COMMAND ${OBSCURA} render --width 0 RESULT_VARIABLE rc OUTPUT_QU
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "--width 0 should exit 2, got ${rc}")
 endif()
+# A command's own option says what it expected, with the value it got.
+execute_process(COMMAND ${OBSCURA} render triangle --frames -1 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--frames: expected an integer in \\[1, 4096\\], got '-1'")
+  message(FATAL_ERROR "--frames -1 should exit 2 and name the range (${rc}): ${err}")
+endif()
 execute_process(COMMAND ${OBSCURA} render no-such-scene RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
 if(NOT rc EQUAL 3)
   message(FATAL_ERROR "unknown scene should exit 3, got ${rc}")

@@ -20,15 +20,17 @@ struct BenchOptions {
     std::string compare;  // --compare "OPTIONS": a second configuration, frames alternated
 };
 
-int parseBenchOption(int argc, char** argv, int i, void* ctx) {
+int parseBenchOption(int argc, char** argv, int i, void* ctx, std::string* expected) {
     auto* o = static_cast<BenchOptions*>(ctx);
     const std::string a = argv[i];
     if (a == "--compare") {
+        *expected = "options in one argument";
         if (i + 1 >= argc) return -1;
         o->compare = argv[i + 1];
         return 2;
     }
     if (a != "--frames" && a != "--warmup") return 0;
+    *expected = a == "--frames" ? "an integer in [1, 100000]" : "an integer in [0, 100000]";
     if (i + 1 >= argc) return -1;
     char* end = nullptr;
     const long v = std::strtol(argv[i + 1], &end, 10);

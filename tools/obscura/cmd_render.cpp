@@ -38,9 +38,10 @@ int runRender(int argc, char** argv) {
     opt.output = "obscura.png";
     const std::string err = parseCommon(
         argc, argv, 2, opt,
-        [](int ac, char** av, int i, void* ctx) -> int {
+        [](int ac, char** av, int i, void* ctx, std::string* expected) -> int {
             const std::string a = av[i];
             if (a != "--frames" && a != "--orbit-step") return 0;
+            *expected = a == "--frames" ? "an integer in [1, 4096]" : "a finite number of degrees";
             if (i + 1 >= ac) return -1;
             char* end = nullptr;
             if (a == "--orbit-step") {

@@ -27,10 +27,11 @@ struct ViewOptions {
     std::string screenshot;
 };
 
-int parseViewOption(int argc, char** argv, int i, void* ctx) {
+int parseViewOption(int argc, char** argv, int i, void* ctx, std::string* expected) {
     auto* o = static_cast<ViewOptions*>(ctx);
     const std::string a = argv[i];
     if (a != "--frames" && a != "--screenshot") return 0;
+    *expected = a == "--frames" ? "an integer in [1, 1000000]" : "a file name";
     if (i + 1 >= argc) return -1;
     if (a == "--screenshot") {
         o->screenshot = argv[i + 1];

@@ -53,7 +53,7 @@ bool parseInt(const char* text, long lo, long hi, long* out) {
 }  // namespace
 
 std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
-                        int (*extra)(int argc, char** argv, int i, void* ctx), void* ctx) {
+                        int (*extra)(int argc, char** argv, int i, void* ctx, std::string* expected), void* ctx) {
     bool haveScene = false;
     for (int i = first; i < argc; ++i) {
         const std::string a = argv[i];
@@ -169,7 +169,7 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!ok) return a + ": unexpected value '" + text + "'";
         } else if (a == "--ao-samples" || a == "--blur-taps" || a == "--blur-stride") {
             if (!hasValue) return need();
-            if (!parseInt(value, 1, 64, &n)) return a + ": expected an integer, got '" + value + "'";
+            if (!parseInt(value, 1, 64, &n)) return a + ": expected an integer in [1, 64], got '" + value + "'";
             (a == "--ao-samples" ? out.ao.sampleCount : a == "--blur-taps" ? out.ao.blurTaps : out.ao.blurStride) = int(n);
             ++i;
             if (Status st = validateAoSettings(out.ao); !st.ok()) return a + ": " + st.message;
@@ -190,8 +190,12 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             (a == "--fov" ? out.camera.fov : a == "--near" ? out.camera.nearPlane : out.camera.farPlane) = f;
             ++i;
         } else if (extra) {
-            const int used = extra(argc, argv, i, ctx);
-            if (used < 0) return a + ": bad value";
+            std::string expected = "a value";
+            const int used = extra(argc, argv, i, ctx, &expected);
+            if (used < 0) {
+                if (!hasValue) return need();
+                return a + ": expected " + expected + ", got '" + value + "'";
+            }
             if (used > 0) {
                 i += used - 1;
                 continue;

@@ -40,10 +40,11 @@ struct CommonOptions {
 };
 
 //! Parses argv[first..]; `extra` is called for options the command adds
-//! (returns the number of arguments it consumed, 0 if unknown, -1 on a bad value).
+//! (returns the number of arguments it consumed, 0 if unknown, -1 on a bad value,
+//! after writing what it expected to *expected, e.g. "an integer in [1, 4096]").
 //! Returns an error message, or an empty string on success.
 std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
-                        int (*extra)(int argc, char** argv, int i, void* ctx) = nullptr, void* ctx = nullptr);
+                        int (*extra)(int argc, char** argv, int i, void* ctx, std::string* expected) = nullptr, void* ctx = nullptr);
 
 //! Help text for the shared options.
 const char* commonOptionsHelp();
