@@ -104,13 +104,7 @@ Scene makeDefaultScene(float detail) {
         b.sphere({-5.6f, 0.5f, -7.5f}, 0.5f, n(64), n(32));  // something inside it
     });
 
-    Camera cam;
-    cam.eye = {7.5f, 2.6f, 7.5f};
-    cam.target = {-2.0f, 1.6f, -4.0f};
-    cam.fovYDegrees = 60.0f;
-    cam.nearPlane = 0.1f;
-    cam.farPlane = 60.0f;
-    s.defaultCamera = cam;
+    s.defaultCamera = {.eye = {7.5f, 2.6f, 7.5f}, .target = {-2.0f, 1.6f, -4.0f}, .fovYDegrees = 60.0f, .nearPlane = 0.1f, .farPlane = 60.0f};
     return s;
 }
 
@@ -122,13 +116,7 @@ Scene makeTriangleScene() {
         const glm::vec3 n(0, 0, 1);
         b.triangle(b.vertex({-1.0f, -0.8f, 0}, n), b.vertex({1.0f, -0.6f, 0}, n), b.vertex({-0.1f, 0.9f, 0}, n));
     });
-    Camera cam;
-    cam.eye = {0, 0, 3};
-    cam.target = {0, 0, 0};
-    cam.fovYDegrees = 50.0f;
-    cam.nearPlane = 0.1f;
-    cam.farPlane = 10.0f;
-    s.defaultCamera = cam;
+    s.defaultCamera = {.eye = {0, 0, 3}, .target = {0, 0, 0}, .fovYDegrees = 50.0f, .nearPlane = 0.1f, .farPlane = 10.0f};
     return s;
 }
 
@@ -140,13 +128,7 @@ Scene makeQuadScene() {
     s.name = "quad";
     const uint32_t mat = addMaterial(s, {0.5f, 0.7f, 0.4f});
     addMesh(s, mat, [](MeshBuilder& b) { b.grid({-4, -1.5f, 0}, {8, 0, 0}, {0, 3, 0}, 1, 1); });
-    Camera cam;
-    cam.eye = {0, 0, 1};
-    cam.target = {0, 0, 0};
-    cam.fovYDegrees = 90.0f;
-    cam.nearPlane = 0.1f;
-    cam.farPlane = 10.0f;
-    s.defaultCamera = cam;
+    s.defaultCamera = {.eye = {0, 0, 1}, .target = {0, 0, 0}, .fovYDegrees = 90.0f, .nearPlane = 0.1f, .farPlane = 10.0f};
     return s;
 }
 
@@ -160,13 +142,7 @@ Scene makeSpherePlaneScene(float detail) {
     addMesh(s, ballMat, [&](MeshBuilder& b) {
         b.sphere({0, 1, 0}, 1.0f, std::max(8, int(96 * k)), std::max(4, int(48 * k)));
     });
-    Camera cam;
-    cam.eye = {3.2f, 2.4f, 4.0f};
-    cam.target = {0, 0.7f, 0};
-    cam.fovYDegrees = 50.0f;
-    cam.nearPlane = 0.1f;
-    cam.farPlane = 30.0f;
-    s.defaultCamera = cam;
+    s.defaultCamera = {.eye = {3.2f, 2.4f, 4.0f}, .target = {0, 0.7f, 0}, .fovYDegrees = 50.0f, .nearPlane = 0.1f, .farPlane = 30.0f};
     return s;
 }
 
@@ -179,13 +155,7 @@ Scene makeTinyTrianglesScene(float detail) {
     const uint32_t mat = addMaterial(s, {0.6f, 0.6f, 0.65f});
     const int nx = int(1000 * k), ny = int(500 * k);
     addMesh(s, mat, [&](MeshBuilder& b) { b.grid({-1.8f, -1.05f, 0}, {3.6f, 0, 0}, {0, 2.1f, 0}, nx, ny); });
-    Camera cam;
-    cam.eye = {0, 0, 1};
-    cam.target = {0, 0, 0};
-    cam.fovYDegrees = 90.0f;
-    cam.nearPlane = 0.1f;
-    cam.farPlane = 10.0f;
-    s.defaultCamera = cam;
+    s.defaultCamera = {.eye = {0, 0, 1}, .target = {0, 0, 0}, .fovYDegrees = 90.0f, .nearPlane = 0.1f, .farPlane = 10.0f};
     return s;
 }
 
@@ -202,13 +172,7 @@ Scene makeFillScene() {
             b.grid({-4 * half, -1.5f * half, z}, {8 * half, 0, 0}, {0, 3 * half, 0}, 1, 1);
         }
     });
-    Camera cam;
-    cam.eye = {0, 0, 1};
-    cam.target = {0, 0, 0};
-    cam.fovYDegrees = 90.0f;
-    cam.nearPlane = 0.05f;
-    cam.farPlane = 10.0f;
-    s.defaultCamera = cam;
+    s.defaultCamera = {.eye = {0, 0, 1}, .target = {0, 0, 0}, .fovYDegrees = 90.0f, .nearPlane = 0.05f, .farPlane = 10.0f};
     return s;
 }
 
