@@ -24,17 +24,17 @@ int parseBenchOption(int argc, char** argv, int i, void* ctx, std::string* expec
     auto* o = static_cast<BenchOptions*>(ctx);
     const std::string a = argv[i];
     if (a == "--compare") {
-        *expected = "options in one argument";
         if (i + 1 >= argc) return -1;
         o->compare = argv[i + 1];
         return 2;
     }
     if (a != "--frames" && a != "--warmup") return 0;
-    *expected = a == "--frames" ? "an integer in [1, 100000]" : "an integer in [0, 100000]";
+    const long lo = a == "--frames" ? 1 : 0, hi = 100000;
+    *expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (i + 1 >= argc) return -1;
     char* end = nullptr;
     const long v = std::strtol(argv[i + 1], &end, 10);
-    if (*end != '\0' || v < (a == "--frames" ? 1 : 0) || v > 100000) return -1;
+    if (*end != '\0' || v < lo || v > hi) return -1;
     (a == "--frames" ? o->frames : o->warmup) = int(v);
     return 2;
 }

@@ -31,11 +31,11 @@ int parseViewOption(int argc, char** argv, int i, void* ctx, std::string* expect
     auto* o = static_cast<ViewOptions*>(ctx);
     const std::string a = argv[i];
     if (a != "--frames" && a != "--screenshot") return 0;
-    *expected = a == "--frames" ? "an integer in [1, 1000000]" : "a file name";
     if (i + 1 >= argc) return -1;
     if (a == "--screenshot") {
         o->screenshot = argv[i + 1];
     } else {
+        *expected = "an integer in [1, 1000000]";
         char* end = nullptr;
         const long n = std::strtol(argv[i + 1], &end, 10);
         if (*end != '\0' || n < 1 || n > 1000000) return -1;
