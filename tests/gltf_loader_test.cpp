@@ -9,8 +9,13 @@
 #include <iterator>
 #include <map>
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <set>
+
 #include "obscura/frame_renderer.h"
 #include "obscura/gltf_loader.h"
+#include "test_util.h"
+#include "thread_pool.h"
 
 namespace obscura {
 namespace {
@@ -62,8 +67,8 @@ std::string embeddedBuffer(const std::vector<uint8_t>& buf) {
 }
 
 // Four vertices of a unit square as a strip 0,1,2,3, a strided interleaved
-// vertex buffer (position + 4 bytes of padding), no normals (computed).
-TEST(GltfLoader, StridedStripWithComputedNormals) {
+// vertex buffer (position + 4 bytes of padding), no normals (flat).
+TEST(GltfLoader, StridedStripWithoutNormals) {
     std::vector<uint8_t> buf;
     const float pos[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
     for (auto& p : pos) {
@@ -87,8 +92,60 @@ TEST(GltfLoader, StridedStripWithComputedNormals) {
         for (int c = 0; c < 3; ++c) EXPECT_EQ(m.positions[size_t(3 * v + c)], pos[v][c]);
     // Strip order (glTF 2.0 3.7.2.1): triangles (0,1,2) and (2,1,3)... as (i, i+1+i%2, i+2-i%2).
     EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2}));
-    for (int v = 0; v < 4; ++v) EXPECT_NEAR(m.normals[size_t(3 * v + 2)], 1.0f, 1e-6f) << "CCW square faces +Z";
+    EXPECT_TRUE(m.normals.empty()) << "no NORMAL: flat face normals (glTF 2.0 3.7.2.1)";
     EXPECT_FLOAT_EQ(r.scene.instances[0].world[3][2], -1.0f);
+}
+
+// A cube of 8 shared corners and no NORMAL attribute: glTF 2.0 asks for flat
+// normals, so each of the three visible faces must render with one normal, its
+// axis (smoothing over the shared corners would give a gradient per face).
+TEST(GltfLoader, CubeWithoutNormalsShadesFlat) {
+    std::vector<uint8_t> buf;
+    for (int i = 0; i < 8; ++i) append<float>(buf, {i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f});
+    // Counter-clockwise seen from outside, two triangles per face.
+    const uint16_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& q : faces) append<uint16_t>(buf, {q[0], q[1], q[2], q[0], q[2], q[3]});
+    const std::string json = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3", "min":[-1,-1,-1], "max":[1,1,1]},
+                    {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 72}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("cube.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    ASSERT_EQ(r.scene.meshes.size(), 1u);
+    const Mesh& m = r.scene.meshes[0];
+    ASSERT_EQ(m.numVertices(), 8u);
+    EXPECT_TRUE(m.normals.empty());
+
+    // Seen from (3, 2.5, 4): the +X, +Y and +Z faces.
+    test::Geometry g;
+    g.positions = m.positions;
+    g.indices = m.indices;
+    DrawCall d = g.draw(CullMode::kBack);
+    const glm::mat4 view = glm::lookAt(glm::vec3(3.0f, 2.5f, 4.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0));
+    d.world = view;  // the helper renders with view = identity
+    test::ThreadPool pool(2);
+    const GBuffer buffer = test::renderDraws({d}, 96, 96, glm::perspective(glm::radians(40.0f), 1.0f, 0.1f, 100.0f), pool);
+    const GBufferConstView gb = buffer.view();
+    std::map<uint32_t, int> pixelsPerNormal;
+    for (int y = 0; y < 96; ++y)
+        for (int x = 0; x < 96; ++x)
+            if (gb.depth[size_t(y) * 96 + size_t(x)] > 0.0f) ++pixelsPerNormal[gb.normal[size_t(y) * 96 + size_t(x)]];
+    ASSERT_EQ(pixelsPerNormal.size(), 3u) << "one normal per visible face";
+    std::set<int> axesSeen;
+    for (const auto& [packed, count] : pixelsPerNormal) {
+        EXPECT_GT(count, 100) << "each face covers many pixels";
+        const glm::vec3 world = glm::transpose(glm::mat3(view)) * decodeOctahedral(packed);
+        int axis = -1;
+        for (int a = 0; a < 3; ++a)
+            if (world[a] > 0.999f) axis = a;
+        EXPECT_GE(axis, 0) << "normal (" << world.x << ", " << world.y << ", " << world.z << ") is no face axis";
+        axesSeen.insert(axis);
+    }
+    EXPECT_EQ(axesSeen, (std::set<int>{0, 1, 2}));
 }
 
 // KHR_mesh_quantization: normalized UNSIGNED_BYTE positions, u8 indices of a

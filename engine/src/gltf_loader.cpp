@@ -121,8 +121,8 @@ glm::mat4 nodeMatrix(const tinygltf::Node& n) {
     return m;
 }
 
-// Area-weighted vertex normals over the triangles that share each vertex: a
-// vertex the file shares between faces is smoothed, one it duplicates stays split.
+// Area-weighted vertex normals over the triangles that share each vertex: the
+// replacement for a zero or non-finite normal in the file.
 std::vector<float> computeNormals(const std::vector<float>& pos, const std::vector<uint32_t>& idx) {
     std::vector<glm::vec3> acc(pos.size() / 3, glm::vec3(0.0f));
     for (size_t t = 0; t + 2 < idx.size(); t += 3) {
@@ -360,9 +360,10 @@ Status Loader::buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, b
             for (int c = 0; c < 3; ++c) mesh.normals[3 * v + size_t(c)] = computed[3 * v + size_t(c)];
             ++mRepairedNormals;
         }
-    } else {
-        mesh.normals = computeNormals(mesh.positions, tri);
     }
+    // No NORMAL: glTF 2.0 (3.7.2.1) asks for flat normals, which the rasterizer
+    // derives per face when a mesh has none; smoothing over shared vertices would
+    // shade a box's faces as gradients.
     if (Status s = readTexcoords(p, where, &mesh); !s.ok()) return s;
     if (mesh.numVertices() >= (1u << 31)) return err(where + ": too many vertices");
     mOut->scene.meshes.push_back(std::move(mesh));
