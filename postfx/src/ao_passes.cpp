@@ -383,10 +383,12 @@ void AoT(const AoFrame& f, int y0, int y1) {
             }
             const auto frac = hn::Div(occlusion, hn::Max(count, one));
             auto ao = hn::Min(hn::Max(hn::Sub(one, hn::Mul(hn::Set(df, f.intensity), frac)), zero), one);
+            // The default contrast exactly, without libm: AO^1.5 as AO * sqrt(AO).
+            if (f.power == 1.5f) ao = hn::Mul(ao, hn::Sqrt(ao));
             ao = hn::IfThenElse(valid, ao, one);
             hn::Store(ao, df, out + x);
         }
-        if (f.power != 1.0f)
+        if (f.power != 1.0f && f.power != 1.5f)
             for (int x = 0; x < f.w; ++x) out[x] = std::pow(out[x], f.power);
     }
 }

@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "corpus_scenes.h"
 #include "mesh_builder.h"
 
 namespace obscura {
@@ -186,6 +187,14 @@ const std::vector<BuiltinSceneInfo>& builtinScenes() {
         {"sphere-plane", "a sphere resting on a plane"},
         {"tiny-triangles", "about 1M triangles of 1-4 pixels each (benchmark)"},
         {"fill", "eight full-screen layers drawn back to front (fill-rate benchmark)"},
+        {"colonnade", "AO corpus: a 32 m hall with two rows of columns, beams, a dais and benches"},
+        {"stairwell", "AO corpus: switchback stairs with thin balusters in a 12 m shaft"},
+        {"heatsink", "AO corpus: a 10 cm heat sink with 1.5 mm fins and bored bosses"},
+        {"bracket", "AO corpus: a 16 cm ribbed bracket with square cut-outs and a hollow hub"},
+        {"tabletop", "AO corpus: a table, chairs with thin legs, cups, fruit and books"},
+        {"corridor", "AO corpus: a 60 m corridor with pilasters, beams and door frames"},
+        {"city", "AO corpus: a kilometre of city blocks and towers"},
+        {"harbour", "AO corpus: a container harbour with gantry cranes, 1.4 km wide"},
     };
     return kScenes;
 }
@@ -197,6 +206,15 @@ std::optional<Scene> makeBuiltinScene(const std::string& name, float detail) {
     if (name == "sphere-plane") return makeSpherePlaneScene(detail);
     if (name == "tiny-triangles") return makeTinyTrianglesScene(detail);
     if (name == "fill") return makeFillScene();
+    const float k = std::sqrt(std::max(detail, 0.05f));
+    if (name == "colonnade") return scenes::makeColonnadeScene(k);
+    if (name == "stairwell") return scenes::makeStairwellScene(k);
+    if (name == "heatsink") return scenes::makeHeatsinkScene(k);
+    if (name == "bracket") return scenes::makeBracketScene(k);
+    if (name == "tabletop") return scenes::makeTabletopScene(k);
+    if (name == "corridor") return scenes::makeCorridorScene(k);
+    if (name == "city") return scenes::makeCityScene(k);
+    if (name == "harbour") return scenes::makeHarbourScene(k);
     return std::nullopt;
 }
 

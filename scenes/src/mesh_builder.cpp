@@ -119,4 +119,37 @@ void MeshBuilder::cylinder(glm::vec3 base, float height, float r0, float r1, int
     }
 }
 
+void MeshBuilder::tube(glm::vec3 base, float height, float rOuter, float rInner, int segments) {
+    constexpr float kPi = 3.14159265358979f;
+    const auto dir = [&](int i) {
+        const float phi = 2.0f * kPi * float(i) / float(segments);
+        return glm::vec3(std::cos(phi), 0.0f, -std::sin(phi));
+    };
+    const glm::vec3 up(0, height, 0);
+    for (int i = 0; i < segments; ++i) {
+        const glm::vec3 d0 = dir(i), d1 = dir(i + 1);
+        // Outer wall faces out, inner wall faces the axis.
+        uint32_t a = vertex(base + rOuter * d0, d0), b = vertex(base + rOuter * d1, d1);
+        uint32_t c = vertex(base + up + rOuter * d1, d1), d = vertex(base + up + rOuter * d0, d0);
+        triangle(a, b, c);
+        triangle(a, c, d);
+        a = vertex(base + rInner * d0, -d0), b = vertex(base + rInner * d1, -d1);
+        c = vertex(base + up + rInner * d1, -d1), d = vertex(base + up + rInner * d0, -d0);
+        triangle(a, c, b);
+        triangle(a, d, c);
+        for (int cap = 0; cap < 2; ++cap) {
+            const glm::vec3 n(0, cap ? 1.0f : -1.0f, 0), y = cap ? up : glm::vec3(0.0f);
+            const uint32_t o0 = vertex(base + y + rOuter * d0, n), o1 = vertex(base + y + rOuter * d1, n);
+            const uint32_t i0 = vertex(base + y + rInner * d0, n), i1 = vertex(base + y + rInner * d1, n);
+            if (cap) {
+                triangle(i0, o0, o1);
+                triangle(i0, o1, i1);
+            } else {
+                triangle(i0, o1, o0);
+                triangle(i0, i1, o1);
+            }
+        }
+    }
+}
+
 }  // namespace obscura::scenes

@@ -27,6 +27,8 @@ public:
     void sphere(glm::vec3 center, float radius, int segments, int rings);
     //! Capped cylinder along +Y from `base` with varying radius (r0 at the bottom, r1 at the top).
     void cylinder(glm::vec3 base, float height, float r0, float r1, int segments, int stacks);
+    //! Hollow cylinder along +Y from `base`: outer and inner walls and the two rings between them.
+    void tube(glm::vec3 base, float height, float rOuter, float rInner, int segments);
 
 private:
     Mesh& mMesh;

@@ -172,7 +172,9 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!parseInt(value, 1, 64, &n)) return a + ": expected an integer in [1, 64], got '" + value + "'";
             (a == "--ao-samples" ? out.ao.sampleCount : a == "--blur-taps" ? out.ao.blurTaps : out.ao.blurStride) = int(n);
             ++i;
-            if (Status st = validateAoSettings(out.ao); !st.ok()) return a + ": " + st.message;
+            AoSettings check = out.ao;
+            if (check.radius == 0.0f) check.radius = 1.0f;  // 0: the scene rule, resolved by the renderer
+            if (Status st = validateAoSettings(check); !st.ok()) return a + ": " + st.message;
         } else if (a == "--ao-radius" || a == "--ao-intensity" || a == "--ao-power" || a == "--ao-bias") {
             if (!hasValue) return need();
             if (!parseFloat(value, &f) || f < 0.0f) return a + ": expected a non-negative number, got '" + value + "'";
@@ -236,7 +238,7 @@ const char* commonOptionsHelp() {
            "  --preset quality|balanced|low   AO resolution, samples and blur taps (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
            "  --ao-samples N        kernel size: 4, 8, 12, 16, 24, 32, 64 (default 16)\n"
-           "  --ao-radius R         world units (default 5% of the scene's bounding radius)\n"
+           "  --ao-radius R         world units (default 3% of the scene's bounding radius)\n"
            "  --ao-intensity I --ao-power P --ao-bias B   strength, contrast, bias (fraction of radius)\n"
            "  --ao-noise tile4|ign|none     per-pixel kernel rotation (default tile4)\n"
            "  --no-ao-flip          do not flip kernel offsets into the normal's hemisphere\n"

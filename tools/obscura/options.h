@@ -17,6 +17,13 @@ struct CameraOverrides {
     std::optional<float> fov, nearPlane, farPlane;
 };
 
+// The library's AO defaults with radius 0: the renderer then scales it to the scene.
+inline AoSettings sceneScaledAo() {
+    AoSettings s;
+    s.radius = 0.0f;
+    return s;
+}
+
 struct CommonOptions {
     std::string scene = "default";  // built-in name or a .gltf/.glb path
     int gltfScene = -1;             // --scene N
@@ -27,7 +34,7 @@ struct CommonOptions {
     SimdTarget simd = SimdTarget::kBest;
     float detail = 1.0f;
     CameraOverrides camera;
-    AoSettings ao;         // --ao-* / --blur-* / --upsample / --no-ao
+    AoSettings ao = sceneScaledAo();  // --ao-* / --blur-* / --upsample / --no-ao
     bool aoOnly = false;   // --view ao
     std::vector<std::string> aovs;  // --aov LIST
     bool hash = false;     // --hash

@@ -19,7 +19,7 @@ struct FrameSettings {
     int height = 720;                     //!< pixels, [1, 16384]
     SimdTarget simd = SimdTarget::kBest;  //!< kernel target for every stage
     CompositeSettings composite;          //!< lighting of the final image
-    AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 5% of the scene's bounding radius
+    AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 3% of the scene's bounding radius (docs/ao-quality.md)
     //! Cull clusters of 32 triangles (frustum, back faces) before vertex processing;
     //! never changes a pixel. On the default scene at 1080p on 2 threads the
     //! G-buffer ~1% faster, at detail 8 (3.4M triangles) 6%; a flat 1M-triangle
@@ -74,7 +74,7 @@ public:
     Status updateMesh(uint32_t mesh);
     //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
     Status resize(int width, int height);
-    //! Changes AO (radius 0 = 5% of the scene's bounding radius) or lighting for the next frames.
+    //! Changes AO (radius 0 = 3% of the scene's bounding radius) or lighting for the next frames.
     Status setAoSettings(const AoSettings& ao);
     void setCompositeSettings(const CompositeSettings& composite) { mSettings.composite = composite; }
     //! Forgets the temporal AO history (call after a camera cut).
@@ -95,7 +95,7 @@ public:
     const std::vector<uint32_t>& image() const { return mImage; }
     const AoPipeline& ao() const { return mAo; }
     //! The AO radius used (resolves ao.radius = 0 against the scene bounds).
-    float aoRadius() const { return mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.05f * mSceneRadius; }
+    float aoRadius() const { return mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.03f * mSceneRadius; }
     const FrameSettings& settings() const { return mSettings; }
 
 private:

@@ -36,9 +36,9 @@ struct AoSettings {
     AoResolution resolution = AoResolution::kHalf; //!< AO buffer size relative to the G-buffer
     int sampleCount = 16;       //!< kernel points inside the unit ball: 4, 8, 12, 16, 24, 32 or 64
     float radius = 0.5f;        //!< world units: the kernel ball's radius around each point
-    float intensity = 2.0f;     //!< AO = 1 - intensity * occlusion, >= 0 (2: least RMSE vs the reference, docs/ao-sweep.md)
-    float power = 1.0f;         //!< contrast: AO^power, > 0
-    float bias = 0.03f;         //!< fraction of radius a surface must be in front of a sample to occlude it
+    float intensity = 1.2f;     //!< AO = 1 - intensity * occlusion, >= 0 (with power 1.5: the least bias vs the reference, docs/ao-quality.md)
+    float power = 1.5f;         //!< contrast: AO^power, > 0 (1.5, computed as AO * sqrt(AO), fits ray-traced AO best)
+    float bias = 0.0f;          //!< fraction of radius a surface must be in front of a sample to occlude it (on top of the slope-scaled part)
     bool flipKernel = true;     //!< flip offsets that point away from the normal (the article's tip)
     AoNoise noise = AoNoise::kTile4;
     AoBlurMode blurMode = AoBlurMode::kBilateral;
