@@ -11,24 +11,9 @@
 namespace obscura {
 namespace {
 
+using scenes::addMaterial;
+using scenes::addMesh;
 using scenes::MeshBuilder;
-
-uint32_t addMaterial(Scene& s, glm::vec3 color, bool doubleSided = false) {
-    Material m;
-    m.baseColor = glm::vec4(color, 1.0f);
-    m.doubleSided = doubleSided;
-    s.materials.push_back(m);
-    return uint32_t(s.materials.size() - 1);
-}
-
-// Adds a mesh built by `build` with one instance of `material`.
-template <class Fn>
-void addMesh(Scene& s, uint32_t material, Fn&& build, glm::mat4 world = glm::mat4(1.0f)) {
-    s.meshes.emplace_back();
-    MeshBuilder b(s.meshes.back());
-    build(b);
-    s.instances.push_back({uint32_t(s.meshes.size() - 1), material, world});
-}
 
 // A closed room, 24 x 9 x 20 metres, furnished to show ambient occlusion:
 // a colonnade with bases and capitals, stairs against the back wall, boxes and

@@ -8,23 +8,6 @@
 namespace obscura::scenes {
 namespace {
 
-uint32_t addMaterial(Scene& s, glm::vec3 color, bool doubleSided = false) {
-    Material m;
-    m.baseColor = glm::vec4(color, 1.0f);
-    m.doubleSided = doubleSided;
-    s.materials.push_back(m);
-    return uint32_t(s.materials.size() - 1);
-}
-
-// One mesh per material keeps draw counts low; `build` appends to it.
-template <class Fn>
-void addMesh(Scene& s, uint32_t material, Fn&& build) {
-    s.meshes.emplace_back();
-    MeshBuilder b(s.meshes.back());
-    build(b);
-    s.instances.push_back({uint32_t(s.meshes.size() - 1), material, glm::mat4(1.0f)});
-}
-
 // A deterministic sequence in [0, 1) for scattering objects (no libm, no seed state).
 float hash01(uint32_t i) {
     i ^= i >> 16;

@@ -14,6 +14,14 @@ uint32_t MeshBuilder::vertex(glm::vec3 p, glm::vec3 n) {
     return index;
 }
 
+uint32_t addMaterial(Scene& s, glm::vec3 color, bool doubleSided) {
+    Material m;
+    m.baseColor = glm::vec4(color, 1.0f);
+    m.doubleSided = doubleSided;
+    s.materials.push_back(m);
+    return uint32_t(s.materials.size() - 1);
+}
+
 void MeshBuilder::triangle(uint32_t a, uint32_t b, uint32_t c) { mMesh.indices.insert(mMesh.indices.end(), {a, b, c}); }
 
 // Cells are emitted row by row. In patches of 4x4, 8x8 or 16x16 cells instead

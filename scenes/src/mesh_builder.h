@@ -3,6 +3,7 @@
 // with outward normals and counter-clockwise front faces.
 #include <cstdint>
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include "obscura/scene.h"
@@ -33,5 +34,17 @@ public:
 private:
     Mesh& mMesh;
 };
+
+//! Appends an opaque material of linear colour `color`; returns its index.
+uint32_t addMaterial(Scene& s, glm::vec3 color, bool doubleSided = false);
+
+//! Appends a mesh built by `build(MeshBuilder&)` with one instance of `material`.
+template <class Fn>
+void addMesh(Scene& s, uint32_t material, Fn&& build, glm::mat4 world = glm::mat4(1.0f)) {
+    s.meshes.emplace_back();
+    MeshBuilder b(s.meshes.back());
+    build(b);
+    s.instances.push_back({uint32_t(s.meshes.size() - 1), material, world});
+}
 
 }  // namespace obscura::scenes
