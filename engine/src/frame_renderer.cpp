@@ -152,10 +152,14 @@ Status FrameRenderer::resize(int width, int height) {
     return Status::success();
 }
 
-Status FrameRenderer::setAoSettings(const AoSettings& ao) {
+Status validateFrameAoSettings(const AoSettings& ao) {
     AoSettings check = ao;
     if (check.radius == 0.0f) check.radius = 1.0f;
-    if (Status s = validateAoSettings(check); !s.ok()) return s;
+    return validateAoSettings(check);
+}
+
+Status FrameRenderer::setAoSettings(const AoSettings& ao) {
+    if (Status s = validateFrameAoSettings(ao); !s.ok()) return s;
     mSettings.ao = ao;
     return Status::success();
 }

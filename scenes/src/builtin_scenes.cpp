@@ -14,6 +14,7 @@ namespace {
 using scenes::addMaterial;
 using scenes::addMesh;
 using scenes::MeshBuilder;
+using scenes::Tessellation;
 
 // A closed room, 24 x 9 x 20 metres, furnished to show ambient occlusion:
 // a colonnade with bases and capitals, stairs against the back wall, boxes and
@@ -23,7 +24,7 @@ Scene makeDefaultScene(float detail) {
     Scene s;
     s.name = "default";
     const float k = std::sqrt(std::max(detail, 0.05f));
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
 
     const uint32_t floorMat = addMaterial(s, {0.62f, 0.58f, 0.52f});
     const uint32_t wallMat = addMaterial(s, {0.78f, 0.76f, 0.72f});

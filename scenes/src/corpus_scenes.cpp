@@ -25,7 +25,7 @@ float hash01(uint32_t i) {
 Scene makeColonnadeScene(float k) {
     Scene s;
     s.name = "colonnade";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t floorMat = addMaterial(s, {0.60f, 0.57f, 0.52f});
     const uint32_t wallMat = addMaterial(s, {0.80f, 0.77f, 0.70f});
     const uint32_t stoneMat = addMaterial(s, {0.68f, 0.66f, 0.62f});
@@ -77,15 +77,15 @@ Scene makeColonnadeScene(float k) {
 }
 
 // A stairwell, 6 x 12 x 6 m: switchback flights with landings, railings of thin
-// balusters (2.5 cm square), a handrail, and a window niche.
+// balusters (2.5 cm square) and a handrail.
 Scene makeStairwellScene(float k) {
     Scene s;
     s.name = "stairwell";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t wallMat = addMaterial(s, {0.82f, 0.80f, 0.76f});
     const uint32_t stepMat = addMaterial(s, {0.62f, 0.60f, 0.58f});
     const uint32_t railMat = addMaterial(s, {0.25f, 0.25f, 0.28f});
-    const float h = 12.0f;
+    const float h = 12.0f, rise = 0.18f, run = 0.28f;
     addMesh(s, wallMat, [&](MeshBuilder& b) {
         b.grid({-3, 0, 3}, {6, 0, 0}, {0, 0, -6}, n(24), n(24));                       // floor
         b.grid({-3, 0, -3}, {6, 0, 0}, {0, h, 0}, n(24), n(48));                       // back
@@ -96,8 +96,7 @@ Scene makeStairwellScene(float k) {
     });
     addMesh(s, stepMat, [&](MeshBuilder& b) {
         // Flights of 12 steps (0.18 m rise, 0.28 m run), 1.4 m wide, alternating
-        // direction along x, with a landing at each end.
-        const float rise = 0.18f, run = 0.28f;
+        // direction along x, each ending on a landing.
         for (int flight = 0; flight < 4; ++flight) {
             const float y0 = float(flight) * 12.0f * rise;
             const bool east = flight % 2 == 0;
@@ -112,7 +111,6 @@ Scene makeStairwellScene(float k) {
         }
     });
     addMesh(s, railMat, [&](MeshBuilder& b) {
-        const float rise = 0.18f, run = 0.28f;
         for (int flight = 0; flight < 4; ++flight) {
             const float y0 = float(flight) * 12.0f * rise;
             const bool east = flight % 2 == 0;
@@ -139,7 +137,7 @@ Scene makeStairwellScene(float k) {
 Scene makeHeatsinkScene(float k) {
     Scene s;
     s.name = "heatsink";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t benchMat = addMaterial(s, {0.35f, 0.38f, 0.42f});
     const uint32_t aluMat = addMaterial(s, {0.78f, 0.78f, 0.80f});
     addMesh(s, benchMat, [&](MeshBuilder& b) { b.grid({-0.2f, 0, 0.15f}, {0.4f, 0, 0}, {0, 0, -0.3f}, n(20), n(15)); });
@@ -163,7 +161,7 @@ Scene makeHeatsinkScene(float k) {
 Scene makeBracketScene(float k) {
     Scene s;
     s.name = "bracket";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t benchMat = addMaterial(s, {0.40f, 0.40f, 0.38f});
     const uint32_t castMat = addMaterial(s, {0.55f, 0.58f, 0.62f});
     addMesh(s, benchMat, [&](MeshBuilder& b) { b.grid({-0.3f, 0, 0.3f}, {0.6f, 0, 0}, {0, 0, -0.6f}, n(20), n(20)); });
@@ -204,7 +202,7 @@ Scene makeBracketScene(float k) {
 Scene makeTabletopScene(float k) {
     Scene s;
     s.name = "tabletop";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t floorMat = addMaterial(s, {0.55f, 0.50f, 0.44f});
     const uint32_t woodMat = addMaterial(s, {0.50f, 0.34f, 0.20f});
     const uint32_t ceramicMat = addMaterial(s, {0.85f, 0.85f, 0.82f});
@@ -256,18 +254,18 @@ Scene makeTabletopScene(float k) {
             const float y = 0.75f + 0.035f * float(i), sh = 0.01f * float(i % 2);
             b.box({0.25f + sh, y, 0.12f - sh}, {0.47f + sh, y + 0.035f, 0.28f - sh}, 40.0f);
         }
-        b.box({1.2f, 0.0f, -1.9f}, {1.9f, 0.9f, -1.5f}, 10.0f);  // a low cabinet by the wall edge
+        b.box({1.2f, 0.0f, -1.9f}, {1.9f, 0.9f, -1.5f}, 10.0f);  // a low cabinet near the floor's edge
     });
     s.defaultCamera = Camera{.eye = {1.1f, 1.3f, 1.3f}, .target = {0.0f, 0.55f, 0.0f}, .fovYDegrees = 50.0f, .nearPlane = 0.02f, .farPlane = 20.0f};
     return s;
 }
 
 // A 60 m corridor, 3 m wide and 3.5 m high: pilasters every 4 m, a skirting
-// board, door niches and ceiling beams, for grazing views along walls and floor.
+// board, door frames and ceiling beams, for grazing views along walls and floor.
 Scene makeCorridorScene(float k) {
     Scene s;
     s.name = "corridor";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t floorMat = addMaterial(s, {0.50f, 0.48f, 0.45f});
     const uint32_t wallMat = addMaterial(s, {0.80f, 0.78f, 0.74f});
     const uint32_t trimMat = addMaterial(s, {0.60f, 0.55f, 0.50f});
@@ -278,7 +276,7 @@ Scene makeCorridorScene(float k) {
         b.grid({1.5f, 0, z1}, {0, 0, z0 - z1}, {0, h, 0}, n(240), n(14));   // right wall faces -x
         b.grid({-1.5f, h, z1}, {3, 0, 0}, {0, 0, z0 - z1}, n(12), n(240));   // ceiling
         b.grid({-1.5f, 0, z1}, {3, 0, 0}, {0, h, 0}, n(12), n(14));          // end wall
-        b.grid({1.5f, 0, z0 + 0.0f}, {-3, 0, 0}, {0, h, 0}, n(12), n(14));    // wall behind the eye
+        b.grid({1.5f, 0, z0}, {-3, 0, 0}, {0, h, 0}, n(12), n(14));    // wall behind the eye
     });
     addMesh(s, trimMat, [&](MeshBuilder& b) {
         for (int i = 0; i < 15; ++i) {
@@ -309,7 +307,7 @@ Scene makeCorridorScene(float k) {
 Scene makeCityScene(float k) {
     Scene s;
     s.name = "city";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t groundMat = addMaterial(s, {0.40f, 0.40f, 0.40f});
     const uint32_t buildingMat = addMaterial(s, {0.72f, 0.68f, 0.62f});
     const uint32_t towerMat = addMaterial(s, {0.55f, 0.60f, 0.66f});
@@ -343,7 +341,7 @@ Scene makeCityScene(float k) {
 Scene makeHarbourScene(float k) {
     Scene s;
     s.name = "harbour";
-    const auto n = [&](float base) { return std::max(3, int(std::lround(base * k))); };
+    const Tessellation n{k};
     const uint32_t groundMat = addMaterial(s, {0.45f, 0.44f, 0.42f});
     const uint32_t boxMat = addMaterial(s, {0.65f, 0.35f, 0.25f});
     const uint32_t shedMat = addMaterial(s, {0.70f, 0.72f, 0.70f});

@@ -1,5 +1,5 @@
 #pragma once
-// The procedural scenes of the AO evaluation corpus (scenes/ao-corpus.txt):
+// The procedural scenes of the AO evaluation corpus (scenes/ao-corpus/views.txt):
 // interiors, CAD parts, open and kilometre-wide scenes, made to test SSAO on
 // scales and shapes the defaults were not chosen on. `k` scales tessellation.
 #include "obscura/scene.h"

@@ -1,6 +1,8 @@
 #pragma once
 // Small procedural mesh helpers for the built-in scenes. Every shape is emitted
 // with outward normals and counter-clockwise front faces.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <glm/mat4x4.hpp>
@@ -33,6 +35,12 @@ public:
 
 private:
     Mesh& mMesh;
+};
+
+//! Cell and segment counts scaled by k = sqrt(detail) along each axis, at least 3.
+struct Tessellation {
+    float k;
+    int operator()(float base) const { return std::max(3, int(std::lround(base * k))); }
 };
 
 //! Appends an opaque material of linear colour `color`; returns its index.

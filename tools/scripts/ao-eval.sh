@@ -31,8 +31,9 @@ rm -f "$run"/*.png "$run"/*.exr
 lines=$out/lines.txt
 : >"$lines"
 sheetArgs=()
-# The reference's radius is the view's; the default rule's radius is read from a
-# render without --ao-radius (the CLI prints the reference's radius it used).
+declare -A ruleOf  # scene -> the radius of the CLI's default rule
+# The reference's radius is the view's; the default rule's radius is read once per
+# scene from a render without --ao-radius (the CLI prints the reference's radius it used).
 while IFS='|' read -r h view scene radius camera reason; do
   h=$(echo $h) view=$(echo $view) scene=$(echo $scene) radius=$(echo $radius)
   [ -z "$h" ] || [[ "$h" == \#* ]] && continue
@@ -47,9 +48,12 @@ while IFS='|' read -r h view scene radius camera reason; do
   "$obscura" "${common[@]}" "${extra[@]}" --view ao --aov ao -o "$run/$view.png" >"$run/$view.log" 2>&1 ||
     { echo "ao-eval.sh: SSAO render of $view failed:" >&2; cat "$run/$view.log" >&2; exit 1; }
   m=$("$obscura" diff --ao "$run/$view.ao.exr" "$refdir/$view.ao.exr" --mask "$refdir/$view.depth.exr" | grep '^AODIFF')
-  rule=$("$obscura" render "$scene" --width 16 --height 9 --ao reference --ao-reference-rays 1 -o "$run/rule-$view.png" 2>/dev/null |
-         sed -n 's/.*radius \([^,]*\),.*/\1/p')
-  rm -f "$run/rule-$view.png"
+  if [ -z "${ruleOf[$scene]:-}" ]; then
+    ruleOf[$scene]=$("$obscura" render "$scene" --width 16 --height 9 --ao reference --ao-reference-rays 1 -o "$run/rule.png" 2>/dev/null |
+                     sed -n 's/.*radius \([^,]*\),.*/\1/p')
+    rm -f "$run/rule.png"
+  fi
+  rule=${ruleOf[$scene]}
   echo "EVAL half=$h view=$view radius=$radius rule_radius=$rule ${m#AODIFF }" | tee -a "$lines"
   if [ "$sheet" = 1 ]; then
     "$obscura" diff "$run/$view.png" "$refdir/$view.png" -o "$run/$view.heat.png" >/dev/null
@@ -59,7 +63,7 @@ done <scenes/ao-corpus/views.txt
 
 # Median and worst per half (fit RMSE: median and max; correlation: min).
 for h in tune held; do
-  grep "half=$h " "$lines" | sed 's/.*pearson=\([^ ]*\).*fit_rmse=\([^ ]*\).*/\2 \1/' | sort -n |
+  { grep "half=$h " "$lines" || true; } | sed 's/.*pearson=\([^ ]*\).*fit_rmse=\([^ ]*\).*/\2 \1/' | sort -n |
     awk -v h=$h 'NF==2 { f[NR]=$1; if (NR==1 || $2<minp) minp=$2; maxf=$1; n=NR }
       END { if (n) { med = n%2 ? f[(n+1)/2] : (f[n/2]+f[n/2+1])/2;
             printf "SUMMARY half=%s views=%d median_fit_rmse=%.5f worst_fit_rmse=%.5f worst_pearson=%.5f\n", h, n, med, maxf, minp } }'
@@ -68,7 +72,7 @@ done | tee -a "$lines"
 if [ "$sheet" = 1 ] && [ ${#sheetArgs[@]} -gt 0 ]; then
   # Tiles of 320x180, two views (SSAO | reference | error, twice) per row.
   tiles=$(( ${#sheetArgs[@]} / 3 ))
-  while [ $(( tiles % 6 )) -ne 0 ]; do sheetArgs+=("$run/$view.heat.png" --resize 320x180 --mulc 0); tiles=$((tiles + 1)); done
+  while [ $(( tiles % 6 )) -ne 0 ]; do sheetArgs+=(--pattern black 320x180 3); tiles=$((tiles + 1)); done
   oiiotool "${sheetArgs[@]}" --mosaic 6x$(( tiles / 6 )) -o "$out/sheet.png"
   echo "wrote $out/sheet.png"
 fi

@@ -56,6 +56,9 @@ const char* cameraProblem(const Camera& camera);
 glm::mat4 viewMatrix(const Camera& camera);
 glm::mat4 projectionMatrix(const Camera& camera, int width, int height);
 
+//! validateAoSettings, with radius 0 (the scene-scaled default) allowed.
+Status validateFrameAoSettings(const AoSettings& ao);
+
 class FrameRenderer {
 public:
     explicit FrameRenderer(const FrameSettings& settings);
