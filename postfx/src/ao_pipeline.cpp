@@ -128,7 +128,7 @@ struct AoPipeline::Impl {
     std::vector<float, detail::LargeAllocator<float>> full;
     AoFrame frame{};
     std::unique_ptr<detail::AoLaneTables> laneTables = std::make_unique<detail::AoLaneTables>();
-    // Rows per task. 4, 16 and 32 measured against 8 (session 8, 1080p, 2
+    // Rows per task. 4, 16 and 32 measured against 8 (1080p, 2
     // threads, 5 alternated runs): none faster; 4 slower in blur and upsample,
     // 32 in the AO pass (3.45 -> 3.58 ms).
     int bandRows = 8;

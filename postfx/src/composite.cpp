@@ -82,10 +82,10 @@ HWY_INLINE hn::Vec<D> lookup16(D d, const float* table, hn::Vec<hn::RebindToSign
 // within 0.004 of a half (tests/composite_test.cpp), and monotonic. The
 // 4097-entry table it replaced (lin quantized to 1/4096, then gathered) was one
 // code off in 6% of the floats, and its three gathers per vector were 35% of
-// the pass: composite 1.64 -> 1.26 ms at 1080p on 2 threads (session 13, builds
+// the pass: composite 1.64 -> 1.26 ms at 1080p on 2 threads (builds
 // alternated). Measured before against the table, and slower: codes looked up
-// in registers when a vector's indices fell in a window of 2N entries (session
-// 8), a degree-7 polynomial in sqrt(lin) (session 9; the square root costs).
+// in registers when a vector's indices fell in a window of 2N entries,
+// a degree-7 polynomial in sqrt(lin) (the square root costs).
 template <class D>
 HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {
     const hn::RebindToSigned<D> di;
@@ -144,7 +144,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         // Coverage from the depth plane (0 = background, as primId's kNoPrimitive):
         // the upsample has just read it, so it is likelier in cache than primId,
         // which nothing reads since the resolve wrote it. Composite at 1080p on 2
-        // threads -1.5% and -4% (builds alternated, 8 and 6 pairs; session 13).
+        // threads -1.5% and -4% (builds alternated, 8 and 6 pairs).
         // The pass reads four planes (33 MB) and writes 8 MB a frame there: it is
         // bound by memory since its sRGB encode lost its gathers. (Its bands in
         // reverse order, so that the rows the upsample wrote last come first while
@@ -214,8 +214,8 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             }
             store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
         };
-        // (Streaming stores of the image: level in session 10, and again with the
-        // table-free encode, session 13: 1.049 -> 1.044 ms at 1080p, +6% at 720p,
+        // (Streaming stores of the image: level, and again with the
+        // table-free encode: 1.049 -> 1.044 ms at 1080p, +6% at 720p,
         // builds alternated.)
         for (; x + int(N) <= gb.width; x += int(N)) {
             shade(N, [&](const uint32_t* p) { return hn::LoadU(du, p); }, [&](const float* p) { return hn::LoadU(df, p); },

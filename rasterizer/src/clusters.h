@@ -9,7 +9,7 @@
 // the reference) and the Highway kernel (cluster_kernel.cpp), 16 clusters per
 // AVX-512 vector, whose decisions a test compares with it on every target.
 //
-// Cost and gain (session 9, 1080p, 2 threads): the default view culls 5364 of
+// Cost and gain (1080p, 2 threads): the default view culls 5364 of
 // 13173 clusters (172k of 421k triangles, 40k of 224k vertices). The cull took
 // 0.13 ms scalar, 0.05-0.07 ms with the kernel, plus 0.03 ms for the serial
 // pass that merges the survivors into triangle runs and vertex ranges; the
@@ -17,7 +17,7 @@
 // faster in 6 of 8 alternated runs (11.59 -> 11.25 ms, the VM in a slow state),
 // level with the scalar cull in a fast state (7.49 vs 7.52); the tiny-triangles
 // mesh (31250 clusters, 1374 culled) 17.9 -> 18.3 ms. Hence off, then.
-// Session 10, frames with and without culling alternated in one process (so
+// Frames with and without culling alternated in one process (so
 // the VM's drift cancels), 20-30 pairs each: before the prefetch below, the
 // default view's G-buffer -1.7%, -1.0%, +0.4%, -0.4% in four sittings, the
 // tiny-triangles mesh +0.9%, +1.4%. The kernel's gathers waited on memory

@@ -28,16 +28,16 @@ using detail::PostVertex;
 using detail::kTile;
 using detail::SetupTri;
 
-constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slower in 4 of 5 (session 8)
+constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slower in 4 of 5
 // Set-up chunks: kChunksPerWorker per worker thread, for load balance, but no
 // smaller than kMinTrianglesPerChunk. Each chunk costs set-up and binning work
 // per screen tile (its bin offsets, 135 tiles at 1080p) and every tile a range
-// per chunk. Measured (session 8, default scene at 1080p, 2 threads, 5
+// per chunk. Measured (default scene at 1080p, 2 threads, 5
 // alternated runs each against 2048 triangles per chunk): 1024 slower in 5 of 5
 // (G-buffer 8.00 -> 8.41 ms), 4096 faster in 3, 8192 in 5 of 5 (7.84 -> 7.55
 // ms: set-up 2.84 -> 2.66, raster 4.65 -> 4.49); against 8192, 16384 mixed
 // (set-up faster, raster not) and 32768 slower (1 of 5: too few chunks).
-// Again with tiles in row-major order (session 11, frames alternated in one
+// Again with tiles in row-major order (frames alternated in one
 // process, both ways round): 4096 and 8192 level with 2048 (within 1.5%).
 constexpr uint32_t kMinTrianglesPerChunk = 2048;
 constexpr uint32_t kChunksPerWorker = 32;
@@ -284,13 +284,13 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // The culls themselves stay scalar. Culling 8 triangles per vector (indices
     // loaded interleaved, each vertex's outcodes and X, Y gathered as 64-bit
     // words, the survivors compressed into the batch and their other fields
-    // gathered per vector of survivors; same bits) measured slower, session 8:
+    // gathered per vector of survivors; same bits) measured slower:
     // set-up at 1080p on 2 threads 2.88 -> 3.2 ms (alternated, twice). On this
     // CPU an 8-lane 64-bit gather costs about what eight scalar loads do, so
     // it saves no loads, and Highway 1.0.3 compresses 64-bit lanes of 512-bit
     // vectors through a 2 KB table it copies per call and builds Iota through
     // memory (both worked around; still slower without the per-vector branches).
-    // Session 12, frames alternated in one process (1080p, 2 threads): the cull
+    // Frames alternated in one process (1080p, 2 threads): the cull
     // without branches (every triangle written to the batch's next slot, the
     // count advanced by its keep bit, b and c chosen by mask) made set-up 13%
     // slower (4 of 40 faster): the branches predict well. Where set-up's time
@@ -403,9 +403,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         }
     };
     // (Binning each batch right after its set-up, while its records are in
-    // cache, measured slower, session 8: set-up 2.63 -> 2.72 ms on 2 threads,
+    // cache, measured slower: set-up 2.63 -> 2.72 ms on 2 threads,
     // 0 of 6; so was prefetching the vertices of the triangle 8, 16 or 32
-    // ahead in the cull loop, again in session 10 with frames alternated in one
+    // ahead in the cull loop, again with frames alternated in one
     // process: 16 ahead +3%, 32 ahead +0.9%. Prefetching the record of the
     // multi-tile triangle 16 ahead for the loop below: level.)
     // One pass over the triangles builds the runs (detail::BinRun) in the order
@@ -549,7 +549,7 @@ void Rasterizer::Impl::rasterTile(uint32_t tile) {
     }
     // The copy-out's streaming stores are ~13% of the raster stage (1080p, 2
     // threads: leaving them out, as a bound, 4.70 -> 4.10 ms). Hiding them behind
-    // the next tile's arithmetic did not work (session 11, frames alternated in
+    // the next tile's arithmetic did not work (frames alternated in
     // one process): with two buffers per slot, copying a tile's block rows out
     // one at a time between the next tile's bin runs made the raster 12-16%
     // slower, copying it all out after the next tile 5-8% slower (its planes
@@ -701,7 +701,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     if (anyTextured && m.vertexUv.size() < 2 * size_t(numVertices)) m.vertexUv.resize(2 * size_t(numVertices));
     // A stage of its own. Transforming each set-up chunk's vertex range at the
     // start of the chunk instead (no stage, no barrier, vertices hot in the core
-    // that culls them) measured slower, session 9, 6 alternated runs: vertex
+    // that culls them) measured slower, 6 alternated runs: vertex
     // 0.40 -> 0 ms but set-up 2.85 -> 3.66 (chunks' ranges overlap, and the
     // index pass that finds them costs too).
     scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
@@ -743,7 +743,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     // Raster + resolve, tiles in row-major order (results do not depend on the
     // order). The scheduler hands each worker contiguous runs of tiles, so
     // consecutive tiles of a worker copy out neighbouring pieces of the same
-    // G-buffer rows. Against heaviest first (the order until session 11, for the
+    // G-buffer rows. Against heaviest first (the earlier order, for the
     // load balance), frames alternated in one process, raster stage: default
     // scene 1080p -6 to -8% on 2 threads and -7 to -14% on 1, 720p -5 to -7%,
     // the 1-4 px mesh -9%, fill -1.7%. Column-major order instead: 5% slower than

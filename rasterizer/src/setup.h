@@ -57,7 +57,7 @@ struct SetupTri {
 //! block-aligned windows of the bounding box are evaluated without block
 //! classification. Measured on the default scene at 1080p, 2 threads (raster
 //! stage, back to back): 8 px 10.5 ms, 16 px 9.6 ms, 32 px 9.2 ms; the
-//! tiny-triangles scene is unchanged (16.4 ms). Again in session 4: 16 px 5.1,
+//! tiny-triangles scene is unchanged (16.4 ms). Again: 16 px 5.1,
 //! 32 px 4.28, 64 px 4.18 ms (1 thread: 7.89 -> 7.70 from 32 to 64).
 inline constexpr uint32_t kSmallTriangle = 1u;
 //! Unclipped extent < kDirectShadingPixels per axis: shaded by the visibility
@@ -67,10 +67,10 @@ inline constexpr uint32_t kSmallTriangle = 1u;
 //! cost the fill scene (8 full-screen layers) 5.2 -> 8.9 ms then: overdraw of big
 //! triangles is what the shading pass saves. Once a direct write was three float
 //! stores (the normal encode moved to the resolve) and the resolve got cheaper,
-//! measured again (session 4, raster stage): 32 px 4.88 ms, 64 px 4.56, 128 px
+//! measured again (raster stage): 32 px 4.88 ms, 64 px 4.56, 128 px
 //! 4.43, every triangle 4.42 on 2 threads; 9.5 -> 8.3 ms on 1 thread at 64 px;
 //! the fill scene 3.2 ms at every threshold. 64 px keeps big overlapping
-//! triangles on the shading pass. Session 12, frames alternated in one process
+//! triangles on the shading pass. Frames alternated in one process
 //! (raster stage, 1080p, 2 threads): 128 px -0.7%, 256 px +0.4%, every triangle
 //! +0.4%; kSmallTrianglePixels 48 -0.8%: all within noise, kept.
 inline constexpr uint32_t kDirectShading = 2u;
@@ -111,7 +111,7 @@ inline constexpr uint32_t kMultiTile = kBinIndexMask;
 //! 14% of setupChunk in perf). A box of 2 or 4 tiles is binned into each of
 //! them without reading the record for an edge test: the tiles it misses
 //! (rare at that size) reject it in the tile kernel, and not reading the
-//! record made set-up 4.7% faster (session 12, frames alternated in one
+//! record made set-up 4.7% faster (frames alternated in one
 //! process, 35 of 40; the raster stage level; same pixels).
 inline uint32_t binCode(int minX, int minY, int maxX, int maxY, uint32_t flags, int tilesX) {
     const int tx0 = minX / kTile, ty0 = minY / kTile;

@@ -167,7 +167,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         if constexpr (kTestEdges) {
             // Values at the first group's rows: the origin is (lx, ly). (The second
             // column as the first plus 8 stepX, two multiplies fewer per edge:
-            // level, session 10, frames alternated in one process.)
+            // level, frames alternated in one process.)
             const auto laneRow = hn::Add(L.row, hn::Set(di, firstGroup - ly));
             for (int k = 0; k < 3; ++k)
                 edge[k][col] = hn::Add(hn::Add(hn::Set(di, edges.rowStart[k]), hn::Mul(hn::Set(di, edges.stepX[k]), laneCol)),
@@ -239,7 +239,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
                     albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
                 }
-                // Bounds (session 13, 1080p, 2 threads, frames alternated in one
+                // Bounds (1080p, 2 threads, frames alternated in one
                 // process unless said): without the three normal stores and their
                 // plane evaluations the raster stage is 14% faster (7% with builds
                 // alternated: the one-process figure flatters a change in what the
@@ -270,8 +270,8 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
 }
 
 // Both kinds inline: the textured windows out of line (a noinline wrapper)
-// halved the triangle loop's code, 16 -> 7.5 KB, and measured level (session
-// 9: raster 4.13 vs 4.16 ms, 3 of 8 alternated runs).
+// halved the triangle loop's code, 16 -> 7.5 KB, and measured level
+// (raster 4.13 vs 4.16 ms, 3 of 8 alternated runs).
 template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1, bool kUnmaskedRows = false>
 HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                                const EdgeRows& edges, TileBuffer tile) {
@@ -297,7 +297,7 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
 // 8 rather than 4 since bins are runs (records in address order): raster 9.57
 // -> 9.26 ms at 1080p on 1 thread, the 1-4 px mesh 20.0 -> 19.5 (8 and 4
 // alternated runs).
-// Session 8: 12 and 16 level with 8; the next run's first 4 records instead
+// 12 and 16 level with 8; the next run's first 4 records instead
 // of 8 slower in 6 of 6 (raster 5.23 -> 5.53 ms, 2 threads); one prefetch per
 // triangle from a cursor 8 records ahead across runs, instead of a burst at
 // each run's start, slower in 7 of 8 (4.40 -> 4.52 ms).
@@ -324,7 +324,7 @@ HWY_INLINE void prefetchNextRun(const SetupTri* tris, const BinRun* runs, uint32
 // monotonic rounding), and the ~30 instructions of the test on every triangle
 // cost more than the skipped ones saved: raster on 1 thread, alternated runs,
 // the 1-4 px mesh 16.3, 16.6 -> 19.0, 19.5 ms (nothing there to skip), the
-// default scene slower in 3 of 4 pairs (session 7).
+// default scene slower in 3 of 4 pairs.
 template <bool kTrackWinners>
 uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase, int tileX,
                      int tileY, TileBuffer tile) {
@@ -351,7 +351,7 @@ uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* r
                 // view, 1080p: 343k of 922k), but finding them costs more: per window, the
                 // rows each edge allows over the window's columns (int64, a division for
                 // a limiting edge) made the raster 11-12% slower, the test for wholly
-                // empty windows alone 20% slower (session 10, frames alternated).
+                // empty windows alone 20% slower (frames alternated).
                 const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
                 for (int wx = wx0; wx <= x1;) {
                     int64_t v[3];
@@ -522,7 +522,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     // would not stay in cache anyway, and they skip the read for ownership).
     // Measured back to back at 1080p on 2 threads, raster stage: default scene
     // 6.59 -> 5.99 ms, fill 3.85 -> 3.52 ms, tiny-triangles unchanged; post-fx
-    // (which reads the planes next) unchanged. Session 13, depth and normal
+    // (which reads the planes next) unchanged. Depth and normal
     // stored cached for the downsample and upsample that read them (builds
     // alternated, 8 pairs): raster +6%, downsample -2%, upsample -1%, frame +1%.
     const size_t alignBytes = N * sizeof(float);
@@ -572,7 +572,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     // 16-lane targets resolve two rows per vector (a block's rows y and y + 1 are
     // 16 consecutive tile pixels), each half streamed to its own G-buffer row:
     // half the encode and division work per pixel. (Two blocks at a time, so that
-    // every streaming store writes one whole cache line: 1-2% slower, session 11,
+    // every streaming store writes one whole cache line: 1-2% slower,
     // frames alternated in one process; the write-combining buffers already
     // join the halves.)
     int y = 0;

@@ -27,8 +27,8 @@ void MeshBuilder::triangle(uint32_t a, uint32_t b, uint32_t c) { mMesh.indices.i
 // Cells are emitted row by row. In patches of 4x4, 8x8 or 16x16 cells instead
 // (grids, spheres and cylinders; a cache-friendlier order for the tile
 // kernels, one might think) the default scene's G-buffer measured slower or
-// level (session 9, 3 alternated rounds at 1080p on 2 threads). Again with
-// cluster culling on (session 11): 4x4 patches make each 32-triangle cluster
+// level (3 alternated rounds at 1080p on 2 threads). Again with
+// cluster culling on: 4x4 patches make each 32-triangle cluster
 // a square patch, so more clusters fall wholly outside the view or face away
 // (6192 of 13173 culled instead of 5364, 198k triangles skipped instead of
 // 172k), but the triangles they take off are the ones the per-triangle culls

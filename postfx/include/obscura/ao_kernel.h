@@ -18,7 +18,7 @@ inline constexpr int kAoKernelSizes[] = {4, 8, 12, 16, 24, 32, 64};
 //!    inwards (radial density ~ r^(-0.4) relative to uniform).
 //! The 4x4 tile rotates this one kernel. Sixteen kernels optimized together
 //! instead (their union one energy-minimized set of 16 N points, pairs within
-//! a kernel repelling 17 times harder) were built and measured in session 7,
+//! a kernel repelling 17 times harder) were built and measured,
 //! default scene at 720p, 16 samples, against 64-sample AO: the raw AO's 4x4
 //! average 4% closer (RMS 0.0065 vs 0.0068), each pixel 4% noisier, the final
 //! (blurred, upsampled) AO no better (RMSE 0.0340 vs 0.0337 against full

@@ -5,7 +5,7 @@
 // 4 KiB pages their first touch costs ~20k page faults, which is most of the
 // first frame (measured on the 2-core VM: first frame 255 ms, steady 24 ms).
 // Huge pages for everything else too (transparent huge pages set to "always"
-// for the whole process) measured level in steady frames (session 10).
+// for the whole process) measured level in steady frames.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
