@@ -3,6 +3,7 @@ project(Obscura VERSION 0.1.0 LANGUAGES CXX)
 
 option(OBSCURA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBSCURA_BUILD_TOOLS "Build the obscura CLI and benchmarks" ON)
+option(OBSCURA_BUILD_VIEWER "Build `obscura view` (needs SDL2; its test needs xvfb-run)" ON)
 option(OBSCURA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OBSCURA_CORE_ONLY "Build only the rasterizer and post-fx libraries (needs GLM and Highway only)" OFF)
 if(OBSCURA_CORE_ONLY)
@@ -91,7 +92,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake ${CMAKE_CURRENT_BI
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 
 if(OBSCURA_BUILD_TOOLS)
-  find_package(SDL2 CONFIG QUIET)  # optional: `obscura view`
+  if(OBSCURA_BUILD_VIEWER)
+    find_package(SDL2 CONFIG REQUIRED)
+  endif()
   add_subdirectory(tools)
 endif()
 if(OBSCURA_BUILD_TESTS)

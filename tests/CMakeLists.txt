@@ -49,8 +49,8 @@ add_test(NAME consumer_project
 set_tests_properties(consumer_project PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
 # The SDL2 viewer under Xvfb: its window, read back, equals the CLI render.
-find_program(XVFB_RUN xvfb-run)
-if(TARGET obscura AND SDL2_FOUND AND XVFB_RUN)
+# Registered whenever the viewer is built, so a machine without xvfb-run fails it.
+if(TARGET obscura AND OBSCURA_BUILD_VIEWER)
   add_test(NAME view_under_xvfb
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/view-out)
 endif()

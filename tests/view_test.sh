@@ -3,6 +3,7 @@
 # its window back and must match `obscura render` of the same view exactly.
 set -euo pipefail
 obscura=$1 out=$2
+command -v xvfb-run >/dev/null || { echo "view_test: xvfb-run is missing (tools/scripts/install-deps.sh installs it)" >&2; exit 1; }
 mkdir -p "$out"
 args=(default --detail 0.25 --width 320 --height 180)
 xvfb-run -a "$obscura" view "${args[@]}" --frames 3 --screenshot "$out/view.png"

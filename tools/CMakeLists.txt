@@ -10,8 +10,8 @@ add_executable(obscura
 target_link_libraries(obscura PRIVATE obscura_engine obscura_scenes)
 obscura_warnings(obscura)
 
-# The live viewer needs SDL2 (optional: without it `obscura view` says so).
-if(SDL2_FOUND)
+# The live viewer needs SDL2 (built without it, `obscura view` says so).
+if(OBSCURA_BUILD_VIEWER)
   target_sources(obscura PRIVATE obscura/cmd_view.cpp)
   target_link_libraries(obscura PRIVATE SDL2::SDL2)
   target_compile_definitions(obscura PRIVATE OBSCURA_HAVE_VIEWER)

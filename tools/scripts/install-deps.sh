@@ -8,6 +8,7 @@ packages=(
   libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools libtbb-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev clang
   assimp-testmodels fonts-dejavu-core
+  libsdl2-dev xvfb xauth
 )
 # Embree is optional at build time (the ray-traced reference AO); installed where Debian
 # ships it, so the reference and AO-quality tests run in CI instead of being skipped.
