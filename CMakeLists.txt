@@ -37,12 +37,18 @@ find_package(hwy CONFIG REQUIRED)
 if(NOT OBSCURA_CORE_ONLY)
   find_package(TBB CONFIG REQUIRED)
   find_package(TinyGLTF CONFIG REQUIRED)
-  find_package(OpenSSL REQUIRED)  # SHA-256 of pixel data (--hash, goldens)
   find_package(PkgConfig REQUIRED)
   # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
   # directory and fails at generate time without libopencv-dev; the .pc file is clean.
   pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
-  find_package(embree 3 CONFIG QUIET)  # optional: ray-traced reference AO
+endif()
+# The evaluation library (tools and tests only) hashes pixels with OpenSSL and
+# traces reference AO with Embree (optional).
+set(OBSCURA_BUILD_EVAL OFF)
+if(OBSCURA_BUILD_TOOLS OR OBSCURA_BUILD_TESTS)
+  set(OBSCURA_BUILD_EVAL ON)
+  find_package(OpenSSL REQUIRED)
+  find_package(embree 3 CONFIG QUIET)
 endif()
 
 # Warnings for our own targets only.
@@ -51,20 +57,26 @@ function(obscura_warnings target)
     -Wno-sign-conversion)
 endfunction()
 
+# Where the core lives: engine/ is the library a game links, from its core up;
+# rasterizer/ and post-fx/ are the stages built on that core.
+add_subdirectory(engine/core)
 add_subdirectory(rasterizer)
 add_subdirectory(postfx)
 if(NOT OBSCURA_CORE_ONLY)
   add_subdirectory(engine)
+endif()
+if(OBSCURA_BUILD_EVAL)
   add_subdirectory(scenes)
+  add_subdirectory(tools/eval)
 endif()
 
 # Consumers: add_subdirectory(obscura) gives Obscura::*; `cmake --install` plus
 # find_package(Obscura) gives the same targets.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(OBSCURA_EXPORTED obscura_rasterizer obscura_postfx)
+set(OBSCURA_EXPORTED obscura_core obscura_rasterizer obscura_postfx)
 if(NOT OBSCURA_CORE_ONLY)
-  list(APPEND OBSCURA_EXPORTED obscura_engine)
+  list(APPEND OBSCURA_EXPORTED obscura_engine obscura_image)
 endif()
 foreach(lib IN LISTS OBSCURA_EXPORTED)
   string(REPLACE "obscura_" "" short ${lib})
@@ -76,15 +88,19 @@ foreach(lib IN LISTS OBSCURA_EXPORTED)
     target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
   endif()
 endforeach()
+# Two export sets: image files (OpenImageIO) are the optional component "image".
+list(REMOVE_ITEM OBSCURA_EXPORTED obscura_image)
 install(TARGETS ${OBSCURA_EXPORTED} EXPORT ObscuraTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY rasterizer/include/ postfx/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-if(NOT OBSCURA_CORE_ONLY)
-  install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-endif()
+install(DIRECTORY engine/core/include/ rasterizer/include/ postfx/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT ObscuraTargets NAMESPACE Obscura:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
+if(NOT OBSCURA_CORE_ONLY)
+  install(TARGETS obscura_image EXPORT ObscuraImageTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT ObscuraImageTargets NAMESPACE Obscura:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
+endif()
 set(OBSCURA_CONFIG_CORE_ONLY ${OBSCURA_CORE_ONLY})
-set(OBSCURA_CONFIG_HAVE_EMBREE ${embree_FOUND})
 configure_package_config_file(cmake/ObscuraConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ObscuraConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -14,7 +14,7 @@ add_executable(obscura_tests
   composite_test.cpp
   setup_kernel_test.cpp
   cluster_test.cpp)
-target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_scenes GTest::gtest_main hwy::hwy)
+target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_eval obscura_scenes obscura_core_internal GTest::gtest_main hwy::hwy)
 # White-box tests of the post-fx passes and of triangle set-up read internal headers.
 target_include_directories(obscura_tests PRIVATE ${PROJECT_SOURCE_DIR}/postfx/src ${PROJECT_SOURCE_DIR}/rasterizer/src)
 obscura_warnings(obscura_tests)

@@ -13,7 +13,8 @@
 
 #include "ao_passes.h"  // white-box: the blur and upsample passes on planes we control
 #include "obscura/ao.h"
-#include "obscura/ao_kernel.h"
+#include "ao_kernel.h"
+#include "obscura/ao_kernel_generator.h"
 
 namespace obscura {
 namespace {

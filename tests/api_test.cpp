@@ -8,6 +8,7 @@
 
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
+#include "obscura/image_compare.h"
 #include "obscura/image_io.h"
 #include "thread_pool.h"
 

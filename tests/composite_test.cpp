@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "obscura/color.h"
 #include "obscura/composite.h"
 #include "obscura/gbuffer.h"
 

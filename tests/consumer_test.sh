@@ -2,12 +2,21 @@
 # consumer_test.sh SOURCE_DIR BUILD_DIR WORK_DIR: installs the build, then builds and runs
 # tests/consumer against it with find_package(Obscura), and again with add_subdirectory;
 # finally configures and builds the core alone (OBSCURA_CORE_ONLY: GLM + Highway only).
+# The installed consumer is configured as if OpenSSL and Embree were absent, and
+# must link neither them nor OpenImageIO; installed headers name nothing private.
 set -euo pipefail
 src=$1 build=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
-cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+if grep -rlE '#include [<"](hwy/|core/|tiny_gltf|OpenImageIO|openssl|embree|tbb/)' "$work/prefix/include/obscura"; then
+  echo "consumer: installed headers above include private or optional dependencies" >&2; exit 1
+fi
+cmake -S "$src/tests/consumer" -B "$work/installed" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_DISABLE_FIND_PACKAGE_OpenSSL=ON -DCMAKE_DISABLE_FIND_PACKAGE_embree=ON >/dev/null
 cmake --build "$work/installed" -j2 >/dev/null
+if ldd "$work/installed/consumer" | grep -E 'libcrypto|libssl|embree|OpenImageIO'; then
+  echo "consumer: Obscura::engine pulled in the libraries above" >&2; exit 1
+fi
 "$work/installed/consumer"
 cmake -S "$src/tests/consumer" -B "$work/subdir" -DOBSCURA_SOURCE_DIR="$src" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/subdir" -j2 --target consumer >/dev/null

@@ -15,6 +15,7 @@
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
 #include "obscura/gltf_loader.h"
+#include "obscura/image_compare.h"
 #include "obscura/image_io.h"
 #include "obscura/tbb_scheduler.h"
 

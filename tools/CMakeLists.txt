@@ -7,7 +7,7 @@ add_executable(obscura
   obscura/cmd_kernel.cpp
   obscura/cmd_gallery.cpp
   obscura/cmd_diff.cpp)
-target_link_libraries(obscura PRIVATE obscura_engine obscura_scenes)
+target_link_libraries(obscura PRIVATE obscura_engine obscura_image obscura_eval obscura_scenes obscura_core_internal)
 obscura_warnings(obscura)
 
 # The live viewer needs SDL2 (built without it, `obscura view` says so).

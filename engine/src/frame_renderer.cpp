@@ -8,14 +8,12 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/timing.h"
+#include "obscura/color.h"
 #include "obscura/detail/large_alloc.h"
 
 namespace obscura {
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 uint32_t packAlbedo(const glm::vec4& linear) {
     uint32_t out = 0;
@@ -76,12 +74,8 @@ Status FrameRenderer::setScene(const Scene& scene) {
             v.levelHeight[l] = t.levelHeight[size_t(l)];
             v.levelOffset[l] = t.levelOffset[size_t(l)];
         }
-        auto wrap = [](Wrap w) {
-            return w == Wrap::kClampToEdge ? TextureWrap::kClampToEdge
-                   : w == Wrap::kMirroredRepeat ? TextureWrap::kMirroredRepeat : TextureWrap::kRepeat;
-        };
-        v.wrapS = wrap(t.wrapS);
-        v.wrapT = wrap(t.wrapT);
+        v.wrapS = t.wrapS;
+        v.wrapT = t.wrapT;
         v.magNearest = t.magNearest;
         v.minNearest = t.minNearest;
         v.mipmapped = t.mipmapped;
@@ -192,7 +186,7 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     t.vertexMs = t.raster.vertexMs;
     t.setupMs = t.raster.setupMs;
     t.rasterMs = t.raster.rasterMs;
-    t.gbufferMs = msSince(frameStart);
+    t.gbufferMs = detail::msSince(frameStart);
 
     AoSettings ao = mSettings.ao;
     ao.radius = aoRadius();
@@ -200,7 +194,7 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], &frame.view[0][0], &frame.projection[0][0]};
     s = mAo.run(mGBuffer.view(), aoCamera, ao, scheduler, &t.ao);
     if (!s.ok()) return s;
-    t.postfxMs = msSince(postStart);
+    t.postfxMs = detail::msSince(postStart);
 
     // A pass of its own. Fused into the upsample instead (each 8-row band
     // composited by the task that had just upsampled it, while its AO, depth and
@@ -212,8 +206,8 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     const PlaneView aoPlane = mAo.ao();
     composite(mGBuffer.view(), ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite,
               target ? target->pixels : mImage.data(), target ? target->stride : w, scheduler, mSettings.simd);
-    t.compositeMs = msSince(compositeStart);
-    t.frameMs = msSince(frameStart);
+    t.compositeMs = detail::msSince(compositeStart);
+    t.frameMs = detail::msSince(frameStart);
     t.rejectedDraws = rejected + t.raster.rejectedDraws;
     if (timingsOut) *timingsOut = t;
     return Status::success();

@@ -15,6 +15,7 @@
 
 #include <tiny_gltf.h>
 
+#include "core/matrix_checks.h"
 #include "gltf_accessor.h"
 
 namespace obscura {
@@ -94,13 +95,6 @@ bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::s
         image->image.clear();
         image->width = image->height = 0;
     }
-    return true;
-}
-
-bool finite(const glm::mat4& m) {
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r)
-            if (!std::isfinite(m[c][r])) return false;
     return true;
 }
 
@@ -187,8 +181,8 @@ int Loader::texture(int index) {
                 if (t.sampler >= 0 && size_t(t.sampler) < mModel.samplers.size()) {
                     const tinygltf::Sampler& smp = mModel.samplers[size_t(t.sampler)];
                     auto wrap = [](int w) {
-                        return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE ? Wrap::kClampToEdge
-                               : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Wrap::kMirroredRepeat : Wrap::kRepeat;
+                        return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE ? TextureWrap::kClampToEdge
+                               : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? TextureWrap::kMirroredRepeat : TextureWrap::kRepeat;
                     };
                     tex.wrapS = wrap(smp.wrapS);
                     tex.wrapT = wrap(smp.wrapT);
@@ -419,7 +413,7 @@ Status Loader::run(int sceneIndex) {
         onPath[size_t(item.node)] = visited[size_t(item.node)] = 1;
         const tinygltf::Node& n = m.nodes[size_t(item.node)];
         const glm::mat4 world = item.parent * nodeMatrix(n);
-        if (!finite(world)) {
+        if (!detail::isFinite(world)) {
             warn(where + ": non-finite transform; node and its children skipped");
             onPath[size_t(item.node)] = 0;
             continue;

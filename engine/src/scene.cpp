@@ -1,5 +1,6 @@
 #include "obscura/scene.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "obscura/color.h"
 namespace obscura {
 
 uint64_t Scene::numTriangles() const {
@@ -60,11 +62,8 @@ BoundingSphere Scene::bounds() const {
 
 Texture makeTexture(std::vector<uint32_t> level0, int width, int height) {
     Texture t;
-    auto decode = [](uint32_t c) { const float e = float(c) / 255.0f; return e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f); };
-    auto encode = [](float l) {
-        const float e = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
-        return uint32_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
-    };
+    auto decode = [](uint32_t c) { return srgbToLinear(float(c) / 255.0f); };
+    auto encode = [](float l) { return uint32_t(std::lround(std::clamp(linearToSrgb(l), 0.0f, 1.0f) * 255.0f)); };
     t.texels = std::move(level0);
     t.levelOffset.push_back(0);
     t.levelWidth.push_back(width);

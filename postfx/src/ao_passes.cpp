@@ -12,7 +12,7 @@
 #include <type_traits>
 
 #include "ao_passes.h"
-#include "octahedral-inl.h"
+#include "core/octahedral-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace obscura::detail {
@@ -564,7 +564,7 @@ void Upsample(const AoFrame& f, int y0, int y1) {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura::detail {
 

@@ -15,7 +15,8 @@
 
 #include "ao_passes.h"
 #include "obscura/ao.h"
-#include "obscura/ao_kernel.h"
+#include "ao_kernel.h"
+#include "core/timing.h"
 #include "obscura/detail/large_alloc.h"
 
 namespace obscura {
@@ -26,9 +27,6 @@ using detail::AoFrame;
 // depth, nx, ny, nz, aoRaw, aoTmp, aoBlur, occluders (the last one's margins are +inf).
 constexpr size_t kLowPlanes = 8;
 
-double msSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 
 Status invalid(const std::string& field, const std::string& what) {
     return Status::error(StatusCode::kInvalidArgument, "AoSettings." + field + ": " + what);
@@ -137,8 +135,7 @@ struct AoPipeline::Impl {
 };
 
 AoPipeline::AoPipeline(SimdTarget simd) : mImpl(std::make_unique<Impl>()) {
-    SimdTarget t = resolveSimdTarget(simd);
-    if (!simdTargetSupported(t)) t = resolveSimdTarget(SimdTarget::kBest);
+    const SimdTarget t = resolveSimdTarget(simd);
     mImpl->kernels = detail::aoKernels(t);
     for (int i = 0; i < detail::kNumRotations; ++i) {
         const double a = 2.0 * 3.14159265358979323846 * double(i) / detail::kNumRotations;
@@ -256,21 +253,21 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
     } else {
         m.onesFullSize = m.onesLowLayout = 0;  // the passes below overwrite the planes
         runPass(m.kernels.downsample, f.h);
-        t.downsampleMs = msSince(t0);
+        t.downsampleMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
         runPass(m.kernels.ao, f.h);
-        t.aoMs = msSince(t0);
+        t.aoMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
         runPass(m.kernels.blurH, f.h);
         runPass(m.kernels.blurV, f.h);
-        t.blurMs = msSince(t0);
+        t.blurMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
         runPass(m.kernels.upsample, f.fullH);
-        t.upsampleMs = msSince(t0);
+        t.upsampleMs = detail::msSince(t0);
         if (s.temporal) {
             t0 = std::chrono::steady_clock::now();
             accumulate(gb, camera, s, scheduler);
-            t.temporalMs = msSince(t0);
+            t.temporalMs = detail::msSince(t0);
         }
     }
     m.lastTemporal = s.enabled && s.temporal;

@@ -446,7 +446,7 @@ void BlurV(const AoFrame& f, int y0, int y1) { BlurPass<false>(f, y0, y1); }
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura::detail {
 HWY_EXPORT(BlurH);

@@ -12,8 +12,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "obscura/color.h"
 #include "obscura/composite.h"
-#include "octahedral-inl.h"
+#include "core/octahedral-inl.h"
 
 #ifndef OBSCURA_COMPOSITE_SHARED
 #define OBSCURA_COMPOSITE_SHARED
@@ -249,15 +250,9 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura {
-
-float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float linearToSrgb(float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
 
 namespace detail {
 HWY_EXPORT(CompositeRows);
@@ -286,8 +281,7 @@ void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, c
         detail::CompositeJob job;
         void (*fn)(const detail::CompositeJob&, int, int);
     };
-    SimdTarget target = resolveSimdTarget(simd);
-    if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
+    const SimdTarget target = resolveSimdTarget(simd);
     Ctx ctx{{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16, t.decode.data()},
             detail::pickKernel(HWY_DISPATCH_TABLE(detail::CompositeRows), target)};
     const uint32_t tasks = uint32_t((gbuffer.height + ctx.job.rowsPerTask - 1) / ctx.job.rowsPerTask);

@@ -112,7 +112,7 @@ void CullClusters(const ClusterCullParams& p, const TriangleCluster* clusters, u
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura::detail {
 HWY_EXPORT(CullClusters);

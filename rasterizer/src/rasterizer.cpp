@@ -16,6 +16,9 @@
 #include <hwy/aligned_allocator.h>
 
 #include "clusters.h"
+#include "core/matrix_checks.h"
+#include "core/timing.h"
+#include "obscura/color.h"
 #include "setup.h"
 #include "setup_kernel.h"
 #include "tile_kernel.h"
@@ -60,17 +63,6 @@ void mergeVertexRange(std::vector<RangeT>* ranges, RangeT v) {
         }
     }
     ranges->push_back(v);
-}
-
-double msSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-bool finite(const glm::mat4& m) {
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r)
-            if (!std::isfinite(m[c][r])) return false;
-    return true;
 }
 
 struct DrawInfo {
@@ -188,8 +180,7 @@ struct Rasterizer::Impl {
 };
 
 Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<Impl>()) {
-    SimdTarget target = resolveSimdTarget(settings.simd);
-    if (!simdTargetSupported(target)) target = resolveSimdTarget(SimdTarget::kBest);
+    const SimdTarget target = resolveSimdTarget(settings.simd);
     mImpl->kernels = detail::tileKernels(target);
     mImpl->transform = detail::vertexKernel(target);
     mImpl->setupTriangles = detail::setupKernel(target);
@@ -573,7 +564,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     if (frame.numDraws > 0 && !frame.draws)
         return Status::error(StatusCode::kInvalidArgument, "frame.draws is null with numDraws > 0");
     const glm::mat4& P = frame.projection;
-    if (!finite(frame.view) || !finite(P))
+    if (!detail::isFinite(frame.view) || !detail::isFinite(P))
         return Status::error(StatusCode::kInvalidArgument, "view or projection matrix is not finite");
     if (P[2][3] != -1.0f || P[3][3] != 0.0f || P[0][3] != 0.0f || P[1][3] != 0.0f)
         return Status::error(StatusCode::kUnsupported, "projection must be perspective with w_clip = -z_view");
@@ -596,7 +587,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     for (uint32_t i = 0; i < frame.numDraws; ++i) {
         const DrawCall& d = frame.draws[i];
         DrawInfo& info = m.draws[i];
-        info.valid = d.positions && d.indices && d.numIndices % 3 == 0 && finite(d.world);
+        info.valid = d.positions && d.indices && d.numIndices % 3 == 0 && detail::isFinite(d.world);
         info.firstVertex = numVertices;
         info.firstPrim = numPrims;
         numPrims += d.numIndices / 3;  // primitive ids stay stable even for rejected draws
@@ -610,8 +601,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
             info.shading.texture = d.baseColorTexture;
             for (int c = 0; c < 3; ++c) {
                 // The albedo factor is sRGB-encoded; the texture multiplies in linear space.
-                const float e = float((d.albedo >> (8 * c)) & 0xFF) / 255.0f;
-                info.shading.factor[c] = e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);
+                info.shading.factor[c] = srgbToLinear(float((d.albedo >> (8 * c)) & 0xFF) / 255.0f);
             }
             info.shading.factor[3] = float(d.albedo >> 24) / 255.0f;
         }
@@ -706,7 +696,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     // index pass that finds them costs too).
     scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
-    stats.vertexMs = msSince(t0);
+    stats.vertexMs = detail::msSince(t0);
 
     // Set-up chunks (see kChunksPerWorker); the chunk does not change any result.
     t0 = std::chrono::steady_clock::now();
@@ -738,7 +728,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     if (m.chunks.size() < m.triangleTasks.size()) m.chunks.resize(m.triangleTasks.size());
     scheduler.parallelFor(uint32_t(m.triangleTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); }, &m);
-    stats.setupMs = msSince(t0);
+    stats.setupMs = detail::msSince(t0);
 
     // Raster + resolve, tiles in row-major order (results do not depend on the
     // order). The scheduler hands each worker contiguous runs of tiles, so
@@ -785,7 +775,7 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
     for (uint32_t t = numTiles; t > 0; --t) m.tileRangeStart[t] = m.tileRangeStart[t - 1];
     m.tileRangeStart[0] = 0;
     scheduler.parallelFor(numTiles, [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, &m);
-    stats.rasterMs = msSince(t0);
+    stats.rasterMs = detail::msSince(t0);
 
     m.frame = nullptr;
     if (statsOut) *statsOut = stats;

@@ -358,7 +358,7 @@ void SetupTriangles(SetupBatch& b, uint32_t albedo, const DrawShading* shading, 
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura::detail {
 HWY_EXPORT(SetupTriangles);

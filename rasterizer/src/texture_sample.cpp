@@ -4,19 +4,18 @@
 #include <array>
 #include <cmath>
 
+#include "obscura/color.h"
+
 namespace obscura::detail {
 namespace {
-
-float srgbDecode(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float srgbEncode(float c) { return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f; }
 
 // Built once, immutable afterwards.
 struct Tables {
     std::array<float, 256> decode;
     std::array<uint8_t, 4097> encode;
     Tables() {
-        for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbDecode(float(i) / 255.0f);
-        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = uint8_t(std::lround(srgbEncode(float(i) / 4096.0f) * 255.0f));
+        for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbToLinear(float(i) / 255.0f);
+        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = uint8_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
     }
 };
 const Tables& tables() {

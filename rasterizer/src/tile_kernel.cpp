@@ -610,7 +610,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura::detail {
 HWY_EXPORT(RasterTris);

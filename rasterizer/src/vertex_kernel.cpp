@@ -135,7 +135,7 @@ void TransformVertices(const VertexBatch& b, const ViewportParams& vp, PostVerte
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include "obscura/detail/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace obscura::detail {
 HWY_EXPORT(TransformVertices);

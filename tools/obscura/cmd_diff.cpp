@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "obscura/ao_metrics.h"
+#include "obscura/image_compare.h"
 #include "obscura/image_io.h"
 #include "options.h"
 

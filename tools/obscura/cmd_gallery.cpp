@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "obscura/image_compare.h"
 #include "obscura/image_io.h"
 #include "obscura/tbb_scheduler.h"
 #include "options.h"

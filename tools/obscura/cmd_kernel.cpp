@@ -5,7 +5,8 @@
 #include <string>
 
 #include "commands.h"
-#include "obscura/ao_kernel.h"
+#include "obscura/ao.h"
+#include "obscura/ao_kernel_generator.h"
 #include "options.h"
 
 namespace obscura::cli {

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include <glm/trigonometric.hpp>
 
+#include "obscura/image_compare.h"
 #include "obscura/image_io.h"
 #include "obscura/reference_ao.h"
 #include "obscura/tbb_scheduler.h"

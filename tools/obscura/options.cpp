@@ -55,6 +55,11 @@ bool parseInt(const char* text, long lo, long hi, long* out) {
 std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
                         int (*extra)(int argc, char** argv, int i, void* ctx, std::string* expected), void* ctx) {
     bool haveScene = false;
+    // OBSCURA_SIMD picks the target for scripts that cannot pass --simd; the flag wins.
+    if (const char* env = std::getenv("OBSCURA_SIMD")) {
+        SimdTarget t;
+        if (parseSimdTarget(env, &t) && simdTargetSupported(t)) out.simd = t;
+    }
     for (int i = first; i < argc; ++i) {
         const std::string a = argv[i];
         const bool hasValue = i + 1 < argc;

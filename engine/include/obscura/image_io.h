@@ -17,36 +17,4 @@ Status writeRgba8(const std::string& path, int width, int height, const uint32_t
 //! Writes `channels` float channels per pixel (interleaved, row 0 at the top).
 Status writeFloat(const std::string& path, int width, int height, int channels, const float* pixels);
 
-//! One labelled tile of a contact sheet (RGBA8, R in the low byte, tightly packed).
-struct SheetImage {
-    const uint32_t* pixels;
-    int width, height;
-    std::string label;
-};
-
-//! Lays `images` out in a grid of `columns`, each with its label under it
-//! (DejaVu Sans through OpenImageIO's text rendering; unlabeled if the font is
-//! missing), and writes the sheet like writeRgba8.
-Status writeContactSheet(const std::string& path, const std::vector<SheetImage>& images, int columns);
-
-}  // namespace obscura
-
-namespace obscura {
-
-//! SHA-256 (hex) of pixel data, not of a file: the digest covers "WxH FORMAT\n"
-//! then each row's `rowBytes` bytes, so padding and file encoders never matter.
-std::string pixelHash(int width, int height, const std::string& format, const void* data, size_t rowBytes,
-                      size_t strideBytes);
-
-struct ImageDiff {
-    int width = 0, height = 0, channels = 0;
-    double maxError = 0, meanError = 0, psnr = 0;
-    uint64_t differingPixels = 0;
-};
-
-//! Compares two image files of the same size (any format OpenImageIO reads),
-//! values normalized to [0, 1]; optionally writes a heat map of the per-pixel
-//! maximum channel difference (inferno colour map, scaled to the largest error).
-Status diffImages(const std::string& a, const std::string& b, const std::string& heatmapPath, ImageDiff* out);
-
 }  // namespace obscura

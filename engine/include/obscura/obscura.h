@@ -1,18 +1,10 @@
 #pragma once
-// Umbrella header: the whole public API of Obscura.
-#include "obscura/ao.h"
-#include "obscura/ao_kernel.h"
-#include "obscura/ao_metrics.h"
-#include "obscura/composite.h"
+// What a game or tool embedding Obscura needs: scenes and glTF loading, the
+// frame renderer with its settings and camera, schedulers, status values.
+// Image files are <obscura/image_io.h> (the optional "image" component).
 #include "obscura/frame_renderer.h"
-#include "obscura/gbuffer.h"
 #include "obscura/gltf_loader.h"
-#include "obscura/image_io.h"
-#include "obscura/rasterizer.h"
-#include "obscura/reference_ao.h"
 #include "obscura/scene.h"
 #include "obscura/scheduler.h"
-#include "obscura/simd.h"
 #include "obscura/status.h"
 #include "obscura/tbb_scheduler.h"
-#include "obscura/texture.h"

@@ -9,6 +9,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "obscura/texture.h"
+
 namespace obscura {
 
 struct Mesh {
@@ -27,14 +29,12 @@ struct Material {
     float alphaCutoff = -1.0f;                    //!< alphaMode MASK: discard below it; < 0 = opaque
 };
 
-enum class Wrap : uint8_t { kRepeat, kClampToEdge, kMirroredRepeat };
-
 //! RGBA8 texture (RGB sRGB-encoded, A linear, R in the low byte) with its mip chain.
 struct Texture {
     std::vector<uint32_t> texels;       //!< all levels, level 0 first
     std::vector<uint32_t> levelOffset;  //!< first texel of each level
     std::vector<int> levelWidth, levelHeight;
-    Wrap wrapS = Wrap::kRepeat, wrapT = Wrap::kRepeat;
+    TextureWrap wrapS = TextureWrap::kRepeat, wrapT = TextureWrap::kRepeat;
     bool magNearest = false, minNearest = false, mipmapped = true;
 };
 

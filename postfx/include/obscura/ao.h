@@ -14,6 +14,9 @@
 
 namespace obscura {
 
+//! The values AoSettings::sampleCount accepts (each has a built-in kernel).
+inline constexpr int kAoKernelSizes[] = {4, 8, 12, 16, 24, 32, 64};
+
 enum class AoResolution : uint8_t { kFull = 1, kHalf = 2, kQuarter = 4 };
 enum class AoNoise : uint8_t {
     kTile4,  //!< 4x4 tiled pattern of 16 kernel rotations (a stride-4 blur averages one full set)

@@ -25,8 +25,5 @@ struct CompositeSettings {
 void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, const CompositeSettings& settings,
                uint32_t* out, int outStride, Scheduler& scheduler, SimdTarget simd = SimdTarget::kBest);
 
-//! sRGB transfer functions (IEC 61966-2-1), exact float formulas.
-float srgbToLinear(float c);
-float linearToSrgb(float c);
 
 }  // namespace obscura

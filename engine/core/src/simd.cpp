@@ -1,7 +1,5 @@
 #include "obscura/simd.h"
 
-#include <cstdlib>
-
 #include <hwy/targets.h>
 
 namespace obscura {
@@ -47,13 +45,7 @@ bool simdTargetSupported(SimdTarget target) {
 }
 
 SimdTarget resolveSimdTarget(SimdTarget target) {
-    if (target != SimdTarget::kBest) return target;
-    // OBSCURA_SIMD caps "best" for an embedding application that cannot pass flags
-    // (read each time a renderer is created; nothing is cached).
-    if (const char* env = std::getenv("OBSCURA_SIMD")) {
-        SimdTarget capped;
-        if (parseSimdTarget(env, &capped) && capped != SimdTarget::kBest && simdTargetSupported(capped)) return capped;
-    }
+    if (target != SimdTarget::kBest && simdTargetSupported(target)) return target;
     for (SimdTarget t : {SimdTarget::kAvx512, SimdTarget::kAvx2, SimdTarget::kSse4})
         if (simdTargetSupported(t)) return t;
     return SimdTarget::kScalar;

@@ -19,9 +19,9 @@ bool parseSimdTarget(std::string_view text, SimdTarget* out);
 const char* simdTargetName(SimdTarget target);
 //! Whether this CPU can run `target` (kBest and kScalar: always).
 bool simdTargetSupported(SimdTarget target);
-//! The concrete target kBest resolves to on this CPU: the best supported one,
-//! or the one named by the environment variable OBSCURA_SIMD (scalar, sse4,
-//! avx2, avx512) when it is set and supported.
+//! The concrete target a renderer runs: `target` itself when this CPU supports
+//! it, else (and for kBest) the best one it does. The library never reads the
+//! environment; the CLI maps OBSCURA_SIMD onto this setting.
 SimdTarget resolveSimdTarget(SimdTarget target);
 
 }  // namespace obscura

@@ -1,11 +1,11 @@
 // Octahedral normal decoding (gbuffer.h's format) for the Highway kernels of
-// post-fx. Included by several per-target translation units: Highway's
+// the SIMD kernels. Included by several per-target translation units: Highway's
 // per-target include guard below, not #pragma once.
-#if defined(OBSCURA_POSTFX_OCTAHEDRAL_INL_H_) == defined(HWY_TARGET_TOGGLE)
-#ifdef OBSCURA_POSTFX_OCTAHEDRAL_INL_H_
-#undef OBSCURA_POSTFX_OCTAHEDRAL_INL_H_
+#if defined(OBSCURA_CORE_OCTAHEDRAL_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef OBSCURA_CORE_OCTAHEDRAL_INL_H_
+#undef OBSCURA_CORE_OCTAHEDRAL_INL_H_
 #else
-#define OBSCURA_POSTFX_OCTAHEDRAL_INL_H_
+#define OBSCURA_CORE_OCTAHEDRAL_INL_H_
 #endif
 
 #include <hwy/highway.h>
