@@ -1,11 +1,14 @@
-// Steady-state frames allocate nothing: every allocation of the process goes
-// through the counting functions below (operator new and the malloc family,
-// forwarded to glibc's implementation). Its own executable: sanitizers replace
-// malloc too, and the counters must not see other tests.
+// Steady-state frames allocate nothing, and a failed allocation comes back as a
+// Status: every allocation of the process goes through the counting functions
+// below (operator new and the malloc family, forwarded to glibc's
+// implementation), which can also be told to fail large requests. Its own
+// executable: sanitizers replace malloc too, and the counters must not see
+// other tests.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 
@@ -25,27 +28,28 @@ void __libc_free(void*);
 namespace {
 std::atomic<uint64_t> gAllocations{0};
 std::atomic<bool> gCounting{false};
-inline void count() {
+std::atomic<size_t> gFailFrom{SIZE_MAX};  // requests of at least this many bytes fail
+// Counts the request; false: pretend the memory is not there.
+inline bool admit(size_t n) {
     if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1, std::memory_order_relaxed);
+    return n < gFailFrom.load(std::memory_order_relaxed);
 }
 }  // namespace
 
 extern "C" {
-void* malloc(size_t n) { count(); return __libc_malloc(n); }
-void* calloc(size_t a, size_t b) { count(); return __libc_calloc(a, b); }
-void* realloc(void* p, size_t n) { count(); return __libc_realloc(p, n); }
+void* malloc(size_t n) { return admit(n) ? __libc_malloc(n) : nullptr; }
+void* calloc(size_t a, size_t b) { return admit(a * b) ? __libc_calloc(a, b) : nullptr; }
+void* realloc(void* p, size_t n) { return admit(n) ? __libc_realloc(p, n) : nullptr; }
 void free(void* p) { __libc_free(p); }
-void* memalign(size_t a, size_t n) { count(); return __libc_memalign(a, n); }
-void* aligned_alloc(size_t a, size_t n) { count(); return __libc_memalign(a, n); }
+void* memalign(size_t a, size_t n) { return admit(n) ? __libc_memalign(a, n) : nullptr; }
+void* aligned_alloc(size_t a, size_t n) { return admit(n) ? __libc_memalign(a, n) : nullptr; }
 int posix_memalign(void** out, size_t a, size_t n) {
-    count();
-    *out = __libc_memalign(a, n);
+    *out = admit(n) ? __libc_memalign(a, n) : nullptr;
     return *out ? 0 : ENOMEM;
 }
 }
 void* operator new(size_t n) {
-    count();
-    if (void* p = __libc_malloc(n ? n : 1)) return p;
+    if (void* p = admit(n) ? __libc_malloc(n ? n : 1) : nullptr) return p;
     throw std::bad_alloc();
 }
 void* operator new[](size_t n) { return operator new(n); }
@@ -109,6 +113,34 @@ TEST(Allocation, TbbSchedulerSteadyState) {
     TbbScheduler tbb(2);
     EXPECT_EQ(steadyStateAllocations(smallFrames(), tbb), 0u)
         << "oneTBB's task arena allocates nothing per parallel_for in steady state either";
+}
+
+// A frame whose buffers cannot be allocated returns kOutOfMemory (no exception
+// reaches the caller), and the same renderer then renders, once memory is
+// there, exactly what a fresh renderer does.
+TEST(Allocation, FailedFrameAllocationIsAStatusAndTheRendererRecovers) {
+    const Scene scene = *makeBuiltinScene("default", 0.25f);
+    const Camera camera = *scene.defaultCamera;
+    TbbScheduler tbb(2);
+    FrameRenderer renderer(smallFrames());
+    ASSERT_TRUE(renderer.setScene(scene).ok());
+    ASSERT_TRUE(renderer.render(camera, tbb).ok());
+    ASSERT_TRUE(renderer.resize(1280, 720).ok());
+    // Each G-buffer plane is 3.7 MB at 1280x720; fail from 2 MB, then from 256 kB.
+    for (size_t limit : {size_t(2) << 20, size_t(256) << 10}) {
+        gFailFrom = limit;
+        const Status s = renderer.render(camera, tbb);
+        gFailFrom = SIZE_MAX;
+        EXPECT_EQ(s.code, StatusCode::kOutOfMemory) << "limit " << limit << ": " << s.message;
+    }
+    ASSERT_TRUE(renderer.render(camera, tbb).ok());
+    FrameSettings big = smallFrames();
+    big.width = 1280;
+    big.height = 720;
+    FrameRenderer fresh(big);
+    ASSERT_TRUE(fresh.setScene(scene).ok());
+    ASSERT_TRUE(fresh.render(camera, tbb).ok());
+    EXPECT_TRUE(renderer.image() == fresh.image()) << "the recovered renderer's image differs from a fresh one's";
 }
 
 }  // namespace

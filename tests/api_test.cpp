@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -88,6 +92,49 @@ TEST(Api, BadDrawsAreRejectedAndTheFrameCompletes) {
     ASSERT_TRUE(clean.setScene(scene).ok());
     ASSERT_TRUE(clean.render(*scene.defaultCamera, serial).ok());
     EXPECT_EQ(imageHash(r.image(), 64, 48), imageHash(clean.image(), 64, 48)) << "the good draws render as without the bad ones";
+}
+
+struct LogRecord {
+    std::vector<std::pair<LogLevel, std::string>> lines;
+    LogSink sink() {
+        return {[](void* self, LogLevel level, const char* m) { static_cast<LogRecord*>(self)->lines.emplace_back(level, m); },
+                this};
+    }
+};
+
+// Rejected draws are said once (when their count changes), failures with their reason.
+TEST(Api, TheLogCallbackHearsRejectedDrawsAndFailures) {
+    const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
+    LogRecord log;
+    FrameSettings s = sized(64, 48);
+    s.log = log.sink();
+    FrameRenderer r(s);
+    ASSERT_TRUE(r.setScene(scene).ok());
+    std::vector<Instance> draws = scene.instances;
+    draws.push_back({99, 0, glm::mat4(1.0f)});
+    SerialScheduler serial;
+    for (int frame = 0; frame < 3; ++frame)
+        ASSERT_TRUE(r.renderDraws(*scene.defaultCamera, draws.data(), uint32_t(draws.size()), serial).ok());
+    ASSERT_EQ(log.lines.size(), 1u);
+    EXPECT_EQ(log.lines[0].first, LogLevel::kWarning);
+    EXPECT_NE(log.lines[0].second.find("1 of 3 draws rejected"), std::string::npos) << log.lines[0].second;
+    Camera bad = *scene.defaultCamera;
+    bad.target = bad.eye;
+    const Status failed = r.render(bad, serial);
+    ASSERT_FALSE(failed.ok());
+    ASSERT_EQ(log.lines.size(), 2u);
+    EXPECT_EQ(log.lines[1].first, LogLevel::kError);
+    EXPECT_EQ(log.lines[1].second, failed.message);
+}
+
+// The SIMD target is a setting: OBSCURA_SIMD is the CLI's business, not the library's.
+TEST(Api, TheLibraryReadsNoEnvironment) {
+    if (!simdTargetSupported(SimdTarget::kSse4)) GTEST_SKIP() << "this CPU has only the scalar target";
+    ::setenv("OBSCURA_SIMD", "scalar", 1);
+    const SimdTarget best = resolveSimdTarget(SimdTarget::kBest);
+    ::unsetenv("OBSCURA_SIMD");
+    EXPECT_NE(best, SimdTarget::kScalar);
+    EXPECT_EQ(resolveSimdTarget(SimdTarget::kScalar), SimdTarget::kScalar);
 }
 
 TEST(Api, DegenerateCamerasAreClearErrors) {

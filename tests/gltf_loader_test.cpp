@@ -292,7 +292,13 @@ TEST(GltfLoader, AssimpTestModelsFolder) {
         }
         ++seen;
         GltfLoadResult r;
-        const Status s = loadGltf(entry.path().string(), {}, &r);
+        // The log callback hears every warning and the failure's reason.
+        std::vector<std::string> logged;
+        GltfLoadOptions options;
+        options.log = {[](void* out, LogLevel, const char* m) { static_cast<std::vector<std::string>*>(out)->push_back(m); },
+                       &logged};
+        const Status s = loadGltf(entry.path().string(), options, &r);
+        EXPECT_EQ(logged.size(), r.warnings.size() + (s.ok() ? 0 : 1)) << rel;
         switch (expected) {
             case Outcome::kRefused:
                 EXPECT_EQ(s.code, StatusCode::kBadInput) << rel << ": " << s.message;

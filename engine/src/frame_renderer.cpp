@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/api_guard.h"
 #include "core/timing.h"
 #include "obscura/color.h"
 #include "obscura/detail/large_alloc.h"
@@ -53,12 +54,40 @@ glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
                             camera.farPlane);
 }
 
-FrameRenderer::FrameRenderer(const FrameSettings& settings)
-    : mSettings(settings), mRasterizer(RasterSettings{settings.simd}), mAo(settings.simd) {}
+Status validateFrameAoSettings(const AoSettings& ao) {
+    AoSettings check = ao;
+    if (check.radius == 0.0f) check.radius = 1.0f;
+    return validateAoSettings(check);
+}
 
-FrameRenderer::~FrameRenderer() = default;
+struct FrameRenderer::Impl {
+    explicit Impl(const FrameSettings& settings)
+        : mSettings(settings), mRasterizer(RasterSettings{settings.simd}), mAo(settings.simd) {}
 
-Status FrameRenderer::setScene(const Scene& scene) {
+    Status setScene(const Scene& scene);
+    Status updateMesh(uint32_t mesh);
+    Status resize(int width, int height);
+    Status setAoSettings(const AoSettings& ao);
+    Status render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings);
+    Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
+                       FrameTimings* timings, const RgbaTarget* target);
+    Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
+    float aoRadius() const { return mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.03f * mSceneRadius; }
+
+    FrameSettings mSettings;
+    Rasterizer mRasterizer;
+    AoPipeline mAo;
+    GBuffer mGBuffer;
+    std::vector<uint32_t> mImage;
+    const Scene* mScene = nullptr;
+    float mSceneRadius = 1.0f;  // bounding radius of the uploaded scene
+    std::vector<DrawCall> mDraws;
+    std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
+    std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
+    uint32_t mLastRejectedDraws = 0;
+};
+
+Status FrameRenderer::Impl::setScene(const Scene& scene) {
     mScene = &scene;
     const float sceneRadius = scene.bounds().radius;  // one pass over the vertices, at upload
     mSceneRadius = sceneRadius > 0.0f ? sceneRadius : 1.0f;
@@ -88,7 +117,7 @@ Status FrameRenderer::setScene(const Scene& scene) {
     return Status::success();
 }
 
-Status FrameRenderer::updateMesh(uint32_t meshIndex) {
+Status FrameRenderer::Impl::updateMesh(uint32_t meshIndex) {
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
     if (meshIndex >= mScene->meshes.size())
         return Status::error(StatusCode::kInvalidArgument, "updateMesh: mesh " + std::to_string(meshIndex) + " is not in the scene");
@@ -100,7 +129,7 @@ Status FrameRenderer::updateMesh(uint32_t meshIndex) {
     return Status::success();
 }
 
-Status FrameRenderer::buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected) {
+Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected) {
     mDraws.clear();
     *rejected = 0;
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
@@ -128,7 +157,6 @@ Status FrameRenderer::buildDraws(const Instance* draws, uint32_t numDraws, uint3
             d.baseColorTexture = &mTextureViews[size_t(material.baseColorTexture)];
             d.texcoords = mesh.texcoords.data();
         }
-        d.materialId = inst.material;
         if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
             d.clusters = mClusters[inst.mesh].data();
             d.numClusters = uint32_t(mClusters[inst.mesh].size());
@@ -138,7 +166,7 @@ Status FrameRenderer::buildDraws(const Instance* draws, uint32_t numDraws, uint3
     return Status::success();
 }
 
-Status FrameRenderer::resize(int width, int height) {
+Status FrameRenderer::Impl::resize(int width, int height) {
     if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize)
         return Status::error(StatusCode::kInvalidArgument, "resize: size must be within 1..16384");
     mSettings.width = width;
@@ -146,25 +174,20 @@ Status FrameRenderer::resize(int width, int height) {
     return Status::success();
 }
 
-Status validateFrameAoSettings(const AoSettings& ao) {
-    AoSettings check = ao;
-    if (check.radius == 0.0f) check.radius = 1.0f;
-    return validateAoSettings(check);
-}
 
-Status FrameRenderer::setAoSettings(const AoSettings& ao) {
+Status FrameRenderer::Impl::setAoSettings(const AoSettings& ao) {
     if (Status s = validateFrameAoSettings(ao); !s.ok()) return s;
     mSettings.ao = ao;
     return Status::success();
 }
 
-Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timingsOut) {
+Status FrameRenderer::Impl::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timingsOut) {
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
-    return renderDraws(camera, mScene->instances.data(), uint32_t(mScene->instances.size()), scheduler, timingsOut);
+    return renderDraws(camera, mScene->instances.data(), uint32_t(mScene->instances.size()), scheduler, timingsOut, nullptr);
 }
 
-Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
-                                  FrameTimings* timingsOut, const RgbaTarget* target) {
+Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
+                                        FrameTimings* timingsOut, const RgbaTarget* target) {
     const int w = mSettings.width, h = mSettings.height;
     if (target && (!target->pixels || target->stride < w))
         return Status::error(StatusCode::kInvalidArgument, "RgbaTarget: null pixels or stride < width");
@@ -209,8 +232,46 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
     t.compositeMs = detail::msSince(compositeStart);
     t.frameMs = detail::msSince(frameStart);
     t.rejectedDraws = rejected + t.raster.rejectedDraws;
+    // Said when the count changes, not every frame: a game's per-frame log stays quiet.
+    if (t.rejectedDraws != mLastRejectedDraws && t.rejectedDraws > 0 && mSettings.log.fn) {
+        const std::string m = std::to_string(t.rejectedDraws) + " of " + std::to_string(numDraws) +
+                              " draws rejected (missing mesh, non-finite transform or null buffers)";
+        mSettings.log(LogLevel::kWarning, m.c_str());
+    }
+    mLastRejectedDraws = t.rejectedDraws;
     if (timingsOut) *timingsOut = t;
     return Status::success();
 }
+
+FrameRenderer::FrameRenderer(const FrameSettings& settings) : mImpl(std::make_unique<Impl>(settings)) {}
+FrameRenderer::~FrameRenderer() = default;
+
+Status FrameRenderer::setScene(const Scene& scene) {
+    return detail::guardStatus("setScene", mImpl->mSettings.log, [&] { return mImpl->setScene(scene); });
+}
+Status FrameRenderer::updateMesh(uint32_t mesh) {
+    return detail::guardStatus("updateMesh", mImpl->mSettings.log, [&] { return mImpl->updateMesh(mesh); });
+}
+Status FrameRenderer::resize(int width, int height) {
+    return detail::guardStatus("resize", mImpl->mSettings.log, [&] { return mImpl->resize(width, height); });
+}
+Status FrameRenderer::setAoSettings(const AoSettings& ao) {
+    return detail::guardStatus("setAoSettings", mImpl->mSettings.log, [&] { return mImpl->setAoSettings(ao); });
+}
+void FrameRenderer::setCompositeSettings(const CompositeSettings& composite) { mImpl->mSettings.composite = composite; }
+void FrameRenderer::resetTemporalHistory() { mImpl->mAo.resetHistory(); }
+Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings) {
+    return detail::guardStatus("render", mImpl->mSettings.log, [&] { return mImpl->render(camera, scheduler, timings); });
+}
+Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
+                                  FrameTimings* timings, const RgbaTarget* target) {
+    return detail::guardStatus("renderDraws", mImpl->mSettings.log,
+                               [&] { return mImpl->renderDraws(camera, draws, numDraws, scheduler, timings, target); });
+}
+const GBuffer& FrameRenderer::gbuffer() const { return mImpl->mGBuffer; }
+const std::vector<uint32_t>& FrameRenderer::image() const { return mImpl->mImage; }
+const AoPipeline& FrameRenderer::ao() const { return mImpl->mAo; }
+float FrameRenderer::aoRadius() const { return mImpl->aoRadius(); }
+const FrameSettings& FrameRenderer::settings() const { return mImpl->mSettings; }
 
 }  // namespace obscura

@@ -15,6 +15,7 @@
 
 #include <tiny_gltf.h>
 
+#include "core/api_guard.h"
 #include "core/matrix_checks.h"
 #include "gltf_accessor.h"
 
@@ -522,7 +523,9 @@ bool isGltfPath(const std::string& path) {
     return ext == ".gltf" || ext == ".glb";
 }
 
-Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoadResult* out) {
+namespace {
+
+Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options, GltfLoadResult* out) {
     *out = GltfLoadResult{};
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return Status::error(StatusCode::kBadInput, path + ": no such file");
@@ -563,6 +566,14 @@ Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoa
     Loader loader(path, model, out);
     Status s = loader.run(options.sceneIndex);
     if (out->scene.name.empty()) out->scene.name = fs::path(path).filename().string();
+    return s;
+}
+
+}  // namespace
+
+Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoadResult* out) {
+    const Status s = detail::guardStatus("loadGltf", options.log, [&] { return loadGltfUnguarded(path, options, out); });
+    for (const std::string& w : out->warnings) options.log(LogLevel::kWarning, w.c_str());
     return s;
 }
 

@@ -16,6 +16,7 @@
 #include "ao_passes.h"
 #include "obscura/ao.h"
 #include "ao_kernel.h"
+#include "core/api_guard.h"
 #include "core/timing.h"
 #include "obscura/detail/large_alloc.h"
 
@@ -132,6 +133,9 @@ struct AoPipeline::Impl {
     int bandRows = 8;
     bool haveOutput = false;
     bool lastTemporal = false;
+
+    static Status run(AoPipeline& self, const GBufferConstView& gb, const AoCamera& camera, const AoSettings& s,
+                      Scheduler& scheduler, AoTimings* timingsOut);
 };
 
 AoPipeline::AoPipeline(SimdTarget simd) : mImpl(std::make_unique<Impl>()) {
@@ -148,12 +152,17 @@ AoPipeline::~AoPipeline() = default;
 
 Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const AoSettings& s, Scheduler& scheduler,
                        AoTimings* timingsOut) {
+    return detail::guardStatus("AoPipeline::run", LogSink{}, [&] { return Impl::run(*this, gb, camera, s, scheduler, timingsOut); });
+}
+
+Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const AoCamera& camera, const AoSettings& s,
+                             Scheduler& scheduler, AoTimings* timingsOut) {
     if (Status v = validateAoSettings(s); !v.ok()) return v;
     if (gb.width < 1 || gb.height < 1 || !gb.depth || !gb.normal)
         return Status::error(StatusCode::kInvalidArgument, "AoPipeline: empty G-buffer");
     if (!(camera.focalX > 0.0f) || !(camera.focalY > 0.0f))
         return Status::error(StatusCode::kInvalidArgument, "AoCamera: focal lengths must be positive");
-    Impl& m = *mImpl;
+    Impl& m = *self.mImpl;
     AoFrame& f = m.frame;
     const int factor = int(s.resolution);
     f.fullW = gb.width;
@@ -266,7 +275,7 @@ Status AoPipeline::run(const GBufferConstView& gb, const AoCamera& camera, const
         t.upsampleMs = detail::msSince(t0);
         if (s.temporal) {
             t0 = std::chrono::steady_clock::now();
-            accumulate(gb, camera, s, scheduler);
+            self.accumulate(gb, camera, s, scheduler);
             t.temporalMs = detail::msSince(t0);
         }
     }

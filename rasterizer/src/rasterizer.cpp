@@ -16,6 +16,7 @@
 #include <hwy/aligned_allocator.h>
 
 #include "clusters.h"
+#include "core/api_guard.h"
 #include "core/matrix_checks.h"
 #include "core/timing.h"
 #include "obscura/color.h"
@@ -177,6 +178,8 @@ struct Rasterizer::Impl {
     void transformVertices(uint32_t task);
     void setupChunk(uint32_t chunk);
     void rasterTile(uint32_t tile);
+    static Status render(Impl& m, const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
+                         RasterStats* statsOut);
 };
 
 Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<Impl>()) {
@@ -554,7 +557,12 @@ void Rasterizer::Impl::rasterTile(uint32_t tile) {
 
 Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
                           RasterStats* statsOut) {
-    Impl& m = *mImpl;
+    return detail::guardStatus("Rasterizer::render", LogSink{},
+                               [&] { return Impl::render(*mImpl, frame, target, scheduler, statsOut); });
+}
+
+Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
+                                RasterStats* statsOut) {
     if (target.width < 1 || target.height < 1 || target.width > kMaxImageSize || target.height > kMaxImageSize)
         return Status::error(StatusCode::kInvalidArgument,
                              "G-buffer size " + std::to_string(target.width) + "x" + std::to_string(target.height) +

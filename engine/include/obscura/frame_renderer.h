@@ -9,6 +9,7 @@
 #include "obscura/ao.h"
 #include "obscura/composite.h"
 #include "obscura/gbuffer.h"
+#include "obscura/log.h"
 #include "obscura/rasterizer.h"
 #include "obscura/scene.h"
 
@@ -17,15 +18,14 @@ namespace obscura {
 struct FrameSettings {
     int width = 1280;                     //!< pixels, [1, 16384]
     int height = 720;                     //!< pixels, [1, 16384]
-    SimdTarget simd = SimdTarget::kBest;  //!< kernel target for every stage
+    SimdTarget simd = SimdTarget::kBest;  //!< kernel target for every stage (capped to what the CPU runs)
     CompositeSettings composite;          //!< lighting of the final image
     AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 3% of the scene's bounding radius (docs/ao-quality.md)
-    //! Cull clusters of 32 triangles (frustum, back faces) before vertex processing;
-    //! never changes a pixel. On the default scene at 1080p on 2 threads the
-    //! G-buffer ~1% faster, at detail 8 (3.4M triangles) 6%; a flat 1M-triangle
-    //! grid facing the camera (nothing to cull) ~0.5% slower. Costs 56 bytes per
-    //! cluster and the cluster build in setScene (~20 ms per million triangles).
+    //! Cull clusters of 32 triangles (frustum, back faces) before vertex
+    //! processing; never changes a pixel. Costs 56 bytes per cluster and the
+    //! cluster build in setScene.
     bool clusterCulling = true;
+    LogSink log;  //!< warnings (rejected draws) and the reason of every failed call
 };
 
 //! Wall time of each stage of the last frame, milliseconds.
@@ -59,10 +59,17 @@ glm::mat4 projectionMatrix(const Camera& camera, int width, int height);
 //! validateAoSettings, with radius 0 (the scene-scaled default) allowed.
 Status validateFrameAoSettings(const AoSettings& ao);
 
+//! The renderer: owns its scratch and output buffers, borrows the scene.
+//! Every call returns a Status and throws nothing: a failed allocation is
+//! kOutOfMemory, and the renderer stays usable (a later call with memory
+//! available succeeds). Not thread-safe on one instance; distinct instances
+//! are independent.
 class FrameRenderer {
 public:
     explicit FrameRenderer(const FrameSettings& settings);
     ~FrameRenderer();
+    FrameRenderer(const FrameRenderer&) = delete;
+    FrameRenderer& operator=(const FrameRenderer&) = delete;
 
     //! Uploads a scene: its meshes, materials and textures are used by every
     //! later frame and must outlive the renderer's use of them (they are borrowed,
@@ -77,11 +84,12 @@ public:
     Status updateMesh(uint32_t mesh);
     //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
     Status resize(int width, int height);
-    //! Changes AO (radius 0 = 3% of the scene's bounding radius) or lighting for the next frames.
+    //! Changes AO (radius 0 = 3% of the scene's bounding radius) for the next frames.
     Status setAoSettings(const AoSettings& ao);
-    void setCompositeSettings(const CompositeSettings& composite) { mSettings.composite = composite; }
+    //! Changes the lighting of the next frames.
+    void setCompositeSettings(const CompositeSettings& composite);
     //! Forgets the temporal AO history (call after a camera cut).
-    void resetTemporalHistory() { mAo.resetHistory(); }
+    void resetTemporalHistory();
     //! Renders the scene's own instances.
     Status render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings = nullptr);
     //! Renders a per-frame draw list (mesh, material, world transform) over the
@@ -93,30 +101,19 @@ public:
     Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
                        FrameTimings* timings = nullptr, const RgbaTarget* target = nullptr);
 
-    const GBuffer& gbuffer() const { return mGBuffer; }
-    //! RGBA8 sRGB, width x height, R in the low byte.
-    const std::vector<uint32_t>& image() const { return mImage; }
-    const AoPipeline& ao() const { return mAo; }
+    //! The last frame's G-buffer.
+    const GBuffer& gbuffer() const;
+    //! The last frame's image: RGBA8 sRGB, width x height, R in the low byte.
+    const std::vector<uint32_t>& image() const;
+    //! The last frame's AO planes.
+    const AoPipeline& ao() const;
     //! The AO radius used (resolves ao.radius = 0 against the scene bounds).
-    float aoRadius() const { return mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.03f * mSceneRadius; }
-    const FrameSettings& settings() const { return mSettings; }
+    float aoRadius() const;
+    const FrameSettings& settings() const;
 
 private:
-    FrameSettings mSettings;
-    Rasterizer mRasterizer;
-    AoPipeline mAo;
-    GBuffer mGBuffer;
-    float mSceneRadius = 1.0f;  // bounding radius of the uploaded scene
-    std::vector<uint32_t> mImage;
-    Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
-
-    const Scene* mScene = nullptr;
-    std::vector<DrawCall> mDraws;
-    std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
-    std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
 };
-
-//! The embedding API's name for it.
-using Renderer = FrameRenderer;
 
 }  // namespace obscura

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "obscura/log.h"
 #include "obscura/scene.h"
 #include "obscura/status.h"
 
@@ -16,6 +17,7 @@ namespace obscura {
 
 struct GltfLoadOptions {
     int sceneIndex = -1;  //!< glTF scene to load; -1 = the file's default scene (or scene 0)
+    LogSink log;          //!< gets each of GltfLoadResult::warnings, and the failure's reason
 };
 
 struct GltfCamera {

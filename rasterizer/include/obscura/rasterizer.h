@@ -3,9 +3,9 @@
 //
 // Pipeline (one frame): vertex processing (each vertex transformed once) ->
 // triangle set-up, clipping and binning in parallel chunks -> per-tile
-// rasterization of a visibility buffer (inverse-w depth + triangle id) with
-// hierarchical 64 -> 8x8 descent and SIMD edge evaluation -> per-tile resolve
-// of attributes into the caller's G-buffer planes.
+// rasterization of a visibility buffer (inverse-w depth + triangle id),
+// descending from 128x128-pixel tiles to 8x8 blocks with SIMD edge
+// evaluation -> per-tile resolve of attributes into the caller's G-buffer.
 //
 // Conventions: right-handed, OpenGL clip space (as glm::perspective), pixel
 // centres at (x + 0.5, y + 0.5), image row 0 at the top. Front faces are
@@ -76,7 +76,6 @@ struct DrawCall {
     glm::mat4 world{1.0f};             //!< object -> world
     CullMode cull = CullMode::kBack;
     uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 written to the G-buffer (RGB sRGB-encoded); the texture's factor
-    uint32_t materialId = 0;           //!< carried for the caller; the rasterizer does not read it
     const float* texcoords = nullptr;  //!< uv per vertex (texture space, transforms applied); needed for a texture
     const TextureView* baseColorTexture = nullptr;  //!< multiplied (in linear space) by albedo; nullptr = none
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
@@ -127,9 +126,6 @@ public:
     //! Not thread-safe on one instance; distinct instances are independent.
     Status render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
                   RasterStats* stats = nullptr);
-
-    //! Tile edge length in pixels.
-    static constexpr int kTileSize = 64;
 
 private:
     struct Impl;

@@ -50,15 +50,16 @@ class GBuffer {
 public:
     GBuffer() = default;
     GBuffer(int width, int height) { resize(width, height); }
-    //! Reallocates only when the pixel count grows.
+    //! Reallocates only when the pixel count grows. Throws std::bad_alloc when
+    //! that fails, and then keeps its old size (the planes hold at least it).
     void resize(int width, int height) {
-        mWidth = width;
-        mHeight = height;
         const size_t n = size_t(width) * size_t(height);
         mDepth.resize(n);
         mNormal.resize(n);
         mAlbedo.resize(n);
         mPrimId.resize(n);
+        mWidth = width;
+        mHeight = height;
     }
     int width() const { return mWidth; }
     int height() const { return mHeight; }

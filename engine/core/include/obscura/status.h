@@ -10,6 +10,8 @@ enum class StatusCode : int {
     kBadInput,         //!< a scene or file is malformed
     kIoError,          //!< reading or writing a file failed
     kUnsupported,      //!< valid input that needs a feature Obscura does not have
+    kOutOfMemory,      //!< an allocation failed; the object that returned it stays usable
+    kInternal,         //!< a bug in Obscura (an unexpected exception); the message says where
 };
 
 struct Status {
