@@ -20,12 +20,7 @@ endif()
 
 # Determinism: no FMA contraction (GCC contracts by default in GNU mode, and
 # would make a scalar path differ from a SIMD one), no fast-math anywhere.
-# (Clang 14 builds the same images bit for bit; measured against GCC 12 at
-# 1080p on 2 threads: set-up 5% faster, raster 8% slower, the frame
-# slower. -flto: level. -mtune=native (znver3 for GCC 12 on this
-# Zen 5), two builds alternated: set-up 19-25% and the frame 13% slower; -O2
-# instead of -O3: the frame 35% slower, raster 78%; -fno-math-errno
-# -fno-trapping-math: level, same pixels.)
+# Compiler and flag choices are in docs/performance.md.
 add_compile_options(-ffp-contract=off -fno-fast-math)
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -18,9 +18,19 @@ if ldd "$work/installed/consumer" | grep -E 'libcrypto|libssl|embree|OpenImageIO
   echo "consumer: Obscura::engine pulled in the libraries above" >&2; exit 1
 fi
 "$work/installed/consumer"
+# The README's embedding example, as written there, against the installed package.
+mkdir -p "$work/readme"
+awk '/^```cpp$/ {f = 1; next} /^```$/ {f = 0} f' "$src/README.md" > "$work/readme/main.cpp"
+printf '%s\n' 'cmake_minimum_required(VERSION 3.25)' 'project(ReadmeExample LANGUAGES CXX)' \
+  'set(CMAKE_CXX_STANDARD 20)' 'find_package(Obscura REQUIRED)' 'add_executable(example main.cpp)' \
+  'target_link_libraries(example PRIVATE Obscura::engine)' > "$work/readme/CMakeLists.txt"
+cmake -S "$work/readme" -B "$work/readme/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$work/readme/build" -j2 >/dev/null
+cp /usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb "$work/readme/model.glb"
+(cd "$work/readme" && ./build/example)
 cmake -S "$src/tests/consumer" -B "$work/subdir" -DOBSCURA_SOURCE_DIR="$src" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/subdir" -j2 --target consumer >/dev/null
 "$work/subdir/consumer"
 cmake -S "$src" -B "$work/core" -DOBSCURA_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/core" -j2 >/dev/null
-echo "consumer: installed package, add_subdirectory and core-only build all work"
+echo "consumer: installed package, the README example, add_subdirectory and core-only build all work"

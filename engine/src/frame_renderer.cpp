@@ -219,12 +219,8 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     if (!s.ok()) return s;
     t.postfxMs = detail::msSince(postStart);
 
-    // A pass of its own. Fused into the upsample instead (each 8-row band
-    // composited by the task that had just upsampled it, while its AO, depth and
-    // normal rows were in cache) the frame measured 1.2% slower (1080p on 2
-    // threads, 26 of 30 frame pairs alternated in one process): the
-    // passes are bound by their arithmetic, not by reading the planes (their
-    // cost per pixel is the same at 480x270, where every plane fits in cache).
+    // A pass of its own: the passes are bound by their arithmetic, not by
+    // reading the planes, so fusing it into the upsample gains nothing.
     const auto compositeStart = std::chrono::steady_clock::now();
     const PlaneView aoPlane = mAo.ao();
     composite(mGBuffer.view(), ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite,

@@ -26,14 +26,6 @@ HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* 
     decodeOctahedralNormals(DF(), packed, nx, ny, nz);
 }
 
-// (Reusing the decoded normal of the last vector of one packed normal, as the
-// composite does, measured level here and in the upsample: 7 of 10
-// and 7 of 12 alternated runs, within 0.3%. Their cost is elsewhere.)
-// (The factor-2 downsample fused into the rasterizer's copy-out, each tile's
-// resolved depth and normals kept in a cached 64 x 64 buffer and reduced there,
-// frames alternated in one process, 1080p, 2 threads: post-fx
-// -7.4%, but the raster stage +11%, and the frame level, 21 of 40: the pass
-// costs its arithmetic wherever it runs, not its reads of the G-buffer.)
 // Checkerboard min/max (depth-aware representative): on even (x + y) the
 // nearest covered full-resolution sample of the f x f block is kept, on odd the
 // farthest, so both sides of a silhouette survive in the low-resolution buffer.
@@ -169,12 +161,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
         maxKernelXY = std::max(maxKernelXY, std::sqrt(f.kernel[3 * k] * f.kernel[3 * k] + f.kernel[3 * k + 1] * f.kernel[3 * k + 1]));
     const float maxOffX = std::fabs(scaleX) * maxKernelXY * 1.001f, maxOffY = std::fabs(scaleY) * maxKernelXY * 1.001f;
     constexpr bool tiled = kTiled;
-    // Row by row over the band. Walking it in column blocks of 64, 128 or 256
-    // pixels instead (so the occluders the taps gather stay in L1) measured
-    // level (3 alternated rounds): a 16-lane gather costs ~5.8 ns
-    // from L1 and from L2 alike on this CPU (16 scalar loads cost the same),
-    // and a band's taps fit in L2. Dropping the range check's division (as a
-    // bound, not a change) saved 3%.
+    // Row by row over the band: a band's taps fit in L2, and a gather costs
+    // the same from L1 and L2 on the CPUs measured.
     for (int y = y0; y < y1; ++y) {
         const float* d = row(f.depth, f.stride, y);
         const float* nxr = row(f.nx, f.stride, y);
@@ -201,9 +189,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
             // (originU n'x - originV n'y + n'z), so the tiled kernel loads neither ox
             // nor oy (its gathers already keep the load ports busy). Only the sign
             // is used, and it differs from the direct product's only where the
-            // offset is within rounding of the tangent plane (no golden's AO
-            // changed a bit). AO -0.8% and -2.3% at 1080p on 2 threads (frames
-            // alternated in one process, 27 and 28 of 40 faster).
+            // offset is within rounding of the tangent plane.
             const auto snzProj = hn::Add(hn::Sub(hn::Mul(hn::Set(df, originU), snx), hn::Mul(hn::Set(df, originV), sny)), snz);
 
             // Kernel rotation about the view axis, per pixel, for the noise kinds
@@ -302,27 +288,8 @@ void AoT(const AoFrame& f, int y0, int y1) {
                         // which the test below never counts as an occluder.
                         index = hn::IfThenElse(hn::RebindMask(di, inside), hn::Add(hn::Mul(iv, strideI), iu), minusOne);
                     }
-                    // The pass's cost is this gather (a plain load instead, as a bound: AO
-                    // 3.8 -> 2.8 ms) and the arithmetic around it. Measured and not kept:
-                    // a masked gather costs what a full one does, even with no
-                    // lane active (microbenchmark: 7.4 ns chained, 4.2 ns back to back), so
-                    // lanes cannot be left out. In the deinterleaved order (16 lanes of one
-                    // 4x4 phase, 4 pixels apart) a sample's 16 indices fit one 64-float
-                    // window in 33% of vectors and one of two windows (anchored at lanes 0
-                    // and 15) in 66%; two windows cost ~12 permutes and compares against
-                    // the gather's ~15 cycles, and the hit or miss is a branch that flips
-                    // in 21% of consecutive samples: no gain to expect. Skipping the range
-                    // check when no lane is occluded (a branch per sample): AO 4.4% slower.
-                    // The index bias folded into the gather's base pointer, 2t as t + t,
-                    // and the sample loop unrolled by 4: each within 1% (frames alternated).
-                    // All 16 gathers first, into a stack array, then the arithmetic on
-                    // them (perf charges most cycles to the compare waiting on the
-                    // gather): AO 9-10% slower. Sixteen scalar
-                    // loads and inserts instead of the gather, level (+0.8%). In a
-                    // microbenchmark a 16-lane gather takes ~21 cycles back to back,
-                    // and arithmetic after it does not overlap it (each vector
-                    // operation adds ~0.5 cycle): at ~41 cycles per sample vector,
-                    // this loop costs the gather plus its ~31 other operations.
+                    // The pass's cost is this gather and the arithmetic around it;
+                    // the ways around it that were tried are in docs/performance.md.
                     const auto scene = hn::GatherIndex(df, f.occluders, index);
                     // Occluded: a covered surface lies in front of the sample point (by more than
                     // the bias); background reads +inf, in front of nothing.
@@ -335,19 +302,10 @@ void AoT(const AoFrame& f, int y0, int y1) {
                     // one operation fewer. The gap is signed, depth - scene: only occluded
                     // lanes count, and an occluder behind the receiver is one in front of a
                     // sample at most radius behind it (|oz| <= radius, bias >= 0), so there
-                    // |gap| < radius (give or take a rounding) and t = 1 either way. Without
-                    // the Abs, AO 1.3-3.7% faster (frames alternated in one
-                    // process, 33-36 of 40 pairs).
+                    // |gap| < radius (give or take a rounding) and t = 1 either way: no Abs.
                     const auto t = hn::Div(radius, hn::Max(hn::Sub(depth, scene), radiusOrTiny));
-                    // t^2 replaced smoothstep(t) = t^2 (3 - 2t): three
-                    // operations fewer, AO -2.5% and -4.2% (frames alternated in one
-                    // process, 1080p, 2 threads), and against the ray-traced reference at
-                    // 720p (docs/ao-sweep.md) RMSE and SSIM better on both scenes (room
-                    // 0.0600 -> 0.0576 and 0.923 -> 0.926, sphere-plane 0.0354 -> 0.0278
-                    // and 0.982 -> 0.985), fit RMSE 0.0554 -> 0.0565 and 0.0289 -> 0.0276.
-                    // (A linear ramp instead, 1 at gap <= r to 0 at 3r, no division: AO
-                    // 3.8% faster, but the room's fit RMSE 0.0554 -> 0.0572
-                    // (ramp to 2r: 0.0583, 4r: 0.0564), sphere-plane's 0.0289 -> 0.0254.)
+                    // t^2 rather than smoothstep(t): cheaper, and closer to the
+                    // ray-traced reference (docs/ao-sweep.md).
                     const auto smooth = hn::Mul(t, t);
                     occlusion = hn::IfThenElse(occluded, hn::Add(occlusion, smooth), occlusion);  // a masked add
                     if constexpr (!kAllOnScreen) count = hn::IfThenElse(inside, hn::Add(count, one), count);  // a masked add
@@ -401,13 +359,6 @@ void Ao(const AoFrame& f, int y0, int y1) {
     else AoT<false, false>(f, y0, y1);
 }
 
-// Not the divider but its ~110 vector operations per 16 pixels bound this
-// weighting: one division per pixel instead of nine (the four depth terms
-// over a common denominator, the relative gap as a product with one
-// reciprocal) measured no faster (1 thread, alternated: 2.69-2.75
-// vs 2.73-3.7 ms), and it would change bits. As a bound: its eight
-// divisions (and the blur's per tap) made multiplications, upsample -3.6% and
-// blur -2.4% (frames alternated in one process).
 // The weighting of the four low-resolution samples for one vector of
 // full-resolution pixels; fetch(k, plane) returns sample k (0: (xA, yA),
 // 1: (xB, yA), 2: (xA, yB), 3: (xB, yB)) of a low-resolution plane, whether
@@ -540,9 +491,7 @@ void Upsample(const AoFrame& f, int y0, int y1) {
                 };
                 const auto even = pair(i - 1, hn::Set(df, 0.75f), dEven, nEven);
                 const auto odd = pair(i, hn::Set(df, 0.25f), dOdd, nOdd);
-                // Plain stores: streaming them (non-temporal, as the G-buffer's) made
-                // the upsample 2% faster and the composite, which reads them next,
-                // 3.3% slower (frames alternated): the planes stay in L3.
+                // Plain stores: the composite reads these planes next, from L3.
                 hn::StoreInterleaved2(even, odd, df, out + x);
             }
         }

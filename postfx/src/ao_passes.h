@@ -63,10 +63,8 @@ inline constexpr int kLaneTable = 20;  // 16 lanes + 3 phases of x, padded
 //! scaled x and y offsets of the four rotations of a row less/plus their
 //! projection parts (see AoT), repeated over the lanes (the tile's period along
 //! x is 4, so every vector of a row sees the same lane pattern from phase x & 3).
-//! They depend on the frame, not the row: built once per frame instead of once
-//! per row: no faster (4 and 7 of 10 alternated runs), but 20 KB less
-//! stack per AO task, for job systems with small stacks. (The offsets themselves
-//! were tables too until the flip's dot product was taken from these.)
+//! Built once per frame rather than per row: 20 KB less stack per AO task, for
+//! job systems with small stacks.
 struct AoLaneTables {
     alignas(64) float projX[4][kMaxAoSamples][kLaneTable];
     alignas(64) float projY[4][kMaxAoSamples][kLaneTable];

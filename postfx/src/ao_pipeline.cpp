@@ -122,14 +122,12 @@ struct AoPipeline::Impl {
     std::vector<float, detail::LargeAllocator<float>> lowPlanes;  // kLowPlanes planes
     uint64_t lowLayout = 0;  // stride and height the margins were cleared for
     // Full size and low-resolution layout whose output planes hold all ones (AO
-    // off): refilling them every frame cost 0.6 ms at 1080p, on one thread.
+    // off), so they are not refilled every frame.
     uint64_t onesFullSize = 0, onesLowLayout = 0;
     std::vector<float, detail::LargeAllocator<float>> full;
     AoFrame frame{};
     std::unique_ptr<detail::AoLaneTables> laneTables = std::make_unique<detail::AoLaneTables>();
-    // Rows per task. 4, 16 and 32 measured against 8 (1080p, 2
-    // threads, 5 alternated runs): none faster; 4 slower in blur and upsample,
-    // 32 in the AO pass (3.45 -> 3.58 ms).
+    // Rows per task (4, 16 and 32 were no faster).
     int bandRows = 8;
     bool haveOutput = false;
     bool lastTemporal = false;

@@ -113,14 +113,7 @@ struct TapRows {
 };
 
 // Weighted sum (relative to the centre) and weight sum of a row's taps at x.
-// (The centre tap's depth term is exactly 1 when the slope is finite: computing
-// its weight without the division measured level, frames
-// alternated in one process; so did compile-time blur mode and normal power.)
-// The horizontal pass on 16-lane targets takes accumulateTapsShared instead
-// (the -o taps' normal terms from the +o taps'). Tried before it:
-// each +o term stored in a ring per tap and the -o taps loading it back (same
-// bits): blur +4.5% and +5%, since the -o load straddles the stores of two
-// vectors and cannot be forwarded from them.
+// The horizontal pass on 16-lane targets takes accumulateTapsShared instead.
 HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn::Vec<DF> d0, hn::Vec<DF> invSpread, hn::Vec<DF> slope, hn::Vec<DF> n0x,
                                hn::Vec<DF> n0y, hn::Vec<DF> n0z, hn::Vec<DF> centre, hn::Vec<DF>* sum, hn::Vec<DF>* wsum) {
     const DF df;
@@ -141,13 +134,8 @@ HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn:
 // same products in the same order, multiplication commuting), so the term of a
 // tap at -o of pixel i is the term of the tap at +o of pixel i - o: for a
 // vector at x, lanes of the +o terms of the vectors at x - 16 and x, shifted by
-// o lanes (valignd). Same bits as computing them. As a bound,
-// without the -o taps' normal terms the blur was 7.5-9.3% faster (frames
-// alternated in one process); this, with the shifts known at compile time,
-// 5.5-9% (the same shifts picked by a switch at run time: 5-6% slower), and
-// with builds alternated -6.8% at 1080p and -8.3% at 720p on 2 threads. Only
-// the horizontal pass: the vertical one's bands of 8 rows would start cold
-// every 8 rows (as a bound, -5% for its -o taps).
+// o lanes. Same bits as computing them. Only the horizontal pass: the vertical
+// one's bands of 8 rows would start cold every 8 rows.
 template <int kLanes>
 HWY_INLINE hn::Vec<DF> alignLanes(hn::Vec<DF> hi, hn::Vec<DF> lo) {
     static_assert(kLanes >= 0 && kLanes < 16, "lanes x - o .. x - o + 15 for o in [1, 16]");

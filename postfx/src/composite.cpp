@@ -80,13 +80,8 @@ HWY_INLINE hn::Vec<D> lookup16(D d, const float* table, hn::Vec<hn::RebindToSign
 // degree-4 polynomial in x - 1.5 (Chebyshev nodes). Against the transfer
 // function in double, over every float in [0, 1]: within 0.0036 of its code
 // value, so the nearest code but for 0.004% of them, whose code values lie
-// within 0.004 of a half (tests/composite_test.cpp), and monotonic. The
-// 4097-entry table it replaced (lin quantized to 1/4096, then gathered) was one
-// code off in 6% of the floats, and its three gathers per vector were 35% of
-// the pass: composite 1.64 -> 1.26 ms at 1080p on 2 threads (builds
-// alternated). Measured before against the table, and slower: codes looked up
-// in registers when a vector's indices fell in a window of 2N entries,
-// a degree-7 polynomial in sqrt(lin) (the square root costs).
+// within 0.004 of a half (tests/composite_test.cpp), and monotonic. A table
+// would need gathers, which cost more than the polynomial.
 template <class D>
 HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {
     const hn::RebindToSigned<D> di;
@@ -128,10 +123,8 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
     const bool aoOnly = j.s->aoOnly;
     // The last vector whose 16 pixels had one normal, one albedo and one AO
     // (bit for bit), and its colour: flat, open, untextured surfaces repeat it
-    // vector after vector (on the default view at 1080p, 54% of all vectors
-    // have uniform inputs, and 96% of those the previous such vector's), and
-    // its colour is a function of those inputs alone, so reusing it gives the
-    // bits computing it would.
+    // vector after vector, and its colour is a function of those inputs alone,
+    // so reusing it gives the bits computing it would.
     bool memoValid = false;
     uint32_t memoNormal = 0, memoAlbedo = 0, memoAo = 0, memoColour = 0;
     bool diffuseValid = false;
@@ -144,12 +137,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         int x = 0;
         // Coverage from the depth plane (0 = background, as primId's kNoPrimitive):
         // the upsample has just read it, so it is likelier in cache than primId,
-        // which nothing reads since the resolve wrote it. Composite at 1080p on 2
-        // threads -1.5% and -4% (builds alternated, 8 and 6 pairs).
-        // The pass reads four planes (33 MB) and writes 8 MB a frame there: it is
-        // bound by memory since its sRGB encode lost its gathers. (Its bands in
-        // reverse order, so that the rows the upsample wrote last come first while
-        // cached: +7%, 1 of 8 faster.)
+        // which nothing reads since the resolve wrote it.
         auto shade = [&](size_t count, auto loadU32, auto loadF32, auto loadDepth, auto store) {
             (void)count;
             const auto covered = loadDepth(gb.depth + rowStart + size_t(x)) > zero;
@@ -215,9 +203,6 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             }
             store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
         };
-        // (Streaming stores of the image: level, and again with the
-        // table-free encode: 1.049 -> 1.044 ms at 1080p, +6% at 720p,
-        // builds alternated.)
         for (; x + int(N) <= gb.width; x += int(N)) {
             shade(N, [&](const uint32_t* p) { return hn::LoadU(du, p); }, [&](const float* p) { return hn::LoadU(df, p); },
                   [&](const float* p) { return hn::LoadU(df, p); }, [&](hn::Vec<decltype(du)> v, uint32_t* p) { hn::StoreU(v, du, p); });

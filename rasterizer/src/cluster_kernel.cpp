@@ -83,14 +83,12 @@ void CullClusters(const ClusterCullParams& p, const TriangleCluster* clusters, u
         hn::StoreMaskBits(df, m, bits);
         for (uint32_t l = 0; l < n; ++l) culled[first + l] = (bits[l / 8] >> (l % 8)) & 1u;
     };
-    // Whole groups: the flags as the bytes of one vector (instead of a loop over
-    // the mask's bits; measured level, but simpler).
+    // Whole groups: the flags as the bytes of one vector.
     const DI di;
     const hn::Rebind<uint8_t, DI> d8;
     uint32_t i = 0;
-    // Each group's gathers wait on memory (70% of the kernel's samples sat on the
-    // first one, at detail 8): the cache lines of the group two ahead are
-    // prefetched.
+    // Each group's gathers wait on memory: the cache lines of the group two
+    // ahead are prefetched.
     const char* bytes = reinterpret_cast<const char*>(clusters);
     const size_t groupBytes = N * sizeof(TriangleCluster), totalBytes = size_t(count) * sizeof(TriangleCluster);
     for (; i + N <= count; i += uint32_t(N)) {

@@ -34,16 +34,8 @@ namespace obscura::detail {
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int kSubpixelScale = 1 << kSubpixelBits;
 inline constexpr int kGuardBandPixels = 8192;
-// 128: a tile's seven planes (448 KB) stay in a core's L2 (1 MB here), and
-// fewer triangles straddle tiles. Against 64 (builds alternated,
-// lower of 3 medians): G-buffer at 1080p on 2 threads -2.9% (bin entries 182k
-// -> 168k, set-up -5.9%, raster -2.4%), 720p -6.6%, 1080p on 1 thread -2.9%,
-// the 1-4 px mesh -2.5%, fill -1.5%; same pixels. The price is fewer tiles to
-// balance: 135 at 1080p, 60 at 720p (64: 510 and 240), which many-core
-// machines may feel (not measured: no such machine at hand). 256:
-// raster +20% (its 1.8 MB of planes leave L2; 4 alternated pairs). 32 x 32
-// tiles measured slower still (raster at 1080p on 2 threads +10%,
-// 720p +18%, the 1-4 px mesh +18%, against 64).
+// 128: a tile's seven planes (448 KB) stay in a core's L2, and fewer
+// triangles straddle tiles; the price is fewer tiles to balance across cores.
 inline constexpr int kTile = 128;
 inline constexpr int kBlock = 8;
 inline constexpr int kBlocksPerTile = kTile / kBlock;

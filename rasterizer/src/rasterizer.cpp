@@ -32,17 +32,10 @@ using detail::PostVertex;
 using detail::kTile;
 using detail::SetupTri;
 
-constexpr uint32_t kVerticesPerTask = 8192;  // 4096 and 32768: vertex stage slower in 4 of 5
+constexpr uint32_t kVerticesPerTask = 8192;
 // Set-up chunks: kChunksPerWorker per worker thread, for load balance, but no
 // smaller than kMinTrianglesPerChunk. Each chunk costs set-up and binning work
-// per screen tile (its bin offsets, 135 tiles at 1080p) and every tile a range
-// per chunk. Measured (default scene at 1080p, 2 threads, 5
-// alternated runs each against 2048 triangles per chunk): 1024 slower in 5 of 5
-// (G-buffer 8.00 -> 8.41 ms), 4096 faster in 3, 8192 in 5 of 5 (7.84 -> 7.55
-// ms: set-up 2.84 -> 2.66, raster 4.65 -> 4.49); against 8192, 16384 mixed
-// (set-up faster, raster not) and 32768 slower (1 of 5: too few chunks).
-// Again with tiles in row-major order (frames alternated in one
-// process, both ways round): 4096 and 8192 level with 2048 (within 1.5%).
+// per screen tile (its bin offsets) and every tile a range per chunk.
 constexpr uint32_t kMinTrianglesPerChunk = 2048;
 constexpr uint32_t kChunksPerWorker = 32;
 constexpr uint32_t kMaxChunks = 4096;  // bounds the per-tile loop over chunks
@@ -199,8 +192,7 @@ void Rasterizer::Impl::cullClusters(uint32_t task) {
     const detail::ClusterCullParams params = detail::makeClusterCullParams(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
     cullClusterKernel(params, d.clusters + r.begin, r.end - r.begin, clusterCulled.data() + info.firstCluster + r.begin);
     const uint8_t* culled = clusterCulled.data() + info.firstCluster;
-    // The survivors' runs and vertex ranges, here rather than in the serial step
-    // (which took 0.03 ms per 1080p frame for the default scene's 13k clusters).
+    // The survivors' runs and vertex ranges, here rather than in the serial step.
     ClusterTaskOut& out = clusterOut[task];
     out.runs.clear();
     out.vertexRanges.clear();
@@ -274,23 +266,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     };
     // Triangles that need no clipping are staged and set up a vector at a time
     // (setup_kernel.h); clipped ones go through emitFacing, after the staged
-    // ones so that the order stays the submission order.
-    // The culls themselves stay scalar. Culling 8 triangles per vector (indices
-    // loaded interleaved, each vertex's outcodes and X, Y gathered as 64-bit
-    // words, the survivors compressed into the batch and their other fields
-    // gathered per vector of survivors; same bits) measured slower:
-    // set-up at 1080p on 2 threads 2.88 -> 3.2 ms (alternated, twice). On this
-    // CPU an 8-lane 64-bit gather costs about what eight scalar loads do, so
-    // it saves no loads, and Highway 1.0.3 compresses 64-bit lanes of 512-bit
-    // vectors through a 2 KB table it copies per call and builds Iota through
-    // memory (both worked around; still slower without the per-vector branches).
-    // Frames alternated in one process (1080p, 2 threads): the cull
-    // without branches (every triangle written to the batch's next slot, the
-    // count advanced by its keep bit, b and c chosen by mask) made set-up 13%
-    // slower (4 of 40 faster): the branches predict well. Where set-up's time
-    // goes, as bounds taken the same way: this cull loop alone is 40% of it
-    // (1.30 of 3.28 ms), binning 13% (19% before the 2 x 2 codes), the kernel
-    // the rest; without the kernel's record stores, set-up is only 1.3% faster.
+    // ones so that the order stays the submission order. The culls stay
+    // scalar and branchy: their branches predict well, and an 8-lane 64-bit
+    // gather saves no loads over scalar ones.
     detail::SetupBatch batch;
     auto flush = [&] {
         if (batch.count) setupTriangles(batch, d.albedo, shading, viewport, sink);
@@ -396,21 +374,15 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             }
         }
     };
-    // (Binning each batch right after its set-up, while its records are in
-    // cache, measured slower: set-up 2.63 -> 2.72 ms on 2 threads,
-    // 0 of 6; so was prefetching the vertices of the triangle 8, 16 or 32
-    // ahead in the cull loop, again with frames alternated in one
-    // process: 16 ahead +3%, 32 ahead +0.9%. Prefetching the record of the
-    // multi-tile triangle 16 ahead for the loop below: level.)
     // One pass over the triangles builds the runs (detail::BinRun) in the order
     // they start: a triangle extends its tile's last run when it is the next
     // triangle after it, with the same shading bit, which per tile is the test
-    // entry == expect[tile]. A counting sort of the runs by tile (1/15 as many
-    // as the triangles on the default scene) then keeps every tile's list in
-    // submission order. Most triangles touch one tile: set-up gave its tile with
-    // the shading bit (binCode), so the pass does not read such a triangle, nor
-    // one whose box touches 2 x 2 tiles or fewer (kMultiTile: walk the box, in
-    // the first cache line of its record).
+    // entry == expect[tile]. A counting sort of the runs by tile (far fewer
+    // than the triangles) then keeps every tile's list in submission order.
+    // Most triangles touch one tile: set-up gave its tile with the shading bit
+    // (binCode), so the pass does not read such a triangle, nor one whose box
+    // touches 2 x 2 tiles or fewer (kMultiTile: walk the box, in the first
+    // cache line of its record).
     // Consecutive triangles mostly share a tile, so the current run stays in
     // registers: a counter in memory made every triangle wait on the previous
     // one's store.
@@ -541,13 +513,6 @@ void Rasterizer::Impl::rasterTile(uint32_t tile) {
         for (uint32_t r = 0; r < numRanges; ++r)
             seq += kernels.shadeTris(ranges[r].tris, ranges[r].texs, ranges[r].runs, ranges[r].numRuns, seq, tileX, tileY, buf);
     }
-    // The copy-out's streaming stores are ~13% of the raster stage (1080p, 2
-    // threads: leaving them out, as a bound, 4.70 -> 4.10 ms). Hiding them behind
-    // the next tile's arithmetic did not work (frames alternated in
-    // one process): with two buffers per slot, copying a tile's block rows out
-    // one at a time between the next tile's bin runs made the raster 12-16%
-    // slower, copying it all out after the next tile 5-8% slower (its planes
-    // had left the cache by then).
     const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
     kernels.resolveTile(buf, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
@@ -622,8 +587,7 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
         const glm::mat4 viewFromObject = frame.view * d.world;
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
-        // Checked by the cull tasks (ClusterTaskOut); serially here, the check took
-        // 0.26 ms per frame for the 105k clusters of the default scene at detail 8.
+        // Checked by the cull tasks (ClusterTaskOut), in parallel.
         info.clustered = d.clusters && d.numClusters > 0 && d.numIndices >= 3;
         if (info.clustered) {
             info.firstCluster = numClusters;
@@ -697,11 +661,8 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
 
     if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);
     if (anyTextured && m.vertexUv.size() < 2 * size_t(numVertices)) m.vertexUv.resize(2 * size_t(numVertices));
-    // A stage of its own. Transforming each set-up chunk's vertex range at the
-    // start of the chunk instead (no stage, no barrier, vertices hot in the core
-    // that culls them) measured slower, 6 alternated runs: vertex
-    // 0.40 -> 0 ms but set-up 2.85 -> 3.66 (chunks' ranges overlap, and the
-    // index pass that finds them costs too).
+    // A stage of its own: set-up chunks' vertex ranges overlap, so
+    // transforming per chunk would repeat work.
     scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
                           [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
     stats.vertexMs = detail::msSince(t0);
@@ -741,29 +702,21 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
     // Raster + resolve, tiles in row-major order (results do not depend on the
     // order). The scheduler hands each worker contiguous runs of tiles, so
     // consecutive tiles of a worker copy out neighbouring pieces of the same
-    // G-buffer rows. Against heaviest first (the earlier order, for the
-    // load balance), frames alternated in one process, raster stage: default
-    // scene 1080p -6 to -8% on 2 threads and -7 to -14% on 1, 720p -5 to -7%,
-    // the 1-4 px mesh -9%, fill -1.7%. Column-major order instead: 5% slower than
-    // heaviest first; both workers taking the next tile from one counter
-    // (neighbouring tiles on different cores): 8% slower than row-major.
+    // G-buffer rows.
     t0 = std::chrono::steady_clock::now();
     const uint32_t slots = std::min<uint32_t>(64, std::max<uint32_t>(1, scheduler.concurrency()));
     if (m.numScratch < slots) {
         const size_t n = size_t(slots) * kTile * kTile * detail::kTilePlanes;
         m.scratch = hwy::AllocateAligned<uint32_t>(n);
         // Attributes are not cleared per tile (the copy-out masks them by invW), but
-        // the pages must be real: masked loads from never-written memory took ~60 ms
-        // per 1080p frame here (microcode assists on the zero page).
+        // the pages must be real: masked loads from never-written memory take
+        // microcode assists on the zero page.
         std::fill(m.scratch.get(), m.scratch.get() + n, 0u);
         m.numScratch = slots;
     }
     m.freeScratch.store(slots == 64 ? ~uint64_t(0) : (uint64_t(1) << slots) - 1);
-    // Each tile's non-empty chunk ranges, in chunk (submission) order: walking
-    // every chunk's bins from every tile task instead cost ~0.3 ms per 1080p frame
-    // (211 chunks: two cache lines each per tile, three times). Built from each
-    // chunk's used tiles: over every (chunk, tile) pair this serial step took
-    // 0.24 ms per 1080p frame.
+    // Each tile's non-empty chunk ranges, in chunk (submission) order, built
+    // from each chunk's used tiles, so that no tile task walks every chunk's bins.
     m.tileRangeStart.assign(numTiles + 1, 0);
     for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
         const Chunk& chunk = m.chunks[c];

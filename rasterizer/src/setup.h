@@ -33,9 +33,7 @@ struct DrawShading {
 };
 
 //! Kept to 128 bytes (two cache lines): set-up writes one per triangle and the
-//! tiles read them back, so their size is memory traffic. Moving the texturing
-//! fields out (168 -> 128 bytes) measured, back to back at 1080p on 2 threads:
-//! tiny-triangles set-up 20.6 -> 19.3 ms and raster 24.4 -> 21.9 ms.
+//! tiles read them back, so their size is memory traffic.
 struct SetupTri {
     //! Leaves every field uninitialized: set-up writes each one straight into its
     //! slot (SetupSink::push), with neither a zeroing pass nor a copy.
@@ -55,24 +53,11 @@ struct SetupTri {
 
 //! Unclipped extent < kSmallTrianglePixels (fixed_point.h) per axis: the
 //! block-aligned windows of the bounding box are evaluated without block
-//! classification. Measured on the default scene at 1080p, 2 threads (raster
-//! stage, back to back): 8 px 10.5 ms, 16 px 9.6 ms, 32 px 9.2 ms; the
-//! tiny-triangles scene is unchanged (16.4 ms). Again: 16 px 5.1,
-//! 32 px 4.28, 64 px 4.18 ms (1 thread: 7.89 -> 7.70 from 32 to 64).
+//! classification.
 inline constexpr uint32_t kSmallTriangle = 1u;
 //! Unclipped extent < kDirectShadingPixels per axis: shaded by the visibility
-//! pass as its fragments pass the depth test, not by the shading pass. Measured
-//! on the default scene at 1080p, 2 threads (raster stage, back to back): threshold
-//! 8 px 12.5 ms, 32 px 10.55 ms, every triangle 10.3 ms; but every triangle
-//! cost the fill scene (8 full-screen layers) 5.2 -> 8.9 ms then: overdraw of big
-//! triangles is what the shading pass saves. Once a direct write was three float
-//! stores (the normal encode moved to the resolve) and the resolve got cheaper,
-//! measured again (raster stage): 32 px 4.88 ms, 64 px 4.56, 128 px
-//! 4.43, every triangle 4.42 on 2 threads; 9.5 -> 8.3 ms on 1 thread at 64 px;
-//! the fill scene 3.2 ms at every threshold. 64 px keeps big overlapping
-//! triangles on the shading pass. Frames alternated in one process
-//! (raster stage, 1080p, 2 threads): 128 px -0.7%, 256 px +0.4%, every triangle
-//! +0.4%; kSmallTrianglePixels 48 -0.8%: all within noise, kept.
+//! pass as its fragments pass the depth test, not by the shading pass. Big
+//! overlapping triangles stay on the shading pass: overdraw is what it saves.
 inline constexpr uint32_t kDirectShading = 2u;
 inline constexpr int kDirectShadingPixels = 64;
 
@@ -107,12 +92,9 @@ inline constexpr uint32_t kMultiTile = kBinIndexMask;
 //! in registers (binning would otherwise read both cache lines of every
 //! SetupTri back): the tiles its box touches when they are at most 2 x 2, or
 //! kMultiTile, and its shading bit (so that binning reads only the first cache
-//! line of a record that spans more tiles: reading its flags missed the cache,
-//! 14% of setupChunk in perf). A box of 2 or 4 tiles is binned into each of
-//! them without reading the record for an edge test: the tiles it misses
-//! (rare at that size) reject it in the tile kernel, and not reading the
-//! record made set-up 4.7% faster (frames alternated in one
-//! process, 35 of 40; the raster stage level; same pixels).
+//! line of a record that spans more tiles). A box of 2 or 4 tiles is binned
+//! into each of them without an edge test: the tiles it misses (rare at that
+//! size) reject it in the tile kernel.
 inline uint32_t binCode(int minX, int minY, int maxX, int maxY, uint32_t flags, int tilesX) {
     const int tx0 = minX / kTile, ty0 = minY / kTile;
     const int spanX = maxX / kTile - tx0, spanY = maxY / kTile - ty0;
@@ -153,10 +135,8 @@ struct ScreenVertex {
 //! clipped triangle needs is recomputed from the draw's inputs (clipVertex in
 //! rasterizer.cpp) with the same operations, since few triangles need it, and
 //! texture coordinates / w live in an array of their own, written for textured
-//! draws only. Dropping the clip-space record (76 -> 40 bytes) measured, back
-//! to back at 1080p on 2 threads: the vertex stage of the default scene 1.05 ->
-//! 0.43 ms (the SIMD transform alone had taken it from 1.25 to 1.05); it is bound
-//! by the stores of this array. 32 bytes: two per cache line, none straddling.
+//! draws only. The vertex stage is bound by the stores of this array: 32
+//! bytes, two per cache line, none straddling.
 struct PostVertex {
     //! Initializes nothing: the vertex stage writes every field it reads back, and
     //! a zeroing resize would touch the whole array on one thread first.

@@ -98,22 +98,11 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
     const auto tiles = hn::Or(hn::Add(hn::Mul(ty0, hn::Set(di, vp.tilesX)), tx0), hn::Or(hn::ShiftLeft<16>(spanX), hn::ShiftLeft<17>(spanY)));
     const auto tile = hn::IfThenElse(fewTiles, tiles, hn::Set(di, int32_t(kMultiTile)));
     const auto code = hn::BitCast(du, hn::Or(tile, deferred));
-    // (Each block of 8 rows built, transposed and stored before the next, for
-    // fewer live vectors: level, set-up +1% at 1080p.)
     for (int block = 0; block < 4; ++block) Transpose8x8(di, rows + 8 * block);
     // Only the kept lanes (some cover no pixel centre, or are padding), in order,
     // without branches: every lane's record goes to the next free slot, which
     // only a kept one claims, so a later lane's record overwrites a dropped
-    // one's. Writing all eight and moving the kept ones down over the gaps
-    // (a copy of each record after the first gap, whose wide loads could not
-    // be forwarded from the narrower stores) cost the tiny-triangles scene 20%
-    // of its set-up once uncovered small boxes were dropped too.
-    // (The record stores non-temporal (a record is two cache
-    // lines), set-up -6% with frames alternated in one process, but level to
-    // +1% (1080p, 2 threads) and +9% (1 thread) with builds alternated: in one
-    // process the two renderers' record arenas evict each other, which
-    // flatters a change that keeps the records out of the cache; compare such
-    // changes with ab-bench.sh.)
+    // one's.
     const auto kept = hn::And(keep, hn::FirstN(di, lanes));
     uint8_t keptBytes[8] = {};
     hn::StoreMaskBits(di, kept, keptBytes);

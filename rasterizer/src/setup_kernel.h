@@ -12,12 +12,8 @@
 
 namespace obscura::detail {
 
-//! A multiple of every target's lane count. Set-up at 1080p on 2 threads, 5
-//! alternated runs against 64: 32 level, 128 slower in 5 of 5
-//! (2.58 -> 2.78 ms), 256 slower (2.65 -> 3.13): the staging arrays leave L1.
-//! (Staging each triangle's three vertex records whole, 32-byte copies, and
-//! transposing them in the kernel, 8 triangles at a time, instead of the 18
-//! scalar fields below: level, +1.2% set-up, frames alternated.)
+//! A multiple of every target's lane count, small enough for the staging
+//! arrays to stay in L1.
 inline constexpr size_t kSetupBatch = 64;
 
 //! Unclipped triangles of one draw that passed the culls, counter-clockwise on

@@ -165,9 +165,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
         for (int p = 0; p < kPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
-            // Values at the first group's rows: the origin is (lx, ly). (The second
-            // column as the first plus 8 stepX, two multiplies fewer per edge:
-            // level, frames alternated in one process.)
+            // Values at the first group's rows: the origin is (lx, ly).
             const auto laneRow = hn::Add(L.row, hn::Set(di, firstGroup - ly));
             for (int k = 0; k < 3; ++k)
                 edge[k][col] = hn::Add(hn::Add(hn::Set(di, edges.rowStart[k]), hn::Mul(hn::Set(di, edges.stepX[k]), laneCol)),
@@ -182,11 +180,9 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     const bool alphaTested = kTextured && x->shading->alphaCutoff >= 0.0f;
     const bool direct = (t.flags & kDirectShading) != 0;
     // Skipping vectors no lane of which passes is a branch the small triangles of a
-    // real scene mispredict: storing through an empty mask is cheaper. Measured at
-    // 1080p on 2 threads, raster stage: default scene 8.0 -> 6.7 ms; the tiny-
-    // triangles scene (1-4 px, where empty vectors are common and predictable)
-    // keeps the test, and +2% there all the same. The shading pass and textured
-    // triangles keep it too (their lanes cost more than a mispredict).
+    // real scene mispredict: storing through an empty mask is cheaper. The
+    // tiny-triangles case (empty vectors common and predictable), the shading
+    // pass and textured triangles keep the test (their lanes cost more).
     const bool skipEmpty = kTextured || kTrackWinners || (t.maxX - t.minX < 4 && t.maxY - t.minY < 4);
     const auto primIdV = hn::Set(du, t.primId), albedoV = hn::Set(du, t.albedo);
     VF planeB[kPlanes];
@@ -239,22 +235,8 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
                     albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
                 }
-                // Bounds (1080p, 2 threads, frames alternated in one
-                // process unless said): without the three normal stores and their
-                // plane evaluations the raster stage is 14% faster (7% with builds
-                // alternated: the one-process figure flatters a change in what the
-                // stores leave in the caches), with the evaluations replaced by
-                // constants 1-2%. Encoding the normal here to store one word instead:
-                // +26-32% (the encode's division on every passing vector, overdraw
-                // included). Full stores of blends with the loaded plane instead of
-                // masked stores: +5.5-8.5%. Built and measured: triangles with one
-                // normal code at all three vertices (the vertex stage encoding each
-                // vertex's normal; half of the default view's triangles, the
-                // tessellated walls and floor) storing that code, one word, with a
-                // marker bit in the tile's primId that the resolve tests instead of
-                // encoding: the same pixels bit for bit, but the raster stage 4%
-                // slower with builds alternated (8 pairs; -19% in one process).
-                // The branches and the resolve's test cost what the stores saved.
+                // The normal is stored as three floats and encoded in the resolve:
+                // encoding here would divide on every passing vector, overdraw included.
                 hn::BlendedStore(primIdV, passU, du, tile.primId + off);
                 hn::BlendedStore(albedo, passU, du, tile.albedo + off);
                 hn::BlendedStore(eval(1), pass, df, tile.normalX + off);
@@ -269,9 +251,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     }
 }
 
-// Both kinds inline: the textured windows out of line (a noinline wrapper)
-// halved the triangle loop's code, 16 -> 7.5 KB, and measured level
-// (raster 4.13 vs 4.16 ms, 3 of 8 alternated runs).
+// Both kinds inline.
 template <bool kTestEdges, bool kTrackWinners, int kBlocks = 1, bool kUnmaskedRows = false>
 HWY_INLINE void shadeWindowAny(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                                const EdgeRows& edges, TileBuffer tile) {
@@ -294,13 +274,6 @@ inline void prepareEdges(const SetupTri& t, const int64_t* originValue, const bo
 
 // Set-up records are cold (written by set-up, read once per tile): each is
 // prefetched this many triangles ahead, across the end of a run into the next.
-// 8 rather than 4 since bins are runs (records in address order): raster 9.57
-// -> 9.26 ms at 1080p on 1 thread, the 1-4 px mesh 20.0 -> 19.5 (8 and 4
-// alternated runs).
-// 12 and 16 level with 8; the next run's first 4 records instead
-// of 8 slower in 6 of 6 (raster 5.23 -> 5.53 ms, 2 threads); one prefetch per
-// triangle from a cursor 8 records ahead across runs, instead of a burst at
-// each run's start, slower in 7 of 8 (4.40 -> 4.52 ms).
 constexpr uint32_t kPrefetchDistance = 8;
 
 HWY_INLINE void prefetchRecord(const SetupTri* t) {
@@ -318,13 +291,7 @@ HWY_INLINE void prefetchNextRun(const SetupTri* tris, const BinRun* runs, uint32
 }
 
 // No hierarchical depth (a far bound per 8x8 block to skip hidden triangles):
-// on the default scene at 1080p, 24% of the small triangles' tile visits pass
-// no depth test, but a bound refreshed per chunk range caught 10% of them (an
-// exact test: the plane's largest value over the box is at one corner, by
-// monotonic rounding), and the ~30 instructions of the test on every triangle
-// cost more than the skipped ones saved: raster on 1 thread, alternated runs,
-// the 1-4 px mesh 16.3, 16.6 -> 19.0, 19.5 ms (nothing there to skip), the
-// default scene slower in 3 of 4 pairs.
+// the test on every triangle costs more than the hidden ones it skips.
 template <bool kTrackWinners>
 uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase, int tileX,
                      int tileY, TileBuffer tile) {
@@ -347,11 +314,7 @@ uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* r
                 // bounding box rows, no block classification. Aligned windows keep every
                 // load the exact size and address of an earlier store (store forwarding).
                 // Pairs of block columns share one row loop (fewer mispredicted exits).
-                // 37% of this path's vectors have no lane inside the triangle (default
-                // view, 1080p: 343k of 922k), but finding them costs more: per window, the
-                // rows each edge allows over the window's columns (int64, a division for
-                // a limiting edge) made the raster 11-12% slower, the test for wholly
-                // empty windows alone 20% slower (frames alternated).
+                // Finding the windows with no lane inside costs more than evaluating them.
                 const int wx0 = tileX + ((x0 - tileX) & ~(kBlock - 1));
                 for (int wx = wx0; wx <= x1;) {
                     int64_t v[3];
@@ -401,10 +364,7 @@ uint32_t RasterTrisT(const SetupTri* tris, const SetupTex* texs, const BinRun* r
                         prepareEdges(t, v, crosses, &edges);
                         shadeWindowAny<true, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                     } else if (rowFirst % LaneLayout::rowsPerVector == 0 && rows % LaneLayout::rowsPerVector == 0) {
-                        // Whole vector groups (a block's full height): no row mask. The fill
-                        // scene's raster on 1 thread 6.69 -> 6.49 and 6.75 -> 6.53 ms (medians of
-                        // 10 alternated runs, twice); a run-time test in the loop instead cost
-                        // the default scene 5%.
+                        // Whole vector groups (a block's full height): no row mask.
                         shadeWindowAny<false, kTrackWinners, 1, true>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
                     } else {
                         shadeWindowAny<false, kTrackWinners>(t, x, seq, tileX, tileY, lx, rowFirst, rows, edges, tile);
@@ -518,13 +478,8 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     const hn::CappedTag<float, 8> df;
     const hn::CappedTag<uint32_t, 8> du;
     const size_t N = hn::Lanes(df);
-    // Non-temporal stores when the planes allow them (the G-buffer, 33 MB at 1080p,
-    // would not stay in cache anyway, and they skip the read for ownership).
-    // Measured back to back at 1080p on 2 threads, raster stage: default scene
-    // 6.59 -> 5.99 ms, fill 3.85 -> 3.52 ms, tiny-triangles unchanged; post-fx
-    // (which reads the planes next) unchanged. Depth and normal
-    // stored cached for the downsample and upsample that read them (builds
-    // alternated, 8 pairs): raster +6%, downsample -2%, upsample -1%, frame +1%.
+    // Non-temporal stores when the planes allow them: the G-buffer would not
+    // stay in cache anyway, and they skip the read for ownership.
     const size_t alignBytes = N * sizeof(float);
     auto isAligned = [&](const void* p) { return reinterpret_cast<uintptr_t>(p) % alignBytes == 0; };
     const bool aligned = (stride * sizeof(float)) % alignBytes == 0 && isAligned(depth) && isAligned(primId) && isAligned(normal) && isAligned(albedo);
@@ -571,10 +526,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     };
     // 16-lane targets resolve two rows per vector (a block's rows y and y + 1 are
     // 16 consecutive tile pixels), each half streamed to its own G-buffer row:
-    // half the encode and division work per pixel. (Two blocks at a time, so that
-    // every streaming store writes one whole cache line: 1-2% slower,
-    // frames alternated in one process; the write-combining buffers already
-    // join the halves.)
+    // half the encode and division work per pixel.
     int y = 0;
 #if HWY_TARGET != HWY_SCALAR  // (it has no UpperHalf; its vectors are one lane anyway)
     const hn::CappedTag<float, 16> d16;

@@ -24,16 +24,8 @@ uint32_t addMaterial(Scene& s, glm::vec3 color, bool doubleSided) {
 
 void MeshBuilder::triangle(uint32_t a, uint32_t b, uint32_t c) { mMesh.indices.insert(mMesh.indices.end(), {a, b, c}); }
 
-// Cells are emitted row by row. In patches of 4x4, 8x8 or 16x16 cells instead
-// (grids, spheres and cylinders; a cache-friendlier order for the tile
-// kernels, one might think) the default scene's G-buffer measured slower or
-// level (3 alternated rounds at 1080p on 2 threads). Again with
-// cluster culling on: 4x4 patches make each 32-triangle cluster
-// a square patch, so more clusters fall wholly outside the view or face away
-// (6192 of 13173 culled instead of 5364, 198k triangles skipped instead of
-// 172k), but the triangles they take off are the ones the per-triangle culls
-// reject cheaply: vertex stage -6%, G-buffer -0.4% (24 of 40 frame pairs
-// alternated in one process), the frame -0.4%. Not worth the reordering.
+// Cells are emitted row by row (patches of cells cull more clusters but gain
+// nothing: docs/performance.md).
 void MeshBuilder::grid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv) {
     nu = std::max(nu, 1);
     nv = std::max(nv, 1);

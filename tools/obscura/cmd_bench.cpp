@@ -93,8 +93,7 @@ int runComparison(const CommonOptions& optA, const CommonOptions& optB, const Be
     for (auto [o, c] : {std::pair{&optA, &camA}, std::pair{&optB, &camB}})
         if (int rc = resolveCamera(loaded, *o, c); rc != kExitOk) return rc;
     // One arena when the thread counts agree: with two, the workers move between
-    // arenas every frame, and B's first stage paid for it (+10-17% in vertex for
-    // two identical configurations).
+    // arenas every frame, and B's first stage pays for it.
     TbbScheduler schedA(optA.threads);
     std::optional<TbbScheduler> ownB;
     if (optB.threads != optA.threads) ownB.emplace(optB.threads);

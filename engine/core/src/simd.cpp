@@ -30,9 +30,7 @@ const char* simdTargetName(SimdTarget target) {
 }
 
 bool simdTargetSupported(SimdTarget target) {
-    // Detected once: each detection runs CPUID, which traps to the hypervisor in
-    // a VM (about 1 us a call here; a pass that resolved its kernel per row band
-    // spent 3.6% of a 1080p frame in it).
+    // Detected once: each detection runs CPUID, which traps to the hypervisor in a VM.
     static const int64_t supported = hwy::SupportedTargets();
     switch (target) {
         case SimdTarget::kBest:

@@ -59,9 +59,9 @@ struct AoSettings {
 
 //! Presets from the error-against-cost front of docs/ao-sweep.md (they set
 //! resolution, samples and blur taps; everything else keeps its default):
-//!   kQuality:  full resolution, 16 samples, 9 taps (fit RMSE 0.049 on the room, ~4x the cost)
+//!   kQuality:  full resolution, 16 samples, 9 taps (the least error, ~4x the cost)
 //!   kBalanced: half resolution, 16 samples, 9 taps (the defaults)
-//!   kLow:      half resolution,  8 samples, 7 taps (~25% cheaper, the same error at 720p)
+//!   kLow:      half resolution,  8 samples, 7 taps (cheaper, about the same error at 720p)
 enum class AoPreset : uint8_t { kQuality, kBalanced, kLow };
 AoSettings aoPreset(AoPreset preset);
 

@@ -1,11 +1,8 @@
 #pragma once
 // Allocator for frame-sized buffers (G-buffer planes, AO planes, per-vertex
 // data): 64-byte aligned, and from 2 MiB up aligned to 2 MiB and, on Linux,
-// marked for transparent huge pages. A 1080p frame's buffers are ~80 MB; with
-// 4 KiB pages their first touch costs ~20k page faults, which is most of the
-// first frame (measured on the 2-core VM: first frame 255 ms, steady 24 ms).
-// Huge pages for everything else too (transparent huge pages set to "always"
-// for the whole process) measured level in steady frames.
+// marked for transparent huge pages, because on 4 KiB pages the first touch
+// of a frame's buffers is mostly page faults.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -36,8 +33,7 @@ inline void adviseHugePages(void* p, size_t bytes) {
 
 //! v.resize(n) for a vector whose type callers see (std::allocator): when it
 //! must grow, the new storage is reserved untouched and advised for huge pages
-//! before its first touch, as LargeAllocator's is. The frame image: its 8 MB at
-//! 1080p on 4 KiB pages cost the composite ~0.07 ms (2.56 -> 2.49 ms, 2 threads).
+//! before its first touch, as LargeAllocator's is.
 template <class T>
 void resizeWithHugePages(std::vector<T>& v, size_t n) {
     if (n > v.capacity() && n * sizeof(T) >= kHugePageBytes) {
