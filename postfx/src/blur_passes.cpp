@@ -126,9 +126,11 @@ HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn:
     }
 }
 
-// 16-lane x86 targets: a full-vector lane shift (valignd) without a table.
+// Targets of 16 fixed lanes share the -o taps' normal terms (below); the
+// others compute every term. One switch, since a sizeless vector (SVE) cannot
+// be held in the struct the sharing needs.
 #undef OBSCURA_BLUR_SHARED_TERMS
-#define OBSCURA_BLUR_SHARED_TERMS (HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3)
+#define OBSCURA_BLUR_SHARED_TERMS (HWY_MAX_BYTES == 64 && !HWY_HAVE_SCALABLE)
 #if OBSCURA_BLUR_SHARED_TERMS
 // The horizontal pass's normal terms are symmetric in the pair of pixels (the
 // same products in the same order, multiplication commuting), so the term of a
@@ -137,12 +139,24 @@ HWY_INLINE void accumulateTaps(const AoFrame& f, const TapRows& taps, int x, hn:
 // o lanes. Same bits as computing them. Only the horizontal pass: the vertical
 // one's bands of 8 rows would start cold every 8 rows.
 template <int kLanes>
+struct RotatedLaneIndices {
+    alignas(64) int32_t lane[16] = {};
+    constexpr RotatedLaneIndices() {
+        for (int i = 0; i < 16; ++i) lane[i] = (i + kLanes) & 15;
+    }
+};
+
+// Lanes kLanes .. kLanes + 15 of the concatenation lo:hi.
+template <int kLanes>
 HWY_INLINE hn::Vec<DF> alignLanes(hn::Vec<DF> hi, hn::Vec<DF> lo) {
     static_assert(kLanes >= 0 && kLanes < 16, "lanes x - o .. x - o + 15 for o in [1, 16]");
     if constexpr (kLanes == 0) {
         return lo;
     } else {
-        return hn::Vec<DF>{_mm512_castsi512_ps(_mm512_alignr_epi32(_mm512_castps_si512(hi.raw), _mm512_castps_si512(lo.raw), kLanes))};
+        static constexpr RotatedLaneIndices<kLanes> kIndices{};
+        const DF df;
+        const auto indices = hn::SetTableIndices(df, kIndices.lane);
+        return hn::IfThenElse(hn::FirstN(df, 16 - kLanes), hn::TableLookupLanes(lo, indices), hn::TableLookupLanes(hi, indices));
     }
 }
 
@@ -195,6 +209,15 @@ HWY_INLINE void accumulateTapsShared(const AoFrame& f, const TapRows& taps, int 
     for (int k = 5; k < 9; ++k) behind->term[k] = term[k];
     behind->valid = true;
 }
+#else
+// Other targets compute every term: sharedTapStride 0 never selects the stub.
+struct NormalTermsBehind {
+    bool valid = false;
+};
+inline int sharedTapStride(const AoFrame&) { return 0; }
+template <int kStride>
+HWY_INLINE void accumulateTapsShared(const AoFrame&, const TapRows&, int, hn::Vec<DF>, hn::Vec<DF>, hn::Vec<DF>, hn::Vec<DF>,
+                                     hn::Vec<DF>, hn::Vec<DF>, hn::Vec<DF>, hn::Vec<DF>*, hn::Vec<DF>*, NormalTermsBehind*) {}
 #endif
 
 // Exact shortcut for a vector whose taps all equal its centre: every term
@@ -350,9 +373,7 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
     const DF df;
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df);
-#if OBSCURA_BLUR_SHARED_TERMS
     const int sharedStride = kHorizontal ? sharedTapStride(f) : 0;
-#endif
     float* inPlane = kHorizontal ? f.aoRaw : f.aoTmp;
     float* outPlane = kHorizontal ? f.aoTmp : f.aoBlur;
     for (int y = y0; y < y1; ++y) {
@@ -370,9 +391,7 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
         const float* nzr = row(f.nz, f.stride, y);
         TapRows taps;
         taps.build(f, inPlane, y, /*shiftX=*/kHorizontal);
-#if OBSCURA_BLUR_SHARED_TERMS
         NormalTermsBehind behind;
-#endif
         for (int x = 0; x < f.w; x += int(N)) {
             BlurPixel p;
             p.x = x;
@@ -381,9 +400,7 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
             p.d0 = hn::Load(df, d + x);
             if (backgroundOnly(p.d0) || (!f.blurJitter && taps.count > 0 && allTapsEqualCentre(taps, x, p.centre))) {
                 hn::Store(clampedCentre(p.centre), df, out + x);
-#if OBSCURA_BLUR_SHARED_TERMS
                 behind.valid = false;
-#endif
                 continue;
             }
             hn::Vec<DF> before, after;  // one-sided differences
@@ -404,7 +421,6 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
             // Accumulated relative to the centre, so a constant image stays exactly constant.
             auto sum = zero, wsum = zero;
             if (!f.blurJitter) {
-#if OBSCURA_BLUR_SHARED_TERMS
                 if (sharedStride != 0) {
                     auto shared = [&](auto strideTag) {
                         accumulateTapsShared<decltype(strideTag)::value>(f, taps, x, p.d0, p.invSpread, p.slope, p.n0x, p.n0y, p.n0z,
@@ -415,7 +431,6 @@ void BlurPass(const AoFrame& f, int y0, int y1) {
                     else if (sharedStride == 3) shared(std::integral_constant<int, 3>());
                     else shared(std::integral_constant<int, 4>());
                 } else
-#endif
                 accumulateTaps(f, taps, x, p.d0, p.invSpread, p.slope, p.n0x, p.n0y, p.n0z, p.centre, &sum, &wsum);
             } else if (!(kHorizontal ? jitteredTapsH(f, in, p, &sum, &wsum) : jitteredTapsV(f, inPlane, p, &sum, &wsum))) {
                 hn::Store(clampedCentre(p.centre), df, out + x);
