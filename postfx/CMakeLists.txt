@@ -1,4 +1,5 @@
 add_library(obscura_postfx STATIC
+  src/ao_constants.cpp
   src/ao_kernel.cpp
   src/ao_passes.cpp
   src/blur_passes.cpp

@@ -5,6 +5,7 @@ add_executable(obscura_tests
   raster_shading_test.cpp
   gltf_loader_test.cpp
   ao_test.cpp
+  ao_constants_test.cpp
   texture_test.cpp
   determinism_test.cpp
   api_test.cpp

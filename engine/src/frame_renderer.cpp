@@ -54,11 +54,6 @@ glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
                             camera.farPlane);
 }
 
-Status validateFrameAoSettings(const AoSettings& ao) {
-    AoSettings check = ao;
-    if (check.radius == 0.0f) check.radius = 1.0f;
-    return validateAoSettings(check);
-}
 
 struct FrameRenderer::Impl {
     explicit Impl(const FrameSettings& settings)
@@ -72,7 +67,7 @@ struct FrameRenderer::Impl {
     Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
                        FrameTimings* timings, const RgbaTarget* target);
     Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
-    float aoRadius() const { return mSettings.ao.radius > 0.0f ? mSettings.ao.radius : 0.03f * mSceneRadius; }
+    float aoRadius() const { return resolveAoRadius(mSettings.ao, mSceneRadius); }
 
     FrameSettings mSettings;
     Rasterizer mRasterizer;
@@ -80,7 +75,7 @@ struct FrameRenderer::Impl {
     GBuffer mGBuffer;
     std::vector<uint32_t> mImage;
     const Scene* mScene = nullptr;
-    float mSceneRadius = 1.0f;  // bounding radius of the uploaded scene
+    float mSceneRadius = 0.0f;  // bounding radius of the uploaded scene
     std::vector<DrawCall> mDraws;
     std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
@@ -90,7 +85,7 @@ struct FrameRenderer::Impl {
 Status FrameRenderer::Impl::setScene(const Scene& scene) {
     mScene = &scene;
     const float sceneRadius = scene.bounds().radius;  // one pass over the vertices, at upload
-    mSceneRadius = sceneRadius > 0.0f ? sceneRadius : 1.0f;
+    mSceneRadius = sceneRadius;
     mDraws.reserve(scene.instances.size());
     mTextureViews.assign(scene.textures.size(), TextureView{});
     for (size_t i = 0; i < scene.textures.size(); ++i) {
@@ -176,7 +171,7 @@ Status FrameRenderer::Impl::resize(int width, int height) {
 
 
 Status FrameRenderer::Impl::setAoSettings(const AoSettings& ao) {
-    if (Status s = validateFrameAoSettings(ao); !s.ok()) return s;
+    if (Status s = validateAoSettings(ao); !s.ok()) return s;
     mSettings.ao = ao;
     return Status::success();
 }
@@ -211,10 +206,9 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     t.rasterMs = t.raster.rasterMs;
     t.gbufferMs = detail::msSince(frameStart);
 
-    AoSettings ao = mSettings.ao;
-    ao.radius = aoRadius();
+    const AoSettings& ao = mSettings.ao;
     const auto postStart = std::chrono::steady_clock::now();
-    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], &frame.view[0][0], &frame.projection[0][0]};
+    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], mSceneRadius, &frame.view[0][0], &frame.projection[0][0]};
     s = mAo.run(mGBuffer.view(), aoCamera, ao, scheduler, &t.ao);
     if (!s.ok()) return s;
     t.postfxMs = detail::msSince(postStart);

@@ -3,54 +3,32 @@
 // over a band of rows [y0, y1) of its output; bands are independent.
 #include <cstdint>
 
+#include "ao_constants.h"
 #include "obscura/ao.h"
 
 namespace obscura::detail {
 
-//! Low-resolution planes carry kMargin zero floats (+inf for occluders) left and
-//! right of every row (background for the blur's taps, and for the AO pass's
-//! rejected samples, which read x = -1 of row 0) and a row length padded to kPad lanes.
-inline constexpr int kMargin = 64;
-inline constexpr int kPad = 16;
-inline constexpr int kMaxTaps = 31;
 inline constexpr int kNumRotations = 64;
 inline constexpr int kMaxAoSamples = 64;  // the largest built-in kernel
 
 struct AoLaneTables;
 
-struct AoFrame {
-    // Full-resolution input.
-    int fullW, fullH, fullStride;
+//! What a pass reads: the frame's constants and the buffers they apply to.
+struct AoFrame : AoConstants {
+    // Full-resolution input (fullW x fullH).
+    int fullStride;
     const float* fullDepth;
     const uint32_t* fullNormal;
     // AO resolution planes: pixel (x, y) at plane + y * stride + x (x may be
     // in [-kMargin, w + kMargin)).
-    int w, h, stride, factor;
     float *depth, *nx, *ny, *nz;
     float *aoRaw, *aoTmp, *aoBlur;
     //! The depth plane with background (and margins) +inf instead of 0: the AO
     //! pass gathers its taps from it, and no tap needs a coverage test then.
     float* occluders;
     float* aoFull;  // fullW x fullH, stride fullW
-    // Constants from the settings (makeConstants in ao_pipeline.cpp).
-    float focalX, focalY, invFocalX, invFocalY;
-    float radius, biasWorld, intensity, power;
-    int numSamples;
-    const float* kernel;  // xyz
-    bool flip;
-    AoNoise noise;
     const float* rotCos;  // kNumRotations
     const float* rotSin;
-    AoBlurMode blurMode;
-    int numTaps;
-    int tapOffset[kMaxTaps];  // pixels, relative to the centre, before jitter
-    float tapWeight[kMaxTaps];
-    int blurStride;
-    bool blurJitter;
-    float depthSigma;
-    int normalSquarings;  // normal weight = dot^(2^n)
-    AoUpsample upsample;
-    uint32_t frameIndex;  // rotates the kernel per frame (temporal accumulation)
     const AoLaneTables* laneTables;  // the 4x4 tile's rotated kernel (noise kTile4), built per frame
 };
 

@@ -33,38 +33,6 @@ Status invalid(const std::string& field, const std::string& what) {
     return Status::error(StatusCode::kInvalidArgument, "AoSettings." + field + ": " + what);
 }
 
-// Blur taps: positions and weights. Uniform: (i - K/2) * stride. Importance
-// sampled (after icastano's comment on the article): positions t|t|R with
-// t in [-1, 1] and R the uniform comb's reach, so taps crowd the centre; each
-// weight is the Gaussian times the spacing around its tap, so the sum still
-// approximates the same Gaussian integral.
-void makeTaps(const AoSettings& s, AoFrame& f) {
-    const int k = s.blurTaps, halfTaps = k / 2;
-    const float reach = float(halfTaps * s.blurStride);
-    const float sigma = std::max(1.0f, reach) * 0.5f;
-    f.numTaps = k;
-    float pos[detail::kMaxTaps];  // on the stack: run() allocates nothing per frame
-    for (int i = 0; i < k; ++i) {
-        if (s.blurImportance && halfTaps > 0) {
-            const float t = float(i - halfTaps) / float(halfTaps);
-            pos[i] = std::round(t * std::fabs(t) * reach);
-        } else {
-            pos[i] = float((i - halfTaps) * s.blurStride);
-        }
-    }
-    for (int i = 0; i < k; ++i) {
-        const float p = pos[i];
-        float spacing = 1.0f;
-        if (s.blurImportance && k > 1) {
-            const float lo = i > 0 ? pos[i - 1] : p - (pos[1] - pos[0]);
-            const float hi = i + 1 < k ? pos[i + 1] : p + (pos[k - 1] - pos[k - 2]);
-            spacing = std::max(0.5f * (hi - lo), 1.0f);
-        }
-        f.tapOffset[i] = int(p);
-        f.tapWeight[i] = std::exp(-p * p / (2.0f * sigma * sigma)) * spacing;
-    }
-}
-
 }  // namespace
 
 AoSettings aoPreset(AoPreset preset) {
@@ -86,9 +54,14 @@ AoSettings aoPreset(AoPreset preset) {
     return s;
 }
 
+float resolveAoRadius(const AoSettings& s, float sceneRadius) {
+    if (s.radius > 0.0f) return s.radius;
+    return kAoSceneRadiusFraction * (sceneRadius > 0.0f ? sceneRadius : 1.0f);
+}
+
 Status validateAoSettings(const AoSettings& s) {
     if (!builtinAoKernel(s.sampleCount).xyz) return invalid("sampleCount", "must be 4, 8, 12, 16, 24, 32 or 64");
-    if (!(s.radius > 0.0f) || !std::isfinite(s.radius)) return invalid("radius", "must be a positive number");
+    if (!(s.radius >= 0.0f) || !std::isfinite(s.radius)) return invalid("radius", "must be >= 0 (0: scene-scaled)");
     if (!(s.intensity >= 0.0f) || !std::isfinite(s.intensity)) return invalid("intensity", "must be >= 0");
     if (!(s.power > 0.0f) || !std::isfinite(s.power)) return invalid("power", "must be > 0");
     if (!(s.bias >= 0.0f && s.bias < 1.0f)) return invalid("bias", "must be in [0, 1)");
@@ -162,16 +135,10 @@ Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const
         return Status::error(StatusCode::kInvalidArgument, "AoCamera: focal lengths must be positive");
     Impl& m = *self.mImpl;
     AoFrame& f = m.frame;
-    const int factor = int(s.resolution);
-    f.fullW = gb.width;
-    f.fullH = gb.height;
+    static_cast<detail::AoConstants&>(f) = detail::makeAoConstants(s, gb.width, gb.height, camera, s.temporal ? m.frameIndex++ : 0);
     f.fullStride = gb.stride;
     f.fullDepth = gb.depth;
     f.fullNormal = gb.normal;
-    f.factor = factor;
-    f.w = (gb.width + factor - 1) / factor;
-    f.h = (gb.height + factor - 1) / factor;
-    f.stride = detail::kMargin + (f.w + detail::kPad - 1) / detail::kPad * detail::kPad + detail::kMargin;
     const size_t planeSize = size_t(f.stride) * size_t(f.h);
     if (m.lowPlanes.size() < planeSize * kLowPlanes) {
         m.lowPlanes.resize(planeSize * kLowPlanes);
@@ -200,29 +167,8 @@ Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const
     m.full.resize(size_t(gb.width) * size_t(gb.height));
     f.aoFull = m.full.data();
 
-    f.focalX = camera.focalX;
-    f.focalY = camera.focalY;
-    f.invFocalX = 1.0f / camera.focalX;
-    f.invFocalY = 1.0f / camera.focalY;
-    f.radius = s.radius;
-    f.biasWorld = s.bias * s.radius;
-    f.intensity = s.intensity;
-    f.power = s.power;
-    const AoKernelView kernel = builtinAoKernel(s.sampleCount);
-    f.numSamples = kernel.numSamples;
-    f.kernel = kernel.xyz;
-    f.flip = s.flipKernel;
-    f.noise = s.noise;
     f.rotCos = m.rotCos;
     f.rotSin = m.rotSin;
-    f.blurMode = s.blurMode;
-    f.blurStride = s.blurStride;
-    f.blurJitter = s.blurJitter && s.blurStride > 1;
-    f.depthSigma = s.blurDepthSigma;
-    f.normalSquarings = int(std::lround(std::log2(std::clamp(s.blurNormalPower, 1.0f, 16.0f))));
-    f.upsample = s.upsample;
-    f.frameIndex = s.temporal ? m.frameIndex++ : 0;
-    makeTaps(s, f);
     f.laneTables = nullptr;
     if (f.noise == AoNoise::kTile4) {
         detail::buildAoLaneTables(f, m.laneTables.get());

@@ -177,7 +177,7 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             if (!parseInt(value, 1, 64, &n)) return a + ": expected an integer in [1, 64], got '" + value + "'";
             (a == "--ao-samples" ? out.ao.sampleCount : a == "--blur-taps" ? out.ao.blurTaps : out.ao.blurStride) = int(n);
             ++i;
-            if (Status st = validateFrameAoSettings(out.ao); !st.ok()) return a + ": " + st.message;
+            if (Status st = validateAoSettings(out.ao); !st.ok()) return a + ": " + st.message;
         } else if (a == "--ao-radius" || a == "--ao-intensity" || a == "--ao-power" || a == "--ao-bias") {
             if (!hasValue) return need();
             if (!parseFloat(value, &f) || f < 0.0f) return a + ": expected a non-negative number, got '" + value + "'";

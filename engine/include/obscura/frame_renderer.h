@@ -20,7 +20,7 @@ struct FrameSettings {
     int height = 720;                     //!< pixels, [1, 16384]
     SimdTarget simd = SimdTarget::kBest;  //!< kernel target for every stage (capped to what the CPU runs)
     CompositeSettings composite;          //!< lighting of the final image
-    AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = 3% of the scene's bounding radius (docs/ao-quality.md)
+    AoSettings ao;                        //!< ambient occlusion; ao.radius 0 = scene-scaled (resolveAoRadius)
     //! Cull clusters of 32 triangles (frustum, back faces) before vertex
     //! processing; never changes a pixel. Costs 56 bytes per cluster and the
     //! cluster build in setScene.
@@ -56,9 +56,6 @@ const char* cameraProblem(const Camera& camera);
 glm::mat4 viewMatrix(const Camera& camera);
 glm::mat4 projectionMatrix(const Camera& camera, int width, int height);
 
-//! validateAoSettings, with radius 0 (the scene-scaled default) allowed.
-Status validateFrameAoSettings(const AoSettings& ao);
-
 //! The renderer: owns its scratch and output buffers, borrows the scene.
 //! Every call returns a Status and throws nothing: a failed allocation is
 //! kOutOfMemory, and the renderer stays usable (a later call with memory
@@ -84,7 +81,7 @@ public:
     Status updateMesh(uint32_t mesh);
     //! Changes the output size (1..16384 each); scratch is reallocated on the next frame.
     Status resize(int width, int height);
-    //! Changes AO (radius 0 = 3% of the scene's bounding radius) for the next frames.
+    //! Changes AO (radius 0 = scene-scaled, resolveAoRadius) for the next frames.
     Status setAoSettings(const AoSettings& ao);
     //! Changes the lighting of the next frames.
     void setCompositeSettings(const CompositeSettings& composite);

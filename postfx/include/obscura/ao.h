@@ -38,7 +38,7 @@ struct AoSettings {
     bool enabled = true;                           //!< false: AO = 1 everywhere, passes skipped
     AoResolution resolution = AoResolution::kHalf; //!< AO buffer size relative to the G-buffer
     int sampleCount = 16;       //!< kernel points inside the unit ball: 4, 8, 12, 16, 24, 32 or 64
-    float radius = 0.5f;        //!< world units: the kernel ball's radius around each point
+    float radius = 0.5f;        //!< world units: the kernel ball's radius around each point; 0 = kAoSceneRadiusFraction x the scene's bounding radius
     float intensity = 1.2f;     //!< AO = 1 - intensity * occlusion, >= 0 (with power 1.5: the least bias vs the reference, docs/ao-quality.md)
     float power = 1.5f;         //!< contrast: AO^power, > 0 (1.5, computed as AO * sqrt(AO), fits ray-traced AO best)
     float bias = 0.0f;          //!< fraction of radius a surface must be in front of a sample to occlude it (on top of the slope-scaled part)
@@ -65,10 +65,19 @@ struct AoSettings {
 enum class AoPreset : uint8_t { kQuality, kBalanced, kLow };
 AoSettings aoPreset(AoPreset preset);
 
-//! The projection's focal lengths: P[0][0] and P[1][1] of an OpenGL perspective matrix.
+//! AoSettings::radius 0 means this fraction of the scene's bounding radius: the
+//! median ratio of the evaluation corpus's tuning views (docs/ao-quality.md).
+inline constexpr float kAoSceneRadiusFraction = 0.03f;
+//! The radius in world units: settings.radius, or for 0 the scene-scaled one
+//! (a sceneRadius <= 0, unknown, counts as 1).
+float resolveAoRadius(const AoSettings& settings, float sceneRadius);
+
+//! What post-fx knows of the view: the projection's focal lengths (P[0][0] and
+//! P[1][1] of an OpenGL perspective matrix) and the scene's size.
 struct AoCamera {
     float focalX = 1.0f;
     float focalY = 1.0f;
+    float sceneRadius = 0.0f;  //!< bounding radius of the scene, for AoSettings::radius 0
     //! For temporal accumulation only: world -> view and view -> clip of this
     //! frame (column-major 4x4, glm layout). Null: no reprojection possible.
     const float* view = nullptr;
@@ -87,7 +96,8 @@ struct PlaneView {
     int width = 0, height = 0, stride = 0;
 };
 
-//! Checks ranges; returns kInvalidArgument naming the field.
+//! Checks ranges (radius 0 is allowed: see resolveAoRadius); returns
+//! kInvalidArgument naming the field.
 Status validateAoSettings(const AoSettings& settings);
 
 class AoPipeline {

@@ -1,0 +1,49 @@
+#pragma once
+// Settings -> constants -> passes. AoConstants is everything the passes read
+// that follows from the settings, the frame size, the camera and the frame
+// index, and nothing else: no buffers, no state. makeAoConstants is a pure
+// function (tests/ao_constants_test.cpp checks it against the formulas).
+#include <cstdint>
+
+#include "obscura/ao.h"
+
+namespace obscura::detail {
+
+inline constexpr int kMaxTaps = 31;
+//! Low-resolution planes carry kMargin zero floats (+inf for occluders) left and
+//! right of every row (background for the blur's taps, and for the AO pass's
+//! rejected samples, which read x = -1 of row 0) and a row length padded to kPad lanes.
+inline constexpr int kMargin = 64;
+inline constexpr int kPad = 16;
+
+struct AoConstants {
+    int fullW = 0, fullH = 0;  //!< the G-buffer's size
+    int factor = 1;            //!< G-buffer pixels per AO pixel along each axis
+    int w = 0, h = 0;          //!< AO resolution
+    int stride = 0;            //!< AO planes' row pitch, margins and padding included
+    float focalX = 1, focalY = 1, invFocalX = 1, invFocalY = 1;
+    float radius = 0;          //!< world units, radius 0 resolved against the scene
+    float biasWorld = 0;       //!< bias x radius
+    float intensity = 1, power = 1;
+    int numSamples = 0;
+    const float* kernel = nullptr;  //!< numSamples xyz points, the built-in table
+    bool flip = true;
+    AoNoise noise = AoNoise::kTile4;
+    AoBlurMode blurMode = AoBlurMode::kBilateral;
+    int numTaps = 1;
+    int tapOffset[kMaxTaps] = {};  //!< pixels, relative to the centre, before jitter
+    float tapWeight[kMaxTaps] = {};
+    int blurStride = 1;
+    bool blurJitter = false;   //!< only with a stride above 1 (there is nothing to break up otherwise)
+    float depthSigma = 0;
+    int normalSquarings = 0;   //!< normal weight = dot^(2^n)
+    AoUpsample upsample = AoUpsample::kJoint;
+    uint32_t frameIndex = 0;   //!< rotates the kernel per frame (temporal accumulation)
+};
+
+//! The constants of one frame of `width` x `height` pixels. `settings` must
+//! pass validateAoSettings and the camera's focal lengths be positive.
+AoConstants makeAoConstants(const AoSettings& settings, int width, int height, const AoCamera& camera,
+                            uint32_t frameIndex);
+
+}  // namespace obscura::detail
