@@ -1,8 +1,10 @@
 add_library(obscura_postfx STATIC
   src/ao_constants.cpp
   src/ao_kernel.cpp
-  src/ao_passes.cpp
+  src/downsample_pass.cpp
+  src/ao_pass.cpp
   src/blur_passes.cpp
+  src/upsample_pass.cpp
   src/ao_pipeline.cpp
   src/composite.cpp)
 target_include_directories(obscura_postfx PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)

@@ -1,6 +1,8 @@
 #pragma once
-// The AO passes, compiled once per SIMD target (ao_passes.cpp). Each runs
-// over a band of rows [y0, y1) of its output; bands are independent.
+// The SSAO passes, one file each in pipeline order: downsample_pass.cpp,
+// ao_pass.cpp, blur_passes.cpp, upsample_pass.cpp (the temporal accumulation
+// is in ao_pipeline.cpp), each compiled once per SIMD target. Each runs over a
+// band of rows [y0, y1) of its output; bands are independent.
 #include <cstdint>
 
 #include "ao_constants.h"
@@ -59,9 +61,15 @@ struct AoKernels {
     AoRowsFn upsample;    // aoBlur -> aoFull, rows of the full-resolution image
 };
 
-AoKernels aoKernels(SimdTarget resolvedTarget);
-AoRowsFn blurHKernel(SimdTarget resolvedTarget);  // blur_passes.cpp
+AoRowsFn downsampleKernel(SimdTarget resolvedTarget);
+AoRowsFn aoKernel(SimdTarget resolvedTarget);
+AoRowsFn blurHKernel(SimdTarget resolvedTarget);
 AoRowsFn blurVKernel(SimdTarget resolvedTarget);
+AoRowsFn upsampleKernel(SimdTarget resolvedTarget);
+
+inline AoKernels aoKernels(SimdTarget t) {
+    return {downsampleKernel(t), aoKernel(t), blurHKernel(t), blurVKernel(t), upsampleKernel(t)};
+}
 
 inline float* row(float* plane, int stride, int y) { return plane + size_t(y) * size_t(stride); }
 

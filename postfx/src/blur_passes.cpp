@@ -1,5 +1,5 @@
-// The bilateral blur passes of the SSAO pipeline (ao_passes.h), written once
-// with Highway like the other passes: the same operations in the same order
+// Pass 3 of the SSAO pipeline, the bilateral blur (horizontal, then vertical),
+// written once with Highway like the other passes: the same operations in the same order
 // on every target, so the blurred AO is bit-identical across SIMD widths.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "blur_passes.cpp"
