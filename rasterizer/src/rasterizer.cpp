@@ -15,6 +15,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <hwy/aligned_allocator.h>
 
+#include "binning.h"
 #include "clusters.h"
 #include "core/api_guard.h"
 #include "core/matrix_checks.h"
@@ -22,6 +23,7 @@
 #include "obscura/color.h"
 #include "setup.h"
 #include "setup_kernel.h"
+#include "tile_scratch.h"
 #include "tile_kernel.h"
 #include "vertex_kernel.h"
 
@@ -72,11 +74,15 @@ struct DrawInfo {
     uint32_t firstTask = 0, endTask = 0;
 };
 
-struct Range {
+// [begin, end) of one draw's clusters, vertices or triangles (the list's name says which).
+struct DrawSpan {
     uint32_t draw, begin, end;
-    uint32_t arena;  // triangle tasks: first slot of the chunk's slice of the set-up arena
-    // Triangle tasks: the chunk's runs of triangles, Impl::chunkRuns[begin, end)
-    // (begin and end above then count runs, not triangles).
+};
+
+// A set-up task: runs Impl::chunkRuns[firstRun, endRun) of one draw, written
+// to the set-up arena from arenaOffset on.
+struct SetupChunkTask {
+    uint32_t draw, firstRun, endRun, arenaOffset;
 };
 
 struct TriangleRun {
@@ -108,24 +114,14 @@ struct TileRange {
     uint32_t numRuns;
 };
 
-struct TiledRun {
-    uint32_t tile;
-    detail::BinRun run;
-};
-
 struct Chunk {
     const SetupTri* tris = nullptr;  // numTris set-up triangles, in the arena or in overflow
     uint32_t numTris = 0;
     std::vector<SetupTri> overflow;  // only when clipping emits more triangles than came in
     std::vector<detail::SetupTex> texs;
-    std::vector<uint32_t> tileStart;  // numTiles + 1 offsets into bins
-    std::vector<detail::BinRun> bins; // runs of local triangle indices, grouped by tile, in submission order
-    std::vector<uint32_t> tileExpect; // binning scratch: per tile, the entry that would extend its last run
-    std::vector<uint32_t> tileLastRun;// binning scratch: per tile, its last run in `runs`
-    std::vector<TiledRun> runs;       // binning scratch: the runs in the order they start
     std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
-    std::vector<uint32_t> usedTiles;  // the tiles with bin entries, ascending
-    uint64_t entries = 0;             // triangle-tile pairs
+    detail::ChunkBins bins;
+    detail::BinScratch binScratch;
     uint32_t rejected = 0;
 };
 
@@ -145,27 +141,33 @@ struct Rasterizer::Impl {
 
     // Scratch, grown to the largest frame seen and reused.
     std::vector<DrawInfo> draws;
-    std::vector<Range> clusterTasks;     // draw, clusters [begin, end)
+    std::vector<DrawSpan> clusterTasks;  // clusters of one draw per task
     std::vector<uint8_t> clusterCulled;  // per cluster of the clustered draws
     std::vector<ClusterTaskOut> clusterOut;  // per cluster task (capacities kept across frames)
     std::vector<TriangleRun> vertexRanges;   // one draw's merged vertex ranges (serial step)
-    std::vector<Range> drawRanges;       // per valid draw, its runs of triangles to set up
+    std::vector<DrawSpan> drawRanges;    // per valid draw, its runs of triangles to set up
     std::vector<TriangleRun> chunkRuns;  // the set-up chunks' runs, chunk by chunk
-    std::vector<Range> vertexTasks;
-    std::vector<Range> triangleTasks;
+    std::vector<DrawSpan> vertexTasks;   // vertices of one draw per task
+    std::vector<SetupChunkTask> triangleTasks;
     std::vector<PostVertex, detail::LargeAllocator<PostVertex>> vertices;
     std::vector<float, detail::LargeAllocator<float>> vertexUv;  // texcoords / w, 2 per vertex (textured draws only)
     std::vector<SetupTri, detail::LargeAllocator<SetupTri>> triArena;  // one slot per input triangle
     std::vector<Chunk> chunks;
     std::vector<uint32_t> tileRangeStart;  // numTiles + 1 offsets into tileRanges
     std::vector<TileRange> tileRanges;
-    // Tile scratch: one 448 KB buffer (invW, winner, primId, normal xyz, albedo planes)
-    // per concurrently running tile task, taken from a free mask and given back,
-    // so it stays in the worker's cache instead of streaming a frame-sized
-    // scratch through memory. Which buffer a tile gets never changes its pixels.
-    hwy::AlignedFreeUniquePtr<uint32_t[]> scratch;
-    uint32_t numScratch = 0;
-    std::atomic<uint64_t> freeScratch{0};
+    detail::TileScratchPool tileScratch;
+
+    // The frame's stages, in order; each parallel one runs the task below it.
+    struct DrawTotals {
+        uint32_t vertices = 0, clusters = 0;
+        bool anyTextured = false;
+    };
+    DrawTotals prepareDraws(RasterStats& stats);
+    uint64_t cullClustersStage(uint32_t numClusters, Scheduler& scheduler, RasterStats& stats);
+    void transformStage(const DrawTotals& totals, Scheduler& scheduler);
+    void setupStage(uint64_t survivingTriangles, Scheduler& scheduler);
+    void buildTileRanges(RasterStats& stats);
+    void rasterStage(Scheduler& scheduler);
 
     void cullClusters(uint32_t task);
     void transformVertices(uint32_t task);
@@ -186,7 +188,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
 Rasterizer::~Rasterizer() = default;
 
 void Rasterizer::Impl::cullClusters(uint32_t task) {
-    const Range& r = clusterTasks[task];
+    const DrawSpan& r = clusterTasks[task];
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
     const detail::ClusterCullParams params = detail::makeClusterCullParams(info.clipFromObject, frame->view * d.world, frame->projection, d.cull);
@@ -227,7 +229,7 @@ void Rasterizer::Impl::cullClusters(uint32_t task) {
 }
 
 void Rasterizer::Impl::transformVertices(uint32_t task) {
-    const Range& r = vertexTasks[task];
+    const DrawSpan& r = vertexTasks[task];
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
     detail::VertexBatch batch;
@@ -242,7 +244,7 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
 }
 
 void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
-    const Range& r = triangleTasks[chunkIndex];
+    const SetupChunkTask& r = triangleTasks[chunkIndex];
     const DrawCall& d = frame->draws[r.draw];
     const DrawInfo& info = draws[r.draw];
     Chunk& chunk = chunks[chunkIndex];
@@ -250,8 +252,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     chunk.rejected = 0;
     chunk.binCodes.clear();
     uint32_t chunkTris = 0;
-    for (uint32_t k = r.begin; k < r.end; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
-    detail::SetupSink sink{triArena.data() + r.arena, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
+    for (uint32_t k = r.firstRun; k < r.endRun; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
+    detail::SetupSink sink{triArena.data() + r.arenaOffset, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
     // The clip-space vertex, recomputed for the few triangles that need clipping
@@ -307,7 +309,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         const PostVertex* const vb = base;
         const CullMode cullMode = d.cull;
         const float* const uv = uvs;
-        for (uint32_t k = r.begin; k < r.end; ++k) {
+        for (uint32_t k = r.firstRun; k < r.endRun; ++k) {
             const uint32_t runEnd = chunkRuns[k].end;
             for (uint32_t tri = chunkRuns[k].begin; tri < runEnd; ++tri) {
                 const uint32_t i0 = idx[3 * size_t(tri)], i1 = idx[3 * size_t(tri) + 1], i2 = idx[3 * size_t(tri) + 2];
@@ -350,137 +352,14 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     chunk.tris = sink.data();
     chunk.numTris = sink.count;
 
-    // Binning: counting sort by tile keeps each tile's list in submission order.
-    const uint32_t numTiles = uint32_t(tilesX * tilesY);
-    chunk.tileStart.assign(numTiles + 1, 0);
-    auto forEachTile = [&](const SetupTri& t, auto&& fn) {
-        const int tx0 = t.minX / kTile, tx1 = t.maxX / kTile;
-        const int ty0 = t.minY / kTile, ty1 = t.maxY / kTile;
-        if (tx0 == tx1 && ty0 == ty1) {
-            fn(uint32_t(ty0 * tilesX + tx0));
-            return;
-        }
-        for (int ty = ty0; ty <= ty1; ++ty) {
-            for (int tx = tx0; tx <= tx1; ++tx) {
-                // Reject tiles the bounding box overlaps but the triangle misses.
-                bool outside = false;
-                for (int e = 0; e < 3 && !outside; ++e) {
-                    const int64_t A = t.edgeA[e], B = t.edgeB[e];
-                    const int64_t hi = t.edgeQ[e] + A * (A > 0 ? tx * kTile + kTile - 1 : tx * kTile) +
-                                       B * (B > 0 ? ty * kTile + kTile - 1 : ty * kTile);
-                    outside = hi < 0;
-                }
-                if (!outside) fn(uint32_t(ty * tilesX + tx));
-            }
-        }
-    };
-    // One pass over the triangles builds the runs (detail::BinRun) in the order
-    // they start: a triangle extends its tile's last run when it is the next
-    // triangle after it, with the same shading bit, which per tile is the test
-    // entry == expect[tile]. A counting sort of the runs by tile (far fewer
-    // than the triangles) then keeps every tile's list in submission order.
-    // Most triangles touch one tile: set-up gave its tile with the shading bit
-    // (binCode), so the pass does not read such a triangle, nor one whose box
-    // touches 2 x 2 tiles or fewer (kMultiTile: walk the box, in the first
-    // cache line of its record).
-    // Consecutive triangles mostly share a tile, so the current run stays in
-    // registers: a counter in memory made every triangle wait on the previous
-    // one's store.
-    const uint32_t* codes = chunk.binCodes.data();
-    uint32_t* tileStart = chunk.tileStart.data();  // run counts at [tile + 1] first
-    constexpr uint32_t kNone = ~0u;
-    chunk.tileExpect.assign(numTiles, kNone);
-    chunk.tileLastRun.resize(numTiles);
-    uint32_t* expect = chunk.tileExpect.data();
-    uint32_t* lastRun = chunk.tileLastRun.data();  // read only where expect[tile] != kNone
-    std::vector<TiledRun>& runs = chunk.runs;
-    runs.clear();
-    uint32_t runTile = kNone, runExpect = kNone, runIndex = 0, runCount = 0;
-    auto endRun = [&] {
-        if (runTile == kNone) return;
-        runs[runIndex].run.count = runCount;
-        expect[runTile] = runExpect;
-    };
-    // Appends `entry` to the tile's last run or starts one; returns the run.
-    auto addToTile = [&](uint32_t tile, uint32_t entry) {
-        if (entry == expect[tile]) {
-            ++runs[lastRun[tile]].run.count;
-        } else {
-            lastRun[tile] = uint32_t(runs.size());
-            runs.push_back({tile, {entry, 1}});
-            ++tileStart[tile + 1];
-        }
-        expect[tile] = entry + 1;
-        return lastRun[tile];
-    };
-    uint32_t multiTris = 0;
-    uint64_t multiEntries = 0;
-    for (uint32_t local = 0; local < chunk.numTris; ++local) {
-        const uint32_t code = codes[local];
-        const uint32_t tile = code & detail::kBinIndexMask, entry = local | (code & detail::kDeferredShading);
-        if (tile <= detail::kBinTileMask) {
-            if (tile == runTile && entry == runExpect) {
-                ++runCount;
-            } else {
-                endRun();
-                runIndex = addToTile(tile, entry);
-                runCount = runs[runIndex].run.count;
-                runTile = tile;
-            }
-            runExpect = entry + 1;
-            continue;
-        }
-        endRun();
-        runTile = kNone;
-        if (tile != detail::kMultiTile) {  // two or four tiles, each given the triangle
-            const uint32_t first = tile & detail::kBinTileMask, right = (tile & detail::kSpansRight) ? 1u : 0u;
-            const uint32_t down = (tile & detail::kSpansDown) ? 1u : 0u;
-            for (uint32_t dy = 0; dy <= down; ++dy)
-                for (uint32_t dx = 0; dx <= right; ++dx) addToTile(first + dy * uint32_t(tilesX) + dx, entry);
-            multiEntries += (1 + right) * (1 + down);
-            ++multiTris;
-            continue;
-        }
-        forEachTile(chunk.tris[local], [&](uint32_t covered) {
-            addToTile(covered, entry);
-            ++multiEntries;
-        });
-        ++multiTris;
-    }
-    endRun();
-    chunk.entries = (chunk.numTris - multiTris) + multiEntries;
-    // The non-empty tiles, listed here in parallel: the serial tile-range build
-    // then visits a chunk's few tiles, not all of them, nor its runs.
-    chunk.usedTiles.resize(numTiles);
-    uint32_t* used = chunk.usedTiles.data();
-    uint32_t numUsed = 0;
-    for (uint32_t i = 0; i < numTiles; ++i) {
-        used[numUsed] = i;
-        numUsed += tileStart[i + 1] != 0 ? 1u : 0u;
-        tileStart[i + 1] += tileStart[i];
-    }
-    chunk.usedTiles.resize(numUsed);
-    chunk.bins.resize(tileStart[numTiles]);
-    // The start offsets serve as cursors, restored below.
-    for (const TiledRun& tiled : runs) chunk.bins[tileStart[tiled.tile]++] = tiled.run;
-    for (uint32_t i = numTiles; i > 0; --i) chunk.tileStart[i] = chunk.tileStart[i - 1];
-    chunk.tileStart[0] = 0;
+    detail::binTriangles(chunk.tris, chunk.binCodes.data(), chunk.numTris, tilesX, tilesY, chunk.binScratch, &chunk.bins);
 }
 
 void Rasterizer::Impl::rasterTile(uint32_t tile) {
     const int tileX = int(tile % uint32_t(tilesX)) * kTile, tileY = int(tile / uint32_t(tilesX)) * kTile;
     constexpr size_t kPixels = size_t(kTile) * kTile;
-    uint32_t slot = 0;
-    for (;;) {  // at most concurrency() tasks run at once, so a slot is free (spin only if a scheduler lies)
-        uint64_t mask = freeScratch.load(std::memory_order_acquire);
-        if (mask == 0) continue;
-        slot = uint32_t(std::countr_zero(mask));
-        if (freeScratch.compare_exchange_weak(mask, mask & ~(uint64_t(1) << slot), std::memory_order_acq_rel)) break;
-    }
-    uint32_t* base = scratch.get() + size_t(slot) * kPixels * detail::kTilePlanes;
-    auto plane = [&](size_t i) { return base + i * kPixels; };
-    auto floatPlane = [&](size_t i) { return reinterpret_cast<float*>(plane(i)); };
-    const detail::TileBuffer buf{floatPlane(0), plane(1), plane(2), floatPlane(3), floatPlane(4), floatPlane(5), plane(6)};
+    const uint32_t slot = tileScratch.acquire();
+    const detail::TileBuffer buf = tileScratch.buffer(slot);
     std::fill(buf.invW, buf.invW + kPixels, 0.0f);
     // Visibility first, then shading of the winners only, so overdrawn fragments
     // cost a depth test, not a normal encode (fill rate 1.9x on layered scenes).
@@ -517,7 +396,7 @@ void Rasterizer::Impl::rasterTile(uint32_t tile) {
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
     kernels.resolveTile(buf, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
                         target.albedo + origin, size_t(target.stride));
-    freeScratch.fetch_or(uint64_t(1) << slot, std::memory_order_release);
+    tileScratch.release(slot);
 }
 
 Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
@@ -526,8 +405,9 @@ Status Rasterizer::render(const RasterFrame& frame, const GBufferView& target, S
                                [&] { return Impl::render(*mImpl, frame, target, scheduler, statsOut); });
 }
 
-Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
-                                RasterStats* statsOut) {
+namespace {
+
+Status validateFrame(const RasterFrame& frame, const GBufferView& target) {
     if (target.width < 1 || target.height < 1 || target.width > kMaxImageSize || target.height > kMaxImageSize)
         return Status::error(StatusCode::kInvalidArgument,
                              "G-buffer size " + std::to_string(target.width) + "x" + std::to_string(target.height) +
@@ -541,27 +421,53 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
         return Status::error(StatusCode::kInvalidArgument, "view or projection matrix is not finite");
     if (P[2][3] != -1.0f || P[3][3] != 0.0f || P[0][3] != 0.0f || P[1][3] != 0.0f)
         return Status::error(StatusCode::kUnsupported, "projection must be perspective with w_clip = -z_view");
+    return Status::success();
+}
 
+}  // namespace
+
+Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBufferView& target, Scheduler& scheduler,
+                                RasterStats* statsOut) {
+    if (Status s = validateFrame(frame, target); !s.ok()) return s;
     RasterStats stats;
     m.frame = &frame;
     m.target = target;
     m.viewport = detail::makeViewport(target.width, target.height);
     m.tilesX = (target.width + kTile - 1) / kTile;
     m.tilesY = (target.height + kTile - 1) / kTile;
-    const uint32_t numTiles = uint32_t(m.tilesX * m.tilesY);
 
-    // Draw preparation (serial, per draw).
-    m.draws.resize(frame.numDraws);
-    m.vertexTasks.clear();
-    m.clusterTasks.clear();
-    uint32_t numVertices = 0, numPrims = 0, numClusters = 0;
-    bool anyTextured = false;
-    uint64_t totalTris = 0;
-    for (uint32_t i = 0; i < frame.numDraws; ++i) {
-        const DrawCall& d = frame.draws[i];
-        DrawInfo& info = m.draws[i];
+    const DrawTotals totals = m.prepareDraws(stats);
+    auto t0 = std::chrono::steady_clock::now();
+    const uint64_t survivingTriangles = m.cullClustersStage(totals.clusters, scheduler, stats);
+    m.transformStage(totals, scheduler);
+    stats.vertexMs = detail::msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    m.setupStage(survivingTriangles, scheduler);
+    stats.setupMs = detail::msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    m.buildTileRanges(stats);
+    m.rasterStage(scheduler);
+    stats.rasterMs = detail::msSince(t0);
+
+    m.frame = nullptr;
+    if (statsOut) *statsOut = stats;
+    return Status::success();
+}
+
+// Per draw (serial): validity, shading constants, transforms, and the cluster
+// tasks of the clustered ones.
+Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) {
+    const glm::mat4& P = frame->projection;
+    draws.resize(frame->numDraws);
+    vertexTasks.clear();
+    clusterTasks.clear();
+    DrawTotals totals;
+    uint32_t numPrims = 0;
+    for (uint32_t i = 0; i < frame->numDraws; ++i) {
+        const DrawCall& d = frame->draws[i];
+        DrawInfo& info = draws[i];
         info.valid = d.positions && d.indices && d.numIndices % 3 == 0 && detail::isFinite(d.world);
-        info.firstVertex = numVertices;
+        info.firstVertex = totals.vertices;
         info.firstPrim = numPrims;
         numPrims += d.numIndices / 3;  // primitive ids stay stable even for rejected draws
         if (!info.valid) {
@@ -572,59 +478,58 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
                         d.baseColorTexture->numLevels <= TextureView::kMaxLevels;
         if (info.textured) {
             info.shading.texture = d.baseColorTexture;
-            for (int c = 0; c < 3; ++c) {
-                // The albedo factor is sRGB-encoded; the texture multiplies in linear space.
-                info.shading.factor[c] = srgbToLinear(float((d.albedo >> (8 * c)) & 0xFF) / 255.0f);
-            }
+            // The albedo factor is sRGB-encoded; the texture multiplies in linear space.
+            for (int c = 0; c < 3; ++c) info.shading.factor[c] = srgbToLinear(float((d.albedo >> (8 * c)) & 0xFF) / 255.0f);
             info.shading.factor[3] = float(d.albedo >> 24) / 255.0f;
         }
-        anyTextured = anyTextured || info.textured;
+        totals.anyTextured = totals.anyTextured || info.textured;
         info.shading.alphaCutoff = d.alphaCutoff;
         if (!info.textured && d.alphaCutoff >= 0.0f && float(d.albedo >> 24) / 255.0f < d.alphaCutoff) {
             info.valid = false;  // alpha-masked away entirely
             continue;
         }
-        const glm::mat4 viewFromObject = frame.view * d.world;
+        const glm::mat4 viewFromObject = frame->view * d.world;
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
         // Checked by the cull tasks (ClusterTaskOut), in parallel.
         info.clustered = d.clusters && d.numClusters > 0 && d.numIndices >= 3;
         if (info.clustered) {
-            info.firstCluster = numClusters;
-            info.firstTask = uint32_t(m.clusterTasks.size());
+            info.firstCluster = totals.clusters;
+            info.firstTask = uint32_t(clusterTasks.size());
             for (uint32_t c = 0; c < d.numClusters; c += kClustersPerTask)
-                m.clusterTasks.push_back({i, c, std::min(d.numClusters, c + kClustersPerTask), 0});
-            info.endTask = uint32_t(m.clusterTasks.size());
-            numClusters += d.numClusters;
+                clusterTasks.push_back({i, c, std::min(d.numClusters, c + kClustersPerTask)});
+            info.endTask = uint32_t(clusterTasks.size());
+            totals.clusters += d.numClusters;
         }
-        numVertices += d.numVertices;
-        totalTris += d.numIndices / 3;
+        totals.vertices += d.numVertices;
+        stats.trianglesIn += d.numIndices / 3;
     }
-    stats.trianglesIn = totalTris;
+    return totals;
+}
 
-    auto t0 = std::chrono::steady_clock::now();
-    // Cluster culling, then per draw the runs of triangles of its surviving
-    // clusters and the merged vertex ranges they use (only those are transformed).
-    if (m.clusterCulled.size() < numClusters) m.clusterCulled.resize(numClusters);
-    if (m.clusterOut.size() < m.clusterTasks.size()) m.clusterOut.resize(m.clusterTasks.size());
-    scheduler.parallelFor(uint32_t(m.clusterTasks.size()),
-                          [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->cullClusters(i); }, &m);
-    m.drawRanges.clear();
-    uint64_t survivingTris = 0, transformed = 0;
-    for (uint32_t i = 0; i < frame.numDraws; ++i) {
-        const DrawInfo& info = m.draws[i];
-        const DrawCall& d = frame.draws[i];
+// Cluster culling, then per draw the runs of triangles of its surviving
+// clusters and the merged vertex ranges they use (only those are transformed).
+// Returns the triangles left to set up.
+uint64_t Rasterizer::Impl::cullClustersStage(uint32_t numClusters, Scheduler& scheduler, RasterStats& stats) {
+    if (clusterCulled.size() < numClusters) clusterCulled.resize(numClusters);
+    if (clusterOut.size() < clusterTasks.size()) clusterOut.resize(clusterTasks.size());
+    scheduler.parallelFor(uint32_t(clusterTasks.size()), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->cullClusters(i); },
+                          this);
+    drawRanges.clear();
+    uint64_t survivingTris = 0;
+    for (uint32_t i = 0; i < frame->numDraws; ++i) {
+        const DrawInfo& info = draws[i];
+        const DrawCall& d = frame->draws[i];
         if (!info.valid) continue;
         auto addVertices = [&](uint32_t begin, uint32_t end) {
-            for (uint32_t v = begin; v < end; v += kVerticesPerTask)
-                m.vertexTasks.push_back({i, v, std::min(end, v + kVerticesPerTask), 0});
-            transformed += end - begin;
+            for (uint32_t v = begin; v < end; v += kVerticesPerTask) vertexTasks.push_back({i, v, std::min(end, v + kVerticesPerTask)});
+            stats.verticesIn += end - begin;
         };
         bool clustered = info.clustered;
         if (clustered) {
             uint32_t next = 0;
             for (uint32_t k = info.firstTask; k < info.endTask; ++k) {
-                const ClusterTaskOut& out = m.clusterOut[k];
+                const ClusterTaskOut& out = clusterOut[k];
                 clustered = clustered && out.valid && out.firstTriangle == next;
                 next = out.endTriangle;
             }
@@ -632,115 +537,105 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
         }
         if (!clustered) {
             addVertices(0, d.numVertices);
-            m.drawRanges.push_back({i, 0, d.numIndices / 3, 0});
+            drawRanges.push_back({i, 0, d.numIndices / 3});
             survivingTris += d.numIndices / 3;
             continue;
         }
         stats.clustersIn += d.numClusters;
         // The draw's tasks in order: runs and vertex ranges that meet across a
         // task boundary merge as within a task.
-        const size_t firstRange = m.drawRanges.size();
-        m.vertexRanges.clear();
+        const size_t firstRange = drawRanges.size();
+        vertexRanges.clear();
         for (uint32_t k = info.firstTask; k < info.endTask; ++k) {
-            const ClusterTaskOut& out = m.clusterOut[k];
+            const ClusterTaskOut& out = clusterOut[k];
             stats.clustersCulled += out.clustersCulled;
             stats.trianglesInCulledClusters += out.trianglesCulled;
             survivingTris += out.trianglesKept;
             for (const TriangleRun& run : out.runs) {
-                if (m.drawRanges.size() > firstRange && m.drawRanges.back().end == run.begin) {
-                    m.drawRanges.back().end = run.end;
+                if (drawRanges.size() > firstRange && drawRanges.back().end == run.begin) {
+                    drawRanges.back().end = run.end;
                 } else {
-                    m.drawRanges.push_back({i, run.begin, run.end, 0});
+                    drawRanges.push_back({i, run.begin, run.end});
                 }
             }
-            for (const TriangleRun& v : out.vertexRanges) mergeVertexRange(&m.vertexRanges, v);
+            for (const TriangleRun& v : out.vertexRanges) mergeVertexRange(&vertexRanges, v);
         }
-        for (const TriangleRun& v : m.vertexRanges) addVertices(v.begin, v.end);
+        for (const TriangleRun& v : vertexRanges) addVertices(v.begin, v.end);
     }
-    stats.verticesIn = transformed;
+    return survivingTris;
+}
 
-    if (m.vertices.size() < numVertices) m.vertices.resize(numVertices);
-    if (anyTextured && m.vertexUv.size() < 2 * size_t(numVertices)) m.vertexUv.resize(2 * size_t(numVertices));
-    // A stage of its own: set-up chunks' vertex ranges overlap, so
-    // transforming per chunk would repeat work.
-    scheduler.parallelFor(uint32_t(m.vertexTasks.size()),
-                          [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); }, &m);
-    stats.vertexMs = detail::msSince(t0);
+// A stage of its own: set-up chunks' vertex ranges overlap, so transforming
+// per chunk would repeat work.
+void Rasterizer::Impl::transformStage(const DrawTotals& totals, Scheduler& scheduler) {
+    if (vertices.size() < totals.vertices) vertices.resize(totals.vertices);
+    if (totals.anyTextured && vertexUv.size() < 2 * size_t(totals.vertices)) vertexUv.resize(2 * size_t(totals.vertices));
+    scheduler.parallelFor(uint32_t(vertexTasks.size()), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->transformVertices(i); },
+                          this);
+}
 
-    // Set-up chunks (see kChunksPerWorker); the chunk does not change any result.
-    t0 = std::chrono::steady_clock::now();
+// Set-up chunks (see kChunksPerWorker) of up to perChunk triangles of one
+// draw, from one or more runs (clusters culled between them), in submission
+// order; the chunking does not change any result.
+void Rasterizer::Impl::setupStage(uint64_t survivingTris, Scheduler& scheduler) {
     const uint64_t workers = std::max<uint32_t>(1, scheduler.concurrency());
     const uint32_t perChunk = uint32_t(std::max<uint64_t>({kMinTrianglesPerChunk, survivingTris / (kChunksPerWorker * workers),
                                                            (survivingTris + kMaxChunks - 1) / kMaxChunks}));
-    m.triangleTasks.clear();
-    m.chunkRuns.clear();
-    uint32_t arenaSize = 0;
-    // Chunks of up to perChunk triangles of one draw, from one or more runs
-    // (clusters culled between them), in submission order.
-    uint32_t chunkTris = 0;
-    for (const Range& run : m.drawRanges) {
+    triangleTasks.clear();
+    chunkRuns.clear();
+    uint32_t arenaSize = 0, chunkTris = 0;
+    for (const DrawSpan& run : drawRanges) {
         for (uint32_t b = run.begin; b < run.end;) {
-            if (m.triangleTasks.empty() || m.triangleTasks.back().draw != run.draw || chunkTris == perChunk) {
-                const uint32_t firstRun = uint32_t(m.chunkRuns.size());
-                m.triangleTasks.push_back({run.draw, firstRun, firstRun, arenaSize});
+            if (triangleTasks.empty() || triangleTasks.back().draw != run.draw || chunkTris == perChunk) {
+                const uint32_t firstRun = uint32_t(chunkRuns.size());
+                triangleTasks.push_back({run.draw, firstRun, firstRun, arenaSize});
                 chunkTris = 0;
             }
             const uint32_t e = std::min(run.end, b + (perChunk - chunkTris));
-            m.chunkRuns.push_back({b, e});
-            ++m.triangleTasks.back().end;
+            chunkRuns.push_back({b, e});
+            ++triangleTasks.back().endRun;
             chunkTris += e - b;
             arenaSize += e - b;
             b = e;
         }
     }
-    if (m.triArena.size() < arenaSize) m.triArena.resize(arenaSize);  // no zeroing: SetupTri() is empty
-    if (m.chunks.size() < m.triangleTasks.size()) m.chunks.resize(m.triangleTasks.size());
-    scheduler.parallelFor(uint32_t(m.triangleTasks.size()),
-                          [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); }, &m);
-    stats.setupMs = detail::msSince(t0);
+    if (triArena.size() < arenaSize) triArena.resize(arenaSize);  // no zeroing: SetupTri() is empty
+    if (chunks.size() < triangleTasks.size()) chunks.resize(triangleTasks.size());
+    scheduler.parallelFor(uint32_t(triangleTasks.size()), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); },
+                          this);
+}
 
-    // Raster + resolve, tiles in row-major order (results do not depend on the
-    // order). The scheduler hands each worker contiguous runs of tiles, so
-    // consecutive tiles of a worker copy out neighbouring pieces of the same
-    // G-buffer rows.
-    t0 = std::chrono::steady_clock::now();
-    const uint32_t slots = std::min<uint32_t>(64, std::max<uint32_t>(1, scheduler.concurrency()));
-    if (m.numScratch < slots) {
-        const size_t n = size_t(slots) * kTile * kTile * detail::kTilePlanes;
-        m.scratch = hwy::AllocateAligned<uint32_t>(n);
-        // Attributes are not cleared per tile (the copy-out masks them by invW), but
-        // the pages must be real: masked loads from never-written memory take
-        // microcode assists on the zero page.
-        std::fill(m.scratch.get(), m.scratch.get() + n, 0u);
-        m.numScratch = slots;
-    }
-    m.freeScratch.store(slots == 64 ? ~uint64_t(0) : (uint64_t(1) << slots) - 1);
-    // Each tile's non-empty chunk ranges, in chunk (submission) order, built
-    // from each chunk's used tiles, so that no tile task walks every chunk's bins.
-    m.tileRangeStart.assign(numTiles + 1, 0);
-    for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {
-        const Chunk& chunk = m.chunks[c];
+// Each tile's non-empty chunk ranges, in chunk (submission) order, built from
+// each chunk's used tiles, so that no tile task walks every chunk's bins.
+void Rasterizer::Impl::buildTileRanges(RasterStats& stats) {
+    const uint32_t numTiles = uint32_t(tilesX * tilesY);
+    tileRangeStart.assign(numTiles + 1, 0);
+    for (uint32_t c = 0; c < triangleTasks.size(); ++c) {
+        const Chunk& chunk = chunks[c];
         stats.trianglesSetUp += chunk.numTris;
-        stats.binEntries += chunk.entries;
+        stats.binEntries += chunk.bins.entries;
         stats.rejectedTriangles += chunk.rejected;
-        for (const uint32_t t : chunk.usedTiles) ++m.tileRangeStart[t + 1];
+        for (const uint32_t t : chunk.bins.usedTiles) ++tileRangeStart[t + 1];
     }
-    for (uint32_t t = 0; t < numTiles; ++t) m.tileRangeStart[t + 1] += m.tileRangeStart[t];
-    m.tileRanges.resize(m.tileRangeStart[numTiles]);
-    for (uint32_t c = 0; c < m.triangleTasks.size(); ++c) {  // the start offsets serve as cursors, restored below
-        const Chunk& chunk = m.chunks[c];
-        const uint32_t* start = chunk.tileStart.data();
-        for (const uint32_t t : chunk.usedTiles)
-            m.tileRanges[m.tileRangeStart[t]++] = {chunk.tris, chunk.texs.data(), chunk.bins.data() + start[t], start[t + 1] - start[t]};
+    for (uint32_t t = 0; t < numTiles; ++t) tileRangeStart[t + 1] += tileRangeStart[t];
+    tileRanges.resize(tileRangeStart[numTiles]);
+    for (uint32_t c = 0; c < triangleTasks.size(); ++c) {  // the start offsets serve as cursors, restored below
+        const Chunk& chunk = chunks[c];
+        const uint32_t* start = chunk.bins.tileStart.data();
+        for (const uint32_t t : chunk.bins.usedTiles)
+            tileRanges[tileRangeStart[t]++] = {chunk.tris, chunk.texs.data(), chunk.bins.bins.data() + start[t], start[t + 1] - start[t]};
     }
-    for (uint32_t t = numTiles; t > 0; --t) m.tileRangeStart[t] = m.tileRangeStart[t - 1];
-    m.tileRangeStart[0] = 0;
-    scheduler.parallelFor(numTiles, [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, &m);
-    stats.rasterMs = detail::msSince(t0);
+    for (uint32_t t = numTiles; t > 0; --t) tileRangeStart[t] = tileRangeStart[t - 1];
+    tileRangeStart[0] = 0;
+}
 
-    m.frame = nullptr;
-    if (statsOut) *statsOut = stats;
-    return Status::success();
+// Raster + resolve, tiles in row-major order (results do not depend on the
+// order). The scheduler hands each worker contiguous runs of tiles, so
+// consecutive tiles of a worker copy out neighbouring pieces of the same
+// G-buffer rows.
+void Rasterizer::Impl::rasterStage(Scheduler& scheduler) {
+    tileScratch.reset(std::max<uint32_t>(1, scheduler.concurrency()));
+    scheduler.parallelFor(uint32_t(tilesX * tilesY), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, this);
 }
 
 }  // namespace obscura
