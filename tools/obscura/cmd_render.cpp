@@ -34,33 +34,143 @@ std::string aovHash(const FrameRenderer& r, const std::string& aov) {
     return line(p.width, p.height, "f32", p.data, size_t(p.width) * 4, size_t(p.stride) * 4);
 }
 
+namespace {
+
+// The options of `render` beyond the common ones: --frames and --orbit-step.
+int parseRenderOption(int ac, char** av, int i, void* ctx, std::string* expected) {
+    const std::string a = av[i];
+    if (a != "--frames" && a != "--orbit-step") return 0;
+    *expected = a == "--frames" ? "an integer in [1, 4096]" : "a finite number of degrees";
+    if (i + 1 >= ac) return -1;
+    char* end = nullptr;
+    if (a == "--orbit-step") {
+        const float deg = std::strtof(av[i + 1], &end);
+        if (*end != '\0' || !std::isfinite(deg)) return -1;
+        static_cast<CommonOptions*>(ctx)->orbitStep = deg;
+        return 2;
+    }
+    const long n = std::strtol(av[i + 1], &end, 10);
+    if (*end != '\0' || n < 1 || n > 4096) return -1;
+    static_cast<CommonOptions*>(ctx)->frames = int(n);
+    return 2;
+}
+
+int fail(int exitCode, const std::string& message) {
+    std::fprintf(stderr, "obscura render: %s\n", message.c_str());
+    return exitCode;
+}
+
+// A failed frame: out of memory is the scene or size asking too much (bad
+// input), anything else a setting the renderer refused.
+int renderFailure(const Status& s) {
+    return fail(s.code == StatusCode::kOutOfMemory ? kExitBadInput : kExitUsage, s.message);
+}
+
+// opt.frames frames; with --orbit-step the eye turns about the target and
+// every frame is written as NAME.fNNN.EXT. Leaves the last frame's camera.
+int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& scheduler, Camera* camera, FrameTimings* t) {
+    ProgressTicker progress("rendering");
+    const Camera base = *camera;
+    for (int f = 0; f < opt.frames; ++f) {
+        if (opt.orbitStep != 0.0f) {
+            const float a = glm::radians(opt.orbitStep * float(f));
+            const glm::vec3 d = base.eye - base.target;
+            camera->eye = base.target + glm::vec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
+        }
+        if (Status s = renderer.render(*camera, scheduler, t); !s.ok()) return renderFailure(s);
+        if (opt.orbitStep == 0.0f) continue;
+        const std::filesystem::path out(opt.output);
+        char suffix[32];
+        std::snprintf(suffix, sizeof suffix, ".f%03d", f);
+        const std::string path = ((out.parent_path() / out.stem()).string() + suffix) + out.extension().string();
+        if (Status w = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width); !w.ok())
+            return fail(kExitOutput, w.message);
+    }
+    return kExitOk;
+}
+
+// --ao reference: ray-traced AO for every pixel, and the image lit with it.
+struct ReferenceFrame {
+    std::vector<float> ao;
+    std::vector<uint32_t> image;
+};
+
+int traceReference(const CommonOptions& opt, const LoadedScene& loaded, const FrameRenderer& renderer, const Camera& camera,
+                   Scheduler& scheduler, ReferenceFrame* out) {
+    if (!referenceAoAvailable()) return fail(kExitUsage, "--ao reference needs Embree 3 (libembree-dev); this build has none");
+    ProgressTicker progress("tracing reference AO");
+    const auto start = std::chrono::steady_clock::now();
+    ReferenceAoTracer tracer;
+    if (Status s = tracer.build(loaded.scene); !s.ok()) return fail(kExitUsage, s.message);
+    ReferenceAoSettings rs;
+    rs.radius = renderer.aoRadius();
+    rs.rays = opt.referenceRays;
+    out->ao.resize(size_t(opt.width) * size_t(opt.height));
+    (void)tracer.renderImage(renderer.gbuffer().view(), camera, rs, out->ao.data(), scheduler);
+    out->image.resize(out->ao.size());
+    composite(renderer.gbuffer().view(), out->ao.data(), opt.width, renderer.settings().composite, out->image.data(), opt.width,
+              scheduler, opt.simd);
+    std::printf("reference AO: %d rays per pixel, radius %g, %.1f ms\n", rs.rays, rs.radius,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    return kExitOk;
+}
+
+// One AOV beside the image: DIR/NAME.P.exr (float passes) or DIR/NAME.albedo.png.
+Status writeAov(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo) {
+    const GBufferConstView gb = renderer.gbuffer().view();
+    if (aov == "albedo") return writeRgba8(path, gb.width, gb.height, gb.albedo, gb.stride);
+    if (aov == "depth") return writeFloat(path, gb.width, gb.height, 1, gb.depth);
+    if (aov == "normal") {
+        std::vector<float> n(size_t(gb.width) * size_t(gb.height) * 3);
+        for (size_t i = 0; i < size_t(gb.width) * size_t(gb.height); ++i) {
+            const glm::vec3 v = gb.primId[i] == kNoPrimitive ? glm::vec3(0.0f) : decodeOctahedral(gb.normal[i]);
+            n[3 * i] = v.x;
+            n[3 * i + 1] = v.y;
+            n[3 * i + 2] = v.z;
+        }
+        return writeFloat(path, gb.width, gb.height, 3, n.data());
+    }
+    PlaneView p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
+    if (aov == "ao" && referenceAo) p = *referenceAo;
+    std::vector<float> packed(size_t(p.width) * size_t(p.height));
+    for (int y = 0; y < p.height; ++y)
+        std::copy(p.data + size_t(y) * size_t(p.stride), p.data + size_t(y) * size_t(p.stride) + size_t(p.width),
+                  packed.begin() + ptrdiff_t(size_t(y) * size_t(p.width)));
+    return writeFloat(path, p.width, p.height, 1, packed.data());
+}
+
+// The image and the AOVs; with --hash, one line per output into `hashes`.
+int writeOutputs(const CommonOptions& opt, const FrameRenderer& renderer, const ReferenceFrame& reference,
+                 std::vector<std::string>* hashes) {
+    const uint32_t* finalImage = opt.aoReference ? reference.image.data() : renderer.image().data();
+    if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width); !s.ok()) return fail(kExitOutput, s.message);
+    const PlaneView referenceAo{reference.ao.data(), opt.width, opt.height, opt.width};
+    auto hashLine = [](int w, int h, const std::string& format, const void* data) {
+        return std::to_string(w) + "x" + std::to_string(h) + " " + format + " " +
+               pixelHash(w, h, format, data, size_t(w) * 4, size_t(w) * 4);
+    };
+    if (opt.hash) hashes->push_back("hash image " + hashLine(opt.width, opt.height, "rgba8-srgb", finalImage));
+    const std::filesystem::path base(opt.output);
+    const std::string stem = (base.parent_path() / base.stem()).string();
+    for (const std::string& aov : opt.aovs) {
+        const std::string path = stem + "." + aov + (aov == "albedo" ? ".png" : ".exr");
+        const bool fromReference = aov == "ao" && opt.aoReference;
+        if (Status s = writeAov(aov, path, renderer, opt.aoReference ? &referenceAo : nullptr); !s.ok())
+            return fail(kExitOutput, s.message);
+        std::printf("wrote %s\n", path.c_str());
+        if (opt.hash)
+            hashes->push_back("hash " + aov + " " +
+                              (fromReference ? hashLine(opt.width, opt.height, "f32", reference.ao.data()) : aovHash(renderer, aov)));
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
 int runRender(int argc, char** argv) {
     CommonOptions opt;
     opt.output = "obscura.png";
-    const std::string err = parseCommon(
-        argc, argv, 2, opt,
-        [](int ac, char** av, int i, void* ctx, std::string* expected) -> int {
-            const std::string a = av[i];
-            if (a != "--frames" && a != "--orbit-step") return 0;
-            *expected = a == "--frames" ? "an integer in [1, 4096]" : "a finite number of degrees";
-            if (i + 1 >= ac) return -1;
-            char* end = nullptr;
-            if (a == "--orbit-step") {
-                const float deg = std::strtof(av[i + 1], &end);
-                if (*end != '\0' || !std::isfinite(deg)) return -1;
-                static_cast<CommonOptions*>(ctx)->orbitStep = deg;
-                return 2;
-            }
-            const long n = std::strtol(av[i + 1], &end, 10);
-            if (*end != '\0' || n < 1 || n > 4096) return -1;
-            static_cast<CommonOptions*>(ctx)->frames = int(n);
-            return 2;
-        },
-        &opt);
-    if (!err.empty()) {
-        std::fprintf(stderr, "obscura render: %s\n", err.c_str());
-        return kExitUsage;
-    }
+    if (const std::string err = parseCommon(argc, argv, 2, opt, parseRenderOption, &opt); !err.empty()) return fail(kExitUsage, err);
     if (opt.help) {
         std::printf("usage: obscura render [SCENE] [-o FILE] [options] [--frames N]\n\n"
                     "Renders one frame and writes it to FILE (default obscura.png). --frames N renders N\n"
@@ -75,139 +185,35 @@ int runRender(int argc, char** argv) {
         ProgressTicker progress("loading " + opt.scene);
         if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
     }
-    const Scene* scene = &loaded.scene;
-    const double loadMs = loaded.loadMs;
-
     FrameSettings settings = frameSettings(opt);
     if (opt.frames > 1) settings.ao.temporal = true;  // --frames N: accumulate over a static camera
     FrameRenderer renderer(settings);
-    if (Status s = renderer.setScene(*scene); !s.ok()) {
-        std::fprintf(stderr, "obscura render: %s: %s\n", opt.scene.c_str(), s.message.c_str());
-        return kExitBadInput;
-    }
+    if (Status s = renderer.setScene(loaded.scene); !s.ok()) return fail(kExitBadInput, opt.scene + ": " + s.message);
     Camera camera;
     if (int rc = resolveCamera(loaded, opt, &camera); rc != kExitOk) return rc;
     TbbScheduler scheduler(opt.threads);
     FrameTimings t;
-    Status renderStatus;
-    {
-        ProgressTicker progress("rendering");
-        const Camera base = camera;
-        for (int f = 0; f < opt.frames && renderStatus.ok(); ++f) {
-            if (opt.orbitStep != 0.0f) {
-                // Orbit sequence: every frame is written, to look for ghosting.
-                const float a = glm::radians(opt.orbitStep * float(f));
-                const glm::vec3 d = base.eye - base.target;
-                camera.eye = base.target + glm::vec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
-            }
-            renderStatus = renderer.render(camera, scheduler, &t);
-            if (renderStatus.ok() && opt.orbitStep != 0.0f) {
-                const std::filesystem::path out(opt.output);
-                char suffix[32];
-                std::snprintf(suffix, sizeof suffix, ".f%03d", f);
-                const std::string path = ((out.parent_path() / out.stem()).string() + suffix) + out.extension().string();
-                if (Status w = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width); !w.ok()) {
-                    std::fprintf(stderr, "obscura render: %s\n", w.message.c_str());
-                    return kExitOutput;
-                }
-            }
-        }
-    }
-    if (Status s = renderStatus; !s.ok()) {
-        std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
-        return kExitUsage;
-    }
-    // Reference AO replaces SSAO in the image and the "ao" pass.
-    std::vector<float> referenceAo;
-    std::vector<uint32_t> referenceImage;
-    if (opt.aoReference) {
-        if (!referenceAoAvailable()) {
-            std::fprintf(stderr, "obscura render: --ao reference needs Embree 3 (libembree-dev); this build has none\n");
-            return kExitUsage;
-        }
-        ProgressTicker progress("tracing reference AO");
-        const auto refStart = std::chrono::steady_clock::now();
-        ReferenceAoTracer tracer;
-        if (Status s = tracer.build(loaded.scene); !s.ok()) {
-            std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
-            return kExitUsage;
-        }
-        ReferenceAoSettings rs;
-        rs.radius = renderer.aoRadius();
-        rs.rays = opt.referenceRays;
-        referenceAo.resize(size_t(opt.width) * size_t(opt.height));
-        (void)tracer.renderImage(renderer.gbuffer().view(), camera, rs, referenceAo.data(), scheduler);
-        referenceImage.resize(referenceAo.size());
-        CompositeSettings cs = settings.composite;
-        composite(renderer.gbuffer().view(), referenceAo.data(), opt.width, cs, referenceImage.data(), opt.width, scheduler,
-                  opt.simd);
-        std::printf("reference AO: %d rays per pixel, radius %g, %.1f ms\n", rs.rays, rs.radius,
-                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - refStart).count());
-    }
-    const uint32_t* finalImage = opt.aoReference ? referenceImage.data() : renderer.image().data();
+    if (int rc = renderFrames(opt, renderer, scheduler, &camera, &t); rc != kExitOk) return rc;
+    ReferenceFrame reference;
+    if (opt.aoReference)
+        if (int rc = traceReference(opt, loaded, renderer, camera, scheduler, &reference); rc != kExitOk) return rc;
     const auto writeStart = std::chrono::steady_clock::now();
-    if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width); !s.ok()) {
-        std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
-        return kExitOutput;
-    }
-    // AOVs beside the image: DIR/NAME.P.exr (float passes) or DIR/NAME.albedo.png.
-    const std::filesystem::path base(opt.output);
-    const std::string stem = (base.parent_path() / base.stem()).string();
-    const GBufferConstView gb = renderer.gbuffer().view();
     std::vector<std::string> hashes;
-    if (opt.hash)
-        hashes.push_back("hash image " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + " rgba8-srgb " +
-                         pixelHash(opt.width, opt.height, "rgba8-srgb", finalImage, size_t(opt.width) * 4,
-                                   size_t(opt.width) * 4));
-    for (const std::string& aov : opt.aovs) {
-        Status s;
-        std::string path = stem + "." + aov + (aov == "albedo" ? ".png" : ".exr");
-        if (aov == "albedo") {
-            s = writeRgba8(path, gb.width, gb.height, gb.albedo, gb.stride);
-        } else if (aov == "depth") {
-            s = writeFloat(path, gb.width, gb.height, 1, gb.depth);
-        } else if (aov == "normal") {
-            std::vector<float> n(size_t(gb.width) * size_t(gb.height) * 3);
-            for (size_t i = 0; i < size_t(gb.width) * size_t(gb.height); ++i) {
-                const glm::vec3 v = gb.primId[i] == kNoPrimitive ? glm::vec3(0.0f) : decodeOctahedral(gb.normal[i]);
-                n[3 * i] = v.x; n[3 * i + 1] = v.y; n[3 * i + 2] = v.z;
-            }
-            s = writeFloat(path, gb.width, gb.height, 3, n.data());
-        } else {
-            PlaneView p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
-            if (aov == "ao" && opt.aoReference) p = {referenceAo.data(), opt.width, opt.height, opt.width};
-            std::vector<float> packed(size_t(p.width) * size_t(p.height));
-            for (int y = 0; y < p.height; ++y)
-                std::copy(p.data + size_t(y) * size_t(p.stride), p.data + size_t(y) * size_t(p.stride) + size_t(p.width),
-                          packed.begin() + ptrdiff_t(size_t(y) * size_t(p.width)));
-            s = writeFloat(path, p.width, p.height, 1, packed.data());
-        }
-        if (!s.ok()) {
-            std::fprintf(stderr, "obscura render: %s\n", s.message.c_str());
-            return kExitOutput;
-        }
-        std::printf("wrote %s\n", path.c_str());
-        if (opt.hash)
-            hashes.push_back("hash " + aov + " " +
-                             (aov == "ao" && opt.aoReference
-                                  ? std::to_string(opt.width) + "x" + std::to_string(opt.height) + " f32 " +
-                                        pixelHash(opt.width, opt.height, "f32", referenceAo.data(), size_t(opt.width) * 4,
-                                                  size_t(opt.width) * 4)
-                                  : aovHash(renderer, aov)));
-    }
+    if (int rc = writeOutputs(opt, renderer, reference, &hashes); rc != kExitOk) return rc;
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
 
     std::error_code ec;
     const std::string shown = std::filesystem::absolute(opt.output, ec).string();
     std::printf("wrote %s (%dx%d, scene '%s', %llu triangles, %u threads, simd %s)\n", shown.c_str(), opt.width,
-                opt.height, scene->name.c_str(), (unsigned long long)scene->numTriangles(), scheduler.concurrency(),
+                opt.height, loaded.scene.name.c_str(), (unsigned long long)loaded.scene.numTriangles(), scheduler.concurrency(),
                 simdTargetName(resolveSimdTarget(opt.simd)));
     std::printf("camera: %s\n", cameraFlags(camera).c_str());
     for (const std::string& h : hashes) std::printf("%s\n", h.c_str());
     std::printf("timings (ms, %s): load %.2f | vertex %.2f  setup+bin %.2f  raster %.2f  = gbuffer %.2f | downsample %.2f"
                 "  ao %.2f  blur %.2f  upsample %.2f  = postfx %.2f | composite %.2f | frame %.2f | write %.2f\n",
-                opt.frames > 1 ? "last frame" : "first frame: includes one-time allocation, see obscura bench", loadMs, t.vertexMs, t.setupMs, t.rasterMs, t.gbufferMs, t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs,
-                t.ao.upsampleMs, t.postfxMs, t.compositeMs, t.frameMs, writeMs);
+                opt.frames > 1 ? "last frame" : "first frame: includes one-time allocation, see obscura bench", loaded.loadMs,
+                t.vertexMs, t.setupMs, t.rasterMs, t.gbufferMs, t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs, t.ao.upsampleMs,
+                t.postfxMs, t.compositeMs, t.frameMs, writeMs);
     return kExitOk;
 }
 

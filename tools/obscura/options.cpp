@@ -52,6 +52,182 @@ bool parseInt(const char* text, long lo, long hi, long* out) {
 
 }  // namespace
 
+struct OptionResult {
+    int used = 0;       // arguments consumed: 0 = not this group's option
+    std::string error;  // empty: fine
+};
+
+// Output, size, threads, SIMD target, scene detail and camera options.
+// Returns how many arguments it used (0: not one of its options) and an error.
+OptionResult parseViewOption(const std::string& a, const char* value, bool hasValue, CommonOptions& out) {
+    long n = 0;
+    float f = 0;
+    glm::vec3 v;
+    if (a == "-o" || a == "--output") {
+        if (!hasValue) return {1, a + " needs a value"};
+        out.output = value;
+        return {2, ""};
+    }
+    if (a == "--width" || a == "--height") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseInt(value, 1, kMaxImageSize, &n)) return {2, a + ": expected an integer in [1, 16384], got '" + value + "'"};
+        (a == "--width" ? out.width : out.height) = int(n);
+        return {2, ""};
+    }
+    if (a == "--threads") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseInt(value, 1, 256, &n)) return {2, a + ": expected an integer in [1, 256], got '" + value + "'"};
+        out.threads = unsigned(n);
+        return {2, ""};
+    }
+    if (a == "--simd") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseSimdTarget(value, &out.simd))
+            return {2, a + ": expected scalar, sse4, avx2, avx512 or best, got '" + value + "'"};
+        if (!simdTargetSupported(out.simd)) return {2, a + ": this CPU cannot run the " + value + " target"};
+        return {2, ""};
+    }
+    if (a == "--detail") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseFloat(value, &f) || f < 0.05f || f > 64.0f) return {2, a + ": expected a number in [0.05, 64]"};
+        out.detail = f;
+        return {2, ""};
+    }
+    if (a == "--eye" || a == "--target" || a == "--up") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseVec3(value, &v)) return {2, a + ": expected x,y,z, got '" + value + "'"};
+        (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
+        return {2, ""};
+    }
+    if (a == "--hash") {
+        out.hash = true;
+        return {1, ""};
+    }
+    if (a == "--cluster-culling") {
+        out.clusterCulling = true;
+        return {1, ""};
+    }
+    if (a == "--no-cluster-culling") {
+        out.clusterCulling = false;
+        return {1, ""};
+    }
+    if (a == "--scene" || a == "--camera") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseInt(value, 0, 1 << 30, &n)) return {2, a + ": expected a non-negative integer, got '" + value + "'"};
+        (a == "--scene" ? out.gltfScene : out.gltfCamera) = int(n);
+        return {2, ""};
+    }
+    if (a == "--fov" || a == "--near" || a == "--far") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseFloat(value, &f) || !(f > 0.0f)) return {2, a + ": expected a positive number, got '" + value + "'"};
+        if (a == "--fov" && !(f < 180.0f)) return {2, "--fov: expected degrees in (0, 180)"};
+        (a == "--fov" ? out.camera.fov : a == "--near" ? out.camera.nearPlane : out.camera.farPlane) = f;
+        return {2, ""};
+    }
+    return {};
+}
+
+// AO, AOV and view-mode options.
+// Returns how many arguments it used (0: not one of its options) and an error.
+OptionResult parseAoOption(const std::string& a, const char* value, bool hasValue, CommonOptions& out) {
+    long n = 0;
+    float f = 0;
+    if (a == "--ao") {
+        if (!hasValue) return {1, a + " needs a value"};
+        const std::string text = value;
+        if (text != "ssao" && text != "reference") return {2, "--ao: expected ssao or reference"};
+        out.aoReference = text == "reference";
+        return {2, ""};
+    }
+    if (a == "--ao-reference-rays") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseInt(value, 1, 65536, &n)) return {2, a + ": expected 1..65536"};
+        out.referenceRays = int(n);
+        return {2, ""};
+    }
+    if (a == "--no-ao") {
+        out.ao.enabled = false;
+        return {1, ""};
+    }
+    if (a == "--ao-temporal") {
+        out.ao.temporal = true;
+        return {1, ""};
+    }
+    if (a == "--blur-jitter") {
+        out.ao.blurJitter = true;
+        return {1, ""};
+    }
+    if (a == "--blur-importance") {
+        out.ao.blurImportance = true;
+        return {1, ""};
+    }
+    if (a == "--no-ao-flip") {
+        out.ao.flipKernel = false;
+        return {1, ""};
+    }
+    if (a == "--preset") {
+        if (!hasValue) return {1, a + " needs a value"};
+        const std::string text = value;
+        const AoSettings p = aoPreset(text == "quality" ? AoPreset::kQuality : text == "low" ? AoPreset::kLow : AoPreset::kBalanced);
+        if (text != "quality" && text != "balanced" && text != "low") return {2, "--preset: expected quality, balanced or low"};
+        out.ao.resolution = p.resolution;
+        out.ao.sampleCount = p.sampleCount;
+        out.ao.blurTaps = p.blurTaps;
+        out.ao.blurStride = p.blurStride;
+        return {2, ""};
+    }
+    if (a == "--view" || a == "--ao-res" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
+               a == "--aov") {
+        if (!hasValue) return {1, a + " needs a value"};
+        const std::string text = value;
+        bool ok = true;
+        if (a == "--view") {
+            ok = text == "lit" || text == "ao";
+            out.aoOnly = text == "ao";
+        } else if (a == "--ao-res") {
+            ok = text == "full" || text == "half" || text == "quarter";
+            out.ao.resolution = text == "full" ? AoResolution::kFull : text == "half" ? AoResolution::kHalf : AoResolution::kQuarter;
+        } else if (a == "--ao-noise") {
+            ok = text == "tile4" || text == "ign" || text == "none";
+            out.ao.noise = text == "tile4" ? AoNoise::kTile4 : text == "ign" ? AoNoise::kIgn : AoNoise::kNone;
+        } else if (a == "--blur-mode") {
+            ok = text == "bilateral" || text == "discard" || text == "off";
+            out.ao.blurMode = text == "bilateral" ? AoBlurMode::kBilateral : text == "discard" ? AoBlurMode::kDiscard : AoBlurMode::kOff;
+        } else if (a == "--upsample") {
+            ok = text == "joint" || text == "bilinear" || text == "nearest";
+            out.ao.upsample = text == "joint" ? AoUpsample::kJoint : text == "bilinear" ? AoUpsample::kBilinear : AoUpsample::kNearest;
+        } else {
+            size_t pos = 0;
+            while (pos <= text.size()) {
+                const size_t comma = text.find(',', pos);
+                const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+                if (item != "depth" && item != "normal" && item != "albedo" && item != "ao" && item != "ao-raw" &&
+                    item != "ao-half")
+                    return {2, "--aov: unknown pass '" + item + "' (depth, normal, albedo, ao, ao-raw, ao-half)"};
+                out.aovs.push_back(item);
+                if (comma == std::string::npos) break;
+                pos = comma + 1;
+            }
+        }
+        if (!ok) return {2, a + ": unexpected value '" + text + "'"};
+        return {2, ""};
+    }
+    if (a == "--ao-samples" || a == "--blur-taps" || a == "--blur-stride") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseInt(value, 1, 64, &n)) return {2, a + ": expected an integer in [1, 64], got '" + value + "'"};
+        (a == "--ao-samples" ? out.ao.sampleCount : a == "--blur-taps" ? out.ao.blurTaps : out.ao.blurStride) = int(n);
+        if (Status st = validateAoSettings(out.ao); !st.ok()) return {2, a + ": " + st.message};
+        return {2, ""};
+    }
+    if (a == "--ao-radius" || a == "--ao-intensity" || a == "--ao-power" || a == "--ao-bias") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseFloat(value, &f) || f < 0.0f) return {2, a + ": expected a non-negative number, got '" + value + "'"};
+        (a == "--ao-radius" ? out.ao.radius : a == "--ao-intensity" ? out.ao.intensity : a == "--ao-power" ? out.ao.power : out.ao.bias) = f;
+        return {2, ""};
+    }
+    return {};
+}
+
 std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
                         int (*extra)(int argc, char** argv, int i, void* ctx, std::string* expected), void* ctx) {
     bool haveScene = false;
@@ -64,157 +240,30 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
         const std::string a = argv[i];
         const bool hasValue = i + 1 < argc;
         const char* value = hasValue ? argv[i + 1] : "";
-        auto need = [&]() -> std::string { return hasValue ? "" : a + " needs a value"; };
-        long n = 0;
-        float f = 0;
-        glm::vec3 v;
         if (a == "-h" || a == "--help") {
             out.help = true;
-        } else if (a == "-o" || a == "--output") {
-            if (!hasValue) return need();
-            out.output = value;
-            ++i;
-        } else if (a == "--width" || a == "--height") {
-            if (!hasValue) return need();
-            if (!parseInt(value, 1, kMaxImageSize, &n)) return a + ": expected an integer in [1, 16384], got '" + value + "'";
-            (a == "--width" ? out.width : out.height) = int(n);
-            ++i;
-        } else if (a == "--threads") {
-            if (!hasValue) return need();
-            if (!parseInt(value, 1, 256, &n)) return a + ": expected an integer in [1, 256], got '" + value + "'";
-            out.threads = unsigned(n);
-            ++i;
-        } else if (a == "--simd") {
-            if (!hasValue) return need();
-            if (!parseSimdTarget(value, &out.simd))
-                return a + ": expected scalar, sse4, avx2, avx512 or best, got '" + value + "'";
-            if (!simdTargetSupported(out.simd)) return a + ": this CPU cannot run the " + value + " target";
-            ++i;
-        } else if (a == "--detail") {
-            if (!hasValue) return need();
-            if (!parseFloat(value, &f) || f < 0.05f || f > 64.0f) return a + ": expected a number in [0.05, 64]";
-            out.detail = f;
-            ++i;
-        } else if (a == "--eye" || a == "--target" || a == "--up") {
-            if (!hasValue) return need();
-            if (!parseVec3(value, &v)) return a + ": expected x,y,z, got '" + value + "'";
-            (a == "--eye" ? out.camera.eye : a == "--target" ? out.camera.target : out.camera.up) = v;
-            ++i;
-        } else if (a == "--ao") {
-            if (!hasValue) return need();
-            const std::string text = value;
-            ++i;
-            if (text != "ssao" && text != "reference") return "--ao: expected ssao or reference";
-            out.aoReference = text == "reference";
-        } else if (a == "--ao-reference-rays") {
-            if (!hasValue) return need();
-            if (!parseInt(value, 1, 65536, &n)) return a + ": expected 1..65536";
-            out.referenceRays = int(n);
-            ++i;
-        } else if (a == "--hash") {
-            out.hash = true;
-        } else if (a == "--no-ao") {
-            out.ao.enabled = false;
-        } else if (a == "--cluster-culling") {
-            out.clusterCulling = true;
-        } else if (a == "--no-cluster-culling") {
-            out.clusterCulling = false;
-        } else if (a == "--ao-temporal") {
-            out.ao.temporal = true;
-        } else if (a == "--blur-jitter") {
-            out.ao.blurJitter = true;
-        } else if (a == "--blur-importance") {
-            out.ao.blurImportance = true;
-        } else if (a == "--no-ao-flip") {
-            out.ao.flipKernel = false;
-        } else if (a == "--preset") {
-            if (!hasValue) return need();
-            const std::string text = value;
-            ++i;
-            const AoSettings p = aoPreset(text == "quality" ? AoPreset::kQuality : text == "low" ? AoPreset::kLow : AoPreset::kBalanced);
-            if (text != "quality" && text != "balanced" && text != "low") return "--preset: expected quality, balanced or low";
-            out.ao.resolution = p.resolution;
-            out.ao.sampleCount = p.sampleCount;
-            out.ao.blurTaps = p.blurTaps;
-            out.ao.blurStride = p.blurStride;
-        } else if (a == "--view" || a == "--ao-res" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
-                   a == "--aov") {
-            if (!hasValue) return need();
-            const std::string text = value;
-            ++i;
-            bool ok = true;
-            if (a == "--view") {
-                ok = text == "lit" || text == "ao";
-                out.aoOnly = text == "ao";
-            } else if (a == "--ao-res") {
-                ok = text == "full" || text == "half" || text == "quarter";
-                out.ao.resolution = text == "full" ? AoResolution::kFull : text == "half" ? AoResolution::kHalf : AoResolution::kQuarter;
-            } else if (a == "--ao-noise") {
-                ok = text == "tile4" || text == "ign" || text == "none";
-                out.ao.noise = text == "tile4" ? AoNoise::kTile4 : text == "ign" ? AoNoise::kIgn : AoNoise::kNone;
-            } else if (a == "--blur-mode") {
-                ok = text == "bilateral" || text == "discard" || text == "off";
-                out.ao.blurMode = text == "bilateral" ? AoBlurMode::kBilateral : text == "discard" ? AoBlurMode::kDiscard : AoBlurMode::kOff;
-            } else if (a == "--upsample") {
-                ok = text == "joint" || text == "bilinear" || text == "nearest";
-                out.ao.upsample = text == "joint" ? AoUpsample::kJoint : text == "bilinear" ? AoUpsample::kBilinear : AoUpsample::kNearest;
-            } else {
-                size_t pos = 0;
-                while (pos <= text.size()) {
-                    const size_t comma = text.find(',', pos);
-                    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-                    if (item != "depth" && item != "normal" && item != "albedo" && item != "ao" && item != "ao-raw" &&
-                        item != "ao-half")
-                        return "--aov: unknown pass '" + item + "' (depth, normal, albedo, ao, ao-raw, ao-half)";
-                    out.aovs.push_back(item);
-                    if (comma == std::string::npos) break;
-                    pos = comma + 1;
-                }
-            }
-            if (!ok) return a + ": unexpected value '" + text + "'";
-        } else if (a == "--ao-samples" || a == "--blur-taps" || a == "--blur-stride") {
-            if (!hasValue) return need();
-            if (!parseInt(value, 1, 64, &n)) return a + ": expected an integer in [1, 64], got '" + value + "'";
-            (a == "--ao-samples" ? out.ao.sampleCount : a == "--blur-taps" ? out.ao.blurTaps : out.ao.blurStride) = int(n);
-            ++i;
-            if (Status st = validateAoSettings(out.ao); !st.ok()) return a + ": " + st.message;
-        } else if (a == "--ao-radius" || a == "--ao-intensity" || a == "--ao-power" || a == "--ao-bias") {
-            if (!hasValue) return need();
-            if (!parseFloat(value, &f) || f < 0.0f) return a + ": expected a non-negative number, got '" + value + "'";
-            (a == "--ao-radius" ? out.ao.radius : a == "--ao-intensity" ? out.ao.intensity : a == "--ao-power" ? out.ao.power : out.ao.bias) = f;
-            ++i;
-        } else if (a == "--scene" || a == "--camera") {
-            if (!hasValue) return need();
-            if (!parseInt(value, 0, 1 << 30, &n)) return a + ": expected a non-negative integer, got '" + value + "'";
-            (a == "--scene" ? out.gltfScene : out.gltfCamera) = int(n);
-            ++i;
-        } else if (a == "--fov" || a == "--near" || a == "--far") {
-            if (!hasValue) return need();
-            if (!parseFloat(value, &f) || !(f > 0.0f)) return a + ": expected a positive number, got '" + value + "'";
-            if (a == "--fov" && !(f < 180.0f)) return "--fov: expected degrees in (0, 180)";
-            (a == "--fov" ? out.camera.fov : a == "--near" ? out.camera.nearPlane : out.camera.farPlane) = f;
-            ++i;
-        } else if (extra) {
+            continue;
+        }
+        OptionResult r = parseViewOption(a, value, hasValue, out);
+        if (r.used == 0) r = parseAoOption(a, value, hasValue, out);
+        if (!r.error.empty()) return r.error;
+        if (r.used > 0) {
+            i += r.used - 1;
+            continue;
+        }
+        if (extra) {
             std::string expected = "a value";
             const int used = extra(argc, argv, i, ctx, &expected);
-            if (used < 0) {
-                if (!hasValue) return need();
-                return a + ": expected " + expected + ", got '" + value + "'";
-            }
+            if (used < 0) return hasValue ? a + ": expected " + expected + ", got '" + value + "'" : a + " needs a value";
             if (used > 0) {
                 i += used - 1;
                 continue;
             }
-            if (!a.empty() && a[0] == '-') return "unknown option " + a;
-            if (haveScene) return "more than one scene given ('" + out.scene + "' and '" + a + "')";
-            out.scene = a;
-            haveScene = true;
-        } else {
-            if (!a.empty() && a[0] == '-') return "unknown option " + a;
-            if (haveScene) return "more than one scene given ('" + out.scene + "' and '" + a + "')";
-            out.scene = a;
-            haveScene = true;
         }
+        if (!a.empty() && a[0] == '-') return "unknown option " + a;
+        if (haveScene) return "more than one scene given ('" + out.scene + "' and '" + a + "')";
+        out.scene = a;
+        haveScene = true;
     }
     return "";
 }
