@@ -40,6 +40,10 @@ HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* 
 // that of dot(offset, normal).
 // The kernel's noise kind and the flip are template arguments: branches on
 // them inside the sample loop cost instructions on every sample.
+// One function on purpose: the frame's constants and each pixel vector's
+// values stay in registers across the sample loop, which is compiled in three
+// modes; split, they would travel as some twenty vector parameters (scalable
+// vectors cannot be struct members).
 template <bool kTiled, bool kFlip>
 void AoT(const AoFrame& f, int y0, int y1) {
     const DF df;

@@ -107,6 +107,9 @@ struct AoPipeline::Impl {
 
     static Status run(AoPipeline& self, const GBufferConstView& gb, const AoCamera& camera, const AoSettings& s,
                       Scheduler& scheduler, AoTimings* timingsOut);
+    uint64_t bindPlanes(const GBufferConstView& gb);
+    void fillOnes(uint64_t layout);
+    void runPass(detail::AoRowsFn fn, int rows, Scheduler& scheduler);
 };
 
 AoPipeline::AoPipeline(SimdTarget simd) : mImpl(std::make_unique<Impl>()) {
@@ -139,34 +142,7 @@ Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const
     f.fullStride = gb.stride;
     f.fullDepth = gb.depth;
     f.fullNormal = gb.normal;
-    const size_t planeSize = size_t(f.stride) * size_t(f.h);
-    if (m.lowPlanes.size() < planeSize * kLowPlanes) {
-        m.lowPlanes.resize(planeSize * kLowPlanes);
-        m.lowLayout = 0;
-    }
-    // Margins must read as background (depth 0; +inf in the occluder plane, which
-    // the AO pass's rejected taps read). The passes never store into
-    // them (rows are padded to kPad >= any vector length), so clearing once per
-    // layout is enough.
-    const uint64_t layout = (uint64_t(f.stride) << 32) | uint64_t(f.h);
-    if (m.lowLayout != layout) {
-        std::fill(m.lowPlanes.data(), m.lowPlanes.data() + planeSize * (kLowPlanes - 1), 0.0f);
-        std::fill(m.lowPlanes.data() + planeSize * (kLowPlanes - 1), m.lowPlanes.data() + planeSize * kLowPlanes,
-                  std::numeric_limits<float>::infinity());
-        m.lowLayout = layout;
-    }
-    float* base = m.lowPlanes.data() + detail::kMargin;
-    f.depth = base;
-    f.nx = base + planeSize;
-    f.ny = base + 2 * planeSize;
-    f.nz = base + 3 * planeSize;
-    f.aoRaw = base + 4 * planeSize;
-    f.aoTmp = base + 5 * planeSize;
-    f.aoBlur = base + 6 * planeSize;
-    f.occluders = base + 7 * planeSize;
-    m.full.resize(size_t(gb.width) * size_t(gb.height));
-    f.aoFull = m.full.data();
-
+    const uint64_t layout = m.bindPlanes(gb);
     f.rotCos = m.rotCos;
     f.rotSin = m.rotSin;
     f.laneTables = nullptr;
@@ -175,47 +151,23 @@ Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const
         f.laneTables = m.laneTables.get();
     }
 
-    struct Job {
-        const AoFrame* f;
-        detail::AoRowsFn fn;
-        int rows, bandRows;
-    };
-    auto runPass = [&](detail::AoRowsFn fn, int rows) {
-        Job job{&f, fn, rows, m.bandRows};
-        const uint32_t bands = uint32_t((rows + m.bandRows - 1) / m.bandRows);
-        scheduler.parallelFor(
-            bands,
-            [](void* ctx, uint32_t band) {
-                const Job& j = *static_cast<const Job*>(ctx);
-                const int y0 = int(band) * j.bandRows;
-                j.fn(*j.f, y0, std::min(j.rows, y0 + j.bandRows));
-            },
-            &job);
-    };
     AoTimings t;
     auto t0 = std::chrono::steady_clock::now();
-    const uint64_t fullSize = (uint64_t(gb.width) << 32) | uint64_t(gb.height);
     if (!s.enabled) {
-        if (m.onesFullSize != fullSize || m.onesLowLayout != layout) {
-            std::fill(m.full.begin(), m.full.end(), 1.0f);
-            for (float* p : {f.aoRaw, f.aoBlur})
-                for (int y = 0; y < f.h; ++y) std::fill(p + size_t(y) * size_t(f.stride), p + size_t(y) * size_t(f.stride) + size_t(f.w), 1.0f);
-            m.onesFullSize = fullSize;
-            m.onesLowLayout = layout;
-        }
+        m.fillOnes(layout);
     } else {
         m.onesFullSize = m.onesLowLayout = 0;  // the passes below overwrite the planes
-        runPass(m.kernels.downsample, f.h);
+        m.runPass(m.kernels.downsample, f.h, scheduler);
         t.downsampleMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
-        runPass(m.kernels.ao, f.h);
+        m.runPass(m.kernels.ao, f.h, scheduler);
         t.aoMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
-        runPass(m.kernels.blurH, f.h);
-        runPass(m.kernels.blurV, f.h);
+        m.runPass(m.kernels.blurH, f.h, scheduler);
+        m.runPass(m.kernels.blurV, f.h, scheduler);
         t.blurMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
-        runPass(m.kernels.upsample, f.fullH);
+        m.runPass(m.kernels.upsample, f.fullH, scheduler);
         t.upsampleMs = detail::msSince(t0);
         if (s.temporal) {
             t0 = std::chrono::steady_clock::now();
@@ -227,6 +179,70 @@ Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const
     m.haveOutput = true;
     if (timingsOut) *timingsOut = t;
     return Status::success();
+}
+
+// Points the frame at the low-resolution planes (kLowPlanes of them, margins
+// cleared once per layout) and the full-resolution output; returns the layout.
+uint64_t AoPipeline::Impl::bindPlanes(const GBufferConstView& gb) {
+    const size_t planeSize = size_t(frame.stride) * size_t(frame.h);
+    if (lowPlanes.size() < planeSize * kLowPlanes) {
+        lowPlanes.resize(planeSize * kLowPlanes);
+        lowLayout = 0;
+    }
+    // Margins must read as background (depth 0; +inf in the occluder plane, which
+    // the AO pass's rejected taps read). The passes never store into
+    // them (rows are padded to kPad >= any vector length), so clearing once per
+    // layout is enough.
+    const uint64_t layout = (uint64_t(frame.stride) << 32) | uint64_t(frame.h);
+    if (lowLayout != layout) {
+        std::fill(lowPlanes.data(), lowPlanes.data() + planeSize * (kLowPlanes - 1), 0.0f);
+        std::fill(lowPlanes.data() + planeSize * (kLowPlanes - 1), lowPlanes.data() + planeSize * kLowPlanes,
+                  std::numeric_limits<float>::infinity());
+        lowLayout = layout;
+    }
+    float* base = lowPlanes.data() + detail::kMargin;
+    frame.depth = base;
+    frame.nx = base + planeSize;
+    frame.ny = base + 2 * planeSize;
+    frame.nz = base + 3 * planeSize;
+    frame.aoRaw = base + 4 * planeSize;
+    frame.aoTmp = base + 5 * planeSize;
+    frame.aoBlur = base + 6 * planeSize;
+    frame.occluders = base + 7 * planeSize;
+    full.resize(size_t(gb.width) * size_t(gb.height));
+    frame.aoFull = full.data();
+    return layout;
+}
+
+// AO off: the output planes hold ones, refilled only when the layout changes.
+void AoPipeline::Impl::fillOnes(uint64_t layout) {
+    const uint64_t fullSize = (uint64_t(frame.fullW) << 32) | uint64_t(frame.fullH);
+    if (onesFullSize == fullSize && onesLowLayout == layout) return;
+    std::fill(full.begin(), full.end(), 1.0f);
+    for (float* p : {frame.aoRaw, frame.aoBlur})
+        for (int y = 0; y < frame.h; ++y)
+            std::fill(p + size_t(y) * size_t(frame.stride), p + size_t(y) * size_t(frame.stride) + size_t(frame.w), 1.0f);
+    onesFullSize = fullSize;
+    onesLowLayout = layout;
+}
+
+// One pass over `rows` rows in bands of bandRows, each band a task.
+void AoPipeline::Impl::runPass(detail::AoRowsFn fn, int rows, Scheduler& scheduler) {
+    struct Job {
+        const AoFrame* f;
+        detail::AoRowsFn fn;
+        int rows, bandRows;
+    };
+    Job job{&frame, fn, rows, bandRows};
+    const uint32_t bands = uint32_t((rows + bandRows - 1) / bandRows);
+    scheduler.parallelFor(
+        bands,
+        [](void* ctx, uint32_t band) {
+            const Job& j = *static_cast<const Job*>(ctx);
+            const int y0 = int(band) * j.bandRows;
+            j.fn(*j.f, y0, std::min(j.rows, y0 + j.bandRows));
+        },
+        &job);
 }
 
 void AoPipeline::accumulate(const GBufferConstView& gb, const AoCamera& camera, const AoSettings& s, Scheduler& scheduler) {

@@ -102,6 +102,8 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {
     return nearestInt(df, code);
 }
 
+// One function on purpose: the lighting constants and the repeated-vector
+// shortcut's state stay in registers along the row.
 void CompositeRows(const CompositeJob& j, int y0, int y1) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;

@@ -4,6 +4,8 @@
 
 namespace obscura::detail {
 
+// One function on purpose: the current run lives in locals across the loop
+// over the triangles (in memory, every triangle waited on the previous store).
 void binTriangles(const SetupTri* tris, const uint32_t* binCodes, uint32_t numTris, int tilesX, int tilesY,
                   BinScratch& scratch, ChunkBins* out) {
     const uint32_t numTiles = uint32_t(tilesX * tilesY);

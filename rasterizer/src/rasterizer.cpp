@@ -243,6 +243,8 @@ void Rasterizer::Impl::transformVertices(uint32_t task) {
     transform(batch, viewport, &vertices[info.firstVertex + r.begin]);
 }
 
+// One set-up task. One function on purpose: the cull loop is compiled per
+// vertex-normal and texturing kind, and its lambdas share the chunk's state.
 void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     const SetupChunkTask& r = triangleTasks[chunkIndex];
     const DrawCall& d = frame->draws[r.draw];

@@ -123,6 +123,8 @@ HWY_INLINE void emitTransposed(const SetupBatch& b, size_t i0, size_t lanes, M k
 }
 #endif
 
+// One function on purpose: the eight triangles' edge, plane and box vectors
+// live in registers from the snapped vertices to the records' stores.
 template <bool kTextured>
 HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShading* shading, const ViewportParams& vp, SetupSink& sink) {
     const DD dd;

@@ -134,6 +134,8 @@ HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF>
 // kUnmaskedRows: lanes of rows outside [ly, ly + rows) need no mask, since every
 // edge is tested there (small triangles: the rows beside the window's lie
 // outside the bounding box) or there are no such lanes (whole vector groups).
+// One function on purpose: its variants are template arguments of one body, and
+// the edge and plane vectors stay in registers over the window's rows.
 template <bool kTestEdges, bool kTrackWinners, bool kTextured, int kBlocks = 1, bool kUnmaskedRows = false>
 HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, int tileX, int tileY, int lx, int ly, int rows,
                             const EdgeRows& edges, TileBuffer tile) {

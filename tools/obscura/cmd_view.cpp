@@ -59,6 +59,84 @@ struct Orbit {
     }
 };
 
+// The window, its renderer and its streaming texture; closed with SDL.
+struct Window {
+    SDL_Window* window = nullptr;
+    SDL_Renderer* renderer = nullptr;
+    SDL_Texture* texture = nullptr;
+
+    bool open(int width, int height) {
+        if (SDL_Init(SDL_INIT_VIDEO) != 0) return false;
+        window = SDL_CreateWindow("obscura view", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, width, height, 0);
+        renderer = window ? SDL_CreateRenderer(window, -1, SDL_RENDERER_SOFTWARE) : nullptr;
+        texture = renderer ? SDL_CreateTexture(renderer, SDL_PIXELFORMAT_RGBA32, SDL_TEXTUREACCESS_STREAMING, width, height) : nullptr;
+        return texture != nullptr;
+    }
+    ~Window() {
+        if (texture) SDL_DestroyTexture(texture);
+        if (renderer) SDL_DestroyRenderer(renderer);
+        if (window) SDL_DestroyWindow(window);
+        SDL_Quit();
+    }
+};
+
+// What the user changed since the last frame.
+struct ViewState {
+    Orbit orbit;
+    AoSettings ao;
+    CompositeSettings composite;
+    bool dragging = false, moved = false, settingsChanged = false;
+};
+
+// Drains the event queue; false when the user quits.
+bool handleEvents(ViewState& v) {
+    SDL_Event e;
+    while (SDL_PollEvent(&e)) {
+        if (e.type == SDL_QUIT) return false;
+        if (e.type == SDL_MOUSEBUTTONDOWN) v.dragging = true;
+        if (e.type == SDL_MOUSEBUTTONUP) v.dragging = false;
+        if (e.type == SDL_MOUSEMOTION && v.dragging) {
+            v.orbit.yaw -= float(e.motion.xrel) * 0.01f;
+            v.orbit.pitch = std::clamp(v.orbit.pitch + float(e.motion.yrel) * 0.01f, -1.5f, 1.5f);
+            v.moved = true;
+        }
+        if (e.type == SDL_MOUSEWHEEL) {
+            v.orbit.distance *= e.wheel.y > 0 ? 0.9f : 1.1f;
+            v.moved = true;
+        }
+        if (e.type != SDL_KEYDOWN) continue;
+        switch (e.key.keysym.sym) {
+            case SDLK_ESCAPE: return false;
+            case SDLK_a: v.ao.enabled = !v.ao.enabled; break;
+            case SDLK_s: v.ao.blurStride = v.ao.blurStride % 3 + 1; break;
+            case SDLK_r:
+                v.ao.resolution = v.ao.resolution == AoResolution::kFull   ? AoResolution::kHalf
+                                  : v.ao.resolution == AoResolution::kHalf ? AoResolution::kQuarter
+                                                                           : AoResolution::kFull;
+                break;
+            case SDLK_v: v.composite.aoOnly = !v.composite.aoOnly; break;
+            default: break;
+        }
+        v.settingsChanged = true;
+    }
+    return true;
+}
+
+// Reads the window back (what was presented, not the renderer's buffer) and writes it.
+int saveScreenshot(const Window& w, int width, int height, const std::string& path) {
+    std::vector<uint32_t> shot(size_t(width) * size_t(height));
+    if (SDL_RenderReadPixels(w.renderer, nullptr, SDL_PIXELFORMAT_RGBA32, shot.data(), width * 4) != 0) {
+        std::fprintf(stderr, "obscura view: cannot read the window back: %s\n", SDL_GetError());
+        return kExitOutput;
+    }
+    if (Status s = writeRgba8(path, width, height, shot.data(), width); !s.ok()) {
+        std::fprintf(stderr, "obscura view: %s\n", s.message.c_str());
+        return kExitOutput;
+    }
+    std::printf("wrote %s\n", path.c_str());
+    return kExitOk;
+}
+
 }  // namespace
 
 int runView(int argc, char** argv) {
@@ -66,8 +144,7 @@ int runView(int argc, char** argv) {
     opt.width = 960;
     opt.height = 540;
     ViewOptions view;
-    const std::string err = parseCommon(argc, argv, 2, opt, parseViewOption, &view);
-    if (!err.empty()) {
+    if (const std::string err = parseCommon(argc, argv, 2, opt, parseViewOption, &view); !err.empty()) {
         std::fprintf(stderr, "obscura view: %s\n", err.c_str());
         return kExitUsage;
     }
@@ -82,103 +159,43 @@ int runView(int argc, char** argv) {
     if (int rc = loadScene(opt, &loaded); rc != kExitOk) return rc;
     Camera camera;
     if (int rc = resolveCamera(loaded, opt, &camera); rc != kExitOk) return rc;
-
-    if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-        std::fprintf(stderr, "obscura view: cannot open a display: %s\n", SDL_GetError());
+    Window w;
+    if (!w.open(opt.width, opt.height)) {
+        std::fprintf(stderr, "obscura view: cannot open a window: %s\n", SDL_GetError());
         return kExitFailure;
     }
-    SDL_Window* window = SDL_CreateWindow("obscura view", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, opt.width,
-                                          opt.height, 0);
-    SDL_Renderer* sdl = window ? SDL_CreateRenderer(window, -1, SDL_RENDERER_SOFTWARE) : nullptr;
-    SDL_Texture* texture =
-        sdl ? SDL_CreateTexture(sdl, SDL_PIXELFORMAT_RGBA32, SDL_TEXTUREACCESS_STREAMING, opt.width, opt.height) : nullptr;
-    if (!texture) {
-        std::fprintf(stderr, "obscura view: %s\n", SDL_GetError());
-        SDL_Quit();
-        return kExitFailure;
-    }
-
     const FrameSettings settings = frameSettings(opt);
     FrameRenderer renderer(settings);
     if (Status s = renderer.setScene(loaded.scene); !s.ok()) {
         std::fprintf(stderr, "obscura view: %s\n", s.message.c_str());
-        SDL_Quit();
         return kExitBadInput;
     }
     TbbScheduler scheduler(opt.threads);
-    Orbit orbit(camera);
-    AoSettings ao = opt.ao;
-    CompositeSettings composite = settings.composite;
-    int rc = kExitOk;
-    bool running = true, dragging = false, moved = false;
-    for (int frame = 0; running; ++frame) {
-        SDL_Event e;
-        while (SDL_PollEvent(&e)) {
-            if (e.type == SDL_QUIT) running = false;
-            if (e.type == SDL_MOUSEBUTTONDOWN) dragging = true;
-            if (e.type == SDL_MOUSEBUTTONUP) dragging = false;
-            if (e.type == SDL_MOUSEMOTION && dragging) {
-                orbit.yaw -= float(e.motion.xrel) * 0.01f;
-                orbit.pitch = std::clamp(orbit.pitch + float(e.motion.yrel) * 0.01f, -1.5f, 1.5f);
-                moved = true;
-            }
-            if (e.type == SDL_MOUSEWHEEL) {
-                orbit.distance *= e.wheel.y > 0 ? 0.9f : 1.1f;
-                moved = true;
-            }
-            if (e.type == SDL_KEYDOWN) {
-                switch (e.key.keysym.sym) {
-                    case SDLK_ESCAPE: running = false; break;
-                    case SDLK_a: ao.enabled = !ao.enabled; break;
-                    case SDLK_s: ao.blurStride = ao.blurStride % 3 + 1; break;
-                    case SDLK_r:
-                        ao.resolution = ao.resolution == AoResolution::kFull ? AoResolution::kHalf
-                                        : ao.resolution == AoResolution::kHalf ? AoResolution::kQuarter : AoResolution::kFull;
-                        break;
-                    case SDLK_v: composite.aoOnly = !composite.aoOnly; break;
-                    default: break;
-                }
-                (void)renderer.setAoSettings(ao);
-                renderer.setCompositeSettings(composite);
-            }
+    ViewState state{Orbit(camera), opt.ao, settings.composite};
+    for (int frame = 0; handleEvents(state); ++frame) {
+        if (state.settingsChanged) {
+            (void)renderer.setAoSettings(state.ao);
+            renderer.setCompositeSettings(state.composite);
+            state.settingsChanged = false;
         }
-        if (!running) break;
-        if (moved) camera.eye = orbit.eye();  // until the user moves, exactly the CLI's view
+        if (state.moved) camera.eye = state.orbit.eye();  // until the user moves, exactly the CLI's view
         FrameTimings t;
         if (Status s = renderer.render(camera, scheduler, &t); !s.ok()) {
             std::fprintf(stderr, "obscura view: %s\n", s.message.c_str());
-            rc = kExitFailure;
-            break;
+            return kExitFailure;
         }
-        SDL_UpdateTexture(texture, nullptr, renderer.image().data(), opt.width * 4);
-        SDL_RenderClear(sdl);
-        SDL_RenderCopy(sdl, texture, nullptr, nullptr);
-        if (view.frames && frame + 1 == view.frames) {
-            if (!view.screenshot.empty()) {
-                std::vector<uint32_t> shot(size_t(opt.width) * size_t(opt.height));
-                if (SDL_RenderReadPixels(sdl, nullptr, SDL_PIXELFORMAT_RGBA32, shot.data(), opt.width * 4) != 0) {
-                    std::fprintf(stderr, "obscura view: cannot read the window back: %s\n", SDL_GetError());
-                    rc = kExitOutput;
-                } else if (Status s = writeRgba8(view.screenshot, opt.width, opt.height, shot.data(), opt.width); !s.ok()) {
-                    std::fprintf(stderr, "obscura view: %s\n", s.message.c_str());
-                    rc = kExitOutput;
-                } else {
-                    std::printf("wrote %s\n", view.screenshot.c_str());
-                }
-            }
-            running = false;
-        }
-        SDL_RenderPresent(sdl);
+        SDL_UpdateTexture(w.texture, nullptr, renderer.image().data(), opt.width * 4);
+        SDL_RenderClear(w.renderer);
+        SDL_RenderCopy(w.renderer, w.texture, nullptr, nullptr);
+        if (view.frames && frame + 1 == view.frames)
+            return view.screenshot.empty() ? kExitOk : saveScreenshot(w, opt.width, opt.height, view.screenshot);
+        SDL_RenderPresent(w.renderer);
         char title[160];
-        std::snprintf(title, sizeof title, "obscura view - %s - frame %.1f ms (gbuffer %.1f, post-fx %.1f) - AO %s", loaded.scene.name.c_str(),
-                      t.frameMs, t.gbufferMs, t.postfxMs, ao.enabled ? "on" : "off");
-        SDL_SetWindowTitle(window, title);
+        std::snprintf(title, sizeof title, "obscura view - %s - frame %.1f ms (gbuffer %.1f, post-fx %.1f) - AO %s",
+                      loaded.scene.name.c_str(), t.frameMs, t.gbufferMs, t.postfxMs, state.ao.enabled ? "on" : "off");
+        SDL_SetWindowTitle(w.window, title);
     }
-    SDL_DestroyTexture(texture);
-    SDL_DestroyRenderer(sdl);
-    SDL_DestroyWindow(window);
-    SDL_Quit();
-    return rc;
+    return kExitOk;
 }
 
 }  // namespace obscura::cli

@@ -50,8 +50,6 @@ bool parseInt(const char* text, long lo, long hi, long* out) {
     return true;
 }
 
-}  // namespace
-
 struct OptionResult {
     int used = 0;       // arguments consumed: 0 = not this group's option
     std::string error;  // empty: fine
@@ -59,7 +57,7 @@ struct OptionResult {
 
 // Output, size, threads, SIMD target, scene detail and camera options.
 // Returns how many arguments it used (0: not one of its options) and an error.
-OptionResult parseViewOption(const std::string& a, const char* value, bool hasValue, CommonOptions& out) {
+OptionResult parseFrameOption(const std::string& a, const char* value, bool hasValue, CommonOptions& out) {
     long n = 0;
     float f = 0;
     glm::vec3 v;
@@ -127,7 +125,7 @@ OptionResult parseViewOption(const std::string& a, const char* value, bool hasVa
     return {};
 }
 
-// AO, AOV and view-mode options.
+// AO, AOV and view-mode options: a flat list, one branch per option.
 // Returns how many arguments it used (0: not one of its options) and an error.
 OptionResult parseAoOption(const std::string& a, const char* value, bool hasValue, CommonOptions& out) {
     long n = 0;
@@ -228,6 +226,8 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
     return {};
 }
 
+}  // namespace
+
 std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
                         int (*extra)(int argc, char** argv, int i, void* ctx, std::string* expected), void* ctx) {
     bool haveScene = false;
@@ -244,7 +244,7 @@ std::string parseCommon(int argc, char** argv, int first, CommonOptions& out,
             out.help = true;
             continue;
         }
-        OptionResult r = parseViewOption(a, value, hasValue, out);
+        OptionResult r = parseFrameOption(a, value, hasValue, out);
         if (r.used == 0) r = parseAoOption(a, value, hasValue, out);
         if (!r.error.empty()) return r.error;
         if (r.used > 0) {
