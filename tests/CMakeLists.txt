@@ -1,46 +1,62 @@
+# One test executable per library, its files in tests/LIBRARY/, each file's
+# suite named after it (raster_coverage_test.cpp: RasterCoverage.*). The
+# rasterizer and post-fx tests need only the core, so the core-only build
+# (OBSCURA_CORE_ONLY) builds and runs them too.
 find_package(GTest REQUIRED)
-add_executable(obscura_tests
-  raster_coverage_test.cpp
-  raster_watertight_test.cpp
-  raster_shading_test.cpp
-  gltf_loader_test.cpp
-  ao_test.cpp
-  ao_constants_test.cpp
-  texture_test.cpp
-  determinism_test.cpp
-  api_test.cpp
-  reference_ao_test.cpp
-  ao_reference_regression_test.cpp
-  temporal_test.cpp
-  composite_test.cpp
-  setup_kernel_test.cpp
-  cluster_test.cpp)
-target_link_libraries(obscura_tests PRIVATE obscura_engine obscura_eval obscura_scenes obscura_core_internal GTest::gtest_main hwy::hwy)
-# White-box tests of the post-fx passes and of triangle set-up read internal headers.
-target_include_directories(obscura_tests PRIVATE ${PROJECT_SOURCE_DIR}/postfx/src ${PROJECT_SOURCE_DIR}/rasterizer/src)
-obscura_warnings(obscura_tests)
 include(GoogleTest)
-gtest_discover_tests(obscura_tests DISCOVERY_TIMEOUT 60)
 
-# The main job, at small size: the CLI renders the default scene to a PNG.
-if(TARGET obscura)
-add_test(NAME cli_render_default
-  COMMAND ${CMAKE_COMMAND} -DOBSCURA=$<TARGET_FILE:obscura> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
+function(obscura_test_executable name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  # White-box tests read the internal headers of the library they test.
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/postfx/src
+                             ${PROJECT_SOURCE_DIR}/rasterizer/src)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} obscura_core_internal GTest::gtest_main hwy::hwy)
+  obscura_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+obscura_test_executable(obscura_rasterizer_tests
+  SOURCES rasterizer/raster_coverage_test.cpp rasterizer/raster_watertight_test.cpp rasterizer/setup_kernel_test.cpp
+          rasterizer/texture_test.cpp
+  LIBS obscura_rasterizer)
+obscura_test_executable(obscura_postfx_tests
+  SOURCES postfx/ao_test.cpp postfx/ao_constants_test.cpp postfx/composite_test.cpp
+  LIBS obscura_postfx)
+if(OBSCURA_CORE_ONLY)
+  return()
 endif()
 
-# Golden images: pixel hashes of every entry in tests/golden/entries.txt.
-if(TARGET obscura)
-  add_test(NAME golden_hashes
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
-endif()
+obscura_test_executable(obscura_engine_tests
+  SOURCES engine/gltf_loader_test.cpp engine/api_test.cpp engine/determinism_test.cpp engine/temporal_test.cpp
+          engine/reference_ao_test.cpp engine/ao_reference_regression_test.cpp engine/ao_kernel_generator_test.cpp
+          engine/raster_shading_test.cpp engine/cluster_test.cpp
+  LIBS obscura_engine obscura_eval obscura_scenes)
 
-# Zero-allocation test: its own executable (it replaces malloc), not under sanitizers.
+# Zero-allocation and allocation-failure tests: their own executable (it
+# replaces malloc), not under sanitizers.
 if(NOT OBSCURA_SANITIZE)
-  add_executable(obscura_alloc_test alloc_test.cpp)
+  add_executable(obscura_alloc_test engine/alloc_test.cpp)
+  target_include_directories(obscura_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(obscura_alloc_test PRIVATE obscura_engine obscura_scenes GTest::gtest_main)
   obscura_warnings(obscura_alloc_test)
   gtest_discover_tests(obscura_alloc_test DISCOVERY_TIMEOUT 60)
+endif()
+
+# The CLI: the main job at small size, the golden images, the viewer.
+if(TARGET obscura)
+  add_test(NAME cli_render_default
+    COMMAND ${CMAKE_COMMAND} -DOBSCURA=$<TARGET_FILE:obscura> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_render_test.cmake)
+  # Pixel hashes of every entry in tests/cli/golden/entries.txt.
+  add_test(NAME golden_hashes
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
+  # The SDL2 viewer under Xvfb: its window, read back, equals the CLI render.
+  # Registered whenever the viewer is built, so a machine without xvfb-run fails it.
+  if(OBSCURA_BUILD_VIEWER)
+    add_test(NAME view_under_xvfb
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/view_test.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/view-out)
+  endif()
 endif()
 
 # A consumer project against the installed package and via add_subdirectory; the core alone.
@@ -48,10 +64,3 @@ add_test(NAME consumer_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
 set_tests_properties(consumer_project PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
-
-# The SDL2 viewer under Xvfb: its window, read back, equals the CLI render.
-# Registered whenever the viewer is built, so a machine without xvfb-run fails it.
-if(TARGET obscura AND OBSCURA_BUILD_VIEWER)
-  add_test(NAME view_under_xvfb
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/view-out)
-endif()

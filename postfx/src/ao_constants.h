@@ -2,7 +2,7 @@
 // Settings -> constants -> passes. AoConstants is everything the passes read
 // that follows from the settings, the frame size, the camera and the frame
 // index, and nothing else: no buffers, no state. makeAoConstants is a pure
-// function (tests/ao_constants_test.cpp checks it against the formulas).
+// function (tests/postfx/ao_constants_test.cpp checks it against the formulas).
 #include <cstdint>
 
 #include "obscura/ao.h"

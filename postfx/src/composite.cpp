@@ -80,7 +80,7 @@ HWY_INLINE hn::Vec<D> lookup16(D d, const float* table, hn::Vec<hn::RebindToSign
 // degree-4 polynomial in x - 1.5 (Chebyshev nodes). Against the transfer
 // function in double, over every float in [0, 1]: within 0.0036 of its code
 // value, so the nearest code but for 0.004% of them, whose code values lie
-// within 0.004 of a half (tests/composite_test.cpp), and monotonic. A table
+// within 0.004 of a half (tests/postfx/composite_test.cpp), and monotonic. A table
 // would need gathers, which cost more than the polynomial.
 template <class D>
 HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {

@@ -3,7 +3,7 @@
 // one of the planes set-up culls against, or whose triangles all face away
 // from the eye, is dropped whole. Both tests are conservative with margins
 // far above float rounding, so only triangles set-up would have culled one by
-// one are dropped, and no pixel changes (tests/cluster_test.cpp).
+// one are dropped, and no pixel changes (tests/engine/cluster_test.cpp).
 //
 // The test is written twice, operation for operation: clusterCulled (scalar,
 // the reference) and the Highway kernel (cluster_kernel.cpp), 16 clusters per

@@ -96,7 +96,7 @@ struct TriangleRun {
 // the previous one and stays inside the draw's triangles and vertices; the
 // serial step checks that the tasks' spans [firstTriangle, endTriangle) join
 // up from triangle 0 to the last. A draw whose clusters fail is drawn
-// unclustered (tests/cluster_test.cpp, InvalidClustersAreIgnored).
+// unclustered (tests/engine/cluster_test.cpp, Cluster.InvalidClustersAreIgnored).
 struct ClusterTaskOut {
     std::vector<TriangleRun> runs;
     std::vector<TriangleRun> vertexRanges;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <random>
 
-#include "obscura/tbb_scheduler.h"
 #include "test_util.h"
 
 namespace obscura {
@@ -97,9 +96,9 @@ TriCase fromPixels(const float* px, const float* py, const float* w, int width, 
     return t;
 }
 
-class CoverageTest : public ::testing::TestWithParam<SimdTarget> {};
+class RasterCoverageByTarget : public ::testing::TestWithParam<SimdTarget> {};
 
-TEST_P(CoverageTest, RandomTrianglesMatchReferenceExactly) {
+TEST_P(RasterCoverageByTarget, RandomTrianglesMatchReferenceExactly) {
     if (!simdTargetSupported(GetParam())) GTEST_SKIP() << "target not supported here";
     SerialScheduler sched;
     std::mt19937 rng(1234);
@@ -149,12 +148,12 @@ TEST_P(CoverageTest, RandomTrianglesMatchReferenceExactly) {
     EXPECT_GT(coveredSum, 100000);  // the cases do cover pixels
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, CoverageTest,
+INSTANTIATE_TEST_SUITE_P(Targets, RasterCoverageByTarget,
                          ::testing::Values(SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2,
                                            SimdTarget::kAvx512),
                          [](const auto& p) { return std::string(simdTargetName(p.param)); });
 
-TEST(Coverage, OddImageSizes) {
+TEST(RasterCoverage, CoverageOddImageSizes) {
     SerialScheduler sched;
     std::mt19937 rng(99);
     for (auto [w, h] : {std::pair{1, 1}, std::pair{3, 7}, std::pair{1023, 577}}) {
@@ -170,7 +169,7 @@ TEST(Coverage, OddImageSizes) {
 }
 
 // A pixel centre exactly on a shared edge belongs to exactly one of the two triangles.
-TEST(Coverage, TopLeftRuleOnSharedEdges) {
+TEST(RasterCoverage, CoverageTopLeftRuleOnSharedEdges) {
     SerialScheduler sched;
     const int width = 16, height = 16;
     // Square with a diagonal from (2,2) to (12,12) and axis-aligned sides through pixel centres.

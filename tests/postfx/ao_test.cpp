@@ -14,7 +14,6 @@
 #include "ao_passes.h"  // white-box: the blur and upsample passes on planes we control
 #include "obscura/ao.h"
 #include "ao_kernel.h"
-#include "obscura/ao_kernel_generator.h"
 
 namespace obscura {
 namespace {
@@ -193,7 +192,7 @@ struct Frame {
     }
 };
 
-TEST(AoBlur, ConstantStaysExactlyConstant) {
+TEST(Ao, BlurConstantStaysExactlyConstant) {
     for (AoBlurMode mode : {AoBlurMode::kBilateral, AoBlurMode::kDiscard}) {
         for (int stride : {1, 2, 3}) {
             AoSettings s;
@@ -209,7 +208,7 @@ TEST(AoBlur, ConstantStaysExactlyConstant) {
     }
 }
 
-TEST(AoBlur, DoesNotLeakAcrossADepthStep) {
+TEST(Ao, BlurDoesNotLeakAcrossADepthStep) {
     for (AoBlurMode mode : {AoBlurMode::kBilateral, AoBlurMode::kDiscard}) {
         AoSettings s;
         s.blurMode = mode;
@@ -226,7 +225,7 @@ TEST(AoBlur, DoesNotLeakAcrossADepthStep) {
     }
 }
 
-TEST(AoBlur, StrideSetsTheFootprint) {
+TEST(Ao, BlurStrideSetsTheFootprint) {
     for (int stride : {1, 2, 3}) {
         AoSettings s;
         s.blurStride = stride;
@@ -249,7 +248,7 @@ TEST(AoBlur, StrideSetsTheFootprint) {
     }
 }
 
-TEST(AoUpsample, ConstantAndSilhouette) {
+TEST(Ao, UpsampleConstantAndSilhouette) {
     // Full resolution: a near disc (depth 2) over a far plane (depth 20).
     const int W = 64, H = 48;
     GBuffer gb(W, H);
@@ -328,7 +327,7 @@ std::vector<AoSettings> settingVariants() {
     return out;
 }
 
-TEST(AoRobustness, NoNanOrInfForAnyGBuffer) {
+TEST(Ao, RobustnessNoNanOrInfForAnyGBuffer) {
     SerialScheduler sched;
     AoPipeline ao;
     for (uint32_t seed = 0; seed < 3; ++seed) {
@@ -347,7 +346,7 @@ TEST(AoRobustness, NoNanOrInfForAnyGBuffer) {
 
 // AO off reads as all ones in every output plane, also right after frames with
 // AO on (the ones are written once and kept while AO stays off), at any size.
-TEST(AoRobustness, DisabledOutputsAreOnesAcrossToggles) {
+TEST(Ao, RobustnessDisabledOutputsAreOnesAcrossToggles) {
     SerialScheduler sched;
     AoPipeline ao;
     AoSettings on;
@@ -372,7 +371,7 @@ TEST(AoRobustness, DisabledOutputsAreOnesAcrossToggles) {
 
 // Whole vectors of covered pixels at the float range's far end: the AO pass's
 // fast paths (every sample in front, every sample on screen) must not take them.
-TEST(AoRobustness, HugeAndInfiniteDepthsStayFinite) {
+TEST(Ao, RobustnessHugeAndInfiniteDepthsStayFinite) {
     SerialScheduler sched;
     for (float d : {1e30f, 3e38f, std::numeric_limits<float>::max(), std::numeric_limits<float>::infinity()}) {
         GBuffer gb(96, 64);
@@ -398,7 +397,7 @@ TEST(AoRobustness, HugeAndInfiniteDepthsStayFinite) {
     }
 }
 
-TEST(AoSimd, EveryTargetMatchesScalarBitForBit) {
+TEST(Ao, SimdEveryTargetMatchesScalarBitForBit) {
     SerialScheduler sched;
     AoPipeline scalar(SimdTarget::kScalar);
     // 141 = 8*16 + 13 = 17*8 + 5 = 35*4 + 1: every vector width leaves a different
@@ -431,32 +430,6 @@ TEST(AoSimd, EveryTargetMatchesScalarBitForBit) {
                 EXPECT_TRUE(same(scalar.aoHalf(), simd.aoHalf())) << simdTargetName(t) << " blurred";
                 EXPECT_TRUE(same(scalar.ao(), simd.ao())) << simdTargetName(t) << " final";
             }
-    }
-}
-
-TEST(AoKernel, BuiltInTablesRegenerateAndBeatRandomSets) {
-    for (int n : kAoKernelSizes) {
-        const std::vector<glm::vec3> k = generateAoKernel(n);
-        const AoKernelView table = builtinAoKernel(n);
-        ASSERT_EQ(table.numSamples, n);
-        for (int i = 0; i < n; ++i) {
-            EXPECT_EQ(table.xyz[3 * i], k[size_t(i)].x);
-            EXPECT_EQ(table.xyz[3 * i + 1], k[size_t(i)].y);
-            EXPECT_EQ(table.xyz[3 * i + 2], k[size_t(i)].z);
-            EXPECT_LT(glm::length(k[size_t(i)]), 1.0f) << "inside the unit ball";
-        }
-        const double e = kernelEnergy(k), d = kernelMinDistance(k);
-        for (uint32_t seed = 0; seed < 10; ++seed) {
-            std::mt19937 rng(seed);
-            std::uniform_real_distribution<float> u(-1, 1);
-            std::vector<glm::vec3> r;
-            while (int(r.size()) < n) {
-                const glm::vec3 p(u(rng), u(rng), u(rng));
-                if (glm::dot(p, p) < 1.0f) r.push_back(p);
-            }
-            EXPECT_LT(e, kernelEnergy(r)) << n << " samples, seed " << seed;
-            EXPECT_GT(d, kernelMinDistance(r)) << n << " samples, seed " << seed;
-        }
     }
 }
 

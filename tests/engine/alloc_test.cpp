@@ -90,7 +90,7 @@ FrameSettings smallFrames() {
     return s;
 }
 
-TEST(Allocation, SteadyStateFramesAllocateNothing) {
+TEST(Alloc, ationSteadyStateFramesAllocateNothing) {
     test::ThreadPool pool(1);  // the caller plus one worker
     EXPECT_EQ(steadyStateAllocations(smallFrames(), pool), 0u) << "allocations in 100 steady-state frames of a moving camera";
     // The counter works: a vector that grows allocates.
@@ -102,14 +102,14 @@ TEST(Allocation, SteadyStateFramesAllocateNothing) {
 
 // Cluster culling is on by default; the cull tasks' run and vertex-range lists
 // keep their capacity (checked to fail when one drops it). Off, too.
-TEST(Allocation, WithoutClusterCullingToo) {
+TEST(Alloc, ationWithoutClusterCullingToo) {
     FrameSettings s = smallFrames();
     s.clusterCulling = false;
     test::ThreadPool pool(1);
     EXPECT_EQ(steadyStateAllocations(s, pool), 0u) << "allocations in 100 steady-state frames without cluster culling";
 }
 
-TEST(Allocation, TbbSchedulerSteadyState) {
+TEST(Alloc, ationTbbSchedulerSteadyState) {
     TbbScheduler tbb(2);
     EXPECT_EQ(steadyStateAllocations(smallFrames(), tbb), 0u)
         << "oneTBB's task arena allocates nothing per parallel_for in steady state either";
@@ -118,7 +118,7 @@ TEST(Allocation, TbbSchedulerSteadyState) {
 // A frame whose buffers cannot be allocated returns kOutOfMemory (no exception
 // reaches the caller), and the same renderer then renders, once memory is
 // there, exactly what a fresh renderer does.
-TEST(Allocation, FailedFrameAllocationIsAStatusAndTheRendererRecovers) {
+TEST(Alloc, ationFailedFrameAllocationIsAStatusAndTheRendererRecovers) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
     const Camera camera = *scene.defaultCamera;
     TbbScheduler tbb(2);

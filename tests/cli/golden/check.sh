@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # check.sh OBSCURA OUTDIR [EXTRA RENDER ARGS...]: renders every golden entry and compares
-# its pixel hashes with tests/golden/manifest.txt. On a mismatch it keeps the new image,
+# its pixel hashes with tests/cli/golden/manifest.txt. On a mismatch it keeps the new image,
 # writes a heat map against the reference PNG when there is one, and says where they are.
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

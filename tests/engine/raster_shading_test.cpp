@@ -29,7 +29,7 @@ glm::dvec3 rayThroughPixel(int x, int y, double fovY, double aspect) {
 // A tilted triangle with distinct vertex normals; depth and normal are checked
 // against a double-precision ray-triangle intersection (perspective-correct by
 // construction: barycentrics are those of the 3D hit point).
-TEST(Shading, PerspectiveCorrectDepthAndNormals) {
+TEST(RasterShading, ShadingPerspectiveCorrectDepthAndNormals) {
     Geometry g;
     const glm::dvec3 p[3] = {{-3.0, -2.0, -2.5}, {3.5, -1.5, -9.0}, {-0.5, 3.0, -5.0}};
     const glm::dvec3 n[3] = {glm::normalize(glm::dvec3(1, 0, 1)), glm::normalize(glm::dvec3(0, 1, 1)),
@@ -74,7 +74,7 @@ TEST(Shading, PerspectiveCorrectDepthAndNormals) {
     // the depths along this triangle vary by a factor of 3.6.
 }
 
-TEST(Shading, NearerSurfaceWinsAndTiesKeepTheFirst) {
+TEST(RasterShading, ShadingNearerSurfaceWinsAndTiesKeepTheFirst) {
     auto quad = [](float z) {
         Geometry g;
         g.vertex(-5, -5, z); g.vertex(5, -5, z); g.vertex(5, 5, z); g.vertex(-5, 5, z);
@@ -104,7 +104,7 @@ TEST(Shading, NearerSurfaceWinsAndTiesKeepTheFirst) {
 // triangle covering it, so any misordered, lost or doubled run changes the
 // planes. Expected: the same triangles as one draw each (a chunk of one
 // triangle: no run longer than one), which must give the same planes.
-TEST(Shading, BinRunsKeepSubmissionOrder) {
+TEST(RasterShading, ShadingBinRunsKeepSubmissionOrder) {
     constexpr int kW = 256, kH = 192;
     const glm::mat4 proj = glm::perspective(glm::radians(60.0f), float(kW) / kH, 0.1f, 100.0f);
     const float pixel = 2.0f * 2.0f * std::tan(glm::radians(30.0f)) / kH;  // world units per pixel at z = -2
@@ -167,7 +167,7 @@ TEST(Shading, BinRunsKeepSubmissionOrder) {
     EXPECT_LT(secondLayer, covered / 20);
 }
 
-TEST(Shading, CullingAndDoubleSidedNormals) {
+TEST(RasterShading, ShadingCullingAndDoubleSidedNormals) {
     Geometry ccw, cw;
     for (Geometry* g : {&ccw, &cw}) {
         g->vertex(-1, -1, -3); g->vertex(1, -1, -3); g->vertex(0, 1, -3);
@@ -195,7 +195,7 @@ TEST(Shading, CullingAndDoubleSidedNormals) {
     EXPECT_LT(decodeOctahedral(twoSided.view().normal[centre]).z, -0.999f) << "back faces get the flipped normal";
 }
 
-TEST(Shading, OctahedralRoundTrip) {
+TEST(RasterShading, ShadingOctahedralRoundTrip) {
     for (int i = 0; i < 2000; ++i) {
         const float a = float(i) * 0.7f, b = float(i) * 1.3f;
         const glm::vec3 n = glm::normalize(glm::vec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a)));
@@ -204,7 +204,7 @@ TEST(Shading, OctahedralRoundTrip) {
 }
 
 // Identical planes for every thread count and every SIMD target.
-TEST(Determinism, PlanesIdenticalAcrossThreadsAndTargets) {
+TEST(RasterShading, DeterminismPlanesIdenticalAcrossThreadsAndTargets) {
     const std::optional<Scene> scene = makeBuiltinScene("default", 0.25f);
     ASSERT_TRUE(scene);
     const Camera cam = *scene->defaultCamera;
@@ -239,7 +239,7 @@ TEST(Determinism, PlanesIdenticalAcrossThreadsAndTargets) {
     }
 }
 
-TEST(Validation, BadSizesAndDrawsAreRejectedCleanly) {
+TEST(RasterShading, ValidationBadSizesAndDrawsAreRejectedCleanly) {
     Rasterizer r;
     SerialScheduler sched;
     GBuffer gb(4, 4);
