@@ -12,20 +12,11 @@
 #include <type_traits>
 
 #include "ao_passes.h"
-#include "core/octahedral-inl.h"
+#include "pass_vectors-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace obscura::detail {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-
-HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* ny, hn::Vec<DF>* nz) {
-    decodeOctahedralNormals(DF(), packed, nx, ny, nz);
-}
-
 // Projection without per-sample constants: with pixel units folded into the
 // offsets, the sample's pixel coordinates less half a pixel are
 //   u - 1/2 = W/2 - 1/2 + (xs + ox') / z',  v - 1/2 = H/2 - 1/2 - (ys + oy') / z',

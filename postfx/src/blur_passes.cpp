@@ -11,15 +11,11 @@
 #include <type_traits>
 
 #include "ao_passes.h"
+#include "pass_vectors-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace obscura::detail {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-
 // The bilateral normal term, max(dot(n0, n), 0)^(2^n).
 template <class V>
 HWY_INLINE V normalTerm(const AoFrame& f, V n0x, V n0y, V n0z, V nx, V ny, V nz) {

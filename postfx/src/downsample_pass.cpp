@@ -12,20 +12,11 @@
 #include <type_traits>
 
 #include "ao_passes.h"
-#include "core/octahedral-inl.h"
+#include "pass_vectors-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace obscura::detail {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-
-HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* ny, hn::Vec<DF>* nz) {
-    decodeOctahedralNormals(DF(), packed, nx, ny, nz);
-}
-
 // Checkerboard min/max (depth-aware representative): on even (x + y) the
 // nearest covered full-resolution sample of the f x f block is kept, on odd the
 // farthest, so both sides of a silhouette survive in the low-resolution buffer.

@@ -13,20 +13,11 @@
 #include <type_traits>
 
 #include "ao_passes.h"
-#include "core/octahedral-inl.h"
+#include "pass_vectors-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace obscura::detail {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-
-HWY_INLINE void decodeNormals(hn::Vec<DI> packed, hn::Vec<DF>* nx, hn::Vec<DF>* ny, hn::Vec<DF>* nz) {
-    decodeOctahedralNormals(DF(), packed, nx, ny, nz);
-}
-
 // The weighting of the four low-resolution samples for one vector of
 // full-resolution pixels; fetch(k, plane) returns sample k (0: (xA, yA),
 // 1: (xB, yA), 2: (xA, yB), 3: (xB, yB)) of a low-resolution plane, whether
