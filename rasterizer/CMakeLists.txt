@@ -1,6 +1,5 @@
 add_library(obscura_rasterizer STATIC
   src/cluster_kernel.cpp
-  src/binning.cpp
   src/clusters.cpp
   src/rasterizer.cpp
   src/setup.cpp

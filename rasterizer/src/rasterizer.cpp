@@ -119,9 +119,9 @@ struct Chunk {
     uint32_t numTris = 0;
     std::vector<SetupTri> overflow;  // only when clipping emits more triangles than came in
     std::vector<detail::SetupTex> texs;
-    std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     detail::ChunkBins bins;
     detail::BinScratch binScratch;
+    std::vector<uint32_t> binCodes;   // per triangle, from set-up: its single tile and shading bit (detail::binCode)
     uint32_t rejected = 0;
 };
 
