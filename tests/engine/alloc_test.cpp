@@ -90,7 +90,7 @@ FrameSettings smallFrames() {
     return s;
 }
 
-TEST(Alloc, ationSteadyStateFramesAllocateNothing) {
+TEST(Alloc, SteadyStateFramesAllocateNothing) {
     test::ThreadPool pool(1);  // the caller plus one worker
     EXPECT_EQ(steadyStateAllocations(smallFrames(), pool), 0u) << "allocations in 100 steady-state frames of a moving camera";
     // The counter works: a vector that grows allocates.
@@ -102,14 +102,14 @@ TEST(Alloc, ationSteadyStateFramesAllocateNothing) {
 
 // Cluster culling is on by default; the cull tasks' run and vertex-range lists
 // keep their capacity (checked to fail when one drops it). Off, too.
-TEST(Alloc, ationWithoutClusterCullingToo) {
+TEST(Alloc, WithoutClusterCullingToo) {
     FrameSettings s = smallFrames();
     s.clusterCulling = false;
     test::ThreadPool pool(1);
     EXPECT_EQ(steadyStateAllocations(s, pool), 0u) << "allocations in 100 steady-state frames without cluster culling";
 }
 
-TEST(Alloc, ationTbbSchedulerSteadyState) {
+TEST(Alloc, TbbSchedulerSteadyState) {
     TbbScheduler tbb(2);
     EXPECT_EQ(steadyStateAllocations(smallFrames(), tbb), 0u)
         << "oneTBB's task arena allocates nothing per parallel_for in steady state either";
@@ -118,7 +118,7 @@ TEST(Alloc, ationTbbSchedulerSteadyState) {
 // A frame whose buffers cannot be allocated returns kOutOfMemory (no exception
 // reaches the caller), and the same renderer then renders, once memory is
 // there, exactly what a fresh renderer does.
-TEST(Alloc, ationFailedFrameAllocationIsAStatusAndTheRendererRecovers) {
+TEST(Alloc, FailedFrameAllocationIsAStatusAndTheRendererRecovers) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
     const Camera camera = *scene.defaultCamera;
     TbbScheduler tbb(2);

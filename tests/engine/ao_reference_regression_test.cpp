@@ -38,7 +38,7 @@ AoErrorMetrics measure(const char* name, float detail, const Camera* view = null
     return m;
 }
 
-TEST(AoReferenceRegression, AoQualityDefaultSettingsStayCloseToTheReference) {
+TEST(AoReferenceRegression, DefaultSettingsStayCloseToTheReference) {
     if (!referenceAoAvailable()) GTEST_SKIP() << "built without Embree";
     const AoErrorMetrics room = measure("default", 0.25f);
     EXPECT_LT(room.fitRmse, 0.085);
@@ -53,7 +53,7 @@ TEST(AoReferenceRegression, AoQualityDefaultSettingsStayCloseToTheReference) {
 // Three views of the held-out half of the evaluation corpus (scenes/ao-corpus/views.txt,
 // the same cameras and radii): scenes no default was chosen on. Bounds a few per cent
 // above the values measured at this size (docs/ao-quality.md).
-TEST(AoReferenceRegression, AoQualityHeldOutCorpusViewsStayCloseToTheReference) {
+TEST(AoReferenceRegression, HeldOutCorpusViewsStayCloseToTheReference) {
     if (!referenceAoAvailable()) GTEST_SKIP() << "built without Embree";
     const Camera bracket{.eye = {0.16f, 0.14f, 0.2f}, .target = {0.0f, 0.03f, 0.0f}, .fovYDegrees = 40.0f, .nearPlane = 0.01f, .farPlane = 3.0f};
     const Camera tableTop{.eye = {0.3f, 1.25f, 0.45f}, .target = {0.05f, 0.75f, 0.0f}, .fovYDegrees = 45.0f, .nearPlane = 0.02f, .farPlane = 20.0f};

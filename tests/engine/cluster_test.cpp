@@ -19,7 +19,7 @@
 namespace obscura {
 namespace {
 
-TEST(Cluster, sBoxesHoldTheirVerticesAndConesTheirNormals) {
+TEST(Cluster, BoxesHoldTheirVerticesAndConesTheirNormals) {
     const Scene scene = *makeBuiltinScene("default", 0.1f);
     size_t withCone = 0, total = 0;
     for (const Mesh& mesh : scene.meshes) {
@@ -55,7 +55,7 @@ TEST(Cluster, sBoxesHoldTheirVerticesAndConesTheirNormals) {
 
 // The kernel decides like the scalar test, on every target, cluster for
 // cluster (the counts of the default view are in the note in clusters.h).
-TEST(Cluster, sEveryTargetDecidesLikeTheScalarTest) {
+TEST(Cluster, EveryTargetDecidesLikeTheScalarTest) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
     const Camera cam = *scene.defaultCamera;
     const glm::mat4 view = viewMatrix(cam), proj = projectionMatrix(cam, 320, 180);
@@ -105,7 +105,7 @@ Planes render(const Scene& scene, const Camera& cam, const std::vector<Instance>
             std::vector<uint32_t>(v.albedo, v.albedo + n), std::vector<uint32_t>(v.primId, v.primId + n), t.raster.clustersCulled};
 }
 
-TEST(Cluster, sCullingChangesNoPixel) {
+TEST(Cluster, CullingChangesNoPixel) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
     std::vector<Instance> draws = scene.instances;
     // A stretched, a mirrored and a scaled copy of the spheres (no cone test
@@ -150,7 +150,7 @@ TEST(Cluster, sCullingChangesNoPixel) {
 
 // Cluster bounds come from setScene: vertices moved in place afterwards need
 // updateMesh, or a stale box culls what is now in view.
-TEST(Cluster, sMovedVerticesNeedUpdateMesh) {
+TEST(Cluster, MovedVerticesNeedUpdateMesh) {
     Scene scene = *makeBuiltinScene("default", 0.25f);
     const uint32_t mesh = scene.instances[6].mesh;  // the gold spheres
     std::vector<float>& positions = scene.meshes[mesh].positions;
@@ -183,7 +183,7 @@ TEST(Cluster, sMovedVerticesNeedUpdateMesh) {
 // vertices, are ignored (the draw is drawn unclustered): the cull tasks check
 // them, and the serial step the joins between tasks (a grid of 1058 clusters
 // takes two tasks of 1024).
-TEST(Cluster, sInvalidClustersAreIgnored) {
+TEST(Cluster, InvalidClustersAreIgnored) {
     test::Geometry g;
     constexpr int kQuads = 130;
     for (int y = 0; y <= kQuads; ++y)

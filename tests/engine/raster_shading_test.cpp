@@ -29,7 +29,7 @@ glm::dvec3 rayThroughPixel(int x, int y, double fovY, double aspect) {
 // A tilted triangle with distinct vertex normals; depth and normal are checked
 // against a double-precision ray-triangle intersection (perspective-correct by
 // construction: barycentrics are those of the 3D hit point).
-TEST(RasterShading, ShadingPerspectiveCorrectDepthAndNormals) {
+TEST(RasterShading, PerspectiveCorrectDepthAndNormals) {
     Geometry g;
     const glm::dvec3 p[3] = {{-3.0, -2.0, -2.5}, {3.5, -1.5, -9.0}, {-0.5, 3.0, -5.0}};
     const glm::dvec3 n[3] = {glm::normalize(glm::dvec3(1, 0, 1)), glm::normalize(glm::dvec3(0, 1, 1)),
@@ -74,7 +74,7 @@ TEST(RasterShading, ShadingPerspectiveCorrectDepthAndNormals) {
     // the depths along this triangle vary by a factor of 3.6.
 }
 
-TEST(RasterShading, ShadingNearerSurfaceWinsAndTiesKeepTheFirst) {
+TEST(RasterShading, NearerSurfaceWinsAndTiesKeepTheFirst) {
     auto quad = [](float z) {
         Geometry g;
         g.vertex(-5, -5, z); g.vertex(5, -5, z); g.vertex(5, 5, z); g.vertex(-5, 5, z);
@@ -104,7 +104,7 @@ TEST(RasterShading, ShadingNearerSurfaceWinsAndTiesKeepTheFirst) {
 // triangle covering it, so any misordered, lost or doubled run changes the
 // planes. Expected: the same triangles as one draw each (a chunk of one
 // triangle: no run longer than one), which must give the same planes.
-TEST(RasterShading, ShadingBinRunsKeepSubmissionOrder) {
+TEST(RasterShading, BinRunsKeepSubmissionOrder) {
     constexpr int kW = 256, kH = 192;
     const glm::mat4 proj = glm::perspective(glm::radians(60.0f), float(kW) / kH, 0.1f, 100.0f);
     const float pixel = 2.0f * 2.0f * std::tan(glm::radians(30.0f)) / kH;  // world units per pixel at z = -2
@@ -167,7 +167,7 @@ TEST(RasterShading, ShadingBinRunsKeepSubmissionOrder) {
     EXPECT_LT(secondLayer, covered / 20);
 }
 
-TEST(RasterShading, ShadingCullingAndDoubleSidedNormals) {
+TEST(RasterShading, CullingAndDoubleSidedNormals) {
     Geometry ccw, cw;
     for (Geometry* g : {&ccw, &cw}) {
         g->vertex(-1, -1, -3); g->vertex(1, -1, -3); g->vertex(0, 1, -3);
@@ -195,7 +195,7 @@ TEST(RasterShading, ShadingCullingAndDoubleSidedNormals) {
     EXPECT_LT(decodeOctahedral(twoSided.view().normal[centre]).z, -0.999f) << "back faces get the flipped normal";
 }
 
-TEST(RasterShading, ShadingOctahedralRoundTrip) {
+TEST(RasterShading, OctahedralRoundTrip) {
     for (int i = 0; i < 2000; ++i) {
         const float a = float(i) * 0.7f, b = float(i) * 1.3f;
         const glm::vec3 n = glm::normalize(glm::vec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a)));

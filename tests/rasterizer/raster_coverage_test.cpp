@@ -153,7 +153,7 @@ INSTANTIATE_TEST_SUITE_P(Targets, RasterCoverageByTarget,
                                            SimdTarget::kAvx512),
                          [](const auto& p) { return std::string(simdTargetName(p.param)); });
 
-TEST(RasterCoverage, CoverageOddImageSizes) {
+TEST(RasterCoverage, OddImageSizes) {
     SerialScheduler sched;
     std::mt19937 rng(99);
     for (auto [w, h] : {std::pair{1, 1}, std::pair{3, 7}, std::pair{1023, 577}}) {
@@ -169,7 +169,7 @@ TEST(RasterCoverage, CoverageOddImageSizes) {
 }
 
 // A pixel centre exactly on a shared edge belongs to exactly one of the two triangles.
-TEST(RasterCoverage, CoverageTopLeftRuleOnSharedEdges) {
+TEST(RasterCoverage, TopLeftRuleOnSharedEdges) {
     SerialScheduler sched;
     const int width = 16, height = 16;
     // Square with a diagonal from (2,2) to (12,12) and axis-aligned sides through pixel centres.

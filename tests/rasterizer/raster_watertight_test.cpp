@@ -43,7 +43,7 @@ struct Expect {
     int wrongInside = 0, outsideHits = 0, insidePixels = 0;
 };
 
-TEST(RasterWatertight, WatertightFanAroundPixelCentre) {
+TEST(RasterWatertight, FanAroundPixelCentre) {
     // 24 triangles sharing a centre vertex placed exactly on the centre of pixel (31, 29).
     const int W = 64, H = 64;
     Geometry g;
@@ -75,7 +75,7 @@ TEST(RasterWatertight, WatertightFanAroundPixelCentre) {
 }
 
 // A jittered grid in perspective, crossing tile boundaries and the near plane.
-TEST(RasterWatertight, WatertightJitteredGridThroughNearPlane) {
+TEST(RasterWatertight, JitteredGridThroughNearPlane) {
     const int W = 200, H = 150;
     Geometry g;
     std::mt19937 rng(7);
@@ -117,7 +117,7 @@ TEST(RasterWatertight, WatertightJitteredGridThroughNearPlane) {
 }
 
 // A closed sphere: the front faces cover its silhouette exactly once.
-TEST(RasterWatertight, WatertightSphereFrontFacesCoverSilhouetteOnce) {
+TEST(RasterWatertight, SphereFrontFacesCoverSilhouetteOnce) {
     const int W = 128, H = 128;
     Geometry g;
     const int seg = 48, rings = 24;
