@@ -20,6 +20,10 @@ using scenes::Tessellation;
 // a colonnade with bases and capitals, stairs against the back wall, boxes and
 // spheres resting on the floor and against the walls, and a half-open crate.
 // Tessellation scales with sqrt(detail) along each axis.
+// How far the room's surfaces reach past the seams where they meet (metres):
+// far above the rasterizer's 1/256-pixel snapping at any distance in the room.
+constexpr float kSeamOverlap = 0.02f;
+
 Scene makeDefaultScene(float detail) {
     Scene s;
     s.name = "default";
@@ -35,14 +39,17 @@ Scene makeDefaultScene(float detail) {
     const uint32_t crateMat = addMaterial(s, {0.55f, 0.40f, 0.24f}, /*doubleSided=*/true);
 
     const float x0 = -12, x1 = 12, z0 = -10, z1 = 10, h = 9;
-    // Floor, walls and ceiling face into the room.
-    addMesh(s, floorMat, [&](MeshBuilder& b) { b.grid({x0, 0, z1}, {x1 - x0, 0, 0}, {0, 0, z0 - z1}, n(200), n(170)); });
+    // Floor, walls and ceiling face into the room. Each is tessellated on its
+    // own, so where two meet their vertices do not match (T-junctions, which no
+    // fill rule closes); each therefore reaches 2 cm past its edges, behind the
+    // surface it meets, and no ray from inside passes between them.
+    addMesh(s, floorMat, [&](MeshBuilder& b) { b.overlappingGrid({x0, 0, z1}, {x1 - x0, 0, 0}, {0, 0, z0 - z1}, n(200), n(170), kSeamOverlap); });
     addMesh(s, wallMat, [&](MeshBuilder& b) {
-        b.grid({x0, 0, z0}, {x1 - x0, 0, 0}, {0, h, 0}, n(120), n(45));  // back
-        b.grid({x0, 0, z1}, {0, 0, z0 - z1}, {0, h, 0}, n(100), n(45));  // left
-        b.grid({x1, 0, z0}, {0, 0, z1 - z0}, {0, h, 0}, n(100), n(45));  // right
-        b.grid({x1, 0, z1}, {x0 - x1, 0, 0}, {0, h, 0}, n(60), n(25));   // front
-        b.grid({x0, h, z0}, {x1 - x0, 0, 0}, {0, 0, z1 - z0}, n(60), n(50));  // ceiling
+        b.overlappingGrid({x0, 0, z0}, {x1 - x0, 0, 0}, {0, h, 0}, n(120), n(45), kSeamOverlap);  // back
+        b.overlappingGrid({x0, 0, z1}, {0, 0, z0 - z1}, {0, h, 0}, n(100), n(45), kSeamOverlap);  // left
+        b.overlappingGrid({x1, 0, z0}, {0, 0, z1 - z0}, {0, h, 0}, n(100), n(45), kSeamOverlap);  // right
+        b.overlappingGrid({x1, 0, z1}, {x0 - x1, 0, 0}, {0, h, 0}, n(60), n(25), kSeamOverlap);   // front
+        b.overlappingGrid({x0, h, z0}, {x1 - x0, 0, 0}, {0, 0, z1 - z0}, n(60), n(50), kSeamOverlap);  // ceiling
     });
     // Colonnade along x at z = -4.
     addMesh(s, stoneMat, [&](MeshBuilder& b) {

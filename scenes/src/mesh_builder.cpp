@@ -42,6 +42,11 @@ void MeshBuilder::grid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int n
     }
 }
 
+void MeshBuilder::overlappingGrid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv, float overlap) {
+    const glm::vec3 du = glm::normalize(u) * overlap, dv = glm::normalize(v) * overlap;
+    grid(origin - du - dv, u + 2.0f * du, v + 2.0f * dv, nu, nv);
+}
+
 namespace {
 int cells(float length, float perUnit) { return std::max(1, int(std::lround(length * perUnit))); }
 }  // namespace

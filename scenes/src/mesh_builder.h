@@ -22,6 +22,9 @@ public:
     //! A grid over the parallelogram origin + s*u + t*v, s, t in [0, 1],
     //! subdivided nu x nv times; front face along cross(u, v).
     void grid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv);
+    //! grid() reaching `overlap` past each of its four edges: where two
+    //! surfaces tessellated apart meet, each hides the seam behind the other.
+    void overlappingGrid(glm::vec3 origin, glm::vec3 u, glm::vec3 v, int nu, int nv, float overlap);
     //! Axis-aligned box [lo, hi], each face a grid with about `cellsPerUnit` cells per unit length.
     void box(glm::vec3 lo, glm::vec3 hi, float cellsPerUnit);
     //! Box with its +Y face missing, visible from both sides when drawn double-sided.
