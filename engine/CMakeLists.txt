@@ -3,6 +3,7 @@ add_library(obscura_engine STATIC
   src/frame_renderer.cpp
   src/gltf_accessor.cpp
   src/gltf_loader.cpp
+  src/gltf_schema.cpp
   src/scene.cpp
   src/tbb_scheduler.cpp)
 target_include_directories(obscura_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)

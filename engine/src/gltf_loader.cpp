@@ -18,6 +18,7 @@
 #include "core/api_guard.h"
 #include "core/matrix_checks.h"
 #include "gltf_accessor.h"
+#include "gltf_schema.h"
 
 namespace obscura {
 namespace {
@@ -563,6 +564,7 @@ Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options
             return Status::error(StatusCode::kUnsupported,
                                  path + ": extensionsRequired names " + ext + ", which Obscura does not support");
     for (const std::string& w : budget.warnings) out->warnings.push_back(w);
+    for (std::string& w : detail::gltfSchemaWarnings(detail::readGltfJson(path, binary))) out->warnings.push_back(std::move(w));
     Loader loader(path, model, out);
     Status s = loader.run(options.sceneIndex);
     if (out->scene.name.empty()) out->scene.name = fs::path(path).filename().string();
@@ -573,7 +575,8 @@ Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options
 
 Status loadGltf(const std::string& path, const GltfLoadOptions& options, GltfLoadResult* out) {
     const Status s = detail::guardStatus("loadGltf", options.log, [&] { return loadGltfUnguarded(path, options, out); });
-    for (const std::string& w : out->warnings) options.log(LogLevel::kWarning, w.c_str());
+    if (options.log.fn)
+        for (const std::string& w : out->warnings) options.log(LogLevel::kWarning, (path + ": " + w).c_str());
     return s;
 }
 

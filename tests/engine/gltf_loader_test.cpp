@@ -241,6 +241,60 @@ TEST(GltfLoader, HostileInputsGiveClearErrors) {
 // The glTF2 folder of assimp-testmodels: every file's outcome is in this table.
 enum class Outcome { kRenders, kRendersNothing, kRefused, kUnsupported };
 
+// Fields of the wrong JSON type, which tinygltf skips in silence, extensions it
+// keeps as opaque JSON, and material features Obscura does not draw: each is a
+// warning naming the field's path; the file still renders.
+TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
+    TempDir dir;
+    const std::string extra = R"(, "extensionsUsed": ["KHR_materials_clearcoat", "KHR_texture_transform"],
+      "materials": [{"pbrMetallicRoughness": ["not an object"], "doubleSided": "yes"},
+                    {"normalTexture": {"index": 0, "scale": "big"}, "emissiveFactor": [1, 0, 0],
+                     "extensions": {"KHR_materials_clearcoat": {}}}])";
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("malformed.gltf", minimalBox(extra, R"(, "scale": [1, 1])")), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    EXPECT_FALSE(r.scene.instances.empty()) << "the file still renders";
+    auto has = [&](const std::string& text) {
+        for (const std::string& w : r.warnings)
+            if (w.find(text) != std::string::npos) return true;
+        return false;
+    };
+    for (const char* expected : {
+             "materials[0].pbrMetallicRoughness: expected an object, got an array; ignored",
+             "materials[0].doubleSided: expected a boolean, got a string",
+             "materials[1].normalTexture.scale: expected a number, got a string",
+             "nodes[0].scale: expected 3 numbers, got 2",
+             "extensionsUsed: KHR_materials_clearcoat is not implemented",
+             "materials[1]: normalTexture is not drawn",
+             "materials[1]: emissiveFactor is not drawn",
+             "materials[1]: extensions.KHR_materials_clearcoat is not drawn",
+         })
+        EXPECT_TRUE(has(expected)) << "no warning contains: " << expected;
+    EXPECT_FALSE(has("extensionsUsed: KHR_texture_transform")) << "implemented: no warning";
+}
+
+// assimp's wrongTypes files: every one renders and names its malformed field.
+TEST(GltfLoader, WrongTypesFilesNameTheirField) {
+    const std::string dir = "/usr/share/assimp/models/glTF2/wrongTypes/";
+    ASSERT_TRUE(fs::exists(dir)) << "assimp-testmodels is not installed (tools/scripts/install-deps.sh installs it)";
+    const std::pair<const char*, const char*> cases[] = {
+        {"badArray.gltf", "meshes[0].primitives: expected an array, got an object"},
+        {"badExtension.gltf", "baseColorTexture.extensions.KHR_texture_transform: expected an object, got a string"},
+        {"badNumber.gltf", "materials[0].normalTexture.scale: expected a number, got a string"},
+        {"badObject.gltf", "materials[0].pbrMetallicRoughness: expected an object, got an array"},
+        {"badString.gltf", "scenes[0].name: expected a string, got a number"},
+        {"badUint.gltf", "baseColorTexture.index: expected an index (an integer >= 0), got -1"},
+    };
+    for (const auto& [file, warning] : cases) {
+        GltfLoadResult r;
+        const Status s = loadGltf(dir + file, {}, &r);
+        EXPECT_TRUE(s.ok()) << file << ": " << s.message;
+        bool found = false;
+        for (const std::string& w : r.warnings) found = found || w.find(warning) != std::string::npos;
+        EXPECT_TRUE(found) << file << " should warn: " << warning;
+    }
+}
+
 TEST(GltfLoader, AssimpTestModelsFolder) {
     const fs::path root = "/usr/share/assimp/models/glTF2";
     if (!fs::is_directory(root)) GTEST_SKIP() << "assimp-testmodels is not installed";

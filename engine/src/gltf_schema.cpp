@@ -1,0 +1,278 @@
+#include "gltf_schema.h"
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+namespace obscura::detail {
+namespace {
+
+using Json = nlohmann::json;
+
+enum class Kind : uint8_t { kObject, kArray, kString, kNumber, kIndex, kBool, kIndexMap };
+
+struct Schema;
+struct Field {
+    const char* name;
+    Kind kind;
+    const Schema* object = nullptr;  // kObject, or kArray of objects: the element's fields
+    Kind element = Kind::kNumber;    // kArray: the elements' kind
+    int length = 0;                  // kArray of numbers: the required count, 0 = any
+};
+struct Schema {
+    std::vector<Field> fields;
+};
+
+// The parts of glTF 2.0's schema that Obscura reads, and the extensions it implements.
+const Schema kTextureTransform{{{"offset", Kind::kArray, nullptr, Kind::kNumber, 2},
+                                {"rotation", Kind::kNumber},
+                                {"scale", Kind::kArray, nullptr, Kind::kNumber, 2},
+                                {"texCoord", Kind::kIndex}}};
+const Schema kTextureInfoExtensions{{{"KHR_texture_transform", Kind::kObject, &kTextureTransform}}};
+const Schema kTextureInfo{{{"index", Kind::kIndex}, {"texCoord", Kind::kIndex}, {"extensions", Kind::kObject, &kTextureInfoExtensions}}};
+const Schema kNormalTextureInfo{
+    {{"index", Kind::kIndex}, {"texCoord", Kind::kIndex}, {"scale", Kind::kNumber}, {"extensions", Kind::kObject, &kTextureInfoExtensions}}};
+const Schema kOcclusionTextureInfo{
+    {{"index", Kind::kIndex}, {"texCoord", Kind::kIndex}, {"strength", Kind::kNumber}, {"extensions", Kind::kObject, &kTextureInfoExtensions}}};
+const Schema kPbr{{{"baseColorFactor", Kind::kArray, nullptr, Kind::kNumber, 4},
+                   {"baseColorTexture", Kind::kObject, &kTextureInfo},
+                   {"metallicFactor", Kind::kNumber},
+                   {"roughnessFactor", Kind::kNumber},
+                   {"metallicRoughnessTexture", Kind::kObject, &kTextureInfo}}};
+const Schema kMaterial{{{"name", Kind::kString},
+                        {"pbrMetallicRoughness", Kind::kObject, &kPbr},
+                        {"normalTexture", Kind::kObject, &kNormalTextureInfo},
+                        {"occlusionTexture", Kind::kObject, &kOcclusionTextureInfo},
+                        {"emissiveTexture", Kind::kObject, &kTextureInfo},
+                        {"emissiveFactor", Kind::kArray, nullptr, Kind::kNumber, 3},
+                        {"alphaMode", Kind::kString},
+                        {"alphaCutoff", Kind::kNumber},
+                        {"doubleSided", Kind::kBool},
+                        {"extensions", Kind::kObject}}};
+const Schema kPrimitive{{{"attributes", Kind::kIndexMap},
+                         {"indices", Kind::kIndex},
+                         {"material", Kind::kIndex},
+                         {"mode", Kind::kIndex},
+                         {"targets", Kind::kArray, nullptr, Kind::kObject}}};
+const Schema kMesh{{{"name", Kind::kString},
+                    {"primitives", Kind::kArray, &kPrimitive, Kind::kObject},
+                    {"weights", Kind::kArray, nullptr, Kind::kNumber}}};
+const Schema kNode{{{"name", Kind::kString},
+                    {"children", Kind::kArray, nullptr, Kind::kIndex},
+                    {"mesh", Kind::kIndex},
+                    {"camera", Kind::kIndex},
+                    {"skin", Kind::kIndex},
+                    {"matrix", Kind::kArray, nullptr, Kind::kNumber, 16},
+                    {"translation", Kind::kArray, nullptr, Kind::kNumber, 3},
+                    {"rotation", Kind::kArray, nullptr, Kind::kNumber, 4},
+                    {"scale", Kind::kArray, nullptr, Kind::kNumber, 3}}};
+const Schema kScene{{{"name", Kind::kString}, {"nodes", Kind::kArray, nullptr, Kind::kIndex}}};
+const Schema kSparseIndices{{{"bufferView", Kind::kIndex}, {"byteOffset", Kind::kIndex}, {"componentType", Kind::kIndex}}};
+const Schema kSparseValues{{{"bufferView", Kind::kIndex}, {"byteOffset", Kind::kIndex}}};
+const Schema kSparse{{{"count", Kind::kIndex}, {"indices", Kind::kObject, &kSparseIndices}, {"values", Kind::kObject, &kSparseValues}}};
+const Schema kAccessor{{{"bufferView", Kind::kIndex},
+                        {"byteOffset", Kind::kIndex},
+                        {"componentType", Kind::kIndex},
+                        {"normalized", Kind::kBool},
+                        {"count", Kind::kIndex},
+                        {"type", Kind::kString},
+                        {"max", Kind::kArray, nullptr, Kind::kNumber},
+                        {"min", Kind::kArray, nullptr, Kind::kNumber},
+                        {"sparse", Kind::kObject, &kSparse}}};
+const Schema kBufferView{{{"buffer", Kind::kIndex},
+                          {"byteOffset", Kind::kIndex},
+                          {"byteLength", Kind::kIndex},
+                          {"byteStride", Kind::kIndex},
+                          {"target", Kind::kIndex}}};
+const Schema kBuffer{{{"uri", Kind::kString}, {"byteLength", Kind::kIndex}}};
+const Schema kTexture{{{"sampler", Kind::kIndex}, {"source", Kind::kIndex}, {"name", Kind::kString}}};
+const Schema kImage{{{"uri", Kind::kString}, {"mimeType", Kind::kString}, {"bufferView", Kind::kIndex}, {"name", Kind::kString}}};
+const Schema kSampler{{{"magFilter", Kind::kIndex}, {"minFilter", Kind::kIndex}, {"wrapS", Kind::kIndex}, {"wrapT", Kind::kIndex}}};
+const Schema kPerspective{{{"yfov", Kind::kNumber}, {"znear", Kind::kNumber}, {"zfar", Kind::kNumber}, {"aspectRatio", Kind::kNumber}}};
+const Schema kCamera{{{"type", Kind::kString}, {"perspective", Kind::kObject, &kPerspective}, {"orthographic", Kind::kObject}}};
+const Schema kAsset{{{"version", Kind::kString}, {"generator", Kind::kString}, {"minVersion", Kind::kString}}};
+const Schema kRoot{{{"asset", Kind::kObject, &kAsset},
+                    {"scene", Kind::kIndex},
+                    {"scenes", Kind::kArray, &kScene, Kind::kObject},
+                    {"nodes", Kind::kArray, &kNode, Kind::kObject},
+                    {"meshes", Kind::kArray, &kMesh, Kind::kObject},
+                    {"accessors", Kind::kArray, &kAccessor, Kind::kObject},
+                    {"bufferViews", Kind::kArray, &kBufferView, Kind::kObject},
+                    {"buffers", Kind::kArray, &kBuffer, Kind::kObject},
+                    {"materials", Kind::kArray, &kMaterial, Kind::kObject},
+                    {"textures", Kind::kArray, &kTexture, Kind::kObject},
+                    {"images", Kind::kArray, &kImage, Kind::kObject},
+                    {"samplers", Kind::kArray, &kSampler, Kind::kObject},
+                    {"cameras", Kind::kArray, &kCamera, Kind::kObject},
+                    {"extensionsUsed", Kind::kArray, nullptr, Kind::kString},
+                    {"extensionsRequired", Kind::kArray, nullptr, Kind::kString}}};
+
+const std::set<std::string> kImplementedExtensions = {"KHR_mesh_quantization", "KHR_texture_transform"};
+
+const char* describe(const Json& v) {
+    switch (v.type()) {
+        case Json::value_t::object: return "an object";
+        case Json::value_t::array: return "an array";
+        case Json::value_t::string: return "a string";
+        case Json::value_t::boolean: return "a boolean";
+        case Json::value_t::null: return "null";
+        default: return "a number";
+    }
+}
+
+const char* expected(Kind k) {
+    switch (k) {
+        case Kind::kObject: return "an object";
+        case Kind::kArray: return "an array";
+        case Kind::kString: return "a string";
+        case Kind::kNumber: return "a number";
+        case Kind::kIndex: return "an index (an integer >= 0)";
+        case Kind::kBool: return "a boolean";
+        case Kind::kIndexMap: return "an object of indices";
+    }
+    return "?";
+}
+
+bool isIndex(const Json& v) { return v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0); }
+
+bool matches(const Json& v, Kind k) {
+    switch (k) {
+        case Kind::kObject:
+        case Kind::kIndexMap: return v.is_object();
+        case Kind::kArray: return v.is_array();
+        case Kind::kString: return v.is_string();
+        case Kind::kNumber: return v.is_number();
+        case Kind::kIndex: return isIndex(v);
+        case Kind::kBool: return v.is_boolean();
+    }
+    return false;
+}
+
+class Checker {
+public:
+    explicit Checker(std::vector<std::string>* out) : mOut(out) {}
+
+    void object(const Json& v, const Schema& schema, const std::string& path) {
+        for (const Field& f : schema.fields) {
+            const auto it = v.find(f.name);
+            if (it != v.end()) field(*it, f, path.empty() ? std::string(f.name) : path + "." + f.name);
+        }
+    }
+
+private:
+    void wrong(const std::string& path, Kind k, const Json& v) {
+        std::string got = describe(v);
+        if (k == Kind::kIndex && v.is_number()) got = v.dump();
+        mOut->push_back(path + ": expected " + expected(k) + ", got " + got + "; ignored, as if absent");
+    }
+
+    void field(const Json& v, const Field& f, const std::string& path) {
+        if (!matches(v, f.kind)) return wrong(path, f.kind, v);
+        if (f.kind == Kind::kObject && f.object) return object(v, *f.object, path);
+        if (f.kind == Kind::kIndexMap) {
+            for (auto it = v.begin(); it != v.end(); ++it)
+                if (!isIndex(*it)) wrong(path + "." + it.key(), Kind::kIndex, *it);
+            return;
+        }
+        if (f.kind != Kind::kArray) return;
+        if (f.length && int(v.size()) != f.length) {
+            mOut->push_back(path + ": expected " + std::to_string(f.length) + " numbers, got " + std::to_string(v.size()) +
+                            "; ignored, as if absent");
+            return;
+        }
+        for (size_t i = 0; i < v.size(); ++i) {
+            const std::string at = path + "[" + std::to_string(i) + "]";
+            if (!matches(v[i], f.element)) {
+                wrong(at, f.element, v[i]);
+            } else if (f.element == Kind::kObject && f.object) {
+                object(v[i], *f.object, at);
+            }
+        }
+    }
+
+    std::vector<std::string>* mOut;
+};
+
+// "materials[0], materials[2]" (the first eight, then how many more).
+std::string listOf(const char* array, const std::vector<size_t>& indices) {
+    std::string s;
+    for (size_t i = 0; i < indices.size() && i < 8; ++i)
+        s += (i ? ", " : "") + std::string(array) + "[" + std::to_string(indices[i]) + "]";
+    if (indices.size() > 8) s += " and " + std::to_string(indices.size() - 8) + " more";
+    return s;
+}
+
+// Material features the renderer does not draw, one warning per feature.
+void materialFeatures(const Json& doc, std::vector<std::string>* out) {
+    const auto materials = doc.find("materials");
+    if (materials == doc.end() || !materials->is_array()) return;
+    std::map<std::string, std::vector<size_t>> uses;  // feature -> materials
+    for (size_t i = 0; i < materials->size(); ++i) {
+        const Json& m = (*materials)[i];
+        if (!m.is_object()) continue;
+        for (const char* t : {"normalTexture", "occlusionTexture", "emissiveTexture"})
+            if (m.contains(t) && m[t].is_object()) uses[t].push_back(i);
+        if (const auto e = m.find("emissiveFactor"); e != m.end() && e->is_array())
+            for (const Json& c : *e)
+                if (c.is_number() && c.get<double>() != 0.0) {
+                    uses["emissiveFactor"].push_back(i);
+                    break;
+                }
+        if (const auto pbr = m.find("pbrMetallicRoughness"); pbr != m.end() && pbr->is_object())
+            if (pbr->contains("metallicRoughnessTexture")) uses["pbrMetallicRoughness.metallicRoughnessTexture"].push_back(i);
+        if (const auto ext = m.find("extensions"); ext != m.end() && ext->is_object())
+            for (auto it = ext->begin(); it != ext->end(); ++it) uses["extensions." + it.key()].push_back(i);
+    }
+    for (const auto& [feature, indices] : uses)
+        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, diffuse); ignored");
+    // Vertex colours.
+    std::vector<size_t> coloured;
+    if (const auto meshes = doc.find("meshes"); meshes != doc.end() && meshes->is_array())
+        for (size_t i = 0; i < meshes->size(); ++i) {
+            const Json& mesh = (*meshes)[i];
+            const auto prims = mesh.is_object() ? mesh.find("primitives") : mesh.end();
+            if (!mesh.is_object() || prims == mesh.end() || !prims->is_array()) continue;
+            for (const Json& p : *prims)
+                if (p.is_object() && p.contains("attributes") && p["attributes"].is_object() && p["attributes"].contains("COLOR_0")) {
+                    coloured.push_back(i);
+                    break;
+                }
+        }
+    if (!coloured.empty()) out->push_back(listOf("meshes", coloured) + ": COLOR_0 vertex colours are not drawn; ignored");
+}
+
+}  // namespace
+
+std::string readGltfJson(const std::string& path, bool binary) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return {};
+    if (!binary) return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    // GLB: 12-byte header, then the JSON chunk's length and type.
+    unsigned char head[20];
+    if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return {};
+    auto u32 = [&](int at) { return uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 | uint32_t(head[at + 3]) << 24; };
+    const uint32_t fileLength = u32(8), chunkLength = u32(12), chunkType = u32(16);
+    if (std::memcmp(head, "glTF", 4) != 0 || chunkType != 0x4E4F534Au || chunkLength > fileLength) return {};
+    std::string json(chunkLength, '\0');
+    if (!in.read(json.data(), std::streamsize(chunkLength))) return {};
+    return json;
+}
+
+std::vector<std::string> gltfSchemaWarnings(const std::string& jsonText) {
+    std::vector<std::string> out;
+    const Json doc = Json::parse(jsonText, nullptr, /*allow_exceptions=*/false);
+    if (!doc.is_object()) return out;
+    Checker(&out).object(doc, kRoot, "");
+    if (const auto used = doc.find("extensionsUsed"); used != doc.end() && used->is_array())
+        for (const Json& e : *used)
+            if (e.is_string() && !kImplementedExtensions.count(e.get<std::string>()))
+                out.push_back("extensionsUsed: " + e.get<std::string>() + " is not implemented; drawn without it");
+    materialFeatures(doc, &out);
+    return out;
+}
+
+}  // namespace obscura::detail
