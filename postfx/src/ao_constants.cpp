@@ -61,7 +61,7 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     const AoKernelView kernel = builtinAoKernel(s.sampleCount);
     c.numSamples = kernel.numSamples;
     c.kernel = kernel.xyz;
-    c.flip = s.flipKernel;
+    c.flip = s.debug.flipKernel;
     c.noise = s.noise;
     c.blurMode = s.blurMode;
     c.blurStride = s.blurStride;

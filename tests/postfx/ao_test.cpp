@@ -72,7 +72,7 @@ TEST(Ao, FlatPlaneIsOpenWithFlippedKernelOnly) {
     const PlaneView raw = ao.aoRaw();
     for (int y = 0; y < 96; ++y)
         for (int x = 0; x < 96; ++x) ASSERT_EQ(raw.data[size_t(y) * raw.stride + x], 1.0f) << x << "," << y;
-    s.flipKernel = false;
+    s.debug.flipKernel = false;
     ASSERT_TRUE(ao.run(gb.view(), {kFocal, kFocal}, s, sched).ok());
     EXPECT_LT(meanAo(ao.aoRaw(), 16, 16, 80, 80), 0.7) << "without the flip half the kernel lies behind the plane";
 }

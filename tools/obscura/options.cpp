@@ -160,7 +160,7 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
         return {1, ""};
     }
     if (a == "--no-ao-flip") {
-        out.ao.flipKernel = false;
+        out.ao.debug.flipKernel = false;
         return {1, ""};
     }
     if (a == "--preset") {

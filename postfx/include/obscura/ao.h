@@ -34,6 +34,13 @@ enum class AoUpsample : uint8_t {
     kNearest,
 };
 
+//! Switches that take a part of the technique away to show what it does (the
+//! gallery's figure sequence, docs/ao-sweep.md). The defaults are the technique;
+//! nothing a user tunes lives here.
+struct AoDebugSettings {
+    bool flipKernel = true;  //!< false: offsets pointing away from the normal stay unflipped (the article's tip, undone)
+};
+
 struct AoSettings {
     bool enabled = true;                           //!< false: AO = 1 everywhere, passes skipped
     AoResolution resolution = AoResolution::kHalf; //!< AO buffer size relative to the G-buffer
@@ -42,7 +49,6 @@ struct AoSettings {
     float intensity = 1.2f;     //!< AO = 1 - intensity * occlusion, >= 0 (with power 1.5: the least bias vs the reference, docs/ao-quality.md)
     float power = 1.5f;         //!< contrast: AO^power, > 0 (1.5, computed as AO * sqrt(AO), fits ray-traced AO best)
     float bias = 0.0f;          //!< fraction of radius a surface must be in front of a sample to occlude it (on top of the slope-scaled part)
-    bool flipKernel = true;     //!< flip offsets that point away from the normal (the article's tip)
     AoNoise noise = AoNoise::kTile4;
     AoBlurMode blurMode = AoBlurMode::kBilateral;
     int blurTaps = 9;           //!< taps per direction, odd, [1, 31]
@@ -55,6 +61,7 @@ struct AoSettings {
     bool temporal = false;      //!< accumulate over frames: rotate the kernel per frame, reproject the history
     int temporalMaxFrames = 16; //!< history length cap: a static pixel averages up to this many frames
     float temporalDepthTolerance = 0.02f;  //!< relative depth mismatch that rejects the history (disocclusion)
+    AoDebugSettings debug;      //!< comparison switches; leave at their defaults
 };
 
 //! Presets from the error-against-cost front of docs/ao-sweep.md (they set
