@@ -51,6 +51,11 @@ if(TARGET obscura)
   # Pixel hashes of every entry in tests/cli/golden/entries.txt.
   add_test(NAME golden_hashes
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
+  # A frame too large for the memory allowed: exit status 3 and a message, no crash.
+  if(NOT OBSCURA_SANITIZE)
+    add_test(NAME cli_out_of_memory
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out_of_memory_test.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/oom-out)
+  endif()
   # The SDL2 viewer under Xvfb: its window, read back, equals the CLI render.
   # Registered whenever the viewer is built, so a machine without xvfb-run fails it.
   if(OBSCURA_BUILD_VIEWER)

@@ -62,8 +62,10 @@ int fail(int exitCode, const std::string& message) {
 
 // A failed frame: out of memory is the scene or size asking too much (bad
 // input), anything else a setting the renderer refused.
-int renderFailure(const Status& s) {
-    return fail(s.code == StatusCode::kOutOfMemory ? kExitBadInput : kExitUsage, s.message);
+int renderFailure(const Status& s, const CommonOptions& opt) {
+    if (s.code != StatusCode::kOutOfMemory) return fail(kExitUsage, s.message);
+    return fail(kExitBadInput, s.message + " (a " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + " frame of " +
+                                   opt.scene + " needs more memory than this process may allocate)");
 }
 
 // opt.frames frames; with --orbit-step the eye turns about the target and
@@ -77,7 +79,7 @@ int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& s
             const glm::vec3 d = base.eye - base.target;
             camera->eye = base.target + glm::vec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
         }
-        if (Status s = renderer.render(*camera, scheduler, t); !s.ok()) return renderFailure(s);
+        if (Status s = renderer.render(*camera, scheduler, t); !s.ok()) return renderFailure(s, opt);
         if (opt.orbitStep == 0.0f) continue;
         const std::filesystem::path out(opt.output);
         char suffix[32];
