@@ -2,7 +2,8 @@
 # Every test: install what is missing; the glTF loader tests under AddressSanitizer
 # + UBSan (Debug); the golden pixel hashes from a clang++ Release and a g++ Debug
 # build (the manifest comes from g++ Release, so this checks compilers and build
-# types agree bit for bit); then everything (g++ Release) under CTest.
+# types agree bit for bit); the threaded tests under ThreadSanitizer; then
+# everything (g++ Release) under CTest.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
@@ -20,6 +21,8 @@ bash tests/cli/golden/check.sh ./build-clang/tools/obscura build-clang/golden-ou
 cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DOBSCURA_BUILD_TESTS=OFF >/dev/null
 cmake --build build-debug -j"$jobs" --target obscura
 bash tests/cli/golden/check.sh ./build-debug/tools/obscura build-debug/golden-out
+
+bash tools/scripts/tsan.sh build-tsan
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=ON >/dev/null
 cmake --build build -j"$jobs"
