@@ -15,6 +15,7 @@
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
 #include "obscura/tbb_scheduler.h"
+#include "camera_path.h"
 #include "thread_pool.h"
 
 extern "C" {
@@ -61,24 +62,16 @@ void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
 namespace obscura {
 namespace {
 
-Camera orbit(const Camera& base, int frame) {
-    Camera c = base;
-    const float a = 0.02f * float(frame);
-    const glm::vec3 d = base.eye - base.target;
-    c.eye = base.target + glm::vec3(d.x * std::cos(a) - d.z * std::sin(a), d.y, d.x * std::sin(a) + d.z * std::cos(a));
-    return c;
-}
-
 // Allocations in 100 frames of a moving camera, after a first pass over the
 // same path has grown the scratch to its largest size.
 uint64_t steadyStateAllocations(const FrameSettings& settings, Scheduler& scheduler) {
     const Scene scene = *makeBuiltinScene("default", 0.25f);
     FrameRenderer renderer(settings);
     EXPECT_TRUE(renderer.setScene(scene).ok());
-    for (int f = 0; f < 100; ++f) EXPECT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), scheduler).ok());
+    for (int f = 0; f < 100; ++f) EXPECT_TRUE(renderer.render(test::orbit(*scene.defaultCamera, f, 0.02f), scheduler).ok());
     gAllocations = 0;
     gCounting = true;
-    for (int f = 0; f < 100; ++f) (void)renderer.render(orbit(*scene.defaultCamera, f), scheduler);
+    for (int f = 0; f < 100; ++f) (void)renderer.render(test::orbit(*scene.defaultCamera, f, 0.02f), scheduler);
     gCounting = false;
     return gAllocations.load();
 }

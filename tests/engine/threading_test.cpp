@@ -10,18 +10,11 @@
 
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
+#include "camera_path.h"
 #include "thread_pool.h"
 
 namespace obscura {
 namespace {
-
-Camera orbit(const Camera& base, int frame) {
-    Camera c = base;
-    const float a = 0.05f * float(frame);
-    const glm::vec3 d = base.eye - base.target;
-    c.eye = base.target + glm::vec3(d.x * std::cos(a) - d.z * std::sin(a), d.y, d.x * std::sin(a) + d.z * std::cos(a));
-    return c;
-}
 
 // Images of `frames` frames of an orbit, rendered on `scheduler`.
 std::vector<std::vector<uint32_t>> renderOrbit(const Scene& scene, const FrameSettings& settings, int frames, Scheduler& scheduler) {
@@ -29,7 +22,7 @@ std::vector<std::vector<uint32_t>> renderOrbit(const Scene& scene, const FrameSe
     EXPECT_TRUE(renderer.setScene(scene).ok());
     std::vector<std::vector<uint32_t>> images;
     for (int f = 0; f < frames; ++f) {
-        EXPECT_TRUE(renderer.render(orbit(*scene.defaultCamera, f), scheduler).ok());
+        EXPECT_TRUE(renderer.render(test::orbit(*scene.defaultCamera, f, 0.05f), scheduler).ok());
         images.push_back(renderer.image());
     }
     return images;
