@@ -19,6 +19,7 @@
 #include "clusters.h"
 #include "core/api_guard.h"
 #include "core/matrix_checks.h"
+#include "core/parallel.h"
 #include "core/timing.h"
 #include "obscura/color.h"
 #include "setup.h"
@@ -515,8 +516,8 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
 uint64_t Rasterizer::Impl::cullClustersStage(uint32_t numClusters, Scheduler& scheduler, RasterStats& stats) {
     if (clusterCulled.size() < numClusters) clusterCulled.resize(numClusters);
     if (clusterOut.size() < clusterTasks.size()) clusterOut.resize(clusterTasks.size());
-    scheduler.parallelFor(uint32_t(clusterTasks.size()), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->cullClusters(i); },
-                          this);
+    // The cull and set-up tasks grow their output vectors: they may throw.
+    detail::parallelForRethrow(scheduler, uint32_t(clusterTasks.size()), [this](uint32_t i) { cullClusters(i); });
     drawRanges.clear();
     uint64_t survivingTris = 0;
     for (uint32_t i = 0; i < frame->numDraws; ++i) {
@@ -603,8 +604,7 @@ void Rasterizer::Impl::setupStage(uint64_t survivingTris, Scheduler& scheduler) 
     }
     if (triArena.size() < arenaSize) triArena.resize(arenaSize);  // no zeroing: SetupTri() is empty
     if (chunks.size() < triangleTasks.size()) chunks.resize(triangleTasks.size());
-    scheduler.parallelFor(uint32_t(triangleTasks.size()), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->setupChunk(i); },
-                          this);
+    detail::parallelForRethrow(scheduler, uint32_t(triangleTasks.size()), [this](uint32_t i) { setupChunk(i); });
 }
 
 // Each tile's non-empty chunk ranges, in chunk (submission) order, built from

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
@@ -30,9 +31,13 @@ namespace {
 std::atomic<uint64_t> gAllocations{0};
 std::atomic<bool> gCounting{false};
 std::atomic<size_t> gFailFrom{SIZE_MAX};  // requests of at least this many bytes fail
+std::atomic<uint64_t> gFailAt{0};         // while counting: the request with this number fails (1 = the first)
 // Counts the request; false: pretend the memory is not there.
 inline bool admit(size_t n) {
-    if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1, std::memory_order_relaxed);
+    if (gCounting.load(std::memory_order_relaxed)) {
+        const uint64_t k = gAllocations.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (k == gFailAt.load(std::memory_order_relaxed)) return false;
+    }
     return n < gFailFrom.load(std::memory_order_relaxed);
 }
 }  // namespace
@@ -134,6 +139,79 @@ TEST(Alloc, FailedFrameAllocationIsAStatusAndTheRendererRecovers) {
     ASSERT_TRUE(fresh.setScene(scene).ok());
     ASSERT_TRUE(fresh.render(camera, tbb).ok());
     EXPECT_TRUE(renderer.image() == fresh.image()) << "the recovered renderer's image differs from a fresh one's";
+}
+
+// Every allocation of a first frame (and of the first frame after a resize)
+// failed in turn: each call returns kOutOfMemory or succeeds (a failure some
+// library absorbed), nothing escapes, and the same renderer's next frame, with
+// memory there, is exactly a fresh renderer's.
+void failEachAllocation(Scheduler& scheduler, bool afterResize) {
+    const Scene scene = *makeBuiltinScene("sphere-plane", 0.5f);
+    const Camera camera = *scene.defaultCamera;
+    FrameSettings settings = smallFrames();
+    settings.width = 96;
+    settings.height = 64;
+    FrameRenderer reference(settings);
+    ASSERT_TRUE(reference.setScene(scene).ok());
+    ASSERT_TRUE(reference.render(camera, scheduler).ok());
+    // Before the counted calls: nothing (a first frame, setScene included), or
+    // a frame at a smaller size and the resize back.
+    auto prepare = [&](FrameRenderer& r) {
+        if (!afterResize) return true;
+        return r.setScene(scene).ok() && r.resize(32, 24).ok() && r.render(camera, scheduler).ok() && r.resize(96, 64).ok();
+    };
+    auto counted = [&](FrameRenderer& r) {
+        Status s = afterResize ? Status::success() : r.setScene(scene);
+        if (s.ok()) s = r.render(camera, scheduler);
+        return s;
+    };
+    uint64_t count = 0;
+    {
+        FrameRenderer r(settings);
+        ASSERT_TRUE(prepare(r));
+        gAllocations = 0;
+        gCounting = true;
+        const Status s = counted(r);
+        gCounting = false;
+        ASSERT_TRUE(s.ok()) << s.message;
+        count = gAllocations.load();
+    }
+    ASSERT_GT(count, 10u);
+    uint64_t failures = 0;
+    for (uint64_t k = 1; k <= count; ++k) {
+        FrameRenderer r(settings);
+        ASSERT_TRUE(prepare(r));
+        gAllocations = 0;
+        gFailAt = k;
+        gCounting = true;
+        const Status s = counted(r);
+        gCounting = false;
+        gFailAt = 0;
+        failures += !s.ok();
+        ASSERT_TRUE(s.ok() || s.code == StatusCode::kOutOfMemory) << "allocation " << k << " of " << count << ": " << s.message;
+        if (!afterResize && !s.ok()) {
+            ASSERT_TRUE(r.setScene(scene).ok()) << "allocation " << k;
+        }
+        ASSERT_TRUE(r.render(camera, scheduler).ok()) << "allocation " << k;
+        ASSERT_TRUE(r.image() == reference.image()) << "allocation " << k << " of " << count << ": the next frame differs";
+    }
+    EXPECT_GT(failures, count / 2) << failures << " of " << count << " failed allocations surfaced as kOutOfMemory";
+    std::printf("%s%s: %llu allocations, %llu surfaced as kOutOfMemory\n", afterResize ? "after a resize" : "first frame",
+                scheduler.concurrency() > 1 ? " (threads)" : "", (unsigned long long)count, (unsigned long long)failures);
+}
+
+TEST(Alloc, EveryAllocationOfAFirstFrameFailedInTurn) {
+    SerialScheduler serial;
+    failEachAllocation(serial, false);
+    test::ThreadPool pool(1);
+    failEachAllocation(pool, false);
+}
+
+TEST(Alloc, EveryAllocationOfAFrameAfterAResizeFailedInTurn) {
+    SerialScheduler serial;
+    failEachAllocation(serial, true);
+    TbbScheduler tbb(2);
+    failEachAllocation(tbb, true);
 }
 
 }  // namespace
