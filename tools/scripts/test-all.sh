@@ -2,8 +2,8 @@
 # Every test: install what is missing; the glTF loader tests under AddressSanitizer
 # + UBSan (Debug); the golden pixel hashes from a clang++ Release and a g++ Debug
 # build (the manifest comes from g++ Release, so this checks compilers and build
-# types agree bit for bit); the threaded tests under ThreadSanitizer; then
-# everything (g++ Release) under CTest.
+# types agree bit for bit); the threaded tests under ThreadSanitizer; each
+# libFuzzer target for 15 s; then everything (g++ Release) under CTest.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
@@ -23,6 +23,7 @@ cmake --build build-debug -j"$jobs" --target obscura
 bash tests/cli/golden/check.sh ./build-debug/tools/obscura build-debug/golden-out
 
 bash tools/scripts/tsan.sh build-tsan
+bash tools/scripts/fuzz.sh all 15
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=ON >/dev/null
 cmake --build build -j"$jobs"
