@@ -464,59 +464,6 @@ Status Loader::run(int sceneIndex) {
     return Status::success();
 }
 
-// The names listed in "extensionsRequired", found in the raw text: tinygltf
-// fails on some of these files (Draco-compressed accessors have no bufferView)
-// before it reports what they require.
-std::vector<std::string> sniffRequiredExtensions(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (text.compare(0, 4, "glTF") == 0 && text.size() >= 20) {  // .glb: the JSON chunk follows the 12-byte header
-        uint32_t length = 0;
-        std::memcpy(&length, text.data() + 12, 4);
-        text = text.substr(20, std::min<size_t>(length, text.size() - 20));
-    }
-    std::vector<std::string> names;
-    const size_t key = text.find("\"extensionsRequired\"");
-    if (key == std::string::npos) return names;
-    const size_t open = text.find('[', key), close = text.find(']', key);
-    if (open == std::string::npos || close == std::string::npos || close < open) return names;
-    for (size_t q = text.find('"', open); q != std::string::npos && q < close; q = text.find('"', q + 1)) {
-        const size_t end = text.find('"', q + 1);
-        if (end == std::string::npos || end > close) break;
-        names.push_back(text.substr(q + 1, end - q - 1));
-        q = end;
-    }
-    return names;
-}
-
-// glTF 1.0: "asset.version" starts with "1." (the binary header says 1), or,
-// since 1.0 made "asset" optional, the top-level collections are JSON objects
-// (dictionaries keyed by id) rather than arrays. tinygltf may fail on such
-// files for other reasons first, so we look at the text before parsing.
-bool looksLikeGltf1(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::string text(size_t(1) << 20, '\0');  // the JSON head; collections open early
-    f.read(text.data(), std::streamsize(text.size()));
-    text.resize(size_t(f.gcount()));
-    if (text.compare(0, 4, "glTF") == 0 && text.size() >= 8) return text[4] == 1;  // binary header version
-    auto valueStart = [&](size_t key) {
-        const size_t colon = text.find(':', key);
-        return colon == std::string::npos ? colon : text.find_first_not_of(" \t\r\n", colon + 1);
-    };
-    const size_t asset = text.find("\"asset\"");
-    if (asset != std::string::npos) {
-        const size_t version = text.find("\"version\"", asset);
-        const size_t v = version == std::string::npos ? version : valueStart(version);
-        if (v != std::string::npos && text.compare(v, 3, "\"1.") == 0) return true;
-    }
-    for (const char* key : {"\"meshes\"", "\"accessors\"", "\"nodes\""}) {
-        const size_t k = text.find(key);
-        const size_t v = k == std::string::npos ? k : valueStart(k);
-        if (v != std::string::npos && text[v] == '{') return true;
-    }
-    return false;
-}
-
 }  // namespace
 
 bool isGltfPath(const std::string& path) {
@@ -532,10 +479,11 @@ Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options
     if (!fs::is_regular_file(path, ec)) return Status::error(StatusCode::kBadInput, path + ": no such file");
     const auto size = fs::file_size(path, ec);
     if (ec || size == 0) return Status::error(StatusCode::kBadInput, path + ": the file is empty");
-    if (looksLikeGltf1(path))
+    const bool binary = lower(fs::path(path).extension().string()) == ".glb";
+    detail::GltfPreflight preflight = detail::preflightGltf(path, binary);
+    if (preflight.gltf1)
         return Status::error(StatusCode::kUnsupported, path + ": glTF 1.0 is not supported (convert it to glTF 2.0)");
-
-    for (const std::string& ext : sniffRequiredExtensions(path))
+    for (const std::string& ext : preflight.extensionsRequired)
         if (!extensionSupported(ext))
             return Status::error(StatusCode::kUnsupported,
                                  path + ": extensionsRequired names " + ext + ", which Obscura does not support");
@@ -545,7 +493,6 @@ Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options
     parser.SetImageLoader(loadImage, &budget);
     tinygltf::Model model;
     std::string error, warning;
-    const bool binary = lower(fs::path(path).extension().string()) == ".glb";
     const bool ok = binary ? parser.LoadBinaryFromFile(&model, &error, &warning, path)
                            : parser.LoadASCIIFromFile(&model, &error, &warning, path);
     if (!warning.empty()) {
@@ -564,7 +511,7 @@ Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options
             return Status::error(StatusCode::kUnsupported,
                                  path + ": extensionsRequired names " + ext + ", which Obscura does not support");
     for (const std::string& w : budget.warnings) out->warnings.push_back(w);
-    for (std::string& w : detail::gltfSchemaWarnings(detail::readGltfJson(path, binary))) out->warnings.push_back(std::move(w));
+    for (std::string& w : preflight.warnings) out->warnings.push_back(std::move(w));
     Loader loader(path, model, out);
     Status s = loader.run(options.sceneIndex);
     if (out->scene.name.empty()) out->scene.name = fs::path(path).filename().string();

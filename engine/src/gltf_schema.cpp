@@ -247,31 +247,53 @@ void materialFeatures(const Json& doc, std::vector<std::string>* out) {
 
 }  // namespace
 
-std::string readGltfJson(const std::string& path, bool binary) {
+namespace {
+
+// The JSON text, or empty; *glbVersion is the binary header's version (0 for .gltf).
+std::string readJson(const std::string& path, bool binary, uint32_t* glbVersion) {
+    *glbVersion = 0;
     std::ifstream in(path, std::ios::binary);
     if (!in) return {};
     if (!binary) return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     // GLB: 12-byte header, then the JSON chunk's length and type.
     unsigned char head[20];
-    if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return {};
+    if (!in.read(reinterpret_cast<char*>(head), sizeof head) || std::memcmp(head, "glTF", 4) != 0) return {};
     auto u32 = [&](int at) { return uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 | uint32_t(head[at + 3]) << 24; };
+    *glbVersion = u32(4);
     const uint32_t fileLength = u32(8), chunkLength = u32(12), chunkType = u32(16);
-    if (std::memcmp(head, "glTF", 4) != 0 || chunkType != 0x4E4F534Au || chunkLength > fileLength) return {};
+    if (*glbVersion != 2 || chunkType != 0x4E4F534Au || chunkLength > fileLength) return {};
     std::string json(chunkLength, '\0');
     if (!in.read(json.data(), std::streamsize(chunkLength))) return {};
     return json;
 }
 
-std::vector<std::string> gltfSchemaWarnings(const std::string& jsonText) {
-    std::vector<std::string> out;
-    const Json doc = Json::parse(jsonText, nullptr, /*allow_exceptions=*/false);
+bool declaresGltf1(const Json& doc) {
+    if (const auto asset = doc.find("asset"); asset != doc.end() && asset->is_object())
+        if (const auto v = asset->find("version"); v != asset->end() && v->is_string() && v->get<std::string>().rfind("1.", 0) == 0)
+            return true;
+    for (const char* key : {"meshes", "accessors", "nodes"})
+        if (const auto c = doc.find(key); c != doc.end() && c->is_object()) return true;
+    return false;
+}
+
+}  // namespace
+
+GltfPreflight preflightGltf(const std::string& path, bool binary) {
+    GltfPreflight out;
+    uint32_t glbVersion = 0;
+    const Json doc = Json::parse(readJson(path, binary, &glbVersion), nullptr, /*allow_exceptions=*/false);
+    out.gltf1 = glbVersion == 1;
     if (!doc.is_object()) return out;
-    Checker(&out).object(doc, kRoot, "");
+    out.gltf1 = out.gltf1 || declaresGltf1(doc);
+    if (const auto required = doc.find("extensionsRequired"); required != doc.end() && required->is_array())
+        for (const Json& e : *required)
+            if (e.is_string()) out.extensionsRequired.push_back(e.get<std::string>());
+    Checker(&out.warnings).object(doc, kRoot, "");
     if (const auto used = doc.find("extensionsUsed"); used != doc.end() && used->is_array())
         for (const Json& e : *used)
             if (e.is_string() && !kImplementedExtensions.count(e.get<std::string>()))
-                out.push_back("extensionsUsed: " + e.get<std::string>() + " is not implemented; drawn without it");
-    materialFeatures(doc, &out);
+                out.warnings.push_back("extensionsUsed: " + e.get<std::string>() + " is not implemented; drawn without it");
+    materialFeatures(doc, &out.warnings);
     return out;
 }
 

@@ -8,14 +8,20 @@
 
 namespace obscura::detail {
 
-//! The JSON text of a .gltf file, or the JSON chunk of a .glb (its header and
-//! that chunk are all that is read); empty when there is none.
-std::string readGltfJson(const std::string& path, bool binary);
-
-//! Warnings for the fields of the glTF 2.0 schema whose JSON type (or, for
-//! indices, range) is wrong, for each extension in extensionsUsed that
-//! Obscura does not implement, and for each material feature it does not draw.
-//! A document that is not JSON gives no warnings (tinygltf reports it).
-std::vector<std::string> gltfSchemaWarnings(const std::string& jsonText);
+//! What the file's JSON says before tinygltf parses it (tinygltf fails on some
+//! files, Draco-compressed or glTF 1.0, before it reports what they need). The
+//! JSON is read once: the whole .gltf, or the header and JSON chunk of a .glb.
+struct GltfPreflight {
+    //! glTF 1.0: the binary header says 1, asset.version starts with "1.", or
+    //! (1.0 made "asset" optional) the top-level collections are objects keyed by id.
+    bool gltf1 = false;
+    std::vector<std::string> extensionsRequired;
+    //! Fields of the glTF 2.0 schema whose JSON type (or, for indices, range) is
+    //! wrong, extensions in extensionsUsed that Obscura does not implement,
+    //! material features it does not draw. None for a document that is not
+    //! JSON (tinygltf reports it).
+    std::vector<std::string> warnings;
+};
+GltfPreflight preflightGltf(const std::string& path, bool binary);
 
 }  // namespace obscura::detail

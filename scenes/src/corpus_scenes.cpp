@@ -3,20 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/hash.h"
 #include "mesh_builder.h"
 
 namespace obscura::scenes {
 namespace {
 
 // A deterministic sequence in [0, 1) for scattering objects (no libm, no seed state).
-float hash01(uint32_t i) {
-    i ^= i >> 16;
-    i *= 0x7feb352du;
-    i ^= i >> 15;
-    i *= 0x846ca68bu;
-    i ^= i >> 16;
-    return float(i >> 8) * (1.0f / 16777216.0f);
-}
+float hash01(uint32_t i) { return float(detail::hash32(i) >> 8) * (1.0f / 16777216.0f); }
 
 }  // namespace
 

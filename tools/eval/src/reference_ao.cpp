@@ -9,6 +9,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
 
+#include "core/hash.h"
 #include "obscura/frame_renderer.h"
 
 #ifdef OBSCURA_HAVE_EMBREE
@@ -19,14 +20,7 @@ namespace obscura {
 namespace {
 
 #ifdef OBSCURA_HAVE_EMBREE  // the tracer's helpers (without Embree it only says it is unavailable)
-uint32_t hash32(uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7FEB352Du;
-    x ^= x >> 15;
-    x *= 0x846CA68Bu;
-    x ^= x >> 16;
-    return x;
-}
+using detail::hash32;
 
 float unit(uint32_t h) { return float(h >> 8) * (1.0f / 16777216.0f); }
 
