@@ -3,6 +3,7 @@ add_library(obscura_postfx STATIC
   src/ao_kernel.cpp
   src/downsample_pass.cpp
   src/ao_pass.cpp
+  src/horizon_pass.cpp
   src/blur_passes.cpp
   src/upsample_pass.cpp
   src/ao_pipeline.cpp

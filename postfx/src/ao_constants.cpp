@@ -8,6 +8,8 @@
 namespace obscura::detail {
 namespace {
 
+constexpr float kHemisphereOcclusionScale = 1.2f, kHorizonOcclusionScale = 1.7f;
+
 // Blur taps: positions and weights. Uniform: (i - K/2) * stride. Importance
 // sampled (after icastano's comment on the article): positions t|t|R with
 // t in [-1, 1] and R the uniform comb's reach, so taps crowd the centre; each
@@ -40,6 +42,22 @@ void makeTaps(const AoSettings& s, AoConstants& c) {
     }
 }
 
+// Per frame the ranks shift by an odd step, so 16 frames visit every direction
+// and jitter at each pixel (as the hemisphere kernel's tile does).
+void makeHorizonTables(AoConstants& c) {
+    const uint32_t shift = c.frameIndex * 7u;
+    for (int b = 0; b < 16; ++b) {
+        const uint32_t rank = (uint32_t(b) + shift) & 15u;
+        for (int j = 0; j < c.horizonSlices; ++j) {
+            const double angle = 3.14159265358979323846 * (double(j) + (double(rank) + 0.5) / 16.0) / double(c.horizonSlices);
+            c.sliceCos[j * 16 + b] = float(std::cos(angle));
+            c.sliceSin[j * 16 + b] = float(std::sin(angle));
+        }
+        // An odd multiple of the rank: a pixel's tap jitter is not its slice's order.
+        c.stepJitter[b] = (float((rank * 7u) & 15u) + 0.5f) / 16.0f;
+    }
+}
+
 }  // namespace
 
 AoConstants makeAoConstants(const AoSettings& s, int width, int height, const AoCamera& camera, uint32_t frameIndex) {
@@ -56,12 +74,20 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     c.invFocalY = 1.0f / camera.focalY;
     c.radius = resolveAoRadius(s, camera.sceneRadius);
     c.biasWorld = s.bias * c.radius;
-    c.intensity = s.intensity;
+    // Neither estimate is cosine-weighted occlusion as it stands (the hemisphere's
+    // is a fraction of kernel points, the horizon's is damped where slices are
+    // unreliable): these scales fit each to the ray-traced reference, so that
+    // intensity 1 is calibrated (mean bias over the tuning views -0.010 and +0.002).
+    c.intensity = s.intensity * (s.method == AoMethod::kHemisphere ? kHemisphereOcclusionScale : kHorizonOcclusionScale);
     c.power = s.power;
     const AoKernelView kernel = builtinAoKernel(s.sampleCount);
     c.numSamples = kernel.numSamples;
     c.kernel = kernel.xyz;
     c.flip = s.debug.flipKernel;
+    c.method = s.method;
+    // Up to 4 taps per side, then more slices (2 slices of 2 taps beat 1 of 4).
+    c.horizonSteps = std::clamp(s.sampleCount / 2, 1, 4);
+    c.horizonSlices = std::clamp(s.sampleCount / (2 * c.horizonSteps), 1, kMaxHorizonSlices);
     c.noise = s.noise;
     c.blurMode = s.blurMode;
     c.blurStride = s.blurStride;
@@ -70,6 +96,7 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     c.normalSquarings = int(std::lround(std::log2(std::clamp(s.blurNormalPower, 1.0f, 16.0f))));
     c.upsample = s.upsample;
     c.frameIndex = frameIndex;
+    makeHorizonTables(c);
     makeTaps(s, c);
     return c;
 }

@@ -15,6 +15,7 @@ inline constexpr int kMaxTaps = 31;
 //! rejected samples, which read x = -1 of row 0) and a row length padded to kPad lanes.
 inline constexpr int kMargin = 64;
 inline constexpr int kPad = 16;
+inline constexpr int kMaxHorizonSlices = 8;
 
 struct AoConstants {
     int fullW = 0, fullH = 0;  //!< the G-buffer's size
@@ -28,6 +29,13 @@ struct AoConstants {
     int numSamples = 0;
     const float* kernel = nullptr;  //!< numSamples xyz points, the built-in table
     bool flip = true;
+    AoMethod method = AoMethod::kHemisphere;
+    int horizonSlices = 1, horizonSteps = 1;  //!< slices per pixel, depth taps per side of a slice
+    //! Slice j of a pixel whose 4x4 tile rank is b: direction angle pi (j + (b + 1/2) / 16) / slices
+    //! (the 16 ranks spread each slice's directions evenly).
+    float sliceCos[kMaxHorizonSlices * 16] = {}, sliceSin[kMaxHorizonSlices * 16] = {};
+    //! Tap i of a pixel of rank b lies at (i + stepJitter[b]) / steps of the radius (plus a pixel).
+    float stepJitter[16] = {};
     AoNoise noise = AoNoise::kTile4;
     AoBlurMode blurMode = AoBlurMode::kBilateral;
     int numTaps = 1;

@@ -55,7 +55,8 @@ using AoRowsFn = void (*)(const AoFrame& f, int y0, int y1);
 
 struct AoKernels {
     AoRowsFn downsample;  // full -> AO resolution depth and normal
-    AoRowsFn ao;          // -> aoRaw
+    AoRowsFn ao;          // -> aoRaw (AoMethod::kHemisphere)
+    AoRowsFn horizon;     // -> aoRaw (AoMethod::kHorizon)
     AoRowsFn blurH;       // aoRaw -> aoTmp (or copy when blur is off)
     AoRowsFn blurV;       // aoTmp -> aoBlur
     AoRowsFn upsample;    // aoBlur -> aoFull, rows of the full-resolution image
@@ -63,12 +64,13 @@ struct AoKernels {
 
 AoRowsFn downsampleKernel(SimdTarget resolvedTarget);
 AoRowsFn aoKernel(SimdTarget resolvedTarget);
+AoRowsFn horizonKernel(SimdTarget resolvedTarget);
 AoRowsFn blurHKernel(SimdTarget resolvedTarget);
 AoRowsFn blurVKernel(SimdTarget resolvedTarget);
 AoRowsFn upsampleKernel(SimdTarget resolvedTarget);
 
 inline AoKernels aoKernels(SimdTarget t) {
-    return {downsampleKernel(t), aoKernel(t), blurHKernel(t), blurVKernel(t), upsampleKernel(t)};
+    return {downsampleKernel(t), aoKernel(t), horizonKernel(t), blurHKernel(t), blurVKernel(t), upsampleKernel(t)};
 }
 
 inline float* row(float* plane, int stride, int y) { return plane + size_t(y) * size_t(stride); }

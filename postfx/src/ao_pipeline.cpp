@@ -39,15 +39,13 @@ AoSettings aoPreset(AoPreset preset) {
     AoSettings s;
     switch (preset) {
         case AoPreset::kQuality:
-            // More samples at half resolution buy nothing measurable (32: fit RMSE
-            // 0.0555 vs 0.0554); the resolution is what lowers the error.
-            s.resolution = AoResolution::kFull;
+            // A second slice per pixel, not full resolution: the horizon's error
+            // is in the directions a pixel sees.
+            s.sampleCount = 16;
             break;
         case AoPreset::kBalanced: break;
         case AoPreset::kLow:
-            // Quarter resolution is worse (0.066) and, since the factor-2 passes
-            // lost their gathers, not cheaper than this.
-            s.sampleCount = 8;
+            s.sampleCount = 4;
             s.blurTaps = 7;
             break;
     }
@@ -160,7 +158,7 @@ Status AoPipeline::Impl::run(AoPipeline& self, const GBufferConstView& gb, const
         m.runPass(m.kernels.downsample, f.h, scheduler);
         t.downsampleMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
-        m.runPass(m.kernels.ao, f.h, scheduler);
+        m.runPass(f.method == AoMethod::kHorizon ? m.kernels.horizon : m.kernels.ao, f.h, scheduler);
         t.aoMs = detail::msSince(t0);
         t0 = std::chrono::steady_clock::now();
         m.runPass(m.kernels.blurH, f.h, scheduler);

@@ -54,8 +54,11 @@ double meanAo(const PlaneView& p, int x0, int y0, int x1, int y1) {
     return s / n;
 }
 
+// The hemisphere estimator at full resolution, unblurred (the horizon's tests set
+// their method).
 AoSettings rawSettings() {
     AoSettings s;
+    s.method = AoMethod::kHemisphere;
     s.resolution = AoResolution::kFull;
     s.blurMode = AoBlurMode::kOff;
     s.radius = 0.5f;
@@ -126,6 +129,75 @@ TEST(Ao, InsideCornerDarkensTowardsTheCrease) {
     EXPECT_LT(low, mid);
     EXPECT_LT(low, 0.8);
     EXPECT_GT(rowMean(120), 0.99) << "floor far from the wall is open";
+}
+
+// The horizon estimator on analytic planes: a plane is its own horizon, so it is
+// exactly open (nothing rises above the lowest horizon), at full and half
+// resolution, facing the camera, grazing and tilted.
+TEST(Ao, HorizonFlatPlaneIsOpen) {
+    for (const glm::vec4 plane : {glm::vec4(0, 0, 1, -4), glm::vec4(0, 1, 0, -1), glm::vec4(0.6f, 0, 0.8f, -3)}) {
+        const GBuffer gb = castPlanes(96, 96, {plane});
+        SerialScheduler sched;
+        AoPipeline ao;
+        AoSettings s = rawSettings();
+        s.method = AoMethod::kHorizon;
+        for (const AoResolution res : {AoResolution::kFull, AoResolution::kHalf}) {
+            s.resolution = res;
+            ASSERT_TRUE(ao.run(gb.view(), {kFocal, kFocal}, s, sched).ok());
+            const PlaneView raw = ao.aoRaw();
+            for (int y = 0; y < raw.height; ++y)
+                for (int x = 0; x < raw.width; ++x)
+                    ASSERT_EQ(raw.data[size_t(y) * raw.stride + x], 1.0f)
+                        << "plane " << plane.x << "," << plane.y << "," << plane.z << " resolution " << int(res) << " at " << x << "," << y;
+        }
+    }
+}
+
+// Cosine-weighted visibility, within radius r, of a point on a wall at height h
+// above a floor meeting it at a right angle: the floor hides the directions whose
+// downward component exceeds h / r, a segment of the unit disc (cosine-weighted
+// directions project uniformly onto it): V = 1 - (acos t - t sqrt(1 - t^2)) / pi.
+double wallVisibility(double h, double r) {
+    const double t = std::min(h / r, 1.0);
+    return 1.0 - (std::acos(t) - t * std::sqrt(1.0 - t * t)) / 3.14159265358979;
+}
+
+TEST(Ao, HorizonMatchesTheAnalyticCornerOnTheWall) {
+    const int W = 128, H = 128;
+    const GBuffer gb = cornerScene(W, H);
+    SerialScheduler sched;
+    AoPipeline ao;
+    AoSettings s = rawSettings();
+    s.method = AoMethod::kHorizon;
+    s.sampleCount = 64;
+    s.power = 1.0f;
+    ASSERT_TRUE(ao.run(gb.view(), {kFocal, kFocal}, s, sched).ok());
+    const PlaneView raw = ao.aoRaw();
+    // The wall z = -6 (rows above the crease at row 82.5): row y's centre lies
+    // (82.5 - (y + 0.5)) pixels of 2 * 6 / (kFocal * H) world units above the floor.
+    const double pixel = 2.0 * 6.0 / (kFocal * H);
+    // Bands of 4 rows x 64 columns hold every slice rotation. The estimate's
+    // occlusion follows the exact one down the wall within a factor (measured 0.42
+    // to 0.65): the floor is seen at a grazing angle, so the part of it within the
+    // radius spans 1 to 2 pixels of screen, which 4 taps a side sample coarsely, and
+    // the damping of unreliable slices and its scale are calibrated on the corpus.
+    double previous = 1.0;
+    for (int y = 62; y <= 78; y += 4) {
+        double expected = 0;
+        for (int row = y; row < y + 4; ++row) expected += wallVisibility((82.5 - (row + 0.5)) * pixel, 0.5) / 4;
+        const double measured = meanAo(raw, 32, y, 96, y + 4);
+        EXPECT_LE(measured, previous) << "rows " << y << " to " << y + 3 << ": darker towards the crease";
+        previous = measured;
+        if (1.0 - expected < 0.02) {
+            EXPECT_GT(measured, 0.99) << "rows " << y << " to " << y + 3;
+            continue;
+        }
+        const double ratio = (1.0 - measured) / (1.0 - expected);
+        EXPECT_GT(ratio, 0.35) << "rows " << y << " to " << y + 3 << ": " << measured << " for " << expected;
+        EXPECT_LT(ratio, 1.15) << "rows " << y << " to " << y + 3 << ": " << measured << " for " << expected;
+    }
+    EXPECT_EQ(meanAo(raw, 32, 40, 96, 44), 1.0) << "wall 2 units above the floor (radius 0.5) is open";
+    EXPECT_EQ(meanAo(raw, 32, 120, 96, 124), 1.0) << "floor far from the wall is open";
 }
 
 TEST(Ao, MonotonicInRadius) {
@@ -322,6 +394,9 @@ std::vector<AoSettings> settingVariants() {
                 s.upsample = variant == 0 ? AoUpsample::kJoint : variant == 1 ? AoUpsample::kBilinear : AoUpsample::kNearest;
                 s.sampleCount = variant == 2 ? 8 : 16;
                 s.power = variant == 1 ? 2.0f : 1.0f;
+                out.push_back(s);
+                s.method = AoMethod::kHorizon;
+                s.sampleCount = 8 + 8 * variant;
                 out.push_back(s);
             }
     return out;

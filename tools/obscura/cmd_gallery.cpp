@@ -66,6 +66,7 @@ int runGallery(int argc, char** argv) {
     std::vector<SheetImage> sheet;
     for (const Figure& fig : figures) {
         FrameSettings settings = frameSettings(opt);
+        settings.ao.method = AoMethod::kHemisphere;  // the article's figures
         settings.ao.sampleCount = 8;
         settings.ao.power = opt.ao.power == 1.0f ? 2.0f : opt.ao.power;  // "increased contrast"
         settings.ao.noise = AoNoise::kTile4;

@@ -174,7 +174,7 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
         out.ao.blurStride = p.blurStride;
         return {2, ""};
     }
-    if (a == "--view" || a == "--ao-res" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
+    if (a == "--view" || a == "--ao-res" || a == "--ao-method" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
                a == "--aov") {
         if (!hasValue) return {1, a + " needs a value"};
         const std::string text = value;
@@ -185,6 +185,9 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
         } else if (a == "--ao-res") {
             ok = text == "full" || text == "half" || text == "quarter";
             out.ao.resolution = text == "full" ? AoResolution::kFull : text == "half" ? AoResolution::kHalf : AoResolution::kQuarter;
+        } else if (a == "--ao-method") {
+            ok = text == "hemisphere" || text == "horizon";
+            out.ao.method = text == "horizon" ? AoMethod::kHorizon : AoMethod::kHemisphere;
         } else if (a == "--ao-noise") {
             ok = text == "tile4" || text == "ign" || text == "none";
             out.ao.noise = text == "tile4" ? AoNoise::kTile4 : text == "ign" ? AoNoise::kIgn : AoNoise::kNone;
@@ -289,9 +292,10 @@ const char* commonOptionsHelp() {
            "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
            "  --preset quality|balanced|low   AO resolution, samples and blur taps (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
-           "  --ao-samples N        kernel size: 4, 8, 12, 16, 24, 32, 64 (default 16)\n"
+           "  --ao-samples N        depth taps (horizon) or kernel points: 4, 8, 12, 16, 24, 32, 64 (default 8)\n"
            "  --ao-radius R         world units (default 3% of the scene's bounding radius)\n"
            "  --ao-intensity I --ao-power P --ao-bias B   strength, contrast, bias (fraction of radius)\n"
+           "  --ao-method horizon|hemisphere   horizon-based (GTAO) or flipped-hemisphere kernel (default horizon)\n"
            "  --ao-noise tile4|ign|none     per-pixel kernel rotation (default tile4)\n"
            "  --no-ao-flip          do not flip kernel offsets into the normal's hemisphere\n"
            "  --blur-mode bilateral|discard|off   (default bilateral)\n"

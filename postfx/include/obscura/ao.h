@@ -23,6 +23,10 @@ enum class AoNoise : uint8_t {
     kIgn,    //!< interleaved gradient noise (Jimenez 2014) picks one of 64 rotations per pixel
     kNone,   //!< the same kernel everywhere (banding; for comparison)
 };
+enum class AoMethod : uint8_t {
+    kHemisphere,  //!< the article's: points in a ball around the pixel, flipped into the normal's hemisphere, tested against the depth buffer
+    kHorizon,     //!< horizon-based (GTAO, Jimenez et al. 2016): per screen-space slice, the highest occluder on each side, integrated as cosine-weighted visibility
+};
 enum class AoBlurMode : uint8_t {
     kBilateral,  //!< Gaussian x depth similarity (to the local depth plane) x normal similarity
     kDiscard,    //!< the article's: Gaussian, with taps failing a depth/normal test dropped
@@ -43,10 +47,11 @@ struct AoDebugSettings {
 
 struct AoSettings {
     bool enabled = true;                           //!< false: AO = 1 everywhere, passes skipped
+    AoMethod method = AoMethod::kHorizon;          //!< the estimator (the blur and upsample are the same for both; docs/ao-quality.md compares them)
     AoResolution resolution = AoResolution::kHalf; //!< AO buffer size relative to the G-buffer
-    int sampleCount = 16;       //!< kernel points inside the unit ball: 4, 8, 12, 16, 24, 32 or 64
+    int sampleCount = 8;        //!< 4, 8, 12, 16, 24, 32 or 64: hemisphere kernel points; horizon depth taps (up to 4 each side of a slice, then more slices)
     float radius = 0.5f;        //!< world units: the kernel ball's radius around each point; 0 = kAoSceneRadiusFraction x the scene's bounding radius
-    float intensity = 1.2f;     //!< AO = 1 - intensity * occlusion, >= 0 (with power 1.5: the least bias vs the reference, docs/ao-quality.md)
+    float intensity = 1.0f;     //!< AO = 1 - intensity * occlusion, >= 0; 1 is calibrated to ray-traced AO for either method (docs/ao-quality.md)
     float power = 1.5f;         //!< contrast: AO^power, > 0 (1.5, computed as AO * sqrt(AO), fits ray-traced AO best)
     float bias = 0.0f;          //!< fraction of radius a surface must be in front of a sample to occlude it (on top of the slope-scaled part)
     AoNoise noise = AoNoise::kTile4;
@@ -64,11 +69,11 @@ struct AoSettings {
     AoDebugSettings debug;      //!< comparison switches; leave at their defaults
 };
 
-//! Presets from the error-against-cost front of docs/ao-sweep.md (they set
+//! Presets from the evaluation corpus's tuning half (docs/ao-quality.md; they set
 //! resolution, samples and blur taps; everything else keeps its default):
-//!   kQuality:  full resolution, 16 samples, 9 taps (the least error, ~4x the cost)
-//!   kBalanced: half resolution, 16 samples, 9 taps (the defaults)
-//!   kLow:      half resolution,  8 samples, 7 taps (cheaper, about the same error at 720p)
+//!   kQuality:  half resolution, 16 taps (two slices), 9 blur taps (~1.5x the post-fx)
+//!   kBalanced: half resolution,  8 taps (one slice), 9 blur taps (the defaults)
+//!   kLow:      half resolution,  4 taps, 7 blur taps
 enum class AoPreset : uint8_t { kQuality, kBalanced, kLow };
 AoSettings aoPreset(AoPreset preset);
 
