@@ -70,3 +70,11 @@ add_test(NAME consumer_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
 set_tests_properties(consumer_project PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The Python package with pytest, against the CLI built here.
+if(OBSCURA_BUILD_PYTHON AND TARGET obscura)
+  add_test(NAME python_package
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${OBSCURA_PYTHON_PACKAGE_DIR};OBSCURA_CLI=$<TARGET_FILE:obscura>")
+endif()

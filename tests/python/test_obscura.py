@@ -1,0 +1,146 @@
+"""The Python package against independent computations: the CLI's pixel hashes, the
+projection's geometry in numpy, camera round trips, and the errors a caller gets."""
+import hashlib
+import math
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import obscura
+
+CLI = os.environ.get("OBSCURA_CLI", "obscura")
+W, H = 160, 96
+
+
+@pytest.fixture(scope="module")
+def room():
+    return obscura.load("default", detail=0.25)
+
+
+def render(scene, camera, **kw):
+    return obscura.Renderer(width=W, height=H, threads=2, **kw).render(scene, camera)
+
+
+def test_color_matches_the_cli_bit_for_bit(room):
+    cam = obscura.Camera.look_at((7.5, 2.6, 7.5), (-2, 1.6, -4), fov=60, near=0.1, far=60)
+    frame = render(room, cam)
+    out = subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
+                          "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", "--fov", "60", "--near", "0.1", "--far", "60",
+                          "--hash"], capture_output=True, text=True, check=True).stdout
+    line = next(l for l in out.splitlines() if l.startswith("hash image "))
+    # The CLI hashes "WxH FORMAT\n" and then the pixels' bytes.
+    digest = hashlib.sha256(f"{W}x{H} rgba8-srgb\n".encode() + frame.color.tobytes()).hexdigest()
+    assert line.split()[-1] == digest
+
+
+def test_arrays_have_the_documented_shapes_and_types(room):
+    f = render(room, room.default_camera)
+    assert f.color.shape == (H, W, 4) and f.color.dtype == np.uint8
+    assert f.depth.shape == (H, W) and f.depth.dtype == np.float32
+    assert f.distance.shape == (H, W) and f.normal.shape == (H, W, 3) and f.ao.shape == (H, W)
+    assert f.primitive_id.dtype == np.uint32
+
+
+def test_depth_distance_and_normals_follow_the_projection(room):
+    cam = room.default_camera
+    f = render(room, cam)
+    covered = f.primitive_id != 0xFFFFFFFF
+    assert covered.any() and (~covered).any() or covered.all()
+    assert np.all(f.depth[~covered] == 0) and np.all(f.depth[covered] > 0)
+    # The ray of each pixel at unit depth, from the projection matrix (numpy, in double).
+    P = np.asarray(cam.projection_matrix(W, H), dtype=np.float64)
+    x = (2 * (np.arange(W) + 0.5) / W - 1) / P[0, 0]
+    y = (1 - 2 * (np.arange(H) + 0.5) / H) / P[1, 1]
+    ray = np.sqrt(x[None, :] ** 2 + y[:, None] ** 2 + 1)
+    np.testing.assert_allclose(f.distance[covered], (f.depth * ray)[covered], rtol=1e-5)
+    n = np.linalg.norm(f.normal[covered], axis=1)
+    np.testing.assert_allclose(n, 1.0, atol=2e-3)
+    # Visible surfaces face the camera: the normal points against the view ray.
+    view_dir = np.stack([np.broadcast_to(x[None, :], (H, W)), np.broadcast_to(y[:, None], (H, W)), -np.ones((H, W))], -1)
+    facing = np.einsum("hwc,hwc->hw", f.normal, view_dir)[covered]
+    assert np.mean(facing < 0) > 0.99
+
+
+def test_world_points_from_depth_agree_with_the_view_matrix(room):
+    cam = obscura.Camera.look_at((3, 1.5, 4), (0, 0.5, 0), fov=55, near=0.1, far=60)
+    f = render(room, cam)
+    V = np.asarray(f.view_matrix, dtype=np.float64)
+    np.testing.assert_allclose(V, np.asarray(cam.view_matrix()), atol=0)
+    eye = np.linalg.inv(V)[:3, 3]
+    np.testing.assert_allclose(eye, (3, 1.5, 4), atol=1e-5)
+
+
+def test_from_pose_reproduces_look_at_in_both_conventions():
+    cam = obscura.Camera.look_at((1, 2, 3), (0, 0.5, -1), fov=40)
+    pose_gl = np.linalg.inv(np.asarray(cam.view_matrix(), dtype=np.float64))
+    again = obscura.Camera.from_pose(pose_gl, fov=40)
+    np.testing.assert_allclose(again.view_matrix(), cam.view_matrix(), atol=1e-5)
+    pose_cv = pose_gl @ np.diag([1.0, -1.0, -1.0, 1.0])  # OpenCV: +Z forward, +Y down
+    np.testing.assert_allclose(obscura.Camera.from_pose(pose_cv, fov=40, convention="opencv").view_matrix(),
+                               cam.view_matrix(), atol=1e-5)
+    with pytest.raises(ValueError):
+        obscura.Camera.from_pose(np.eye(3))
+
+
+def test_from_intrinsics_gives_the_field_of_view_of_fy():
+    cam = obscura.Camera.from_intrinsics(fx=500, fy=500, cx=320, cy=240, width=640, height=480)
+    assert cam.fov == pytest.approx(math.degrees(2 * math.atan(240 / 500)), rel=1e-6)
+    P = np.asarray(cam.projection_matrix(640, 480))
+    assert P[1, 1] == pytest.approx(500 / 240, rel=1e-5) and P[0, 0] == pytest.approx(500 / 320, rel=1e-5)
+    with pytest.raises(ValueError, match="principal point"):
+        obscura.Camera.from_intrinsics(fx=500, fy=500, cx=300, cy=240, width=640, height=480)
+
+
+def test_settings_use_the_cpp_names(room):
+    s = obscura.FrameSettings()
+    s.ao.enabled = False
+    f = render(room, room.default_camera, settings=s)
+    assert np.all(f.ao == 1.0)
+    s.ao.enabled = True
+    s.ao.method = obscura.AoMethod.kHemisphere
+    s.ao.sampleCount = 16
+    assert render(room, room.default_camera, settings=s).ao.min() < 1.0
+
+
+def test_errors_raise_with_the_library_message(room, tmp_path):
+    with pytest.raises(FileNotFoundError):
+        obscura.load(str(tmp_path / "missing.glb"))
+    with pytest.raises(ValueError, match="not a file and not a built-in scene"):
+        obscura.load("no-such-scene")
+    bad = tmp_path / "bad.gltf"
+    bad.write_text('{"asset": {"version": "2.0"}, "buffers": [{"byteLength": 4, "uri": "missing.bin"}]')
+    with pytest.raises(RuntimeError, match="bad.gltf"):
+        obscura.load(str(bad))
+    with pytest.raises(ValueError, match="camera"):
+        render(room, obscura.Camera.look_at((0, 0, 0), (0, 0, 0)))
+    s = obscura.FrameSettings()
+    s.ao.sampleCount = 5
+    with pytest.raises(ValueError, match="sampleCount"):
+        render(room, room.default_camera, settings=s)
+
+
+def test_two_renderers_in_two_threads_give_the_single_thread_pixels(room):
+    cams = [room.default_camera, obscura.Camera.look_at((3, 1.5, 4), (0, 0.5, 0), fov=55, near=0.1, far=60)]
+    expected = [obscura.Renderer(width=W, height=H, threads=1).render(room, c).color for c in cams]
+    results = [None, None]
+
+    def work(i):
+        r = obscura.Renderer(width=W, height=H, threads=2)
+        for _ in range(3):
+            results[i] = r.render(room, cams[i]).color
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for got, want in zip(results, expected):
+        assert np.array_equal(got, want)
+
+
+def test_builtin_scenes_are_listed():
+    names = obscura.builtin_scenes()
+    assert names[0] == "default" and "sphere-plane" in names

@@ -1,0 +1,56 @@
+"""Obscura: 3D scenes rendered on the CPU, with screen-space ambient occlusion.
+
+    import obscura
+    scene = obscura.load("model.glb")            # or a built-in scene: "default"
+    cam = obscura.Camera.look_at((4, 2, 6), (0, 0.5, 0), fov=45)
+    frame = obscura.Renderer(width=640, height=480).render(scene, cam)
+    frame.color, frame.depth, frame.normal, frame.ao   # numpy arrays
+"""
+import math
+
+import numpy as np
+
+from ._obscura import (AoBlurMode, AoMethod, AoNoise, AoResolution, AoSettings, AoUpsample, Camera,
+                       CompositeSettings, Frame, FrameSettings, Renderer, Scene, SimdTarget, builtin_scenes, load)
+
+__all__ = ["AoBlurMode", "AoMethod", "AoNoise", "AoResolution", "AoSettings", "AoUpsample", "Camera",
+           "CompositeSettings", "Frame", "FrameSettings", "Renderer", "Scene", "SimdTarget", "builtin_scenes", "load"]
+
+
+def _look_at(eye, target, up=(0.0, 1.0, 0.0), fov=50.0, near=0.1, far=100.0):
+    """A camera at `eye` looking at `target`; `fov` is the vertical field of view in degrees."""
+    return Camera(tuple(map(float, eye)), tuple(map(float, target)), tuple(map(float, up)), float(fov), float(near), float(far))
+
+
+def _from_pose(pose, fov=50.0, near=0.1, far=100.0, convention="opengl"):
+    """A camera from a 4x4 camera-to-world pose. convention "opengl": the camera looks down its -Z axis
+    with +Y up; "opencv": down +Z with -Y up."""
+    m = np.asarray(pose, dtype=np.float64)
+    if m.shape != (4, 4) or not np.all(np.isfinite(m)):
+        raise ValueError("pose: expected a finite 4x4 camera-to-world matrix")
+    if convention not in ("opengl", "opencv"):
+        raise ValueError("convention: expected 'opengl' or 'opencv', got %r" % (convention,))
+    eye = m[:3, 3]
+    forward = -m[:3, 2] if convention == "opengl" else m[:3, 2]
+    up = m[:3, 1] if convention == "opengl" else -m[:3, 1]
+    return _look_at(eye, eye + forward, up, fov, near, far)
+
+
+def _from_intrinsics(fx, fy, cx, cy, width, height, pose=None, near=0.1, far=100.0, convention="opencv"):
+    """A camera from pinhole intrinsics (pixels) and a camera-to-world pose (identity when None).
+    The renderer's projection is symmetric with square pixels: fx must equal fy and the principal
+    point must be the image centre (within half a pixel); anything else raises ValueError."""
+    if not (fx > 0 and fy > 0 and width > 0 and height > 0):
+        raise ValueError("intrinsics: fx, fy, width and height must be positive")
+    if abs(fx - fy) > 1e-3 * max(fx, fy):
+        raise ValueError("intrinsics: fx %g != fy %g (non-square pixels are not supported)" % (fx, fy))
+    if abs(cx - width / 2.0) > 0.5 or abs(cy - height / 2.0) > 0.5:
+        raise ValueError("intrinsics: principal point (%g, %g) is not the image centre (%g, %g); "
+                         "off-centre projections are not supported" % (cx, cy, width / 2.0, height / 2.0))
+    fov = math.degrees(2.0 * math.atan(height / (2.0 * fy)))
+    return _from_pose(np.eye(4) if pose is None else pose, fov, near, far, convention)
+
+
+Camera.look_at = staticmethod(_look_at)
+Camera.from_pose = staticmethod(_from_pose)
+Camera.from_intrinsics = staticmethod(_from_intrinsics)

@@ -1,0 +1,315 @@
+// The Python package's native part (`obscura._obscura`): scenes, cameras, the
+// renderer and its frames as numpy arrays. The Python side (obscura/__init__.py)
+// adds the camera constructors.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include "obscura/builtin_scenes.h"
+#include "obscura/frame_renderer.h"
+#include "obscura/gltf_loader.h"
+#include "obscura/tbb_scheduler.h"
+
+namespace py = pybind11;
+
+namespace obscura::python {
+namespace {
+
+// A Status as the Python exception a caller would expect for its code.
+void throwIfFailed(const Status& s) {
+    if (s.ok()) return;
+    switch (s.code) {
+        case StatusCode::kInvalidArgument: throw py::value_error(s.message);
+        case StatusCode::kOutOfMemory: throw std::bad_alloc();  // pybind11 raises MemoryError
+        case StatusCode::kIoError: throw std::ios_base::failure(s.message);
+        default: throw std::runtime_error(s.message);
+    }
+}
+
+// A loaded scene; renderers borrow its meshes and textures, so Python keeps it
+// alive while a renderer holds it.
+struct PyScene {
+    Scene scene;
+    std::vector<GltfCamera> cameras;
+    std::vector<std::string> warnings;
+};
+
+std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int sceneIndex) {
+    auto out = std::make_shared<PyScene>();
+    if (isGltfPath(nameOrPath) || std::filesystem::is_regular_file(nameOrPath)) {
+        if (!std::filesystem::is_regular_file(nameOrPath)) {
+            PyErr_SetString(PyExc_FileNotFoundError, (nameOrPath + ": no such file").c_str());
+            throw py::error_already_set();
+        }
+        GltfLoadOptions options;
+        options.sceneIndex = sceneIndex;
+        GltfLoadResult result;
+        const Status s = loadGltf(nameOrPath, options, &result);
+        throwIfFailed(s);
+        out->scene = std::move(result.scene);
+        out->cameras = std::move(result.cameras);
+        out->warnings = std::move(result.warnings);
+        return out;
+    }
+    std::optional<Scene> builtin = makeBuiltinScene(nameOrPath, detail);
+    if (!builtin) throw py::value_error(nameOrPath + ": not a file and not a built-in scene (obscura.builtin_scenes())");
+    out->scene = std::move(*builtin);
+    return out;
+}
+
+// One rendered frame: its own copies of the renderer's outputs (the renderer
+// reuses its buffers for the next frame).
+struct PyFrame {
+    py::array_t<uint8_t> color;
+    py::array_t<float> depth, distance, normal, ao;
+    py::array_t<uint32_t> primitiveId;
+    FrameTimings timings;
+    glm::mat4 view{1.0f}, projection{1.0f};
+};
+
+template <class T>
+py::array_t<T> planeArray(int height, int width, int channels) {
+    if (channels == 1) return py::array_t<T>({height, width});
+    return py::array_t<T>({height, width, channels});
+}
+
+PyFrame collect(const FrameRenderer& r, const Camera& camera) {
+    const FrameSettings& fs = r.settings();
+    const int W = fs.width, H = fs.height;
+    const GBufferConstView g = r.gbuffer().view();
+    PyFrame f;
+    f.color = planeArray<uint8_t>(H, W, 4);
+    f.depth = planeArray<float>(H, W, 1);
+    f.distance = planeArray<float>(H, W, 1);
+    f.normal = planeArray<float>(H, W, 3);
+    f.ao = planeArray<float>(H, W, 1);
+    f.primitiveId = planeArray<uint32_t>(H, W, 1);
+    f.view = viewMatrix(camera);
+    f.projection = projectionMatrix(camera, W, H);
+    const std::vector<uint32_t>& image = r.image();
+    const PlaneView ao = r.ao().ao();
+    auto color = f.color.mutable_unchecked<3>();
+    auto depth = f.depth.mutable_unchecked<2>();
+    auto distance = f.distance.mutable_unchecked<2>();
+    auto normal = f.normal.mutable_unchecked<3>();
+    auto aoOut = f.ao.mutable_unchecked<2>();
+    auto prim = f.primitiveId.mutable_unchecked<2>();
+    const float invFx = 1.0f / f.projection[0][0], invFy = 1.0f / f.projection[1][1];
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const uint32_t rgba = image[size_t(y) * size_t(W) + size_t(x)];
+            for (int c = 0; c < 4; ++c) color(y, x, c) = uint8_t(rgba >> (8 * c));
+            const size_t gi = size_t(y) * size_t(g.stride) + size_t(x);
+            const float d = g.depth[gi];
+            depth(y, x) = d;
+            // Ray length to the surface: depth times the pixel's ray at unit depth.
+            const float rx = (2.0f * (float(x) + 0.5f) / float(W) - 1.0f) * invFx;
+            const float ry = (1.0f - 2.0f * (float(y) + 0.5f) / float(H)) * invFy;
+            distance(y, x) = d > 0.0f ? d * std::sqrt(rx * rx + ry * ry + 1.0f) : 0.0f;
+            const glm::vec3 n = d > 0.0f ? decodeOctahedral(g.normal[gi]) : glm::vec3(0.0f);
+            for (int c = 0; c < 3; ++c) normal(y, x, c) = n[c];
+            aoOut(y, x) = ao.data[size_t(y) * size_t(ao.stride) + size_t(x)];
+            prim(y, x) = g.primId[gi];
+        }
+    return f;
+}
+
+// The renderer with its scheduler, and the scene it last uploaded.
+class PyRenderer {
+public:
+    PyRenderer(int width, int height, unsigned threads, const FrameSettings& settings)
+        : mScheduler(threads), mSettings(settings) {
+        mSettings.width = width;
+        mSettings.height = height;
+        mRenderer = std::make_unique<FrameRenderer>(mSettings);
+    }
+
+    PyFrame render(const std::shared_ptr<PyScene>& scene, const Camera& camera) {
+        if (!scene) throw py::value_error("render: scene is None");
+        if (const char* problem = cameraProblem(camera)) throw py::value_error(std::string("camera: ") + problem);
+        FrameTimings timings;
+        Status s;
+        {
+            py::gil_scoped_release release;
+            if (scene != mScene) {
+                s = mRenderer->setScene(scene->scene);
+                if (s.ok()) mScene = scene;
+            }
+            if (s.ok()) s = mRenderer->render(camera, mScheduler, &timings);
+        }
+        throwIfFailed(s);
+        PyFrame f = collect(*mRenderer, camera);
+        f.timings = timings;
+        return f;
+    }
+
+    void setAo(const AoSettings& ao) {
+        throwIfFailed(mRenderer->setAoSettings(ao));
+        mSettings.ao = ao;
+    }
+    void resize(int width, int height) {
+        throwIfFailed(mRenderer->resize(width, height));
+        mSettings.width = width;
+        mSettings.height = height;
+    }
+    const FrameSettings& settings() const { return mRenderer->settings(); }
+    float aoRadius() const { return mRenderer->aoRadius(); }
+
+private:
+    TbbScheduler mScheduler;
+    FrameSettings mSettings;
+    std::unique_ptr<FrameRenderer> mRenderer;
+    std::shared_ptr<PyScene> mScene;  // keeps the borrowed scene alive
+};
+
+py::array_t<float> matrixArray(const glm::mat4& m) {
+    py::array_t<float> out({4, 4});
+    auto o = out.mutable_unchecked<2>();
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) o(r, c) = m[c][r];  // glm is column-major
+    return out;
+}
+
+AoSettings sceneScaledAo() {
+    AoSettings s;
+    s.radius = 0.0f;
+    return s;
+}
+
+FrameSettings defaultFrameSettings() {
+    FrameSettings s;
+    s.ao = sceneScaledAo();
+    return s;
+}
+
+py::list builtinNames() {
+    py::list names;
+    for (const BuiltinSceneInfo& info : builtinScenes()) names.append(info.name);
+    return names;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_obscura, m) {
+    m.doc() = "Obscura: a CPU rasterizer with screen-space ambient occlusion";
+
+    py::enum_<AoMethod>(m, "AoMethod").value("kHorizon", AoMethod::kHorizon).value("kHemisphere", AoMethod::kHemisphere);
+    py::enum_<AoResolution>(m, "AoResolution")
+        .value("kFull", AoResolution::kFull).value("kHalf", AoResolution::kHalf).value("kQuarter", AoResolution::kQuarter);
+    py::enum_<AoNoise>(m, "AoNoise").value("kTile4", AoNoise::kTile4).value("kIgn", AoNoise::kIgn).value("kNone", AoNoise::kNone);
+    py::enum_<AoBlurMode>(m, "AoBlurMode")
+        .value("kBilateral", AoBlurMode::kBilateral).value("kDiscard", AoBlurMode::kDiscard).value("kOff", AoBlurMode::kOff);
+    py::enum_<AoUpsample>(m, "AoUpsample")
+        .value("kJoint", AoUpsample::kJoint).value("kBilinear", AoUpsample::kBilinear).value("kNearest", AoUpsample::kNearest);
+    py::enum_<SimdTarget>(m, "SimdTarget")
+        .value("kScalar", SimdTarget::kScalar).value("kSse4", SimdTarget::kSse4).value("kAvx2", SimdTarget::kAvx2)
+        .value("kAvx512", SimdTarget::kAvx512).value("kBest", SimdTarget::kBest);
+
+    // Settings keep the C++ field names (docs: obscura/ao.h, composite.h, frame_renderer.h);
+    // as in the CLI, the AO radius defaults to 0: scaled to the scene.
+    py::class_<AoSettings>(m, "AoSettings")
+        .def(py::init([] { return sceneScaledAo(); }))
+        .def_readwrite("enabled", &AoSettings::enabled)
+        .def_readwrite("method", &AoSettings::method)
+        .def_readwrite("resolution", &AoSettings::resolution)
+        .def_readwrite("sampleCount", &AoSettings::sampleCount)
+        .def_readwrite("radius", &AoSettings::radius)
+        .def_readwrite("intensity", &AoSettings::intensity)
+        .def_readwrite("power", &AoSettings::power)
+        .def_readwrite("bias", &AoSettings::bias)
+        .def_readwrite("noise", &AoSettings::noise)
+        .def_readwrite("blurMode", &AoSettings::blurMode)
+        .def_readwrite("blurTaps", &AoSettings::blurTaps)
+        .def_readwrite("blurStride", &AoSettings::blurStride)
+        .def_readwrite("blurJitter", &AoSettings::blurJitter)
+        .def_readwrite("blurImportance", &AoSettings::blurImportance)
+        .def_readwrite("blurDepthSigma", &AoSettings::blurDepthSigma)
+        .def_readwrite("blurNormalPower", &AoSettings::blurNormalPower)
+        .def_readwrite("upsample", &AoSettings::upsample)
+        .def_readwrite("temporal", &AoSettings::temporal);
+    py::class_<CompositeSettings>(m, "CompositeSettings")
+        .def(py::init<>())
+        .def_readwrite("aoOnly", &CompositeSettings::aoOnly);
+    py::class_<FrameSettings>(m, "FrameSettings")
+        .def(py::init([] { return defaultFrameSettings(); }))
+        .def_readwrite("simd", &FrameSettings::simd)
+        .def_readwrite("ao", &FrameSettings::ao)
+        .def_readwrite("composite", &FrameSettings::composite)
+        .def_readwrite("clusterCulling", &FrameSettings::clusterCulling);
+
+    py::class_<Camera>(m, "Camera")
+        .def(py::init([](std::array<float, 3> eye, std::array<float, 3> target, std::array<float, 3> up, float fov,
+                         float near, float far) {
+                 return Camera{{eye[0], eye[1], eye[2]}, {target[0], target[1], target[2]}, {up[0], up[1], up[2]}, fov, near, far};
+             }),
+             py::arg("eye"), py::arg("target"), py::arg("up") = std::array<float, 3>{0, 1, 0}, py::arg("fov") = 50.0f,
+             py::arg("near") = 0.1f, py::arg("far") = 100.0f)
+        .def_property_readonly("eye", [](const Camera& c) { return std::array<float, 3>{c.eye.x, c.eye.y, c.eye.z}; })
+        .def_property_readonly("target", [](const Camera& c) { return std::array<float, 3>{c.target.x, c.target.y, c.target.z}; })
+        .def_property_readonly("up", [](const Camera& c) { return std::array<float, 3>{c.up.x, c.up.y, c.up.z}; })
+        .def_readonly("fov", &Camera::fovYDegrees)
+        .def_readonly("near", &Camera::nearPlane)
+        .def_readonly("far", &Camera::farPlane)
+        .def("view_matrix", [](const Camera& c) { return matrixArray(viewMatrix(c)); }, "world -> camera, OpenGL convention")
+        .def("projection_matrix", [](const Camera& c, int w, int h) { return matrixArray(projectionMatrix(c, w, h)); },
+             py::arg("width"), py::arg("height"))
+        .def("__repr__", [](const Camera& c) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf, "Camera(eye=(%g, %g, %g), target=(%g, %g, %g), up=(%g, %g, %g), fov=%g, near=%g, far=%g)",
+                          c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+                          c.fovYDegrees, c.nearPlane, c.farPlane);
+            return std::string(buf);
+        });
+
+    py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene")
+        .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
+        .def_property_readonly("warnings", [](const PyScene& s) { return s.warnings; })
+        .def_property_readonly("num_instances", [](const PyScene& s) { return s.scene.instances.size(); })
+        .def_property_readonly("num_meshes", [](const PyScene& s) { return s.scene.meshes.size(); })
+        .def_property_readonly("default_camera", [](const PyScene& s) -> std::optional<Camera> {
+            return s.scene.defaultCamera ? s.scene.defaultCamera : std::optional<Camera>(frameSphere(s.scene.bounds()));
+        })
+        .def_property_readonly("cameras", [](const PyScene& s) {
+            std::vector<Camera> out;
+            for (const GltfCamera& c : s.cameras) out.push_back(c.camera);
+            return out;
+        })
+        .def_property_readonly("bounding_radius", [](const PyScene& s) { return s.scene.bounds().radius; });
+
+    m.def("load", &load, py::arg("scene"), py::arg("detail") = 1.0f, py::arg("gltf_scene") = -1,
+          "A glTF 2.0 file (.gltf/.glb) or a built-in scene's name; raises ValueError for a missing file or an "
+          "unknown name, RuntimeError for a malformed or unsupported file (warnings in Scene.warnings)");
+    m.def("builtin_scenes", &builtinNames, "the built-in scenes' names, the default one first");
+
+    py::class_<PyFrame>(m, "Frame")
+        .def_readonly("color", &PyFrame::color, "HxWx4 uint8, sRGB RGBA")
+        .def_readonly("depth", &PyFrame::depth, "HxW float32, view-space z (distance along the view axis); 0 = background")
+        .def_readonly("distance", &PyFrame::distance, "HxW float32, distance from the eye along the pixel's ray; 0 = background")
+        .def_readonly("normal", &PyFrame::normal, "HxWx3 float32, unit normal in camera space (OpenGL axes); 0 = background")
+        .def_readonly("ao", &PyFrame::ao, "HxW float32, ambient occlusion, 1 = open")
+        .def_readonly("primitive_id", &PyFrame::primitiveId, "HxW uint32, triangle index in submission order; 0xFFFFFFFF = background")
+        .def_property_readonly("view_matrix", [](const PyFrame& f) { return matrixArray(f.view); })
+        .def_property_readonly("projection_matrix", [](const PyFrame& f) { return matrixArray(f.projection); })
+        .def_property_readonly("frame_ms", [](const PyFrame& f) { return f.timings.frameMs; });
+
+    py::class_<PyRenderer>(m, "Renderer")
+        .def(py::init<int, int, unsigned, const FrameSettings&>(), py::arg("width") = 640, py::arg("height") = 480,
+             py::arg("threads") = 0, py::arg("settings") = defaultFrameSettings(),
+             "threads 0: one per hardware thread; settings: a FrameSettings (its width and height are replaced)")
+        .def("render", &PyRenderer::render, py::arg("scene"), py::arg("camera"),
+             "Renders a frame (the GIL is released meanwhile); raises ValueError for a bad camera")
+        .def("set_ao", &PyRenderer::setAo, py::arg("ao"))
+        .def("resize", &PyRenderer::resize, py::arg("width"), py::arg("height"))
+        .def_property_readonly("settings", &PyRenderer::settings)
+        .def_property_readonly("ao_radius", &PyRenderer::aoRadius);
+}
+
+}  // namespace obscura::python
