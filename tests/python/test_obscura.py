@@ -144,3 +144,17 @@ def test_two_renderers_in_two_threads_give_the_single_thread_pixels(room):
 def test_builtin_scenes_are_listed():
     names = obscura.builtin_scenes()
     assert names[0] == "default" and "sphere-plane" in names
+
+
+def test_instance_ids_are_exact_and_never_blended(room):
+    f = render(room, room.default_camera)
+    covered = f.primitive_id != 0xFFFFFFFF
+    assert np.all(f.instance_id[~covered] == 0xFFFFFFFF) and np.all(f.instance_id[covered] < room.num_instances)
+    seen = np.unique(f.instance_id[covered])
+    assert len(seen) >= 4
+    # The room's instances are untextured, one material each: every pixel of an instance
+    # has its material's albedo, and the same material id.
+    for i in seen:
+        mask = f.instance_id == i
+        assert len(np.unique(f.albedo[mask].reshape(-1, 4), axis=0)) == 1
+        assert len(np.unique(f.material_id[mask])) == 1 and len(np.unique(f.mesh_id[mask])) == 1

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -70,7 +71,8 @@ std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int s
 struct PyFrame {
     py::array_t<uint8_t> color;
     py::array_t<float> depth, distance, normal, ao;
-    py::array_t<uint32_t> primitiveId;
+    py::array_t<uint8_t> albedo;
+    py::array_t<uint32_t> primitiveId, instanceId, meshId, materialId;
     FrameTimings timings;
     glm::mat4 view{1.0f}, projection{1.0f};
 };
@@ -81,7 +83,20 @@ py::array_t<T> planeArray(int height, int width, int channels) {
     return py::array_t<T>({height, width, channels});
 }
 
-PyFrame collect(const FrameRenderer& r, const Camera& camera) {
+// Triangle ids are global in draw order, and the scene's instances are the draws:
+// each instance's first triangle id, for the instance of a pixel.
+std::vector<uint32_t> firstTriangles(const Scene& scene) {
+    std::vector<uint32_t> first;
+    uint32_t total = 0;
+    for (const Instance& inst : scene.instances) {
+        first.push_back(total);
+        total += scene.meshes[inst.mesh].numTriangles();
+    }
+    first.push_back(total);
+    return first;
+}
+
+PyFrame collect(const FrameRenderer& r, const Scene& scene, const Camera& camera) {
     const FrameSettings& fs = r.settings();
     const int W = fs.width, H = fs.height;
     const GBufferConstView g = r.gbuffer().view();
@@ -91,7 +106,12 @@ PyFrame collect(const FrameRenderer& r, const Camera& camera) {
     f.distance = planeArray<float>(H, W, 1);
     f.normal = planeArray<float>(H, W, 3);
     f.ao = planeArray<float>(H, W, 1);
+    f.albedo = planeArray<uint8_t>(H, W, 4);
     f.primitiveId = planeArray<uint32_t>(H, W, 1);
+    f.instanceId = planeArray<uint32_t>(H, W, 1);
+    f.meshId = planeArray<uint32_t>(H, W, 1);
+    f.materialId = planeArray<uint32_t>(H, W, 1);
+    const std::vector<uint32_t> first = firstTriangles(scene);
     f.view = viewMatrix(camera);
     f.projection = projectionMatrix(camera, W, H);
     const std::vector<uint32_t>& image = r.image();
@@ -102,6 +122,10 @@ PyFrame collect(const FrameRenderer& r, const Camera& camera) {
     auto normal = f.normal.mutable_unchecked<3>();
     auto aoOut = f.ao.mutable_unchecked<2>();
     auto prim = f.primitiveId.mutable_unchecked<2>();
+    auto albedo = f.albedo.mutable_unchecked<3>();
+    auto instanceId = f.instanceId.mutable_unchecked<2>();
+    auto meshId = f.meshId.mutable_unchecked<2>();
+    auto materialId = f.materialId.mutable_unchecked<2>();
     const float invFx = 1.0f / f.projection[0][0], invFy = 1.0f / f.projection[1][1];
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -117,7 +141,18 @@ PyFrame collect(const FrameRenderer& r, const Camera& camera) {
             const glm::vec3 n = d > 0.0f ? decodeOctahedral(g.normal[gi]) : glm::vec3(0.0f);
             for (int c = 0; c < 3; ++c) normal(y, x, c) = n[c];
             aoOut(y, x) = ao.data[size_t(y) * size_t(ao.stride) + size_t(x)];
-            prim(y, x) = g.primId[gi];
+            const uint32_t p = g.primId[gi];
+            prim(y, x) = p;
+            for (int c = 0; c < 4; ++c) albedo(y, x, c) = uint8_t(g.albedo[gi] >> (8 * c));
+            uint32_t instance = kNoPrimitive, mesh = kNoPrimitive, material = kNoPrimitive;
+            if (p != kNoPrimitive && p < first.back()) {
+                instance = uint32_t(std::upper_bound(first.begin(), first.end(), p) - first.begin() - 1);
+                mesh = scene.instances[instance].mesh;
+                material = scene.instances[instance].material;
+            }
+            instanceId(y, x) = instance;
+            meshId(y, x) = mesh;
+            materialId(y, x) = material;
         }
     return f;
 }
@@ -146,7 +181,7 @@ public:
             if (s.ok()) s = mRenderer->render(camera, mScheduler, &timings);
         }
         throwIfFailed(s);
-        PyFrame f = collect(*mRenderer, camera);
+        PyFrame f = collect(*mRenderer, scene->scene, camera);
         f.timings = timings;
         return f;
     }
@@ -295,7 +330,11 @@ PYBIND11_MODULE(_obscura, m) {
         .def_readonly("distance", &PyFrame::distance, "HxW float32, distance from the eye along the pixel's ray; 0 = background")
         .def_readonly("normal", &PyFrame::normal, "HxWx3 float32, unit normal in camera space (OpenGL axes); 0 = background")
         .def_readonly("ao", &PyFrame::ao, "HxW float32, ambient occlusion, 1 = open")
-        .def_readonly("primitive_id", &PyFrame::primitiveId, "HxW uint32, triangle index in submission order; 0xFFFFFFFF = background")
+        .def_readonly("albedo", &PyFrame::albedo, "HxWx4 uint8, the surface's base colour (sRGB RGB, linear A), unlit")
+        .def_readonly("primitive_id", &PyFrame::primitiveId, "HxW uint32, triangle index in draw order; 0xFFFFFFFF = background")
+        .def_readonly("instance_id", &PyFrame::instanceId, "HxW uint32, index into the scene's instances (glTF: mesh nodes in traversal order); 0xFFFFFFFF = background")
+        .def_readonly("mesh_id", &PyFrame::meshId, "HxW uint32, the instance's mesh; 0xFFFFFFFF = background")
+        .def_readonly("material_id", &PyFrame::materialId, "HxW uint32, the instance's material; 0xFFFFFFFF = background")
         .def_property_readonly("view_matrix", [](const PyFrame& f) { return matrixArray(f.view); })
         .def_property_readonly("projection_matrix", [](const PyFrame& f) { return matrixArray(f.projection); })
         .def_property_readonly("frame_ms", [](const PyFrame& f) { return f.timings.frameMs; });
