@@ -49,6 +49,8 @@ if(TARGET obscura)
   add_test(NAME cli_render_default
     COMMAND ${CMAKE_COMMAND} -DOBSCURA=$<TARGET_FILE:obscura> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_render_test.cmake)
+  add_test(NAME cli_batch
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/batch_test.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/batch-work)
   # Pixel hashes of every entry in tests/cli/golden/entries.txt.
   add_test(NAME golden_hashes
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-out)

@@ -16,6 +16,7 @@
 #include "obscura/reference_ao.h"
 #include "obscura/tbb_scheduler.h"
 #include "options.h"
+#include "outputs.h"
 #include "progress.h"
 
 namespace obscura::cli {
@@ -117,30 +118,6 @@ int traceReference(const CommonOptions& opt, const LoadedScene& loaded, const Fr
     return kExitOk;
 }
 
-// One AOV beside the image: DIR/NAME.P.exr (float passes) or DIR/NAME.albedo.png.
-Status writeAov(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo) {
-    const GBufferConstView gb = renderer.gbuffer().view();
-    if (aov == "albedo") return writeRgba8(path, gb.width, gb.height, gb.albedo, gb.stride);
-    if (aov == "depth") return writeFloat(path, gb.width, gb.height, 1, gb.depth);
-    if (aov == "normal") {
-        std::vector<float> n(size_t(gb.width) * size_t(gb.height) * 3);
-        for (size_t i = 0; i < size_t(gb.width) * size_t(gb.height); ++i) {
-            const glm::vec3 v = gb.primId[i] == kNoPrimitive ? glm::vec3(0.0f) : decodeOctahedral(gb.normal[i]);
-            n[3 * i] = v.x;
-            n[3 * i + 1] = v.y;
-            n[3 * i + 2] = v.z;
-        }
-        return writeFloat(path, gb.width, gb.height, 3, n.data());
-    }
-    PlaneView p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
-    if (aov == "ao" && referenceAo) p = *referenceAo;
-    std::vector<float> packed(size_t(p.width) * size_t(p.height));
-    for (int y = 0; y < p.height; ++y)
-        std::copy(p.data + size_t(y) * size_t(p.stride), p.data + size_t(y) * size_t(p.stride) + size_t(p.width),
-                  packed.begin() + ptrdiff_t(size_t(y) * size_t(p.width)));
-    return writeFloat(path, p.width, p.height, 1, packed.data());
-}
-
 // The image and the AOVs; with --hash, one line per output into `hashes`.
 int writeOutputs(const CommonOptions& opt, const FrameRenderer& renderer, const ReferenceFrame& reference,
                  std::vector<std::string>* hashes) {
@@ -152,12 +129,10 @@ int writeOutputs(const CommonOptions& opt, const FrameRenderer& renderer, const 
                pixelHash(w, h, format, data, size_t(w) * 4, size_t(w) * 4);
     };
     if (opt.hash) hashes->push_back("hash image " + hashLine(opt.width, opt.height, "rgba8-srgb", finalImage));
-    const std::filesystem::path base(opt.output);
-    const std::string stem = (base.parent_path() / base.stem()).string();
     for (const std::string& aov : opt.aovs) {
-        const std::string path = stem + "." + aov + (aov == "albedo" ? ".png" : ".exr");
+        const std::string path = aovPath(opt.output, aov);
         const bool fromReference = aov == "ao" && opt.aoReference;
-        if (Status s = writeAov(aov, path, renderer, opt.aoReference ? &referenceAo : nullptr); !s.ok())
+        if (Status s = writeOutput(aovOutput(aov, path, renderer, opt.aoReference ? &referenceAo : nullptr)); !s.ok())
             return fail(kExitOutput, s.message);
         std::printf("wrote %s\n", path.c_str());
         if (opt.hash)

@@ -3,6 +3,7 @@
 namespace obscura::cli {
 
 int runRender(int argc, char** argv);
+int runBatch(int argc, char** argv);
 int runBench(int argc, char** argv);
 int runInfo(int argc, char** argv);
 int runKernel(int argc, char** argv);

@@ -13,6 +13,7 @@ void usage(FILE* f) {
                  "usage: obscura COMMAND [options]\n\n"
                  "commands:\n"
                  "  render   render one frame to an image file\n"
+                 "  batch    render the views of a JSON-lines manifest in one process\n"
                  "  bench    time every stage over many frames\n"
                  "  diff     compare two images (errors, PSNR, heat map)\n"
                  "  info     describe a scene (a .gltf/.glb file or a built-in name)\n"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
         return kExitOk;
     }
     if (!std::strcmp(cmd, "render")) return runRender(argc, argv);
+    if (!std::strcmp(cmd, "batch")) return runBatch(argc, argv);
     if (!std::strcmp(cmd, "bench")) return runBench(argc, argv);
     if (!std::strcmp(cmd, "info")) return runInfo(argc, argv);
     if (!std::strcmp(cmd, "diff")) return runDiff(argc, argv);

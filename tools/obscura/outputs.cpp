@@ -1,0 +1,69 @@
+#include "outputs.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "obscura/image_io.h"
+
+namespace obscura::cli {
+
+OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer) {
+    OutputFile f;
+    f.path = path;
+    f.width = renderer.settings().width;
+    f.height = renderer.settings().height;
+    f.channels = 4;
+    f.rgba = renderer.image();
+    return f;
+}
+
+OutputFile aovOutput(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo) {
+    const GBufferConstView gb = renderer.gbuffer().view();
+    OutputFile f;
+    f.path = path;
+    f.width = gb.width;
+    f.height = gb.height;
+    const size_t n = size_t(gb.width) * size_t(gb.height);
+    if (aov == "albedo") {
+        f.channels = 4;
+        for (int y = 0; y < gb.height; ++y)
+            f.rgba.insert(f.rgba.end(), gb.albedo + size_t(y) * size_t(gb.stride), gb.albedo + size_t(y) * size_t(gb.stride) + size_t(gb.width));
+        return f;
+    }
+    if (aov == "normal") {
+        f.channels = 3;
+        f.values.resize(n * 3);
+        for (int y = 0; y < gb.height; ++y)
+            for (int x = 0; x < gb.width; ++x) {
+                const size_t gi = size_t(y) * size_t(gb.stride) + size_t(x), o = size_t(y) * size_t(gb.width) + size_t(x);
+                const glm::vec3 v = gb.primId[gi] == kNoPrimitive ? glm::vec3(0.0f) : decodeOctahedral(gb.normal[gi]);
+                f.values[3 * o] = v.x;
+                f.values[3 * o + 1] = v.y;
+                f.values[3 * o + 2] = v.z;
+            }
+        return f;
+    }
+    PlaneView p{gb.depth, gb.width, gb.height, gb.stride};
+    if (aov != "depth") p = aov == "ao" ? renderer.ao().ao() : aov == "ao-raw" ? renderer.ao().aoRaw() : renderer.ao().aoHalf();
+    if (aov == "ao" && referenceAo) p = *referenceAo;
+    f.width = p.width;
+    f.height = p.height;
+    f.channels = 1;
+    f.values.resize(size_t(p.width) * size_t(p.height));
+    for (int y = 0; y < p.height; ++y)
+        std::copy(p.data + size_t(y) * size_t(p.stride), p.data + size_t(y) * size_t(p.stride) + size_t(p.width),
+                  f.values.begin() + ptrdiff_t(size_t(y) * size_t(p.width)));
+    return f;
+}
+
+std::string aovPath(const std::string& imagePath, const std::string& aov) {
+    const std::filesystem::path base(imagePath);
+    return (base.parent_path() / base.stem()).string() + "." + aov + (aov == "albedo" ? ".png" : ".exr");
+}
+
+Status writeOutput(const OutputFile& f) {
+    if (!f.rgba.empty()) return writeRgba8(f.path, f.width, f.height, f.rgba.data(), f.width);
+    return writeFloat(f.path, f.width, f.height, f.channels, f.values.data());
+}
+
+}  // namespace obscura::cli
