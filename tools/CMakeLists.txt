@@ -2,6 +2,8 @@ add_executable(obscura
   obscura/main.cpp
   obscura/options.cpp
   obscura/cmd_render.cpp
+  obscura/cmd_batch.cpp
+  obscura/outputs.cpp
   obscura/cmd_bench.cpp
   obscura/cmd_info.cpp
   obscura/cmd_kernel.cpp

@@ -16,10 +16,18 @@ status=0
 "$obscura" batch views.jsonl default --detail 0.25 -o out --threads 2 > progress.txt || status=$?
 [ "$status" -eq 3 ] || { echo "batch: expected exit status 3 (one bad view), got $status"; exit 1; }
 [ "$(grep -c '"progress"' progress.txt)" -eq 4 ] || { echo "batch: expected 4 JSON progress lines"; cat progress.txt; exit 1; }
-for f in room.png room.depth.exr pose.png room-default.png results.jsonl; do [ -s "out/$f" ] || { echo "batch: out/$f missing"; exit 1; }; done
+for f in room.png room.depth.exr room.camera.json pose.png room-default.png results.jsonl; do [ -s "out/$f" ] || { echo "batch: out/$f missing"; exit 1; }; done
 [ ! -e out/bad.png ] || { echo "batch: the failed view left an image"; exit 1; }
 grep -q '"name":"bad".*"status":"error"\|"status":"error".*"name":"bad"' out/results.jsonl || { echo "batch: bad view not reported"; cat out/results.jsonl; exit 1; }
 [ "$(grep -c '"status":"ok"' out/results.jsonl)" -eq 3 ] || { echo "batch: expected 3 ok views"; cat out/results.jsonl; exit 1; }
+# The camera file: K from the 45 degree field of view of a 90-pixel-high image.
+python3 - out/room.camera.json <<'PY'
+import json, math, sys
+c = json.load(open(sys.argv[1]))
+fy = 45 / math.tan(math.radians(45) / 2)
+assert abs(c["K"][1][1] - fy) < 1e-3 * fy and c["K"][0][2] == 80 and c["width"] == 160, c
+assert c["world_to_camera_opengl"][3] == [0, 0, 0, 1]
+PY
 # The same views through `render`: identical pixels.
 "$obscura" render default --detail 0.25 --width 160 --height 90 --eye 4,2,6 --target 0,0.5,0 --fov 45 -o room.png > /dev/null
 "$obscura" render sphere-plane --detail 0.25 --width 120 --height 80 --eye 0,1,5 --target 0,1,4 --up 0,1,0 --fov 40 --near 0.1 --far 100 -o pose.png > /dev/null

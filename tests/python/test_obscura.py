@@ -158,3 +158,26 @@ def test_instance_ids_are_exact_and_never_blended(room):
         mask = f.instance_id == i
         assert len(np.unique(f.albedo[mask].reshape(-1, 4), axis=0)) == 1
         assert len(np.unique(f.material_id[mask])) == 1 and len(np.unique(f.mesh_id[mask])) == 1
+
+
+def test_camera_info_projects_world_points_onto_their_pixels(room):
+    cam = obscura.Camera.look_at((3, 1.5, 4), (0, 0.5, 0), fov=55, near=0.1, far=60)
+    f = render(room, cam)
+    info = f.camera_info()
+    assert info["near"] == pytest.approx(0.1, rel=1e-4) and info["far"] == pytest.approx(60, rel=1e-4)
+    K, Rt = np.asarray(info["K"]), np.asarray(info["world_to_camera_opencv"])
+    # Back-project covered pixels through the OpenGL pose and depth, re-project with K (OpenCV).
+    inv = np.linalg.inv(np.asarray(info["world_to_camera_opengl"]))
+    ys, xs = np.nonzero(f.depth > 0)
+    pick = slice(None, None, max(1, len(xs) // 200))
+    xs, ys = xs[pick], ys[pick]
+    z = f.depth[ys, xs].astype(np.float64)
+    P = np.asarray(f.projection_matrix, dtype=np.float64)
+    cam_gl = np.stack([(2 * (xs + 0.5) / W - 1) / P[0, 0] * z, (1 - 2 * (ys + 0.5) / H) / P[1, 1] * z, -z, np.ones_like(z)])
+    world = inv @ cam_gl
+    cv = Rt @ world
+    uv = (K @ cv[:3]) / cv[2]
+    np.testing.assert_allclose(uv[0], xs + 0.5, atol=1e-3)
+    np.testing.assert_allclose(uv[1], ys + 0.5, atol=1e-3)
+    import json
+    json.dumps(info)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "obscura/image_io.h"
 
@@ -62,6 +63,19 @@ std::string aovPath(const std::string& imagePath, const std::string& aov) {
 }
 
 Status writeOutput(const OutputFile& f) {
+    if (!f.text.empty()) {
+        // Through a temporary file and a rename, as the images: never half a file.
+        const std::string tmp = f.path + ".tmp";
+        {
+            std::ofstream out(tmp, std::ios::binary);
+            out << f.text;
+            if (!out) return Status::error(StatusCode::kIoError, f.path + ": cannot write");
+        }
+        std::error_code ec;
+        std::filesystem::rename(tmp, f.path, ec);
+        if (ec) return Status::error(StatusCode::kIoError, f.path + ": " + ec.message());
+        return Status::success();
+    }
     if (!f.rgba.empty()) return writeRgba8(f.path, f.width, f.height, f.rgba.data(), f.width);
     return writeFloat(f.path, f.width, f.height, f.channels, f.values.data());
 }

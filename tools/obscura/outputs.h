@@ -14,6 +14,7 @@ struct OutputFile {
     int width = 0, height = 0, channels = 0;
     std::vector<uint32_t> rgba;  // RGBA8 images (the frame, albedo)
     std::vector<float> values;   // float passes, `channels` per pixel
+    std::string text;            // a text file (when there are no pixels)
 };
 
 //! The final image.

@@ -12,8 +12,8 @@ target_link_libraries(_obscura PRIVATE obscura_engine obscura_scenes)
 obscura_warnings(_obscura)
 set(OBSCURA_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/package CACHE INTERNAL "")
 set_target_properties(_obscura PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura)
-add_custom_command(TARGET _obscura POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/obscura/__init__.py ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura/__init__.py)
+# Copied at configure time; an edit re-runs the configure step.
+configure_file(obscura/__init__.py ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura/__init__.py COPYONLY)
 # Relative to the install prefix: /usr/local/lib/python3.X/dist-packages, on Debian's python3 path.
 set(OBSCURA_PYTHON_SITE lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
 install(TARGETS _obscura LIBRARY DESTINATION ${OBSCURA_PYTHON_SITE}/obscura COMPONENT python)

@@ -51,6 +51,26 @@ def _from_intrinsics(fx, fy, cx, cy, width, height, pose=None, near=0.1, far=100
     return _from_pose(np.eye(4) if pose is None else pose, fov, near, far, convention)
 
 
+def _camera_info(frame):
+    """The frame's camera as plain data (JSON-ready): image size, intrinsics K (pixels, OpenCV
+    convention: principal point at the image centre, y down), world-to-camera in the OpenGL
+    convention (camera looks down -Z) and the OpenCV one (+Z forward, +Y down), near and far."""
+    h, w = frame.depth.shape
+    P = np.asarray(frame.projection_matrix, dtype=np.float64)
+    V = np.asarray(frame.view_matrix, dtype=np.float64)
+    fx, fy = P[0, 0] * w / 2.0, P[1, 1] * h / 2.0
+    near, far = P[2, 3] / (P[2, 2] - 1.0), P[2, 3] / (P[2, 2] + 1.0)
+    return {
+        "width": int(w), "height": int(h),
+        "K": [[fx, 0.0, w / 2.0], [0.0, fy, h / 2.0], [0.0, 0.0, 1.0]],
+        "world_to_camera_opengl": V.tolist(),
+        "world_to_camera_opencv": (np.diag([1.0, -1.0, -1.0, 1.0]) @ V).tolist(),
+        "near": float(near), "far": float(far),
+        "depth": "view-space z, world units; 0 = background",
+    }
+
+
+Frame.camera_info = _camera_info
 Camera.look_at = staticmethod(_look_at)
 Camera.from_pose = staticmethod(_from_pose)
 Camera.from_intrinsics = staticmethod(_from_intrinsics)
