@@ -71,7 +71,7 @@ TEST(Cluster, EveryTargetDecidesLikeTheScalarTest) {
             for (size_t i = 0; i < clusters.size(); ++i) expected[i] = detail::clusterCulled(p, clusters[i]) ? 1 : 0;
             for (size_t i = 0; i < clusters.size(); ++i) culled += expected[i];
             total += clusters.size();
-            for (SimdTarget t : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+            for (SimdTarget t : kAllSimdTargets) {
                 if (!simdTargetSupported(t)) continue;
                 std::vector<uint8_t> got(clusters.size(), 7);
                 detail::clusterKernel(t)(p, clusters.data(), uint32_t(clusters.size()), got.data());

@@ -74,7 +74,7 @@ TEST(Determinism, SameHashesForEveryThreadCountAndSimdTarget) {
         for (const AoSettings& ao : {AoSettings{}, jittered}) {
             const auto reference = renderHashes(c.scene, c.camera, 1, SimdTarget::kScalar, ao);
             for (unsigned threads : {1u, 2u, 3u, 8u, 64u})
-                for (SimdTarget t : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+                for (SimdTarget t : kAllSimdTargets) {
                     if (!simdTargetSupported(t)) continue;
                     EXPECT_EQ(renderHashes(c.scene, c.camera, threads, t, ao), reference)
                         << c.name << ", " << threads << " threads, " << simdTargetName(t);

@@ -226,7 +226,7 @@ TEST(RasterShading, DeterminismPlanesIdenticalAcrossThreadsAndTargets) {
     for (size_t i = 0; i < n; ++i) covered += rv.primId[i] != kNoPrimitive;
     EXPECT_EQ(covered, int(n)) << "the default view is filled with geometry";
     for (unsigned threads : {1u, 2u, 3u, 8u}) {
-        for (SimdTarget simd : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+        for (SimdTarget simd : kAllSimdTargets) {
             if (!simdTargetSupported(simd)) continue;
             const auto r = renderWith(threads, simd);
             const auto v = r->gbuffer().view();

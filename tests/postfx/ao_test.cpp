@@ -481,7 +481,7 @@ TEST(Ao, SimdEveryTargetMatchesScalarBitForBit) {
     const GBuffer corner = cornerScene(141, 67);
     // A floor under an empty sky: the passes' background-only vectors beside mixed ones.
     const GBuffer floorAndSky = castPlanes(141, 67, {{0, 1, 0, -1}});
-    for (SimdTarget t : {SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+    for (SimdTarget t : kAllSimdTargets) {
         if (!simdTargetSupported(t)) continue;
         AoPipeline simd(t);
         // Plus the default blur at every stride: the 16-lane horizontal pass

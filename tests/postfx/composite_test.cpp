@@ -74,7 +74,7 @@ TEST(Composite, EveryTargetMatchesScalarBitForBit) {
         CompositeSettings s;
         s.aoOnly = aoOnly;
         const std::vector<uint32_t> scalar = run(in, s, SimdTarget::kScalar);
-        for (SimdTarget t : {SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+        for (SimdTarget t : kAllSimdTargets) {
             if (!simdTargetSupported(t)) continue;
             EXPECT_EQ(scalar, run(in, s, t)) << simdTargetName(t) << (aoOnly ? " ao only" : " lit");
         }

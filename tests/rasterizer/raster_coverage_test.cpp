@@ -149,8 +149,7 @@ TEST_P(RasterCoverageByTarget, RandomTrianglesMatchReferenceExactly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, RasterCoverageByTarget,
-                         ::testing::Values(SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2,
-                                           SimdTarget::kAvx512),
+                         ::testing::ValuesIn(kAllSimdTargets),
                          [](const auto& p) { return std::string(simdTargetName(p.param)); });
 
 TEST(RasterCoverage, OddImageSizes) {

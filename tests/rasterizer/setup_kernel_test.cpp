@@ -133,7 +133,7 @@ TEST(SetupKernel, EveryTargetMatchesTheScalarSetUpBitForBit) {
             ASSERT_GT(expected.tris.size(), tris.size() / 8) << "too few triangles cover a pixel centre to test much";
             ASSERT_LT(expected.tris.size(), tris.size()) << "no triangle was dropped for covering no pixel centre";
             ASSERT_EQ(expected.texs.size(), draw ? expected.tris.size() : 0u);
-            for (SimdTarget target : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+            for (SimdTarget target : kAllSimdTargets) {
                 if (!simdTargetSupported(target)) continue;
                 SCOPED_TRACE(simdTargetName(target));
                 const Output got = batchedSetUp(setupKernel(target), tris, vp, 0xFF336699u, draw);
@@ -216,7 +216,7 @@ TEST(SetupKernel, DropsSmallBoxesThatCoverNoPixelCentre) {
         }
     };
     check(scalarSetUp(tris, vp, 0xFFFFFFFFu, nullptr));
-    for (SimdTarget target : {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2, SimdTarget::kAvx512}) {
+    for (SimdTarget target : kAllSimdTargets) {
         if (!simdTargetSupported(target)) continue;
         SCOPED_TRACE(simdTargetName(target));
         check(batchedSetUp(setupKernel(target), tris, vp, 0xFFFFFFFFu, nullptr));

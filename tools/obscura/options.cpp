@@ -282,7 +282,7 @@ const char* commonOptionsHelp() {
            "  --fov DEG             vertical field of view in degrees\n"
            "  --near N --far F      clip distances (world units)\n"
            "  --threads N           worker threads (default: all hardware threads)\n"
-           "  --simd T              scalar | sse4 | avx2 | avx512 | best (default best)\n"
+           "  --simd T              scalar | sse4 | avx2 | avx512 | neon | best (default best)\n"
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"

@@ -246,7 +246,7 @@ PYBIND11_MODULE(_obscura, m) {
         .value("kJoint", AoUpsample::kJoint).value("kBilinear", AoUpsample::kBilinear).value("kNearest", AoUpsample::kNearest);
     py::enum_<SimdTarget>(m, "SimdTarget")
         .value("kScalar", SimdTarget::kScalar).value("kSse4", SimdTarget::kSse4).value("kAvx2", SimdTarget::kAvx2)
-        .value("kAvx512", SimdTarget::kAvx512).value("kBest", SimdTarget::kBest);
+        .value("kAvx512", SimdTarget::kAvx512).value("kNeon", SimdTarget::kNeon).value("kBest", SimdTarget::kBest);
 
     // Settings keep the C++ field names (docs: obscura/ao.h, composite.h, frame_renderer.h);
     // as in the CLI, the AO radius defaults to 0: scaled to the scene.

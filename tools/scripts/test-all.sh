@@ -24,6 +24,7 @@ bash tests/cli/golden/check.sh ./build-debug/tools/obscura build-debug/golden-ou
 
 bash tools/scripts/tsan.sh build-tsan
 bash tools/scripts/fuzz.sh all 15
+bash tools/scripts/test-aarch64.sh
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_TESTS=ON >/dev/null
 cmake --build build -j"$jobs"

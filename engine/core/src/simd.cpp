@@ -8,7 +8,7 @@ bool parseSimdTarget(std::string_view text, SimdTarget* out) {
     struct Entry { std::string_view name; SimdTarget target; };
     static constexpr Entry kEntries[] = {{"best", SimdTarget::kBest}, {"scalar", SimdTarget::kScalar},
                                          {"sse4", SimdTarget::kSse4}, {"avx2", SimdTarget::kAvx2},
-                                         {"avx512", SimdTarget::kAvx512}};
+                                         {"avx512", SimdTarget::kAvx512}, {"neon", SimdTarget::kNeon}};
     for (const Entry& e : kEntries) {
         if (e.name == text) {
             *out = e.target;
@@ -25,6 +25,7 @@ const char* simdTargetName(SimdTarget target) {
         case SimdTarget::kSse4: return "sse4";
         case SimdTarget::kAvx2: return "avx2";
         case SimdTarget::kAvx512: return "avx512";
+        case SimdTarget::kNeon: return "neon";
     }
     return "?";
 }
@@ -38,13 +39,14 @@ bool simdTargetSupported(SimdTarget target) {
         case SimdTarget::kSse4: return (supported & HWY_SSE4) != 0;
         case SimdTarget::kAvx2: return (supported & HWY_AVX2) != 0;
         case SimdTarget::kAvx512: return (supported & HWY_AVX3) != 0;
+        case SimdTarget::kNeon: return (supported & HWY_NEON) != 0;
     }
     return false;
 }
 
 SimdTarget resolveSimdTarget(SimdTarget target) {
     if (target != SimdTarget::kBest && simdTargetSupported(target)) return target;
-    for (SimdTarget t : {SimdTarget::kAvx512, SimdTarget::kAvx2, SimdTarget::kSse4})
+    for (SimdTarget t : {SimdTarget::kAvx512, SimdTarget::kAvx2, SimdTarget::kSse4, SimdTarget::kNeon})
         if (simdTargetSupported(t)) return t;
     return SimdTarget::kScalar;
 }

@@ -12,9 +12,14 @@ enum class SimdTarget : uint8_t {
     kSse4,
     kAvx2,
     kAvx512,
+    kNeon,      //!< aarch64 Advanced SIMD
 };
 
-//! Parses "best", "scalar", "sse4", "avx2", "avx512"; false on anything else.
+//! Every concrete target, the reference first (tests compare each one it runs with it).
+inline constexpr SimdTarget kAllSimdTargets[] = {SimdTarget::kScalar, SimdTarget::kSse4, SimdTarget::kAvx2,
+                                                 SimdTarget::kAvx512, SimdTarget::kNeon};
+
+//! Parses "best", "scalar", "sse4", "avx2", "avx512", "neon"; false on anything else.
 bool parseSimdTarget(std::string_view text, SimdTarget* out);
 const char* simdTargetName(SimdTarget target);
 //! Whether this CPU can run `target` (kBest and kScalar: always).

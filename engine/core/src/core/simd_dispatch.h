@@ -16,6 +16,7 @@ inline int64_t hwyTargetBit(SimdTarget target) {
         case SimdTarget::kSse4: return HWY_SSE4;
         case SimdTarget::kAvx2: return HWY_AVX2;
         case SimdTarget::kAvx512: return HWY_AVX3;
+        case SimdTarget::kNeon: return HWY_NEON;
         default: return HWY_EMU128;
     }
 }
