@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
@@ -13,6 +14,7 @@
 
 #include "ao_passes.h"  // white-box: the blur and upsample passes on planes we control
 #include "obscura/ao.h"
+#include "obscura/composite.h"
 #include "ao_kernel.h"
 
 namespace obscura {
@@ -505,6 +507,52 @@ TEST(Ao, SimdEveryTargetMatchesScalarBitForBit) {
                 EXPECT_TRUE(same(scalar.aoHalf(), simd.aoHalf())) << simdTargetName(t) << " blurred";
                 EXPECT_TRUE(same(scalar.ao(), simd.ao())) << simdTargetName(t) << " final";
             }
+    }
+}
+
+}  // namespace
+}  // namespace obscura
+
+namespace obscura {
+namespace {
+
+uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
+    return h;
+}
+
+uint64_t hashPlane(uint64_t h, const PlaneView& p) {
+    for (int y = 0; y < p.height; ++y) h = fnv1a(h, p.data + size_t(y) * size_t(p.stride), size_t(p.width) * 4);
+    return h;
+}
+
+// The same bits on x86-64 and aarch64, for every SIMD target of each: both
+// estimators, the blur and upsample, and the composite with its sRGB encode, on
+// analytic and random G-buffers. The constant is x86-64's; tools/scripts/test-aarch64.sh
+// runs this test under qemu, where it must come out the same (tables built with
+// libm at start-up, or a libm that rounds differently, would show up here).
+TEST(Ao, SamePixelsOnEveryArchitecture) {
+    SerialScheduler sched;
+    const GBuffer corner = cornerScene(97, 61), noise = randomGBuffer(64, 40, 7);
+    uint64_t expected = 0;
+    for (SimdTarget t : kAllSimdTargets) {
+        if (!simdTargetSupported(t)) continue;
+        AoPipeline ao(t);
+        uint64_t h = 0xCBF29CE484222325ull;
+        for (const GBuffer* gb : {&corner, &noise})
+            for (const AoMethod method : {AoMethod::kHorizon, AoMethod::kHemisphere}) {
+                AoSettings s;
+                s.method = method;
+                ASSERT_TRUE(ao.run(gb->view(), {kFocal, kFocal}, s, sched).ok());
+                h = hashPlane(hashPlane(h, ao.aoRaw()), ao.ao());
+                std::vector<uint32_t> image(size_t(gb->width()) * size_t(gb->height()));
+                composite(gb->view(), ao.ao().data, ao.ao().stride, CompositeSettings{}, image.data(), gb->width(), sched, t);
+                h = fnv1a(h, image.data(), image.size() * 4);
+            }
+        if (expected == 0) expected = h;
+        EXPECT_EQ(h, expected) << simdTargetName(t) << " differs from scalar";
+        EXPECT_EQ(h, 0x73c49bb15c7e8895ull) << simdTargetName(t) << ": not the x86-64 bits (hash 0x" << std::hex << h << ")";
     }
 }
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -131,6 +133,89 @@ TEST(Texture, AlphaMaskDiscardsFragments) {
             if (uv.x < 0.5f) EXPECT_GE(prim, 2u) << "cut out: the back plane shows at " << x << "," << y;
             else EXPECT_LT(prim, 2u) << "opaque half at " << x << "," << y;
         }
+}
+
+}  // namespace
+}  // namespace obscura
+
+namespace obscura {
+namespace {
+
+uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
+    return h;
+}
+
+// The same G-buffer bits on x86-64 and aarch64, for every SIMD target of each: a
+// mipmapped, bilinear texture on a plane seen at a slant (level of detail,
+// sRGB decode and encode), beside random untextured triangles. The constant is
+// x86-64's; tools/scripts/test-aarch64.sh runs this under qemu.
+TEST(Texture, SamePixelsOnEveryArchitecture) {
+    const int W = 96, H = 64;
+    std::vector<uint32_t> level0(64 * 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) level0[size_t(y) * 64 + size_t(x)] = 0xFF000000u | uint32_t((x * 37 + y * 11) & 255) << 8 | uint32_t(x * 4) | uint32_t(y * 4) << 16;
+    // A hand-made chain down to 1x1 (each texel the mean of the four below it, per byte).
+    std::vector<uint32_t> texels = level0;
+    TextureView view;
+    view.texels = nullptr;
+    int size = 64;
+    for (int l = 0; size >= 1; ++l, size /= 2) {
+        view.levelWidth[l] = view.levelHeight[l] = size;
+        view.numLevels = l + 1;
+        if (l == 0) continue;
+        const uint32_t prev = view.levelOffset[l - 1], prevSize = uint32_t(size * 2);
+        view.levelOffset[l] = uint32_t(texels.size());
+        for (int y = 0; y < size; ++y)
+            for (int x = 0; x < size; ++x) {
+                uint32_t out = 0;
+                for (int c = 0; c < 4; ++c) {
+                    uint32_t sum = 0;
+                    for (int k = 0; k < 4; ++k)
+                        sum += texels[prev + (uint32_t(2 * y + (k >> 1)) * prevSize + uint32_t(2 * x + (k & 1)))] >> (8 * c) & 255u;
+                    out |= (sum / 4) << (8 * c);
+                }
+                texels.push_back(out);
+            }
+    }
+    view.texels = texels.data();
+    Geometry floor;
+    floor.positions = {-4, -1, -1, 4, -1, -1, 4, -1, -30, -4, -1, -30};
+    floor.indices = {0, 1, 2, 0, 2, 3};
+    const std::vector<float> uv = {0, 0, 8, 0, 8, 30, 0, 30};
+    DrawCall textured = floor.draw(CullMode::kNone);
+    textured.texcoords = uv.data();
+    textured.baseColorTexture = &view;
+    textured.albedo = 0xFFFFFFFFu;
+    // Positions from integers: std::uniform_real_distribution goes through long
+    // double, which is not the same type on both architectures.
+    Geometry random;
+    std::mt19937 rng(3);
+    auto u = [&rng] { return float(int(rng() % 6001u) - 3000) / 1000.0f; };
+    for (int i = 0; i < 60; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            const float x = u(), y = u(), z = -6.0f + 0.5f * u();  // in this order (argument order is unspecified)
+            random.vertex(x, y, z);
+        }
+        random.tri(uint32_t(3 * i), uint32_t(3 * i + 1), uint32_t(3 * i + 2));
+    }
+    const glm::mat4 proj = glm::perspective(glm::radians(70.0f), float(W) / float(H), 0.1f, 50.0f);
+    SerialScheduler sched;
+    uint64_t expected = 0;
+    for (SimdTarget t : kAllSimdTargets) {
+        if (!simdTargetSupported(t)) continue;
+        const GBuffer gb = test::renderDraws({textured, random.draw(CullMode::kNone)}, W, H, proj, sched, t);
+        GBuffer copy = gb;
+        const GBufferConstView v = copy.view();
+        uint64_t h = 0xCBF29CE484222325ull;
+        for (const void* plane : {static_cast<const void*>(v.depth), static_cast<const void*>(v.normal),
+                                  static_cast<const void*>(v.albedo), static_cast<const void*>(v.primId)})
+            h = fnv1a(h, plane, size_t(W) * H * 4);
+        if (expected == 0) expected = h;
+        EXPECT_EQ(h, expected) << simdTargetName(t) << " differs from scalar";
+        EXPECT_EQ(h, 0xb355045e85846549ull) << simdTargetName(t) << ": not the x86-64 bits (hash 0x" << std::hex << h << ")";
+    }
 }
 
 }  // namespace
