@@ -86,11 +86,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     // Row by row over the band: a band's taps fit in L2, and a gather costs
     // the same from L1 and L2 on the CPUs measured.
     for (int y = y0; y < y1; ++y) {
-        const float* d = row(f.depth, f.stride, y);
-        const float* nxr = row(f.nx, f.stride, y);
-        const float* nyr = row(f.ny, f.stride, y);
-        const float* nzr = row(f.nz, f.stride, y);
-        float* out = row(f.aoRaw, f.stride, y);
+        const auto [d, nxr, nyr, nzr, out] = aoRow(f, y);
         const auto rowY = hn::Set(df, float(y));
         const float cy = 0.5f * float(f.h) - (float(y) + 0.5f);
         const float(*projX)[kLaneTable] = tiled ? f.laneTables->projX[y & 3] : nullptr;

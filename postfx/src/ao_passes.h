@@ -75,4 +75,15 @@ inline AoKernels aoKernels(SimdTarget t) {
 
 inline float* row(float* plane, int stride, int y) { return plane + size_t(y) * size_t(stride); }
 
+//! What an AO pass reads and writes of row y: the low-resolution depth and
+//! normal planes, and the raw AO.
+struct AoRow {
+    const float *depth, *nx, *ny, *nz;
+    float* out;
+};
+inline AoRow aoRow(const AoFrame& f, int y) {
+    return {row(f.depth, f.stride, y), row(f.nx, f.stride, y), row(f.ny, f.stride, y), row(f.nz, f.stride, y),
+            row(f.aoRaw, f.stride, y)};
+}
+
 }  // namespace obscura::detail

@@ -92,11 +92,7 @@ void Horizon(const AoFrame& f, int y0, int y1) {
             }
         }
     for (int y = y0; y < y1; ++y) {
-        const float* d = row(f.depth, f.stride, y);
-        const float* nxr = row(f.nx, f.stride, y);
-        const float* nyr = row(f.ny, f.stride, y);
-        const float* nzr = row(f.nz, f.stride, y);
-        float* out = row(f.aoRaw, f.stride, y);
+        const auto [d, nxr, nyr, nzr, out] = aoRow(f, y);
         const auto rowY = hn::Set(df, float(y));
         const auto viewY = hn::Mul(hn::Sub(halfH, hn::Add(rowY, half)), invScaleY);
         for (int x = 0; x < f.w; x += int(N)) {

@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 #include <hwy/aligned_allocator.h>
 
+#include "hash_util.h"
 #include "ao_passes.h"  // white-box: the blur and upsample passes on planes we control
 #include "obscura/ao.h"
 #include "obscura/composite.h"
@@ -516,11 +517,7 @@ TEST(Ao, SimdEveryTargetMatchesScalarBitForBit) {
 namespace obscura {
 namespace {
 
-uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
-    return h;
-}
+using test::fnv1a;
 
 uint64_t hashPlane(uint64_t h, const PlaneView& p) {
     for (int y = 0; y < p.height; ++y) h = fnv1a(h, p.data + size_t(y) * size_t(p.stride), size_t(p.width) * 4);
@@ -539,7 +536,7 @@ TEST(Ao, SamePixelsOnEveryArchitecture) {
     for (SimdTarget t : kAllSimdTargets) {
         if (!simdTargetSupported(t)) continue;
         AoPipeline ao(t);
-        uint64_t h = 0xCBF29CE484222325ull;
+        uint64_t h = test::kFnvBasis;
         for (const GBuffer* gb : {&corner, &noise})
             for (const AoMethod method : {AoMethod::kHorizon, AoMethod::kHemisphere}) {
                 AoSettings s;

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "hash_util.h"
 #include "test_util.h"
 
 namespace obscura {
@@ -141,11 +142,7 @@ TEST(Texture, AlphaMaskDiscardsFragments) {
 namespace obscura {
 namespace {
 
-uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
-    return h;
-}
+using test::fnv1a;
 
 // The same G-buffer bits on x86-64 and aarch64, for every SIMD target of each: a
 // mipmapped, bilinear texture on a plane seen at a slant (level of detail,
@@ -208,7 +205,7 @@ TEST(Texture, SamePixelsOnEveryArchitecture) {
         const GBuffer gb = test::renderDraws({textured, random.draw(CullMode::kNone)}, W, H, proj, sched, t);
         GBuffer copy = gb;
         const GBufferConstView v = copy.view();
-        uint64_t h = 0xCBF29CE484222325ull;
+        uint64_t h = test::kFnvBasis;
         for (const void* plane : {static_cast<const void*>(v.depth), static_cast<const void*>(v.normal),
                                   static_cast<const void*>(v.albedo), static_cast<const void*>(v.primId)})
             h = fnv1a(h, plane, size_t(W) * H * 4);
