@@ -76,7 +76,7 @@ set_tests_properties(consumer_project PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 # The Python package with pytest, against the CLI built here.
 if(OBSCURA_BUILD_PYTHON AND TARGET obscura)
   add_test(NAME python_package
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    COMMAND ${OBSCURA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_package PROPERTIES
     ENVIRONMENT "PYTHONPATH=${OBSCURA_PYTHON_PACKAGE_DIR};OBSCURA_CLI=$<TARGET_FILE:obscura>")
 endif()

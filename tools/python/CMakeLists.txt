@@ -11,6 +11,8 @@ pybind11_add_module(_obscura obscura_module.cpp)
 target_link_libraries(_obscura PRIVATE obscura_engine obscura_scenes)
 obscura_warnings(_obscura)
 set(OBSCURA_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/package CACHE INTERNAL "")
+# For the tests' directory: find_package's Python3_EXECUTABLE is this directory's only.
+set(OBSCURA_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")
 set_target_properties(_obscura PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura)
 # Copied at configure time; an edit re-runs the configure step.
 configure_file(obscura/__init__.py ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura/__init__.py COPYONLY)
