@@ -29,7 +29,9 @@ assert abs(c["K"][1][1] - fy) < 1e-3 * fy and c["K"][0][2] == 80 and c["width"] 
 assert c["world_to_camera_opengl"][3] == [0, 0, 0, 1]
 PY
 # The same views through `render`: identical pixels.
-"$obscura" render default --detail 0.25 --width 160 --height 90 --eye 4,2,6 --target 0,0.5,0 --fov 45 -o room.png > /dev/null
+"$obscura" render default --detail 0.25 --width 160 --height 90 --eye 4,2,6 --target 0,0.5,0 --fov 45 --near 0.1 --far 100 -o room.png \
+  --camera-json room.camera.json > /dev/null
+cmp room.camera.json out/room.camera.json || { echo "batch: camera.json differs from render --camera-json"; exit 1; }
 "$obscura" render sphere-plane --detail 0.25 --width 120 --height 80 --eye 0,1,5 --target 0,1,4 --up 0,1,0 --fov 40 --near 0.1 --far 100 -o pose.png > /dev/null
 "$obscura" diff out/room.png room.png --fail-above 0 > /dev/null || { echo "batch: room differs from render"; exit 1; }
 "$obscura" diff out/pose.png pose.png --fail-above 0 > /dev/null || { echo "batch: pose differs from render"; exit 1; }

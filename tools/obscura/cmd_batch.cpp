@@ -112,26 +112,6 @@ Camera parseCamera(const Json& c, int width, int height) {
     return cam;
 }
 
-// The view's camera as the Python package's Frame.camera_info gives it: size,
-// intrinsics K in pixels, world-to-camera in OpenGL and OpenCV axes, near, far.
-Json cameraInfo(const Camera& camera, int width, int height) {
-    const glm::mat4 V = viewMatrix(camera), P = projectionMatrix(camera, width, height);
-    const double fx = double(P[0][0]) * width / 2.0, fy = double(P[1][1]) * height / 2.0;
-    auto rows = [](const glm::mat4& m, bool opencv) {
-        Json out = Json::array();
-        for (int r = 0; r < 4; ++r) {
-            const double flip = opencv && (r == 1 || r == 2) ? -1.0 : 1.0;
-            out.push_back({flip * m[0][r], flip * m[1][r], flip * m[2][r], flip * m[3][r]});
-        }
-        return out;
-    };
-    return Json{{"width", width}, {"height", height},
-                {"K", {{fx, 0.0, width / 2.0}, {0.0, fy, height / 2.0}, {0.0, 0.0, 1.0}}},
-                {"world_to_camera_opengl", rows(V, false)}, {"world_to_camera_opencv", rows(V, true)},
-                {"near", camera.nearPlane}, {"far", camera.farPlane}, {"fov_y_degrees", camera.fovYDegrees},
-                {"depth", "view-space z, world units; 0 = background"}};
-}
-
 // Writes queued files on its own thread, in order; the batch waits for it at the end.
 class Writer {
 public:
@@ -257,10 +237,7 @@ Json renderView(const View& v, const CommonOptions& base, const BatchOptions& b,
     FrameTimings t;
     if (Status s = r.renderer->render(camera, scheduler, &t); !s.ok()) throw std::runtime_error(s.message);
     files->push_back(imageOutput(imagePath, *r.renderer));
-    OutputFile cameraFile;
-    cameraFile.path = (std::filesystem::path(dir) / (name + ".camera.json")).string();
-    cameraFile.text = cameraInfo(camera, opt.width, opt.height).dump(2) + "\n";
-    files->push_back(std::move(cameraFile));
+    files->push_back(cameraOutput((std::filesystem::path(dir) / (name + ".camera.json")).string(), camera, opt.width, opt.height));
     for (const Json& aov : j.value("aov", Json::array())) {
         const std::string a = aov.is_string() ? aov.get<std::string>() : "";
         if (a != "depth" && a != "normal" && a != "albedo" && a != "ao" && a != "ao-raw" && a != "ao-half")

@@ -37,9 +37,15 @@ std::string aovHash(const FrameRenderer& r, const std::string& aov) {
 
 namespace {
 
-// The options of `render` beyond the common ones: --frames and --orbit-step.
+// The options of `render` beyond the common ones: --frames, --orbit-step, --camera-json.
 int parseRenderOption(int ac, char** av, int i, void* ctx, std::string* expected) {
     const std::string a = av[i];
+    if (a == "--camera-json") {
+        *expected = "a file name";
+        if (i + 1 >= ac) return -1;
+        static_cast<CommonOptions*>(ctx)->cameraJson = av[i + 1];
+        return 2;
+    }
     if (a != "--frames" && a != "--orbit-step") return 0;
     *expected = a == "--frames" ? "an integer in [1, 4096]" : "a finite number of degrees";
     if (i + 1 >= ac) return -1;
@@ -153,7 +159,8 @@ int runRender(int argc, char** argv) {
                     "Renders one frame and writes it to FILE (default obscura.png). --frames N renders N\n"
                     "frames of the same view with temporal AO accumulation and writes the last; with\n"
                     "--orbit-step DEG the eye turns about the target each frame and every frame is written\n"
-                    "as NAME.fNNN.EXT (to look for ghosting).\n\n%s",
+                    "as NAME.fNNN.EXT (to look for ghosting). --camera-json FILE writes the camera as data\n"
+                    "(image size, intrinsics K, world-to-camera in OpenGL and OpenCV axes, near, far).\n\n%s",
                     commonOptionsHelp());
         return kExitOk;
     }
@@ -177,6 +184,8 @@ int runRender(int argc, char** argv) {
     const auto writeStart = std::chrono::steady_clock::now();
     std::vector<std::string> hashes;
     if (int rc = writeOutputs(opt, renderer, reference, &hashes); rc != kExitOk) return rc;
+    if (!opt.cameraJson.empty())
+        if (Status s = writeOutput(cameraOutput(opt.cameraJson, camera, opt.width, opt.height)); !s.ok()) return fail(kExitOutput, s.message);
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
 
     std::error_code ec;

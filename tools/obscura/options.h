@@ -43,6 +43,7 @@ struct CommonOptions {
     int referenceRays = 256;   // --ao-reference-rays
     int frames = 1;            // render --frames N (temporal accumulation)
     float orbitStep = 0.0f;    // render --orbit-step DEG: turn the eye about the target each frame, write every frame
+    std::string cameraJson;    // render --camera-json FILE
     bool help = false;
 };
 

@@ -4,9 +4,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "obscura/image_io.h"
 
 namespace obscura::cli {
+
+using Json = nlohmann::json;
 
 OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer) {
     OutputFile f;
@@ -60,6 +64,29 @@ OutputFile aovOutput(const std::string& aov, const std::string& path, const Fram
 std::string aovPath(const std::string& imagePath, const std::string& aov) {
     const std::filesystem::path base(imagePath);
     return (base.parent_path() / base.stem()).string() + "." + aov + (aov == "albedo" ? ".png" : ".exr");
+}
+
+// The view's camera as the Python package's Frame.camera_info gives it: size,
+// intrinsics K in pixels, world-to-camera in OpenGL and OpenCV axes, near, far.
+OutputFile cameraOutput(const std::string& path, const Camera& camera, int width, int height) {
+    const glm::mat4 V = viewMatrix(camera), P = projectionMatrix(camera, width, height);
+    const double fx = double(P[0][0]) * width / 2.0, fy = double(P[1][1]) * height / 2.0;
+    auto rows = [](const glm::mat4& m, bool opencv) {
+        Json out = Json::array();
+        for (int r = 0; r < 4; ++r) {
+            const double flip = opencv && (r == 1 || r == 2) ? -1.0 : 1.0;
+            out.push_back({flip * m[0][r], flip * m[1][r], flip * m[2][r], flip * m[3][r]});
+        }
+        return out;
+    };
+    OutputFile f;
+    f.path = path;
+    f.text = Json{{"width", width}, {"height", height},
+                {"K", {{fx, 0.0, width / 2.0}, {0.0, fy, height / 2.0}, {0.0, 0.0, 1.0}}},
+                {"world_to_camera_opengl", rows(V, false)}, {"world_to_camera_opencv", rows(V, true)},
+                {"near", camera.nearPlane}, {"far", camera.farPlane}, {"fov_y_degrees", camera.fovYDegrees},
+                {"depth", "view-space z, world units; 0 = background"}}.dump(2) + "\n";
+    return f;
 }
 
 Status writeOutput(const OutputFile& f) {

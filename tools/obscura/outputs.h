@@ -24,6 +24,9 @@ OutputFile aovOutput(const std::string& aov, const std::string& path, const Fram
                      const PlaneView* referenceAo = nullptr);
 //! The path an AOV goes to beside `imagePath`: NAME.P.exr, or NAME.albedo.png.
 std::string aovPath(const std::string& imagePath, const std::string& aov);
+//! The camera as data (size, intrinsics K in pixels, world-to-camera in OpenGL and
+//! OpenCV axes, near, far), JSON, as the Python package's Frame.camera_info gives it.
+OutputFile cameraOutput(const std::string& path, const Camera& camera, int width, int height);
 Status writeOutput(const OutputFile& file);
 
 }  // namespace obscura::cli
