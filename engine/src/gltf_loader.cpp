@@ -147,6 +147,17 @@ public:
 private:
     Status err(const std::string& what) const { return Status::error(StatusCode::kBadInput, mPath + ": " + what); }
     void warn(const std::string& what) { mOut->warnings.push_back(what); }
+    //! extras.semantic_id when it is an integer >= 0 (else a warning, and `inherited`).
+    int semanticIdOf(const tinygltf::Value& extras, const std::string& where, int inherited) {
+        if (!extras.IsObject() || !extras.Has("semantic_id")) return inherited;
+        const tinygltf::Value& v = extras.Get("semantic_id");
+        if (v.IsNumber() || v.IsInt()) {
+            const double d = v.GetNumberAsDouble();
+            if (d >= 0 && d <= 2147483647.0 && d == double(int(d))) return int(d);
+        }
+        warn(where + ": extras.semantic_id is not an integer >= 0; ignored");
+        return inherited;
+    }
     Status buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, bool* skipped);
     uint32_t material(int index);
     int texture(int gltfTexture);
@@ -397,10 +408,11 @@ Status Loader::run(int sceneIndex) {
         int node;
         glm::mat4 parent;
         bool exit;
+        int semanticId;  // the nearest ancestor's extras.semantic_id, or -1
     };
     std::vector<Item> stack;
     std::vector<uint8_t> onPath(m.nodes.size(), 0), visited(m.nodes.size(), 0);
-    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::mat4(1.0f), false});
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::mat4(1.0f), false, -1});
     while (!stack.empty()) {
         const Item item = stack.back();
         stack.pop_back();
@@ -424,8 +436,13 @@ Status Loader::run(int sceneIndex) {
             warn(where + ": skins are drawn in their rest pose");
             mWarnedSkins = true;
         }
+        const int nodeSemantic = semanticIdOf(n.extras, where, item.semanticId);
         if (n.mesh >= 0) {
             if (size_t(n.mesh) >= m.meshes.size()) return err(where + ": meshes[" + std::to_string(n.mesh) + "] does not exist");
+            const tinygltf::Mesh& mesh = m.meshes[size_t(n.mesh)];
+            const bool nodeSays = n.extras.Has("semantic_id");
+            const int semantic = nodeSays ? nodeSemantic
+                                          : semanticIdOf(mesh.extras, "meshes[" + std::to_string(n.mesh) + "]", nodeSemantic);
             if (m.meshes[size_t(n.mesh)].primitives.empty())
                 warn("meshes[" + std::to_string(n.mesh) + "] has no primitives (missing, or not an array)");
             for (size_t p = 0; p < m.meshes[size_t(n.mesh)].primitives.size(); ++p) {
@@ -434,6 +451,7 @@ Status Loader::run(int sceneIndex) {
                 if (Status s = buildPrimitive(n.mesh, int(p), &meshId, &skipped); !s.ok()) return s;
                 if (skipped) continue;
                 mOut->scene.instances.push_back({meshId, material(m.meshes[size_t(n.mesh)].primitives[p].material), world});
+                mOut->instances.push_back({item.node, n.name, mesh.name, semantic});
             }
         }
         if (n.camera >= 0 && size_t(n.camera) < m.cameras.size()) {
@@ -452,8 +470,8 @@ Status Loader::run(int sceneIndex) {
                 warn("cameras[" + std::to_string(n.camera) + "]: only perspective cameras are supported");
             }
         }
-        stack.push_back({item.node, world, true});
-        for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back({*it, world, false});
+        stack.push_back({item.node, world, true, -1});
+        for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back({*it, world, false, nodeSemantic});
     }
     if (mRepairedNormals) warn(std::to_string(mRepairedNormals) + " zero or non-finite normal(s) replaced by computed normals");
     if (mOut->scene.instances.empty()) {

@@ -181,3 +181,40 @@ def test_camera_info_projects_world_points_onto_their_pixels(room):
     np.testing.assert_allclose(uv[1], ys + 0.5, atol=1e-3)
     import json
     json.dumps(info)
+
+
+def write_two_quads(path):
+    """Two unit quads side by side (nodes "left" and "right"), facing +Z at z = 0; the left
+    node says extras.semantic_id 7, the right one inherits 3 from its parent."""
+    import base64
+    import json
+    pos = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
+    idx = np.array([0, 1, 2, 0, 2, 3], dtype=np.uint16)
+    blob = pos.tobytes() + idx.tobytes()
+    gltf = {
+        "asset": {"version": "2.0"}, "scene": 0,
+        "scenes": [{"nodes": [0, 2]}],
+        "nodes": [{"name": "left", "mesh": 0, "translation": [-1.2, 0, 0], "extras": {"semantic_id": 7}},
+                  {"name": "right", "mesh": 0},
+                  {"name": "group", "children": [1], "translation": [1.2, 0, 0], "extras": {"semantic_id": 3}}],
+        "meshes": [{"name": "quad", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0]},
+                      {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+    }
+    path.write_text(json.dumps(gltf))
+
+
+def test_node_and_semantic_ids_come_from_the_file(tmp_path):
+    path = tmp_path / "quads.gltf"
+    write_two_quads(path)
+    scene = obscura.load(str(path))
+    ids = {d["node_name"]: d for d in scene.id_map()}
+    assert ids["left"]["node"] == 0 and ids["left"]["semantic_id"] == 7
+    assert ids["right"]["node"] == 1 and ids["right"]["semantic_id"] == 3 and ids["right"]["mesh_name"] == "quad"
+    f = obscura.Renderer(width=120, height=60, threads=2).render(scene, obscura.Camera.look_at((0, 0, 4), (0, 0, 0), fov=60))
+    # At z = 0 the image spans x in [-4.62, 4.62]: the quads' centres (x = -+1.2) fall on columns 44 and 75.
+    row = f.semantic_id[30]
+    assert row[44] == 7 and row[75] == 3 and row[60] == -1
+    assert f.node_id[30, 44] == 0 and f.node_id[30, 75] == 1 and f.node_id[30, 60] == 0xFFFFFFFF

@@ -41,6 +41,7 @@ struct PyScene {
     Scene scene;
     std::vector<GltfCamera> cameras;
     std::vector<std::string> warnings;
+    std::vector<GltfInstanceInfo> instances;  // empty for built-in scenes
 };
 
 std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int sceneIndex) {
@@ -58,6 +59,7 @@ std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int s
         out->scene = std::move(result.scene);
         out->cameras = std::move(result.cameras);
         out->warnings = std::move(result.warnings);
+        out->instances = std::move(result.instances);
         return out;
     }
     std::optional<Scene> builtin = makeBuiltinScene(nameOrPath, detail);
@@ -72,7 +74,8 @@ struct PyFrame {
     py::array_t<uint8_t> color;
     py::array_t<float> depth, distance, normal, ao;
     py::array_t<uint8_t> albedo;
-    py::array_t<uint32_t> primitiveId, instanceId, meshId, materialId;
+    py::array_t<uint32_t> primitiveId, instanceId, meshId, materialId, nodeId;
+    py::array_t<int32_t> semanticId;
     FrameTimings timings;
     glm::mat4 view{1.0f}, projection{1.0f};
 };
@@ -96,7 +99,8 @@ std::vector<uint32_t> firstTriangles(const Scene& scene) {
     return first;
 }
 
-PyFrame collect(const FrameRenderer& r, const Scene& scene, const Camera& camera) {
+PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& camera) {
+    const Scene& scene = source.scene;
     const FrameSettings& fs = r.settings();
     const int W = fs.width, H = fs.height;
     const GBufferConstView g = r.gbuffer().view();
@@ -111,6 +115,8 @@ PyFrame collect(const FrameRenderer& r, const Scene& scene, const Camera& camera
     f.instanceId = planeArray<uint32_t>(H, W, 1);
     f.meshId = planeArray<uint32_t>(H, W, 1);
     f.materialId = planeArray<uint32_t>(H, W, 1);
+    f.nodeId = planeArray<uint32_t>(H, W, 1);
+    f.semanticId = planeArray<int32_t>(H, W, 1);
     const std::vector<uint32_t> first = firstTriangles(scene);
     f.view = viewMatrix(camera);
     f.projection = projectionMatrix(camera, W, H);
@@ -126,6 +132,8 @@ PyFrame collect(const FrameRenderer& r, const Scene& scene, const Camera& camera
     auto instanceId = f.instanceId.mutable_unchecked<2>();
     auto meshId = f.meshId.mutable_unchecked<2>();
     auto materialId = f.materialId.mutable_unchecked<2>();
+    auto nodeId = f.nodeId.mutable_unchecked<2>();
+    auto semanticId = f.semanticId.mutable_unchecked<2>();
     const float invFx = 1.0f / f.projection[0][0], invFy = 1.0f / f.projection[1][1];
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -144,12 +152,19 @@ PyFrame collect(const FrameRenderer& r, const Scene& scene, const Camera& camera
             const uint32_t p = g.primId[gi];
             prim(y, x) = p;
             for (int c = 0; c < 4; ++c) albedo(y, x, c) = uint8_t(g.albedo[gi] >> (8 * c));
-            uint32_t instance = kNoPrimitive, mesh = kNoPrimitive, material = kNoPrimitive;
+            uint32_t instance = kNoPrimitive, mesh = kNoPrimitive, material = kNoPrimitive, node = kNoPrimitive;
+            int32_t semantic = -1;
             if (p != kNoPrimitive && p < first.back()) {
                 instance = uint32_t(std::upper_bound(first.begin(), first.end(), p) - first.begin() - 1);
                 mesh = scene.instances[instance].mesh;
                 material = scene.instances[instance].material;
+                if (instance < source.instances.size()) {
+                    node = uint32_t(source.instances[instance].node);
+                    semantic = source.instances[instance].semanticId;
+                }
             }
+            nodeId(y, x) = node;
+            semanticId(y, x) = semantic;
             instanceId(y, x) = instance;
             meshId(y, x) = mesh;
             materialId(y, x) = material;
@@ -181,7 +196,7 @@ public:
             if (s.ok()) s = mRenderer->render(camera, mScheduler, &timings);
         }
         throwIfFailed(s);
-        PyFrame f = collect(*mRenderer, scene->scene, camera);
+        PyFrame f = collect(*mRenderer, *scene, camera);
         f.timings = timings;
         return f;
     }
@@ -317,7 +332,24 @@ PYBIND11_MODULE(_obscura, m) {
             for (const GltfCamera& c : s.cameras) out.push_back(c.camera);
             return out;
         })
-        .def_property_readonly("bounding_radius", [](const PyScene& s) { return s.scene.bounds().radius; });
+        .def_property_readonly("bounding_radius", [](const PyScene& s) { return s.scene.bounds().radius; })
+        .def("id_map", [](const PyScene& s) {
+            // What each instance id stands for (JSON-ready): node, names, mesh, material, class.
+            py::list out;
+            for (size_t i = 0; i < s.scene.instances.size(); ++i) {
+                py::dict d;
+                d["instance"] = i;
+                d["mesh"] = s.scene.instances[i].mesh;
+                d["material"] = s.scene.instances[i].material;
+                const GltfInstanceInfo info = i < s.instances.size() ? s.instances[i] : GltfInstanceInfo{};
+                d["node"] = info.node;
+                d["node_name"] = info.nodeName;
+                d["mesh_name"] = info.meshName;
+                d["semantic_id"] = info.semanticId;
+                out.append(d);
+            }
+            return out;
+        });
 
     m.def("load", &load, py::arg("scene"), py::arg("detail") = 1.0f, py::arg("gltf_scene") = -1,
           "A glTF 2.0 file (.gltf/.glb) or a built-in scene's name; raises ValueError for a missing file or an "
@@ -335,6 +367,8 @@ PYBIND11_MODULE(_obscura, m) {
         .def_readonly("instance_id", &PyFrame::instanceId, "HxW uint32, index into the scene's instances (glTF: mesh nodes in traversal order); 0xFFFFFFFF = background")
         .def_readonly("mesh_id", &PyFrame::meshId, "HxW uint32, the instance's mesh; 0xFFFFFFFF = background")
         .def_readonly("material_id", &PyFrame::materialId, "HxW uint32, the instance's material; 0xFFFFFFFF = background")
+        .def_readonly("node_id", &PyFrame::nodeId, "HxW uint32, the glTF node; 0xFFFFFFFF = background or a built-in scene")
+        .def_readonly("semantic_id", &PyFrame::semanticId, "HxW int32, extras.semantic_id of the node, its mesh or an ancestor; -1 = none or background")
         .def_property_readonly("view_matrix", [](const PyFrame& f) { return matrixArray(f.view); })
         .def_property_readonly("projection_matrix", [](const PyFrame& f) { return matrixArray(f.projection); })
         .def_property_readonly("frame_ms", [](const PyFrame& f) { return f.timings.frameMs; });

@@ -25,8 +25,19 @@ struct GltfCamera {
     Camera camera;  //!< perspective cameras only; world-space pose from the node
 };
 
+//! Where an instance of the scene came from (for data passes: ids to names).
+struct GltfInstanceInfo {
+    int node = -1;          //!< glTF node index
+    std::string nodeName;   //!< its name, or empty
+    std::string meshName;   //!< the glTF mesh's name, or empty
+    //! The class of `extras.semantic_id` (an integer >= 0) on the node, else on its
+    //! mesh, else the nearest ancestor node's; -1 where none says.
+    int semanticId = -1;
+};
+
 struct GltfLoadResult {
     Scene scene;
+    std::vector<GltfInstanceInfo> instances;  //!< one per scene.instances entry, in its order
     std::vector<GltfCamera> cameras;    //!< in the order the node traversal meets them
     std::vector<std::string> warnings;  //!< every problem that did not stop the load
     size_t numNodes = 0, numTextures = 0;
