@@ -33,6 +33,7 @@ obscura_test_executable(obscura_engine_tests
           engine/raster_shading_test.cpp engine/cluster_test.cpp engine/scene_watertight_test.cpp
           engine/threading_test.cpp engine/soak_test.cpp
   LIBS obscura_engine obscura_eval obscura_scenes)
+target_compile_definitions(obscura_engine_tests PRIVATE OBSCURA_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/engine/fuzz-regressions")
 
 # Zero-allocation and allocation-failure tests: their own executable (it
 # replaces malloc), not under sanitizers.

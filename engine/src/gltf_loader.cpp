@@ -501,6 +501,7 @@ Status loadGltfUnguarded(const std::string& path, const GltfLoadOptions& options
     detail::GltfPreflight preflight = detail::preflightGltf(path, binary);
     if (preflight.gltf1)
         return Status::error(StatusCode::kUnsupported, path + ": glTF 1.0 is not supported (convert it to glTF 2.0)");
+    if (!preflight.errors.empty()) return Status::error(StatusCode::kBadInput, path + ": " + preflight.errors.front());
     for (const std::string& ext : preflight.extensionsRequired)
         if (!extensionSupported(ext))
             return Status::error(StatusCode::kUnsupported,

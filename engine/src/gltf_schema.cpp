@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -278,6 +279,34 @@ bool declaresGltf1(const Json& doc) {
 
 }  // namespace
 
+namespace {
+
+// Every buffer view within its buffer: byteOffset + byteLength <= byteLength.
+void bufferViewRanges(const Json& doc, std::vector<std::string>* errors) {
+    const auto buffers = doc.find("buffers"), views = doc.find("bufferViews");
+    if (buffers == doc.end() || views == doc.end() || !buffers->is_array() || !views->is_array()) return;
+    auto unsignedField = [](const Json& o, const char* key, uint64_t fallback) -> std::optional<uint64_t> {
+        const auto it = o.find(key);
+        if (it == o.end()) return fallback;
+        if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<int64_t>() >= 0)) return std::nullopt;
+        return it->get<uint64_t>();
+    };
+    for (size_t i = 0; i < views->size(); ++i) {
+        const Json& v = (*views)[i];
+        if (!v.is_object()) continue;
+        const auto buffer = unsignedField(v, "buffer", UINT64_MAX), offset = unsignedField(v, "byteOffset", 0),
+                   length = unsignedField(v, "byteLength", 0);
+        if (!buffer || !offset || !length || *buffer >= buffers->size() || !(*buffers)[*buffer].is_object()) continue;
+        const auto size = unsignedField((*buffers)[*buffer], "byteLength", 0);
+        if (!size || *offset > UINT64_MAX - *length) continue;
+        if (*offset + *length > *size)
+            errors->push_back("bufferViews[" + std::to_string(i) + "]: byteOffset + byteLength (" + std::to_string(*offset + *length) +
+                              ") exceeds buffers[" + std::to_string(*buffer) + "].byteLength (" + std::to_string(*size) + ")");
+    }
+}
+
+}  // namespace
+
 GltfPreflight preflightGltf(const std::string& path, bool binary) {
     GltfPreflight out;
     uint32_t glbVersion = 0;
@@ -294,6 +323,7 @@ GltfPreflight preflightGltf(const std::string& path, bool binary) {
             if (e.is_string() && !kImplementedExtensions.count(e.get<std::string>()))
                 out.warnings.push_back("extensionsUsed: " + e.get<std::string>() + " is not implemented; drawn without it");
     materialFeatures(doc, &out.warnings);
+    bufferViewRanges(doc, &out.errors);
     return out;
 }
 

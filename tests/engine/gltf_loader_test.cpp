@@ -274,6 +274,25 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
 }
 
 // assimp's wrongTypes files: every one renders and names its malformed field.
+// Inputs the fuzzers found (tests/engine/fuzz-regressions/): each loads to a clear
+// error or a scene, never a crash (the ASan build runs this too).
+TEST(GltfLoader, FuzzRegressionFilesFailCleanly) {
+    const std::filesystem::path dir = OBSCURA_FUZZ_REGRESSIONS;
+    size_t files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        GltfLoadResult r;
+        const Status s = loadGltf(entry.path().string(), {}, &r);
+        ++files;
+        if (entry.path().filename() == "bufferview-past-its-buffer.glb") {
+            // tinygltf would hand the view's bytes, past the buffer's end, to the image decoder.
+            EXPECT_EQ(s.code, StatusCode::kBadInput);
+            EXPECT_NE(s.message.find("bufferViews[3]: byteOffset + byteLength (3273) exceeds buffers[0].byteLength (1636)"),
+                      std::string::npos) << s.message;
+        }
+    }
+    EXPECT_GE(files, 1u);
+}
+
 TEST(GltfLoader, WrongTypesFilesNameTheirField) {
     const std::string dir = "/usr/share/assimp/models/glTF2/wrongTypes/";
     ASSERT_TRUE(fs::exists(dir)) << "assimp-testmodels is not installed (tools/scripts/install-deps.sh installs it)";

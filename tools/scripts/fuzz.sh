@@ -26,6 +26,7 @@ seeds=$build/seeds
 if [ ! -d "$seeds/gltf" ]; then
   mkdir -p "$seeds/gltf" "$seeds/image" "$seeds/cli"
   find /usr/share/assimp/models/glTF2 \( -name '*.gltf' -o -name '*.glb' \) -size -256k -exec cp --backup=numbered -t "$seeds/gltf" {} +
+  cp --backup=numbered -t "$seeds/gltf" tests/engine/fuzz-regressions/*
   find /usr/share/assimp/models/glTF2 \( -name '*.png' -o -name '*.jpg' \) -size -64k -exec cp --backup=numbered -t "$seeds/image" {} +
   printf 'default\n--width\n64\n--ao-radius\n0\n' > "$seeds/cli/a"
   printf 'model.glb\n--eye\n1,2,3\n--aov\ndepth,normal\n--preset\nlow\n' > "$seeds/cli/b"
