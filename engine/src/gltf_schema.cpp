@@ -281,10 +281,18 @@ bool declaresGltf1(const Json& doc) {
 
 namespace {
 
-// Every buffer view within its buffer: byteOffset + byteLength <= byteLength.
+// Every buffer view an image reads within its buffer: byteOffset + byteLength <=
+// byteLength. (Views of vertex data are checked against the bytes actually there,
+// by the accessor reader; some files in the wild declare too short a buffer.)
 void bufferViewRanges(const Json& doc, std::vector<std::string>* errors) {
-    const auto buffers = doc.find("buffers"), views = doc.find("bufferViews");
-    if (buffers == doc.end() || views == doc.end() || !buffers->is_array() || !views->is_array()) return;
+    const auto buffers = doc.find("buffers"), views = doc.find("bufferViews"), images = doc.find("images");
+    if (buffers == doc.end() || views == doc.end() || images == doc.end() || !buffers->is_array() || !views->is_array() ||
+        !images->is_array())
+        return;
+    std::set<size_t> imageViews;
+    for (const Json& image : *images)
+        if (image.is_object())
+            if (const auto v = image.find("bufferView"); v != image.end() && v->is_number_unsigned()) imageViews.insert(v->get<size_t>());
     auto unsignedField = [](const Json& o, const char* key, uint64_t fallback) -> std::optional<uint64_t> {
         const auto it = o.find(key);
         if (it == o.end()) return fallback;
@@ -293,7 +301,7 @@ void bufferViewRanges(const Json& doc, std::vector<std::string>* errors) {
     };
     for (size_t i = 0; i < views->size(); ++i) {
         const Json& v = (*views)[i];
-        if (!v.is_object()) continue;
+        if (!v.is_object() || !imageViews.count(i)) continue;
         const auto buffer = unsignedField(v, "buffer", UINT64_MAX), offset = unsignedField(v, "byteOffset", 0),
                    length = unsignedField(v, "byteLength", 0);
         if (!buffer || !offset || !length || *buffer >= buffers->size() || !(*buffers)[*buffer].is_object()) continue;

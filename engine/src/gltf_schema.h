@@ -21,9 +21,9 @@ struct GltfPreflight {
     //! material features it does not draw. None for a document that is not
     //! JSON (tinygltf reports it).
     std::vector<std::string> warnings;
-    //! Problems that stop the load before tinygltf sees the file: a buffer view
-    //! reaching past its buffer's byteLength (tinygltf hands such a view's bytes to
-    //! the image decoder unchecked).
+    //! Problems that stop the load before tinygltf sees the file: an image's buffer
+    //! view reaching past its buffer's byteLength (tinygltf hands such a view's bytes
+    //! to the image decoder unchecked).
     std::vector<std::string> errors;
 };
 GltfPreflight preflightGltf(const std::string& path, bool binary);
