@@ -48,7 +48,7 @@ def test_depth_distance_and_normals_follow_the_projection(room):
     cam = room.default_camera
     f = render(room, cam)
     covered = f.primitive_id != 0xFFFFFFFF
-    assert covered.any() and (~covered).any() or covered.all()
+    assert covered.any()
     assert np.all(f.depth[~covered] == 0) and np.all(f.depth[covered] > 0)
     # The ray of each pixel at unit depth, from the projection matrix (numpy, in double).
     P = np.asarray(cam.projection_matrix(W, H), dtype=np.float64)

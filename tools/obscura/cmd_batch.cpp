@@ -194,13 +194,14 @@ std::vector<View> readManifest(const BatchOptions& b, std::string* error) {
     return views;
 }
 
-// Renders one view into `files`; throws std::runtime_error with the reason.
+// The scenes loaded so far (each once), the one renderer, and the scene it holds.
 struct Renderers {
     std::map<std::string, std::unique_ptr<LoadedScene>> scenes;
     std::unique_ptr<FrameRenderer> renderer;
     const LoadedScene* current = nullptr;
 };
 
+// Renders one view into `files` (queued for the writer); throws std::runtime_error with the reason.
 Json renderView(const View& v, const CommonOptions& base, const BatchOptions& b, const std::string& dir, Renderers& r,
                 Scheduler& scheduler, std::vector<OutputFile>* files) {
     const Json& j = v.spec;
