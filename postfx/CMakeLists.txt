@@ -7,7 +7,8 @@ add_library(obscura_postfx STATIC
   src/blur_passes.cpp
   src/upsample_pass.cpp
   src/ao_pipeline.cpp
-  src/composite.cpp)
+  src/composite.cpp
+  src/edge_resolve.cpp)
 target_include_directories(obscura_postfx PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)
 # Post-fx reads G-buffer planes only: it needs the core, not the rasterizer.
 target_link_libraries(obscura_postfx PUBLIC obscura_core glm::glm PRIVATE hwy::hwy $<BUILD_INTERFACE:obscura_core_internal>)

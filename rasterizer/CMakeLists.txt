@@ -1,6 +1,8 @@
 add_library(obscura_rasterizer STATIC
   src/cluster_kernel.cpp
   src/clusters.cpp
+  src/edge_coverage.cpp
+  src/edge_kernel.cpp
   src/rasterizer.cpp
   src/setup.cpp
   src/setup_kernel.cpp

@@ -72,6 +72,7 @@ struct FrameRenderer::Impl {
     FrameSettings mSettings;
     Rasterizer mRasterizer;
     AoPipeline mAo;
+    EdgeResolver mEdgeResolver;
     GBuffer mGBuffer;
     std::vector<uint32_t> mImage;
     const Scene* mScene = nullptr;
@@ -192,6 +193,9 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     const auto frameStart = std::chrono::steady_clock::now();
     FrameTimings t;
     if (mGBuffer.width() != w || mGBuffer.height() != h) mGBuffer.resize(w, h);
+    if (mSettings.antialias && !mGBuffer.hasCoverage()) mGBuffer.withCoverage();
+    GBufferView gbuffer = mGBuffer.view();
+    if (!mSettings.antialias) gbuffer.coverage = nullptr;
     if (!target) detail::resizeWithHugePages(mImage, size_t(w) * h);
 
     RasterFrame frame;
@@ -199,7 +203,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     frame.numDraws = uint32_t(mDraws.size());
     frame.view = viewMatrix(camera);
     frame.projection = projectionMatrix(camera, w, h);
-    Status s = mRasterizer.render(frame, mGBuffer.view(), scheduler, &t.raster);
+    Status s = mRasterizer.render(frame, gbuffer, scheduler, &t.raster);
     if (!s.ok()) return s;
     t.vertexMs = t.raster.vertexMs;
     t.setupMs = t.raster.setupMs;
@@ -209,7 +213,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     const AoSettings& ao = mSettings.ao;
     const auto postStart = std::chrono::steady_clock::now();
     const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], mSceneRadius, &frame.view[0][0], &frame.projection[0][0]};
-    s = mAo.run(mGBuffer.view(), aoCamera, ao, scheduler, &t.ao);
+    s = mAo.run(gbuffer, aoCamera, ao, scheduler, &t.ao);
     if (!s.ok()) return s;
     t.postfxMs = detail::msSince(postStart);
 
@@ -217,9 +221,16 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     // reading the planes, so fusing it into the upsample gains nothing.
     const auto compositeStart = std::chrono::steady_clock::now();
     const PlaneView aoPlane = mAo.ao();
-    composite(mGBuffer.view(), ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite,
-              target ? target->pixels : mImage.data(), target ? target->stride : w, scheduler, mSettings.simd);
+    uint32_t* const image = target ? target->pixels : mImage.data();
+    const int imageStride = target ? target->stride : w;
+    composite(gbuffer, ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite, image, imageStride, scheduler,
+              mSettings.simd);
     t.compositeMs = detail::msSince(compositeStart);
+    if (gbuffer.coverage) {
+        const auto resolveStart = std::chrono::steady_clock::now();
+        mEdgeResolver.resolve(gbuffer.coverage, gbuffer.stride, w, h, image, imageStride, scheduler);
+        t.antialiasMs = t.raster.coverageMs + detail::msSince(resolveStart);
+    }
     t.frameMs = detail::msSince(frameStart);
     t.rejectedDraws = rejected + t.raster.rejectedDraws;
     // Said when the count changes, not every frame: a game's per-frame log stays quiet.
@@ -249,6 +260,7 @@ Status FrameRenderer::setAoSettings(const AoSettings& ao) {
     return detail::guardStatus("setAoSettings", mImpl->mSettings.log, [&] { return mImpl->setAoSettings(ao); });
 }
 void FrameRenderer::setCompositeSettings(const CompositeSettings& composite) { mImpl->mSettings.composite = composite; }
+void FrameRenderer::setAntialias(bool on) { mImpl->mSettings.antialias = on; }
 void FrameRenderer::resetTemporalHistory() { mImpl->mAo.resetHistory(); }
 Status FrameRenderer::render(const Camera& camera, Scheduler& scheduler, FrameTimings* timings) {
     return detail::guardStatus("render", mImpl->mSettings.log, [&] { return mImpl->render(camera, scheduler, timings); });

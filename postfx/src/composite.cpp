@@ -245,31 +245,14 @@ namespace detail {
 HWY_EXPORT(CompositeRows);
 }  // namespace detail
 
-namespace {
-
-// Built once, immutable afterwards.
-struct Tables {
-    std::array<float, 256> decode;
-    Tables() {
-        for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbToLinear(float(i) / 255.0f);
-    }
-};
-const Tables& tables() {
-    static const Tables t;
-    return t;
-}
-
-}  // namespace
-
 void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, const CompositeSettings& settings,
                uint32_t* out, int outStride, Scheduler& scheduler, SimdTarget simd) {
-    const Tables& t = tables();
     struct Ctx {
         detail::CompositeJob job;
         void (*fn)(const detail::CompositeJob&, int, int);
     };
     const SimdTarget target = resolveSimdTarget(simd);
-    Ctx ctx{{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16, t.decode.data()},
+    Ctx ctx{{&gbuffer, ao, aoStride, &settings, glm::normalize(settings.lightDirView), out, outStride, 16, srgbDecodeTable()},
             detail::pickKernel(HWY_DISPATCH_TABLE(detail::CompositeRows), target)};
     const uint32_t tasks = uint32_t((gbuffer.height + ctx.job.rowsPerTask - 1) / ctx.job.rowsPerTask);
     scheduler.parallelFor(

@@ -17,6 +17,7 @@
 
 #include "binning.h"
 #include "clusters.h"
+#include "edge_coverage.h"
 #include "core/api_guard.h"
 #include "core/matrix_checks.h"
 #include "core/parallel.h"
@@ -34,6 +35,7 @@ namespace {
 using detail::PostVertex;
 using detail::kTile;
 using detail::SetupTri;
+using detail::TileRange;
 
 constexpr uint32_t kVerticesPerTask = 8192;
 // Set-up chunks: kChunksPerWorker per worker thread, for load balance, but no
@@ -106,15 +108,6 @@ struct ClusterTaskOut {
     bool valid = false;
 };
 
-// One chunk's triangles in one tile: the tile's list is its ranges in chunk
-// order, so the tile task reads neither the chunks nor their empty bins.
-struct TileRange {
-    const SetupTri* tris;
-    const detail::SetupTex* texs;
-    const detail::BinRun* runs;
-    uint32_t numRuns;
-};
-
 struct Chunk {
     const SetupTri* tris = nullptr;  // numTris set-up triangles, in the arena or in overflow
     uint32_t numTris = 0;
@@ -133,6 +126,7 @@ struct Rasterizer::Impl {
     detail::TransformVerticesFn transform = nullptr;
     detail::SetupTrianglesFn setupTriangles = nullptr;
     detail::CullClustersFn cullClusterKernel = nullptr;
+    detail::EdgePixelsFn edgePixels = nullptr;
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -157,6 +151,8 @@ struct Rasterizer::Impl {
     std::vector<uint32_t> tileRangeStart;  // numTiles + 1 offsets into tileRanges
     std::vector<TileRange> tileRanges;
     detail::TileScratchPool tileScratch;
+    std::vector<uint32_t> coverageFirstPrim;  // per draw, for the coverage pass
+    std::vector<uint64_t> coverageEdges;      // per tile
 
     // The frame's stages, in order; each parallel one runs the task below it.
     struct DrawTotals {
@@ -169,6 +165,8 @@ struct Rasterizer::Impl {
     void setupStage(uint64_t survivingTriangles, Scheduler& scheduler);
     void buildTileRanges(RasterStats& stats);
     void rasterStage(Scheduler& scheduler);
+    uint64_t coverageStage(Scheduler& scheduler);
+    void coverageTile(uint32_t tile);
 
     void cullClusters(uint32_t task);
     void transformVertices(uint32_t task);
@@ -184,6 +182,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
     mImpl->transform = detail::vertexKernel(target);
     mImpl->setupTriangles = detail::setupKernel(target);
     mImpl->cullClusterKernel = detail::clusterKernel(target);
+    mImpl->edgePixels = detail::edgePixelsKernel(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -435,7 +434,7 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
     RasterStats stats;
     m.frame = &frame;
     m.target = target;
-    m.viewport = detail::makeViewport(target.width, target.height);
+    m.viewport = detail::makeViewport(target.width, target.height, target.coverage != nullptr);
     m.tilesX = (target.width + kTile - 1) / kTile;
     m.tilesY = (target.height + kTile - 1) / kTile;
 
@@ -451,6 +450,11 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
     m.buildTileRanges(stats);
     m.rasterStage(scheduler);
     stats.rasterMs = detail::msSince(t0);
+    if (target.coverage) {
+        t0 = std::chrono::steady_clock::now();
+        stats.edgePixels = m.coverageStage(scheduler);
+        stats.coverageMs = detail::msSince(t0);
+    }
 
     m.frame = nullptr;
     if (statsOut) *statsOut = stats;
@@ -638,6 +642,29 @@ void Rasterizer::Impl::buildTileRanges(RasterStats& stats) {
 void Rasterizer::Impl::rasterStage(Scheduler& scheduler) {
     tileScratch.reset(std::max<uint32_t>(1, scheduler.concurrency()));
     scheduler.parallelFor(uint32_t(tilesX * tilesY), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, this);
+}
+
+// Edge coverage per tile, once every tile is resolved (an edge pixel's
+// neighbours may lie in other tiles), with the tile's triangle ranges.
+uint64_t Rasterizer::Impl::coverageStage(Scheduler& scheduler) {
+    coverageFirstPrim.resize(frame->numDraws);
+    for (uint32_t i = 0; i < frame->numDraws; ++i) coverageFirstPrim[i] = draws[i].firstPrim;
+    const uint32_t numTiles = uint32_t(tilesX * tilesY);
+    coverageEdges.assign(numTiles, 0);
+    tileScratch.reset(std::max<uint32_t>(1, scheduler.concurrency()));
+    scheduler.parallelFor(numTiles, [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->coverageTile(i); }, this);
+    uint64_t total = 0;
+    for (const uint64_t e : coverageEdges) total += e;
+    return total;
+}
+
+void Rasterizer::Impl::coverageTile(uint32_t tile) {
+    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels};
+    const uint32_t slot = tileScratch.acquire();
+    coverageEdges[tile] = detail::coverageTile(f, int(tile % uint32_t(tilesX)) * kTile, int(tile / uint32_t(tilesX)) * kTile,
+                                               tileRanges.data() + tileRangeStart[tile], tileRangeStart[tile + 1] - tileRangeStart[tile],
+                                               tileScratch.buffer(slot));
+    tileScratch.release(slot);
 }
 
 }  // namespace obscura

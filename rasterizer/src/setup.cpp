@@ -100,8 +100,17 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
     // ceil((v - 128) / 256) for the first centre >= v; floor for the last <= v.
     auto firstCentre = [](int32_t v) { return int32_t((int64_t(v) - kHalf + kSubpixelScale - 1) >> kSubpixelBits); };
     auto lastCentre = [](int32_t v) { return int32_t((int64_t(v) - kHalf) >> kSubpixelBits); };
-    const int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
-    const int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
+    int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
+    int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
+    // The pixels the triangle overlaps, for one between pixel centres.
+    if (vp.keepCentreless && minX > maxX) {
+        minX = std::max(minXf >> kSubpixelBits, 0);
+        maxX = std::min(maxXf >> kSubpixelBits, vp.width - 1);
+    }
+    if (vp.keepCentreless && minY > maxY) {
+        minY = std::max(minYf >> kSubpixelBits, 0);
+        maxY = std::min(maxYf >> kSubpixelBits, vp.height - 1);
+    }
     if (minX > maxX || minY > maxY) return;
     const ScreenVertex* v[3] = {&a, &b, &c};
     int64_t edgeA[3], edgeB[3], edgeQ[3];
@@ -120,7 +129,7 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
         edgeB[e] = B;
         edgeQ[e] = K >> kSubpixelBits;  // arithmetic shift = floor division
     }
-    if (!coversACentreOfSmallBox(edgeA, edgeB, edgeQ, minX, minY, maxX, maxY)) return;
+    if (!vp.keepCentreless && !coversACentreOfSmallBox(edgeA, edgeB, edgeQ, minX, minY, maxX, maxY)) return;
     // Written in place (SetupTri's constructor initializes nothing). Filling a local
     // and copying it in stalled on store forwarding (the copy's wide loads read the
     // local's narrow stores): a quarter of set-up on the tiny-triangles scene.
@@ -169,8 +178,9 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
     sink.binCodes->push_back(binCode(minX, minY, maxX, maxY, t.flags, vp.tilesX));
 }
 
-ViewportParams makeViewport(int width, int height) {
+ViewportParams makeViewport(int width, int height, bool keepCentreless) {
     ViewportParams vp;
+    vp.keepCentreless = keepCentreless;
     vp.width = width;
     vp.height = height;
     vp.tilesX = (width + kTile - 1) / kTile;

@@ -154,9 +154,13 @@ struct ViewportParams {
     int width, height;
     int tilesX;            //!< tiles per row
     float guardX, guardY;  //!< guard band half-extent in NDC units (>= 1)
+    //! Keep triangles that cover no pixel centre, boxed by the pixels they
+    //! overlap: they make no fragment, but edge coverage samples them (a
+    //! curved mesh's silhouette is mostly such slivers).
+    bool keepCentreless;
 };
 
-ViewportParams makeViewport(int width, int height);
+ViewportParams makeViewport(int width, int height, bool keepCentreless = false);
 
 //! Where set-up writes one chunk's triangles: its slice of the frame's arena
 //! (one huge-page allocation for every chunk: a first frame faults in a few

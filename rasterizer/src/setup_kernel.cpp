@@ -165,8 +165,15 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         const auto minYf = hn::Min(hn::Min(Y[0], Y[1]), Y[2]), maxYf = hn::Max(hn::Max(Y[0], Y[1]), Y[2]);
         auto firstCentre = [&](VI v) { return hn::ShiftRight<kSubpixelBits>(hn::Add(v, hn::Set(di, kSubpixelScale - 1 - kHalf))); };
         auto lastCentre = [&](VI v) { return hn::ShiftRight<kSubpixelBits>(hn::Sub(v, hn::Set(di, kHalf))); };
-        const auto minX = hn::Max(firstCentre(minXf), zeroI), maxX = hn::Min(lastCentre(maxXf), hn::Set(di, vp.width - 1));
-        const auto minY = hn::Max(firstCentre(minYf), zeroI), maxY = hn::Min(lastCentre(maxYf), hn::Set(di, vp.height - 1));
+        auto minX = hn::Max(firstCentre(minXf), zeroI), maxX = hn::Min(lastCentre(maxXf), hn::Set(di, vp.width - 1));
+        auto minY = hn::Max(firstCentre(minYf), zeroI), maxY = hn::Min(lastCentre(maxYf), hn::Set(di, vp.height - 1));
+        if (vp.keepCentreless) {  // emitFacing's box of overlapped pixels
+            const auto emptyX = minX > maxX, emptyY = minY > maxY;
+            minX = hn::IfThenElse(emptyX, hn::Max(hn::ShiftRight<kSubpixelBits>(minXf), zeroI), minX);
+            maxX = hn::IfThenElse(emptyX, hn::Min(hn::ShiftRight<kSubpixelBits>(maxXf), hn::Set(di, vp.width - 1)), maxX);
+            minY = hn::IfThenElse(emptyY, hn::Max(hn::ShiftRight<kSubpixelBits>(minYf), zeroI), minY);
+            maxY = hn::IfThenElse(emptyY, hn::Min(hn::ShiftRight<kSubpixelBits>(maxYf), hn::Set(di, vp.height - 1)), maxY);
+        }
         auto keep = hn::And(hn::Not(minX > maxX), hn::Not(minY > maxY));
         if (hn::AllFalse(di, keep)) continue;
 
@@ -196,7 +203,7 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
         const auto spanX = hn::Sub(maxX, minX), spanY = hn::Sub(maxY, minY);
         const auto one = hn::Set(di, 1);
         const auto smallBox = hn::And(keep, hn::And(hn::Not(spanX > one), hn::Not(spanY > one)));
-        if (!hn::AllFalse(di, smallBox)) {
+        if (!vp.keepCentreless && !hn::AllFalse(di, smallBox)) {
             const VD cx = hn::PromoteTo(dd, minX), cy = hn::PromoteTo(dd, minY);
             auto in00 = hn::PromoteTo(dd, hn::VecFromMask(di, smallBox)) < zeroD;  // -1 where set
             auto in10 = in00, in01 = in00, in11 = in00;

@@ -20,6 +20,15 @@ struct TileBuffer {
     uint32_t* albedo;
 };
 
+//! One chunk's triangles in one tile: a tile's list is its ranges in chunk
+//! order, so the tile task reads neither the chunks nor their empty bins.
+struct TileRange {
+    const SetupTri* tris;
+    const SetupTex* texs;
+    const BinRun* runs;
+    uint32_t numRuns;
+};
+
 //! Planes of a TileBuffer (each kTile * kTile 32-bit values).
 inline constexpr size_t kTilePlanes = 7;
 

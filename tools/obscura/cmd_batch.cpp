@@ -241,8 +241,7 @@ Json renderView(const View& v, const CommonOptions& base, const BatchOptions& b,
     files->push_back(cameraOutput((std::filesystem::path(dir) / (name + ".camera.json")).string(), camera, opt.width, opt.height));
     for (const Json& aov : j.value("aov", Json::array())) {
         const std::string a = aov.is_string() ? aov.get<std::string>() : "";
-        if (a != "depth" && a != "normal" && a != "albedo" && a != "ao" && a != "ao-raw" && a != "ao-half")
-            throw std::runtime_error("aov: unknown pass '" + aov.dump() + "' (depth, normal, albedo, ao, ao-raw, ao-half)");
+        if (!isAovName(a)) throw std::runtime_error("aov: unknown pass '" + aov.dump() + "' (" + kAovNames + ")");
         files->push_back(aovOutput(a, aovPath(imagePath, a), *r.renderer));
     }
     result["render_ms"] = msSince(start);

@@ -51,12 +51,13 @@ Summary summarize(std::vector<double> v) {
 }
 
 // One frame's stage times, in the order of kStageNames.
-constexpr int kStages = 11, kGbufferStage = 3;
-constexpr const char* kStageNames[kStages] = {"vertex", "setup",    "raster",  "gbuffer",   "downsample", "ao",
-                                              "blur",   "upsample", "postfx",  "composite", "frame"};
+constexpr int kStages = 13, kGbufferStage = 4;
+constexpr const char* kStageNames[kStages] = {"vertex", "setup", "raster",   "coverage", "gbuffer",   "downsample", "ao",
+                                              "blur",   "upsample", "postfx", "composite", "antialias", "frame"};
 void appendStages(const FrameTimings& t, std::vector<double> (&out)[kStages]) {
-    const double v[kStages] = {t.vertexMs,       t.setupMs,   t.rasterMs,        t.gbufferMs,  t.ao.downsampleMs, t.ao.aoMs,
-                               t.ao.blurMs,      t.ao.upsampleMs, t.postfxMs,    t.compositeMs, t.frameMs};
+    const double v[kStages] = {t.vertexMs,  t.setupMs,       t.rasterMs,  t.raster.coverageMs, t.gbufferMs,
+                               t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs, t.ao.upsampleMs,     t.postfxMs,
+                               t.compositeMs, t.antialiasMs, t.frameMs};
     for (int k = 0; k < kStages; ++k) out[k].push_back(v[k]);
 }
 
@@ -192,6 +193,9 @@ int runBench(int argc, char** argv) {
     std::printf("clusters: %llu of %llu culled (%llu triangles skipped before set-up); vertices: those transformed\n",
                 (unsigned long long)t.raster.clustersCulled, (unsigned long long)t.raster.clustersIn,
                 (unsigned long long)t.raster.trianglesInCulledClusters);
+    if (t.raster.edgePixels)
+        std::printf("anti-aliasing: %llu edge pixels (%.1f%%) given coverage samples\n", (unsigned long long)t.raster.edgePixels,
+                    100.0 * double(t.raster.edgePixels) / pixels);
     std::printf("%-10s %9s %9s %9s\n", "stage", "min_ms", "median_ms", "max_ms");  // downsample..upsample: post-fx passes
     for (int k = 0; k < kStages; ++k) {
         const Summary s = summarize(stages[k]);

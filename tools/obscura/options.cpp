@@ -9,6 +9,7 @@
 
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
+#include "outputs.h"
 
 namespace obscura::cli {
 
@@ -100,6 +101,13 @@ OptionResult parseFrameOption(const std::string& a, const char* value, bool hasV
     if (a == "--hash") {
         out.hash = true;
         return {1, ""};
+    }
+    if (a == "--aa") {
+        if (!hasValue) return {1, a + " needs a value"};
+        const std::string mode = value;
+        if (mode != "on" && mode != "off") return {2, a + ": expected on or off, got '" + mode + "'"};
+        out.antialias = mode == "on";
+        return {2, ""};
     }
     if (a == "--cluster-culling") {
         out.clusterCulling = true;
@@ -202,9 +210,7 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
             while (pos <= text.size()) {
                 const size_t comma = text.find(',', pos);
                 const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-                if (item != "depth" && item != "normal" && item != "albedo" && item != "ao" && item != "ao-raw" &&
-                    item != "ao-half")
-                    return {2, "--aov: unknown pass '" + item + "' (depth, normal, albedo, ao, ao-raw, ao-half)"};
+                if (!isAovName(item)) return {2, "--aov: unknown pass '" + item + "' (" + kAovNames + ")"};
                 out.aovs.push_back(item);
                 if (comma == std::string::npos) break;
                 pos = comma + 1;
@@ -284,6 +290,7 @@ const char* commonOptionsHelp() {
            "  --threads N           worker threads (default: all hardware threads)\n"
            "  --simd T              scalar | sse4 | avx2 | avx512 | neon | best (default best)\n"
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
+           "  --aa on|off           anti-aliasing of the image (default on; data AOVs are never anti-aliased)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"
            "  --no-cluster-culling  skip the cull of 32-triangle clusters before vertex processing\n"
@@ -305,7 +312,7 @@ const char* commonOptionsHelp() {
            "  --ao-temporal         accumulate AO over frames (kernel rotated per frame, history reprojected)\n"
            "  --view lit|ao         final image or AO only\n"
            "  --hash                print a SHA-256 of each output's pixel data (with its size and format)\n"
-           "  --aov LIST            extra passes beside the image: depth,normal,albedo,ao,ao-raw,ao-half\n"
+           "  --aov LIST            extra passes beside the image: depth,normal,albedo,ao,ao-raw,ao-half,coverage\n"
            "                        (for -o DIR/NAME.png: DIR/NAME.P.exr, albedo as DIR/NAME.albedo.png)\n";
 }
 
@@ -387,6 +394,7 @@ FrameSettings frameSettings(const CommonOptions& opt) {
     settings.simd = opt.simd;
     settings.ao = opt.ao;
     settings.clusterCulling = opt.clusterCulling;
+    settings.antialias = opt.antialias;
     settings.composite.aoOnly = opt.aoOnly;
     return settings;
 }

@@ -39,6 +39,7 @@ struct CommonOptions {
     std::vector<std::string> aovs;  // --aov LIST
     bool hash = false;     // --hash
     bool clusterCulling = true;  // --no-cluster-culling, --cluster-culling
+    bool antialias = true;       // --aa on|off
     bool aoReference = false;  // --ao reference
     int referenceRays = 256;   // --ao-reference-rays
     int frames = 1;            // render --frames N (temporal accumulation)

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "obscura/edge_coverage.h"
 #include "obscura/image_io.h"
 
 namespace obscura::cli {
@@ -20,6 +21,12 @@ OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer) {
     f.channels = 4;
     f.rgba = renderer.image();
     return f;
+}
+
+bool isAovName(const std::string& name) {
+    for (const char* n : {"depth", "normal", "albedo", "ao", "ao-raw", "ao-half", "coverage"})
+        if (name == n) return true;
+    return false;
 }
 
 OutputFile aovOutput(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo) {
@@ -45,6 +52,19 @@ OutputFile aovOutput(const std::string& aov, const std::string& path, const Fram
                 f.values[3 * o] = v.x;
                 f.values[3 * o + 1] = v.y;
                 f.values[3 * o + 2] = v.z;
+            }
+        return f;
+    }
+    if (aov == "coverage") {  // the share of each pixel's samples that its neighbours' surfaces take
+        f.channels = 1;
+        f.values.assign(n, 0.0f);
+        const bool antialiased = gb.coverage && renderer.settings().antialias;
+        for (int y = 0; antialiased && y < gb.height; ++y)
+            for (int x = 0; x < gb.width; ++x) {
+                const uint32_t word = gb.coverage[size_t(y) * size_t(gb.stride) + size_t(x)];
+                int others = 0;
+                for (int k = 0; k < kCoverageEntries; ++k) others += coverageSamples(word, k);
+                f.values[size_t(y) * size_t(gb.width) + size_t(x)] = float(others) / float(kCoverageSamples);
             }
         return f;
     }

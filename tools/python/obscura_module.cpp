@@ -293,7 +293,8 @@ PYBIND11_MODULE(_obscura, m) {
         .def_readwrite("simd", &FrameSettings::simd)
         .def_readwrite("ao", &FrameSettings::ao)
         .def_readwrite("composite", &FrameSettings::composite)
-        .def_readwrite("clusterCulling", &FrameSettings::clusterCulling);
+        .def_readwrite("clusterCulling", &FrameSettings::clusterCulling)
+        .def_readwrite("antialias", &FrameSettings::antialias);
 
     py::class_<Camera>(m, "Camera")
         .def(py::init([](std::array<float, 3> eye, std::array<float, 3> target, std::array<float, 3> up, float fov,

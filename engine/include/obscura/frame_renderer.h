@@ -6,6 +6,7 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "obscura/antialias.h"
 #include "obscura/ao.h"
 #include "obscura/composite.h"
 #include "obscura/gbuffer.h"
@@ -25,6 +26,10 @@ struct FrameSettings {
     //! processing; never changes a pixel. Costs 56 bytes per cluster and the
     //! cluster build in setScene.
     bool clusterCulling = true;
+    //! Anti-alias the final image: 16 coverage samples per edge pixel, blended
+    //! in linear light (obscura/edge_coverage.h). Depth, normal, id and AO
+    //! planes stay point-sampled at pixel centres either way.
+    bool antialias = true;
     LogSink log;  //!< warnings (rejected draws) and the reason of every failed call
 };
 
@@ -35,6 +40,7 @@ struct FrameTimings {
     AoTimings ao;            //!< per post-fx pass
     double postfxMs = 0;     //!< all AO passes
     double compositeMs = 0;
+    double antialiasMs = 0;  //!< edge coverage (raster.coverageMs) plus the resolve
     double frameMs = 0;      //!< the whole frame
     RasterStats raster;
     uint32_t rejectedDraws = 0;  //!< draws naming a missing mesh, plus the rasterizer's rejections
@@ -85,6 +91,8 @@ public:
     Status setAoSettings(const AoSettings& ao);
     //! Changes the lighting of the next frames.
     void setCompositeSettings(const CompositeSettings& composite);
+    //! Turns anti-aliasing of the next frames on or off.
+    void setAntialias(bool on);
     //! Forgets the temporal AO history (call after a camera cut).
     void resetTemporalHistory();
     //! Renders the scene's own instances.

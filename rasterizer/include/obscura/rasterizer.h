@@ -101,6 +101,7 @@ struct RasterStats {
     double vertexMs = 0;      //!< vertex transform
     double setupMs = 0;       //!< clip, cull, snap, set-up and binning
     double rasterMs = 0;      //!< tile rasterization and attribute resolve
+    double coverageMs = 0;    //!< edge coverage (only with a coverage plane)
     uint64_t verticesIn = 0;      //!< vertices transformed
     uint64_t trianglesIn = 0;     //!< triangles submitted
     uint64_t trianglesSetUp = 0;  //!< triangles (after clipping) that reached binning
@@ -110,6 +111,7 @@ struct RasterStats {
     uint64_t clustersIn = 0;         //!< clusters of the valid draws
     uint64_t clustersCulled = 0;     //!< of those, wholly outside the view or facing away
     uint64_t trianglesInCulledClusters = 0;  //!< triangles skipped with them (counted in trianglesIn)
+    uint64_t edgePixels = 0;         //!< pixels given coverage samples (obscura/edge_coverage.h)
 };
 
 class Rasterizer {
@@ -119,7 +121,8 @@ public:
     Rasterizer(const Rasterizer&) = delete;
     Rasterizer& operator=(const Rasterizer&) = delete;
 
-    //! Rasterizes `frame` into `target` (every pixel of every plane is written).
+    //! Rasterizes `frame` into `target` (every pixel of every plane is written;
+    //! the coverage plane, edge_coverage.h, only when target.coverage is set).
     //! target.width/height in [1, kMaxImageSize]. Scratch grows to the largest
     //! frame seen and is reused, so steady-state frames do not allocate.
     //! Bad draws are skipped and counted in `stats`; the frame still completes.

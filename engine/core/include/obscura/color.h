@@ -8,4 +8,10 @@ float srgbToLinear(float encoded);
 //! Linear value, clamped to [0, 1] -> sRGB-encoded.
 float linearToSrgb(float linear);
 
+//! srgbToLinear(code / 255) for the 256 codes (built once, immutable).
+const float* srgbDecodeTable();
+//! The nearest sRGB code of a linear value: srgbToLinear((k + 0.5) / 255) for
+//! k in [0, 255), ascending; the code is how many of them lie below the value.
+const float* srgbCodeThresholds();
+
 }  // namespace obscura

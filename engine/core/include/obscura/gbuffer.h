@@ -27,6 +27,8 @@ struct GBufferView {
     uint32_t* normal = nullptr; //!< view-space unit normal, octahedral, two snorm16: x in bits 0-15, y in 16-31
     uint32_t* albedo = nullptr; //!< RGBA8, R in the low byte; RGB sRGB-encoded, A linear
     uint32_t* primId = nullptr; //!< global triangle index in submission order; kNoPrimitive = background
+    //! Optional: edge coverage words (edge_coverage.h), written when non-null.
+    uint32_t* coverage = nullptr;
 };
 
 //! Read-only view, as post-fx sees it.
@@ -38,14 +40,16 @@ struct GBufferConstView {
     const uint32_t* normal = nullptr;
     const uint32_t* albedo = nullptr;
     const uint32_t* primId = nullptr;
+    const uint32_t* coverage = nullptr;
 
     GBufferConstView() = default;
     GBufferConstView(const GBufferView& v)  // NOLINT: implicit by design
         : width(v.width), height(v.height), stride(v.stride), depth(v.depth),
-          normal(v.normal), albedo(v.albedo), primId(v.primId) {}
+          normal(v.normal), albedo(v.albedo), primId(v.primId), coverage(v.coverage) {}
 };
 
-//! Owning G-buffer with tightly packed planes (stride == width).
+//! Owning G-buffer with tightly packed planes (stride == width). The coverage
+//! plane is allocated on first use (withCoverage).
 class GBuffer {
 public:
     GBuffer() = default;
@@ -58,25 +62,36 @@ public:
         mNormal.resize(n);
         mAlbedo.resize(n);
         mPrimId.resize(n);
+        if (mWantCoverage) mCoverage.resize(n);
         mWidth = width;
         mHeight = height;
     }
     int width() const { return mWidth; }
     int height() const { return mHeight; }
+    //! Allocates the coverage plane (kept from then on). Throws std::bad_alloc like resize.
+    void withCoverage() {
+        mCoverage.resize(size_t(mWidth) * size_t(mHeight));
+        mWantCoverage = true;  // only once the plane holds the size
+    }
+    bool hasCoverage() const { return mWantCoverage; }
+    //! The planes; coverage is null until withCoverage.
     GBufferView view() {
-        return {mWidth, mHeight, mWidth, mDepth.data(), mNormal.data(), mAlbedo.data(), mPrimId.data()};
+        return {mWidth, mHeight, mWidth, mDepth.data(), mNormal.data(), mAlbedo.data(), mPrimId.data(),
+                mWantCoverage ? mCoverage.data() : nullptr};
     }
     GBufferConstView view() const {
         GBufferConstView v;
         v.width = mWidth; v.height = mHeight; v.stride = mWidth;
         v.depth = mDepth.data(); v.normal = mNormal.data(); v.albedo = mAlbedo.data(); v.primId = mPrimId.data();
+        v.coverage = mWantCoverage ? mCoverage.data() : nullptr;
         return v;
     }
 
 private:
     int mWidth = 0, mHeight = 0;
+    bool mWantCoverage = false;
     std::vector<float, detail::LargeAllocator<float>> mDepth;
-    std::vector<uint32_t, detail::LargeAllocator<uint32_t>> mNormal, mAlbedo, mPrimId;
+    std::vector<uint32_t, detail::LargeAllocator<uint32_t>> mNormal, mAlbedo, mPrimId, mCoverage;
 };
 
 // Octahedral normal encoding (Cigolle et al. 2014, "A Survey of Efficient

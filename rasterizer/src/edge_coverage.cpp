@@ -1,0 +1,280 @@
+#include "edge_coverage.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+
+#include "obscura/edge_coverage.h"
+
+namespace obscura::detail {
+namespace {
+
+constexpr int kSamples = kCoverageSamples;
+constexpr int32_t kNotEdge = -1;
+constexpr int kPixels = kTile * kTile;
+// Scratch: plane 0 maps tile pixels to batch slots, plane 1 lists the edge
+// pixels, the other planes hold a batch's sample depths and triangles.
+constexpr int kBatch = 2048;  // 32 values and a flag per pixel fit the five planes left
+
+// Sample i + 4 j of a pixel sits at ((i + 0.5) / 4, (j + 0.5) / 4).
+constexpr int64_t kFirstSample = kSubpixelScale / 8;
+constexpr int64_t kSampleStep = kSubpixelScale / 4;
+constexpr float kSampleOffset[4] = {0.125f, 0.375f, 0.625f, 0.875f};
+
+struct Batch {
+    const uint64_t (*rowMask)[2];  // per tile row, bit x: pixel x is in the batch
+    int32_t* slotOf;      // per tile pixel, its slot in the batch or kNotEdge
+    const uint32_t* pixels;  // tile-local indices of the batch's pixels
+    int count;
+    float* depth;         // kSamples per slot: nearest inverse depth, 0 = none
+    uint32_t* prim;       // kSamples per slot: its triangle
+    uint8_t* masked;      // per slot: an alpha-masked triangle covers a sample
+};
+
+// A triangle's edges with full precision (in 1/256 pixel), rebuilt from its
+// set-up record: vertex 0 and the coefficients give the other two vertices.
+struct SampleEdges {
+    int64_t X[3], Y[3];  // the vertices
+    int64_t A[3], B[3], C[3];
+};
+
+SampleEdges sampleVertices(const SetupTri& t) {
+    SampleEdges e;
+    e.X[0] = int64_t(t.x0 * float(kSubpixelScale));
+    e.Y[0] = int64_t(t.y0 * float(kSubpixelScale));
+    // Edge k runs from vertex k+1 to k+2: A = y(k+1) - y(k+2), B = x(k+2) - x(k+1).
+    e.X[1] = e.X[0] + t.edgeB[2], e.Y[1] = e.Y[0] - t.edgeA[2];
+    e.X[2] = e.X[0] - t.edgeB[1], e.Y[2] = e.Y[0] + t.edgeA[1];
+    return e;
+}
+
+void sampleEdges(const SetupTri& t, SampleEdges& e) {
+    const int64_t fromX[3] = {e.X[1], e.X[2], e.X[0]}, fromY[3] = {e.Y[1], e.Y[2], e.Y[0]};
+    for (int k = 0; k < 3; ++k) {
+        e.A[k] = t.edgeA[k];
+        e.B[k] = t.edgeB[k];
+        // Top-left rule as set-up's: a sample on a shared edge goes to one triangle.
+        const bool topLeft = e.A[k] > 0 || (e.A[k] == 0 && e.B[k] > 0);
+        e.C[k] = -(e.A[k] * fromX[k] + e.B[k] * fromY[k]) - (topLeft ? 0 : 1);
+    }
+}
+
+// The first and last pixel whose samples, at [p + 1/8, p + 7/8], a span [lo, hi] (1/256 pixel) can reach.
+int firstSamplePixel(int64_t lo) { return int((lo - (kSubpixelScale - kFirstSample) + kSubpixelScale - 1) >> kSubpixelBits); }
+int lastSamplePixel(int64_t hi) { return int((hi - kFirstSample) >> kSubpixelBits); }
+
+// Tests one triangle against the samples of the batch pixel at (px, py).
+void samplePixel(const SetupTri& t, const SampleEdges& e, bool alphaMasked, int px, int py, int slot, const Batch& b) {
+    const int64_t x0 = int64_t(px) * kSubpixelScale + kFirstSample, y0 = int64_t(py) * kSubpixelScale + kFirstSample;
+    // The three edges' smallest value per sample: inside where it is >= 0.
+    int64_t least[kSamples];
+    for (int k = 0; k < 3; ++k) {
+        const int64_t base = e.A[k] * x0 + e.B[k] * y0 + e.C[k];
+        for (int s = 0; s < kSamples; ++s) {
+            const int64_t v = base + e.A[k] * (kSampleStep * (s & 3)) + e.B[k] * (kSampleStep * (s >> 2));
+            least[s] = k == 0 ? v : std::min(least[s], v);
+        }
+    }
+    uint32_t inside = 0;
+    for (int s = 0; s < kSamples; ++s) inside |= uint32_t(least[s] >= 0) << s;
+    if (!inside) return;
+    if (alphaMasked) {
+        b.masked[slot] = 1;
+        return;
+    }
+    float* depth = b.depth + size_t(slot) * kSamples;
+    uint32_t* prim = b.prim + size_t(slot) * kSamples;
+    // Without branches: which samples pass is as good as random.
+    const float fx = float(px) - t.x0, fy = float(py) - t.y0;
+    for (int s = 0; s < kSamples; ++s) {
+        // The raster pass's plane evaluation, (c + a dx) + b dy, at the sample.
+        const float dx = fx + kSampleOffset[s & 3], dy = fy + kSampleOffset[s >> 2];
+        const float z = (t.invW.c + t.invW.a * dx) + t.invW.b * dy;
+        // Larger is nearer; a tie keeps the earlier triangle, as the raster pass does.
+        const bool nearer = least[s] >= 0 && z > depth[s];
+        depth[s] = nearer ? z : depth[s];
+        prim[s] = nearer ? t.primId : prim[s];
+    }
+}
+
+uint32_t drawOf(const CoverageFrame& f, uint32_t prim) {
+    const uint32_t* end = f.drawFirstPrim + f.numDraws;
+    return uint32_t(std::upper_bound(f.drawFirstPrim, end, prim) - f.drawFirstPrim);
+}
+
+// The coverage word of a batch pixel from its samples' triangles.
+uint32_t coverageWord(const CoverageFrame& f, int px, int py, const float* depth, const uint32_t* prim) {
+    const GBufferView& g = f.target;
+    const size_t stride = size_t(g.stride);
+    const uint32_t self = g.primId[size_t(py) * stride + size_t(px)];
+    uint32_t around[8];
+    int backgroundDir = -1;
+    for (int d = 0; d < 8; ++d) {
+        const int x = px + kCoverageDx[d], y = py + kCoverageDy[d];
+        around[d] = (x < 0 || y < 0 || x >= g.width || y >= g.height) ? self : g.primId[size_t(y) * stride + size_t(x)];
+        if (around[d] == kNoPrimitive && backgroundDir < 0) backgroundDir = d;
+    }
+    const int emptyDir = self == kNoPrimitive || backgroundDir < 0 ? 8 : backgroundDir;
+    int count[9] = {};
+    uint32_t lastPrim = kNoPrimitive;
+    int lastDir = 8;
+    bool drawsKnown = false;
+    uint32_t selfDraw = ~0u, aroundDraw[8];
+    for (int s = 0; s < kSamples; ++s) {
+        if (!(depth[s] > 0.0f)) {
+            ++count[emptyDir];
+            continue;
+        }
+        const uint32_t p = prim[s];
+        if (p != lastPrim) {
+            lastPrim = p;
+            lastDir = -1;
+            if (p == self) lastDir = 8;
+            for (int d = 0; d < 8 && lastDir < 0; ++d)
+                if (around[d] == p) lastDir = d;
+            if (lastDir < 0) {
+                // A triangle no centre around shows (thinner than a pixel): the
+                // colour of the same mesh instance nearby stands in for it.
+                if (!drawsKnown) {
+                    selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
+                    for (int d = 0; d < 8; ++d) aroundDraw[d] = around[d] == kNoPrimitive ? ~0u : drawOf(f, around[d]);
+                    drawsKnown = true;
+                }
+                const uint32_t draw = drawOf(f, p);
+                if (selfDraw == draw) lastDir = 8;
+                for (int d = 0; d < 8 && lastDir < 0; ++d)
+                    if (aroundDraw[d] == draw) lastDir = d;
+                if (lastDir < 0) lastDir = 8;
+            }
+        }
+        ++count[lastDir];
+    }
+    uint32_t word = 0;
+    for (int k = 0; k < kCoverageEntries; ++k) {
+        int best = -1;
+        for (int d = 0; d < 8; ++d)
+            if (count[d] > 0 && (best < 0 || count[d] > count[best])) best = d;
+        if (best < 0) break;
+        word |= coverageEntry(best, count[best]) << (9 * k);
+        count[best] = 0;
+    }
+    return word;
+}
+
+// The bits of pixels [x0, x1] within the 64-pixel word starting at `base`.
+uint64_t spanBits(int x0, int x1, int base) {
+    const int a = std::max(x0 - base, 0), b = std::min(x1 - base, 63);
+    if (a > b) return 0;
+    const uint64_t upTo = b == 63 ? ~uint64_t(0) : (uint64_t(1) << (b + 1)) - 1;
+    return upTo & ~((uint64_t(1) << a) - 1);
+}
+
+// Rasterizes the tile's triangles at the batch pixels' samples.
+void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRanges, const Batch& b) {
+    std::fill(b.depth, b.depth + size_t(b.count) * kSamples, 0.0f);
+    std::fill(b.masked, b.masked + b.count, uint8_t(0));
+    int minX = kTile, minY = kTile, maxX = -1, maxY = -1;  // the batch's box, tile-local
+    for (int i = 0; i < b.count; ++i) {
+        const int x = int(b.pixels[i] % kTile), y = int(b.pixels[i] / kTile);
+        minX = std::min(minX, x), maxX = std::max(maxX, x), minY = std::min(minY, y), maxY = std::max(maxY, y);
+    }
+    for (uint32_t r = 0; r < numRanges; ++r) {
+        const TileRange& range = ranges[r];
+        for (uint32_t k = 0; k < range.numRuns; ++k) {
+            const uint32_t first = range.runs[k].first & kBinIndexMask;
+            for (uint32_t n = 0; n < range.runs[k].count; ++n) {
+                const SetupTri& t = range.tris[first + n];
+                // Its box (of pixel centres) a pixel beyond, against the batch's first.
+                if (int(t.minX) - 1 - tileX > maxX || int(t.maxX) + 1 - tileX < minX || int(t.minY) - 1 - tileY > maxY ||
+                    int(t.maxY) + 1 - tileY < minY)
+                    continue;
+                SampleEdges e = sampleVertices(t);
+                // Then the pixels whose samples its vertices' box reaches.
+                const int bx0 = std::max(firstSamplePixel(std::min({e.X[0], e.X[1], e.X[2]})) - tileX, minX);
+                const int bx1 = std::min(lastSamplePixel(std::max({e.X[0], e.X[1], e.X[2]})) - tileX, maxX);
+                const int by0 = std::max(firstSamplePixel(std::min({e.Y[0], e.Y[1], e.Y[2]})) - tileY, minY);
+                const int by1 = std::min(lastSamplePixel(std::max({e.Y[0], e.Y[1], e.Y[2]})) - tileY, maxY);
+                if (bx0 > bx1 || by0 > by1) continue;
+                // Most triangles touch no pixel of the batch: one test per row of their box.
+                const uint64_t lo = spanBits(bx0, bx1, 0), hi = spanBits(bx0, bx1, 64);
+                bool touches = false;
+                for (int y = by0; y <= by1 && !touches; ++y) touches = ((b.rowMask[y][0] & lo) | (b.rowMask[y][1] & hi)) != 0;
+                if (!touches) continue;
+                const bool alphaMasked = t.tex != kNoTexture && range.texs[t.tex].shading->alphaCutoff >= 0.0f;
+                sampleEdges(t, e);
+                // The batch's pixels in the box, by their row bits.
+                for (int y = by0; y <= by1; ++y)
+                    for (int word = 0; word < 2; ++word)
+                        for (uint64_t bits = b.rowMask[y][word] & (word ? hi : lo); bits; bits &= bits - 1) {
+                            const int x = 64 * word + std::countr_zero(bits);
+                            samplePixel(t, e, alphaMasked, tileX + x, tileY + y, b.slotOf[y * kTile + x], b);
+                        }
+            }
+        }
+    }
+}
+
+}  // namespace
+
+uint64_t coverageTile(const CoverageFrame& f, int tileX, int tileY, const TileRange* ranges, uint32_t numRanges,
+                      const TileBuffer& scratch) {
+    const GBufferView& g = f.target;
+    const size_t stride = size_t(g.stride);
+    const int w = std::min(kTile, g.width - tileX), h = std::min(kTile, g.height - tileY);
+    int32_t* slotOf = reinterpret_cast<int32_t*>(scratch.invW);
+    uint32_t* edgeList = scratch.winner;
+    // The edge test over the tile and a one-pixel ring around it, then every
+    // pixel within kEdgeReach of an edge pixel: features thinner than a pixel
+    // beside an edge (a moulding's lit rim) cover no centre and raise no edge.
+    constexpr int kRing = kEdgeReach, kSpan = kTile + 2 * kRing;
+    uint8_t found[kSpan * kSpan];
+    std::memset(found, 0, sizeof(found));
+    uint32_t* xs = edgeList;  // a row's edge pixels, before the list is built
+    bool any = false;
+    for (int y = std::max(tileY - kRing, 0); y < std::min(tileY + h + kRing, g.height); ++y) {
+        const size_t row = size_t(y) * stride;
+        const size_t up = y > 0 ? row - stride : row, down = y + 1 < g.height ? row + stride : row;
+        const int x0 = std::max(tileX - kRing, 0), x1 = std::min(tileX + w + kRing, g.width);
+        const uint32_t n = f.edgePixels(g.depth + up, g.depth + row, g.depth + down, g.normal + up, g.normal + row, g.normal + down,
+                                        x0, x1, g.width, xs);
+        for (uint32_t i = 0; i < n; ++i) found[(y - tileY + kRing) * kSpan + (int(xs[i]) - tileX + kRing)] = 1;
+        any = any || n > 0;
+    }
+    uint32_t numEdges = 0;
+    for (int y = 0; y < h; ++y) {
+        std::memset(g.coverage + size_t(tileY + y) * stride + size_t(tileX), 0, sizeof(uint32_t) * size_t(w));
+        if (!any) continue;
+        for (int x = 0; x < w; ++x) {
+            bool near = false;
+            for (int dy = 0; dy <= 2 * kRing && !near; ++dy)
+                for (int dx = 0; dx <= 2 * kRing && !near; ++dx) near = found[(y + dy) * kSpan + x + dx] != 0;
+            if (near) edgeList[numEdges++] = uint32_t(y * kTile + x);
+        }
+    }
+    if (numEdges == 0) return 0;
+    std::fill(slotOf, slotOf + kPixels, kNotEdge);
+    float* depth = reinterpret_cast<float*>(scratch.primId);
+    uint32_t* prim = reinterpret_cast<uint32_t*>(depth + size_t(kBatch) * kSamples);
+    uint8_t* masked = reinterpret_cast<uint8_t*>(prim + size_t(kBatch) * kSamples);
+    uint64_t rowMask[kTile][2];
+    for (uint32_t start = 0; start < numEdges; start += uint32_t(kBatch)) {
+        const Batch b{rowMask, slotOf, edgeList + start, int(std::min<uint32_t>(uint32_t(kBatch), numEdges - start)), depth, prim, masked};
+        std::memset(rowMask, 0, sizeof(rowMask));
+        for (int i = 0; i < b.count; ++i) {
+            slotOf[b.pixels[i]] = i;
+            const uint32_t x = b.pixels[i] % kTile, y = b.pixels[i] / kTile;
+            rowMask[y][x / 64] |= uint64_t(1) << (x % 64);
+        }
+        sampleBatch(tileX, tileY, ranges, numRanges, b);
+        for (int i = 0; i < b.count; ++i) {
+            const int x = tileX + int(b.pixels[i] % kTile), y = tileY + int(b.pixels[i] / kTile);
+            // An alpha-masked triangle's coverage is its texels', which samples do not see: point-sampled.
+            g.coverage[size_t(y) * stride + size_t(x)] =
+                b.masked[i] ? 0u : coverageWord(f, x, y, depth + size_t(i) * kSamples, prim + size_t(i) * kSamples);
+            slotOf[b.pixels[i]] = kNotEdge;
+        }
+    }
+    return numEdges;
+}
+
+}  // namespace obscura::detail

@@ -1,0 +1,49 @@
+#pragma once
+// Edge coverage (obscura/edge_coverage.h): which pixels sit at a geometric
+// edge, and how their 16 samples split between the triangles seen around them.
+#include <cstdint>
+
+#include "obscura/gbuffer.h"
+#include "obscura/simd.h"
+#include "setup.h"
+#include "tile_kernel.h"
+
+namespace obscura::detail {
+
+//! A pixel is at an edge when the inverse depth is not affine across it in x
+//! or y (a silhouette or a crease: |w_a + w_b - 2 w_p| > kEdgeDepthCurvature w_p,
+//! w = 1 / depth, evaluated without a division), when coverage changes across
+//! it, or when a normal component (octahedral, snorm16) jumps by more than
+//! kEdgeNormalStep to a 4-neighbour.
+inline constexpr float kEdgeDepthCurvature = 1.0f / 128.0f;
+inline constexpr int kEdgeNormalStep = 3000;
+//! Coverage is sampled within this many pixels (Chebyshev) of an edge pixel.
+inline constexpr int kEdgeReach = 0;
+
+//! The edge test of pixel x (0 <= x < width) of a row, rows above and below
+//! given (the row itself at the image's border); the scalar reference of the kernel.
+bool isEdgePixel(const float* up, const float* row, const float* down, const uint32_t* nUp, const uint32_t* nRow,
+                 const uint32_t* nDown, int x, int width);
+
+//! Writes the edge pixels of [x0, x1) of a row, ascending, to xs; returns how
+//! many. Same arguments as isEdgePixel.
+using EdgePixelsFn = uint32_t (*)(const float* up, const float* row, const float* down, const uint32_t* nUp, const uint32_t* nRow,
+                                  const uint32_t* nDown, int x0, int x1, int width, uint32_t* xs);
+EdgePixelsFn edgePixelsKernel(SimdTarget target);
+
+struct CoverageFrame {
+    const uint32_t* drawFirstPrim = nullptr;  //!< ascending: each draw's first global triangle id
+    uint32_t numDraws = 0;
+    GBufferView target;                       //!< planes written by the raster pass; coverage written here
+    EdgePixelsFn edgePixels = nullptr;
+};
+
+//! Writes the coverage words of the tile whose top-left pixel is (tileX,
+//! tileY): finds its edge pixels, then rasterizes the tile's triangles (the
+//! raster pass's ranges, in the same order) at their 16 samples each, with
+//! the raster pass's edge functions and depth planes. `scratch` is a tile
+//! buffer, its contents overwritten. Returns the number of edge pixels.
+uint64_t coverageTile(const CoverageFrame& frame, int tileX, int tileY, const TileRange* ranges, uint32_t numRanges,
+                      const TileBuffer& scratch);
+
+}  // namespace obscura::detail
