@@ -19,9 +19,9 @@ constexpr int kBatch = 2048;  // 32 values and a flag per pixel fit the five pla
 // Sample i + 4 j of a pixel sits at ((i + 0.5) / 4, (j + 0.5) / 4).
 constexpr int64_t kFirstSample = kSubpixelScale / 8;
 constexpr int64_t kSampleStep = kSubpixelScale / 4;
-constexpr float kSampleOffset[4] = {0.125f, 0.375f, 0.625f, 0.875f};
 
 struct Batch {
+    SamplePixelFn samplePixel;
     const uint64_t (*rowMask)[2];  // per tile row, bit x: pixel x is in the batch
     int32_t* slotOf;      // per tile pixel, its slot in the batch or kNotEdge
     const uint32_t* pixels;  // tile-local indices of the batch's pixels
@@ -31,71 +31,45 @@ struct Batch {
     uint8_t* masked;      // per slot: an alpha-masked triangle covers a sample
 };
 
-// A triangle's edges with full precision (in 1/256 pixel), rebuilt from its
-// set-up record: vertex 0 and the coefficients give the other two vertices.
-struct SampleEdges {
-    int64_t X[3], Y[3];  // the vertices
-    int64_t A[3], B[3], C[3];
+// A triangle's vertices (1/256 pixel), rebuilt from its set-up record: vertex 0
+// and the edge coefficients give the other two.
+struct Vertices {
+    int64_t X[3], Y[3];
 };
 
-SampleEdges sampleVertices(const SetupTri& t) {
-    SampleEdges e;
-    e.X[0] = int64_t(t.x0 * float(kSubpixelScale));
-    e.Y[0] = int64_t(t.y0 * float(kSubpixelScale));
+Vertices verticesOf(const SetupTri& t) {
+    Vertices v;
+    v.X[0] = int64_t(t.x0 * float(kSubpixelScale));
+    v.Y[0] = int64_t(t.y0 * float(kSubpixelScale));
     // Edge k runs from vertex k+1 to k+2: A = y(k+1) - y(k+2), B = x(k+2) - x(k+1).
-    e.X[1] = e.X[0] + t.edgeB[2], e.Y[1] = e.Y[0] - t.edgeA[2];
-    e.X[2] = e.X[0] - t.edgeB[1], e.Y[2] = e.Y[0] + t.edgeA[1];
-    return e;
+    v.X[1] = v.X[0] + t.edgeB[2], v.Y[1] = v.Y[0] - t.edgeA[2];
+    v.X[2] = v.X[0] - t.edgeB[1], v.Y[2] = v.Y[0] + t.edgeA[1];
+    return v;
 }
 
-void sampleEdges(const SetupTri& t, SampleEdges& e) {
-    const int64_t fromX[3] = {e.X[1], e.X[2], e.X[0]}, fromY[3] = {e.Y[1], e.Y[2], e.Y[0]};
+SampleTriangle sampleTriangle(const SetupTri& t, const Vertices& v) {
+    SampleTriangle s;
+    const int64_t fromX[3] = {v.X[1], v.X[2], v.X[0]}, fromY[3] = {v.Y[1], v.Y[2], v.Y[0]};
     for (int k = 0; k < 3; ++k) {
-        e.A[k] = t.edgeA[k];
-        e.B[k] = t.edgeB[k];
+        s.A[k] = t.edgeA[k];
+        s.B[k] = t.edgeB[k];
         // Top-left rule as set-up's: a sample on a shared edge goes to one triangle.
-        const bool topLeft = e.A[k] > 0 || (e.A[k] == 0 && e.B[k] > 0);
-        e.C[k] = -(e.A[k] * fromX[k] + e.B[k] * fromY[k]) - (topLeft ? 0 : 1);
+        const bool topLeft = s.A[k] > 0 || (s.A[k] == 0 && s.B[k] > 0);
+        s.C[k] = -(s.A[k] * fromX[k] + s.B[k] * fromY[k]) - (topLeft ? 0 : 1);
+        for (int i = 0; i < kSamples; ++i) s.offset[k][i] = double(s.A[k] * (kSampleStep * (i & 3)) + s.B[k] * (kSampleStep * (i >> 2)));
     }
+    s.planeA = t.invW.a;
+    s.planeB = t.invW.b;
+    s.planeC = t.invW.c;
+    s.x0 = t.x0;
+    s.y0 = t.y0;
+    s.primId = t.primId;
+    return s;
 }
 
 // The first and last pixel whose samples, at [p + 1/8, p + 7/8], a span [lo, hi] (1/256 pixel) can reach.
 int firstSamplePixel(int64_t lo) { return int((lo - (kSubpixelScale - kFirstSample) + kSubpixelScale - 1) >> kSubpixelBits); }
 int lastSamplePixel(int64_t hi) { return int((hi - kFirstSample) >> kSubpixelBits); }
-
-// Tests one triangle against the samples of the batch pixel at (px, py).
-void samplePixel(const SetupTri& t, const SampleEdges& e, bool alphaMasked, int px, int py, int slot, const Batch& b) {
-    const int64_t x0 = int64_t(px) * kSubpixelScale + kFirstSample, y0 = int64_t(py) * kSubpixelScale + kFirstSample;
-    // The three edges' smallest value per sample: inside where it is >= 0.
-    int64_t least[kSamples];
-    for (int k = 0; k < 3; ++k) {
-        const int64_t base = e.A[k] * x0 + e.B[k] * y0 + e.C[k];
-        for (int s = 0; s < kSamples; ++s) {
-            const int64_t v = base + e.A[k] * (kSampleStep * (s & 3)) + e.B[k] * (kSampleStep * (s >> 2));
-            least[s] = k == 0 ? v : std::min(least[s], v);
-        }
-    }
-    uint32_t inside = 0;
-    for (int s = 0; s < kSamples; ++s) inside |= uint32_t(least[s] >= 0) << s;
-    if (!inside) return;
-    if (alphaMasked) {
-        b.masked[slot] = 1;
-        return;
-    }
-    float* depth = b.depth + size_t(slot) * kSamples;
-    uint32_t* prim = b.prim + size_t(slot) * kSamples;
-    // Without branches: which samples pass is as good as random.
-    const float fx = float(px) - t.x0, fy = float(py) - t.y0;
-    for (int s = 0; s < kSamples; ++s) {
-        // The raster pass's plane evaluation, (c + a dx) + b dy, at the sample.
-        const float dx = fx + kSampleOffset[s & 3], dy = fy + kSampleOffset[s >> 2];
-        const float z = (t.invW.c + t.invW.a * dx) + t.invW.b * dy;
-        // Larger is nearer; a tie keeps the earlier triangle, as the raster pass does.
-        const bool nearer = least[s] >= 0 && z > depth[s];
-        depth[s] = nearer ? z : depth[s];
-        prim[s] = nearer ? t.primId : prim[s];
-    }
-}
 
 uint32_t drawOf(const CoverageFrame& f, uint32_t prim) {
     const uint32_t* end = f.drawFirstPrim + f.numDraws;
@@ -188,12 +162,12 @@ void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRang
                 if (int(t.minX) - 1 - tileX > maxX || int(t.maxX) + 1 - tileX < minX || int(t.minY) - 1 - tileY > maxY ||
                     int(t.maxY) + 1 - tileY < minY)
                     continue;
-                SampleEdges e = sampleVertices(t);
+                const Vertices v = verticesOf(t);
                 // Then the pixels whose samples its vertices' box reaches.
-                const int bx0 = std::max(firstSamplePixel(std::min({e.X[0], e.X[1], e.X[2]})) - tileX, minX);
-                const int bx1 = std::min(lastSamplePixel(std::max({e.X[0], e.X[1], e.X[2]})) - tileX, maxX);
-                const int by0 = std::max(firstSamplePixel(std::min({e.Y[0], e.Y[1], e.Y[2]})) - tileY, minY);
-                const int by1 = std::min(lastSamplePixel(std::max({e.Y[0], e.Y[1], e.Y[2]})) - tileY, maxY);
+                const int bx0 = std::max(firstSamplePixel(std::min({v.X[0], v.X[1], v.X[2]})) - tileX, minX);
+                const int bx1 = std::min(lastSamplePixel(std::max({v.X[0], v.X[1], v.X[2]})) - tileX, maxX);
+                const int by0 = std::max(firstSamplePixel(std::min({v.Y[0], v.Y[1], v.Y[2]})) - tileY, minY);
+                const int by1 = std::min(lastSamplePixel(std::max({v.Y[0], v.Y[1], v.Y[2]})) - tileY, maxY);
                 if (bx0 > bx1 || by0 > by1) continue;
                 // Most triangles touch no pixel of the batch: one test per row of their box.
                 const uint64_t lo = spanBits(bx0, bx1, 0), hi = spanBits(bx0, bx1, 64);
@@ -201,13 +175,16 @@ void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRang
                 for (int y = by0; y <= by1 && !touches; ++y) touches = ((b.rowMask[y][0] & lo) | (b.rowMask[y][1] & hi)) != 0;
                 if (!touches) continue;
                 const bool alphaMasked = t.tex != kNoTexture && range.texs[t.tex].shading->alphaCutoff >= 0.0f;
-                sampleEdges(t, e);
+                const SampleTriangle st = sampleTriangle(t, v);
                 // The batch's pixels in the box, by their row bits.
                 for (int y = by0; y <= by1; ++y)
                     for (int word = 0; word < 2; ++word)
                         for (uint64_t bits = b.rowMask[y][word] & (word ? hi : lo); bits; bits &= bits - 1) {
                             const int x = 64 * word + std::countr_zero(bits);
-                            samplePixel(t, e, alphaMasked, tileX + x, tileY + y, b.slotOf[y * kTile + x], b);
+                            const int slot = b.slotOf[y * kTile + x];
+                            const size_t at = size_t(slot) * kSamples;
+                            if (b.samplePixel(st, tileX + x, tileY + y, alphaMasked, b.depth + at, b.prim + at) && alphaMasked)
+                                b.masked[slot] = 1;
                         }
             }
         }
@@ -258,7 +235,7 @@ uint64_t coverageTile(const CoverageFrame& f, int tileX, int tileY, const TileRa
     uint8_t* masked = reinterpret_cast<uint8_t*>(prim + size_t(kBatch) * kSamples);
     uint64_t rowMask[kTile][2];
     for (uint32_t start = 0; start < numEdges; start += uint32_t(kBatch)) {
-        const Batch b{rowMask, slotOf, edgeList + start, int(std::min<uint32_t>(uint32_t(kBatch), numEdges - start)), depth, prim, masked};
+        const Batch b{f.samplePixel, rowMask, slotOf, edgeList + start, int(std::min<uint32_t>(uint32_t(kBatch), numEdges - start)), depth, prim, masked};
         std::memset(rowMask, 0, sizeof(rowMask));
         for (int i = 0; i < b.count; ++i) {
             slotOf[b.pixels[i]] = i;

@@ -31,11 +31,36 @@ using EdgePixelsFn = uint32_t (*)(const float* up, const float* row, const float
                                   const uint32_t* nDown, int x0, int x1, int width, uint32_t* xs);
 EdgePixelsFn edgePixelsKernel(SimdTarget target);
 
+//! A triangle ready for coverage samples, in 1/256 pixel: sample s of pixel
+//! (px, py) is inside when, for every edge k, A x + B y + C + offset[k][s] >= 0
+//! at the pixel's first sample (x, y); its inverse depth is the raster pass's
+//! plane at (px - x0 + kSampleX[s], py - y0 + kSampleY[s]).
+struct SampleTriangle {
+    int64_t A[3], B[3], C[3];
+    double offset[3][16];  //!< integers, exact
+    float planeA, planeB, planeC, x0, y0;
+    uint32_t primId;
+};
+
+//! Where sample s sits in its pixel: a 4 x 4 grid, row by row.
+inline constexpr float kSampleX[16] = {0.125f, 0.375f, 0.625f, 0.875f, 0.125f, 0.375f, 0.625f, 0.875f,
+                                       0.125f, 0.375f, 0.625f, 0.875f, 0.125f, 0.375f, 0.625f, 0.875f};
+inline constexpr float kSampleY[16] = {0.125f, 0.125f, 0.125f, 0.125f, 0.375f, 0.375f, 0.375f, 0.375f,
+                                       0.625f, 0.625f, 0.625f, 0.625f, 0.875f, 0.875f, 0.875f, 0.875f};
+
+//! Tests triangle t at the 16 samples of pixel (px, py); unless testOnly,
+//! keeps at each covered sample the nearer of it and what depth / prim hold
+//! (larger inverse depth is nearer; a tie keeps what is there). Returns
+//! whether it covers any sample.
+using SamplePixelFn = bool (*)(const SampleTriangle& t, int px, int py, bool testOnly, float* depth, uint32_t* prim);
+SamplePixelFn samplePixelKernel(SimdTarget target);
+
 struct CoverageFrame {
     const uint32_t* drawFirstPrim = nullptr;  //!< ascending: each draw's first global triangle id
     uint32_t numDraws = 0;
     GBufferView target;                       //!< planes written by the raster pass; coverage written here
     EdgePixelsFn edgePixels = nullptr;
+    SamplePixelFn samplePixel = nullptr;
 };
 
 //! Writes the coverage words of the tile whose top-left pixel is (tileX,

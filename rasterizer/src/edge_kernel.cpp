@@ -1,7 +1,8 @@
-// The edge test of edge_coverage.h, written once with Highway: the same
-// operations in the same order as isEdgePixel, so every target finds the same
-// pixels. Runs over every pixel of a frame with anti-aliasing on; only the few
-// it finds go on to the coverage samples.
+// The edge test and the coverage samples of edge_coverage.h, written once with
+// Highway: the same operations in the same order on every target (the edge
+// test as isEdgePixel), so every target finds the same pixels and samples.
+// The edge test runs over every pixel of a frame with anti-aliasing on; only
+// the few it finds go on to the coverage samples.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "edge_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -97,6 +98,41 @@ uint32_t EdgePixels(const float* up, const float* row, const float* down, const 
     return count;
 }
 
+bool SamplePixel(const SampleTriangle& t, int px, int py, bool testOnly, float* depth, uint32_t* prim) {
+    // The edge values in double: integers below 2^50, so exact.
+    const hn::CappedTag<double, 8> dd;
+    const hn::CappedTag<float, 16> df;
+    const hn::RebindToUnsigned<decltype(df)> du;
+    constexpr int64_t kFirst = kSubpixelScale / 8;
+    const int64_t x = int64_t(px) * kSubpixelScale + kFirst, y = int64_t(py) * kSubpixelScale + kFirst;
+    const auto zero = hn::Zero(dd);
+    hn::Vec<decltype(dd)> base[3];
+    for (int k = 0; k < 3; ++k) base[k] = hn::Set(dd, double(t.A[k] * x + t.B[k] * y + t.C[k]));
+    uint32_t inside = 0;
+    for (size_t s = 0; s < 16; s += hn::Lanes(dd)) {
+        auto in = hn::Ge(hn::Add(base[0], hn::LoadU(dd, t.offset[0] + s)), zero);
+        in = hn::And(in, hn::Ge(hn::Add(base[1], hn::LoadU(dd, t.offset[1] + s)), zero));
+        in = hn::And(in, hn::Ge(hn::Add(base[2], hn::LoadU(dd, t.offset[2] + s)), zero));
+        uint8_t bits[8] = {};
+        hn::StoreMaskBits(dd, in, bits);
+        inside |= uint32_t(bits[0]) << s;
+    }
+    if (!inside || testOnly) return inside != 0;
+    const auto fx = hn::Set(df, float(px) - t.x0), fy = hn::Set(df, float(py) - t.y0);
+    const auto a = hn::Set(df, t.planeA), b = hn::Set(df, t.planeB), c = hn::Set(df, t.planeC);
+    for (size_t s = 0; s < 16; s += hn::Lanes(df)) {
+        const uint8_t bits[8] = {uint8_t(inside >> s), uint8_t(inside >> (s + 8))};
+        // The raster pass's plane evaluation, (c + a dx) + b dy.
+        const auto dx = hn::Add(fx, hn::LoadU(df, kSampleX + s)), dy = hn::Add(fy, hn::LoadU(df, kSampleY + s));
+        const auto z = hn::Add(hn::Add(c, hn::Mul(a, dx)), hn::Mul(b, dy));
+        const auto old = hn::LoadU(df, depth + s);
+        const auto nearer = hn::And(hn::LoadMaskBits(df, bits), hn::Gt(z, old));
+        hn::StoreU(hn::IfThenElse(nearer, z, old), df, depth + s);
+        hn::StoreU(hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, t.primId), hn::LoadU(du, prim + s)), du, prim + s);
+    }
+    return true;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace obscura::detail
 HWY_AFTER_NAMESPACE();
@@ -106,8 +142,10 @@ HWY_AFTER_NAMESPACE();
 
 namespace obscura::detail {
 HWY_EXPORT(EdgePixels);
+HWY_EXPORT(SamplePixel);
 
 EdgePixelsFn edgePixelsKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(EdgePixels), target); }
+SamplePixelFn samplePixelKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(SamplePixel), target); }
 
 }  // namespace obscura::detail
 #endif

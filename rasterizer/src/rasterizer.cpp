@@ -127,6 +127,7 @@ struct Rasterizer::Impl {
     detail::SetupTrianglesFn setupTriangles = nullptr;
     detail::CullClustersFn cullClusterKernel = nullptr;
     detail::EdgePixelsFn edgePixels = nullptr;
+    detail::SamplePixelFn samplePixel = nullptr;
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -183,6 +184,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
     mImpl->setupTriangles = detail::setupKernel(target);
     mImpl->cullClusterKernel = detail::clusterKernel(target);
     mImpl->edgePixels = detail::edgePixelsKernel(target);
+    mImpl->samplePixel = detail::samplePixelKernel(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -659,7 +661,7 @@ uint64_t Rasterizer::Impl::coverageStage(Scheduler& scheduler) {
 }
 
 void Rasterizer::Impl::coverageTile(uint32_t tile) {
-    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels};
+    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels, samplePixel};
     const uint32_t slot = tileScratch.acquire();
     coverageEdges[tile] = detail::coverageTile(f, int(tile % uint32_t(tilesX)) * kTile, int(tile / uint32_t(tilesX)) * kTile,
                                                tileRanges.data() + tileRangeStart[tile], tileRangeStart[tile + 1] - tileRangeStart[tile],
