@@ -18,7 +18,6 @@ constexpr int kBatch = 2048;  // 32 values and a flag per pixel fit the five pla
 
 // Sample i + 4 j of a pixel sits at ((i + 0.5) / 4, (j + 0.5) / 4).
 constexpr int64_t kFirstSample = kSubpixelScale / 8;
-constexpr int64_t kSampleStep = kSubpixelScale / 4;
 
 struct Batch {
     SamplePixelFn samplePixel;
@@ -56,7 +55,6 @@ SampleTriangle sampleTriangle(const SetupTri& t, const Vertices& v) {
         // Top-left rule as set-up's: a sample on a shared edge goes to one triangle.
         const bool topLeft = s.A[k] > 0 || (s.A[k] == 0 && s.B[k] > 0);
         s.C[k] = -(s.A[k] * fromX[k] + s.B[k] * fromY[k]) - (topLeft ? 0 : 1);
-        for (int i = 0; i < kSamples; ++i) s.offset[k][i] = double(s.A[k] * (kSampleStep * (i & 3)) + s.B[k] * (kSampleStep * (i >> 2)));
     }
     s.planeA = t.invW.a;
     s.planeB = t.invW.b;

@@ -32,12 +32,11 @@ using EdgePixelsFn = uint32_t (*)(const float* up, const float* row, const float
 EdgePixelsFn edgePixelsKernel(SimdTarget target);
 
 //! A triangle ready for coverage samples, in 1/256 pixel: sample s of pixel
-//! (px, py) is inside when, for every edge k, A x + B y + C + offset[k][s] >= 0
-//! at the pixel's first sample (x, y); its inverse depth is the raster pass's
+//! (px, py) is inside when A x + B y + C >= 0 for every edge at the sample
+//! (x, y) (exact in double: integers below 2^50); its inverse depth is the raster pass's
 //! plane at (px - x0 + kSampleX[s], py - y0 + kSampleY[s]).
 struct SampleTriangle {
     int64_t A[3], B[3], C[3];
-    double offset[3][16];  //!< integers, exact
     float planeA, planeB, planeC, x0, y0;
     uint32_t primId;
 };

@@ -98,6 +98,10 @@ uint32_t EdgePixels(const float* up, const float* row, const float* down, const 
     return count;
 }
 
+// Sample s's offset from the pixel's first sample, 1/256 pixel.
+constexpr double kSampleStepX[16] = {0, 64, 128, 192, 0, 64, 128, 192, 0, 64, 128, 192, 0, 64, 128, 192};
+constexpr double kSampleStepY[16] = {0, 0, 0, 0, 64, 64, 64, 64, 128, 128, 128, 128, 192, 192, 192, 192};
+
 bool SamplePixel(const SampleTriangle& t, int px, int py, bool testOnly, float* depth, uint32_t* prim) {
     // The edge values in double: integers below 2^50, so exact.
     const hn::CappedTag<double, 8> dd;
@@ -108,11 +112,13 @@ bool SamplePixel(const SampleTriangle& t, int px, int py, bool testOnly, float* 
     const auto zero = hn::Zero(dd);
     hn::Vec<decltype(dd)> base[3];
     for (int k = 0; k < 3; ++k) base[k] = hn::Set(dd, double(t.A[k] * x + t.B[k] * y + t.C[k]));
+    const hn::Vec<decltype(dd)> A[3] = {hn::Set(dd, double(t.A[0])), hn::Set(dd, double(t.A[1])), hn::Set(dd, double(t.A[2]))};
+    const hn::Vec<decltype(dd)> B[3] = {hn::Set(dd, double(t.B[0])), hn::Set(dd, double(t.B[1])), hn::Set(dd, double(t.B[2]))};
     uint32_t inside = 0;
     for (size_t s = 0; s < 16; s += hn::Lanes(dd)) {
-        auto in = hn::Ge(hn::Add(base[0], hn::LoadU(dd, t.offset[0] + s)), zero);
-        in = hn::And(in, hn::Ge(hn::Add(base[1], hn::LoadU(dd, t.offset[1] + s)), zero));
-        in = hn::And(in, hn::Ge(hn::Add(base[2], hn::LoadU(dd, t.offset[2] + s)), zero));
+        const auto ox = hn::LoadU(dd, kSampleStepX + s), oy = hn::LoadU(dd, kSampleStepY + s);
+        auto edge = [&](int k) { return hn::Ge(hn::Add(hn::Add(base[k], hn::Mul(A[k], ox)), hn::Mul(B[k], oy)), zero); };
+        const auto in = hn::And(hn::And(edge(0), edge(1)), edge(2));
         uint8_t bits[8] = {};
         hn::StoreMaskBits(dd, in, bits);
         inside |= uint32_t(bits[0]) << s;
