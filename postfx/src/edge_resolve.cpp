@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstring>
 
 #include "core/parallel.h"
 #include "obscura/antialias.h"
@@ -10,12 +11,36 @@ namespace {
 
 constexpr int kRowsPerBand = 32;
 
-uint32_t encodeCode(float linear, const float* thresholds) {
-    return uint32_t(std::upper_bound(thresholds, thresholds + 255, linear, [](float v, float t) { return v <= t; }) - thresholds);
+constexpr int kGuessCells = 4096;
+
+// The nearest sRGB code of a linear value: how many thresholds lie below it,
+// counted from the code of its cell's lower end (a few steps at most).
+struct Encoder {
+    const float* thresholds = srgbCodeThresholds();
+    uint8_t guess[kGuessCells + 1];
+    Encoder() {
+        int code = 0;
+        for (int i = 0; i <= kGuessCells; ++i) {
+            const float low = float(i) / float(kGuessCells);
+            while (code < 255 && low > thresholds[code]) ++code;
+            guess[i] = uint8_t(code);
+        }
+    }
+    uint32_t operator()(float linear) const {
+        const float v = std::clamp(linear, 0.0f, 1.0f);
+        uint32_t code = guess[int(v * float(kGuessCells))];
+        while (code < 255 && v > thresholds[code]) ++code;
+        return code;
+    }
+};
+
+const Encoder& encoder() {
+    static const Encoder e;
+    return e;
 }
 
 uint32_t blendPixel(const uint32_t* image, size_t stride, int x, int y, int width, int height, uint32_t word, const float* decode,
-                    const float* thresholds) {
+                    const Encoder& encode) {
     const uint32_t self = image[size_t(y) * stride + size_t(x)];
     uint32_t colours[kCoverageEntries];
     int weights[kCoverageEntries];
@@ -32,7 +57,7 @@ uint32_t blendPixel(const uint32_t* image, size_t stride, int x, int y, int widt
     for (int c = 0; c < 3; ++c) {
         float sum = float(selfWeight) * decode[(self >> (8 * c)) & 0xFFu];
         for (int k = 0; k < kCoverageEntries; ++k) sum += float(weights[k]) * decode[(colours[k] >> (8 * c)) & 0xFFu];
-        out |= encodeCode(sum * (1.0f / float(kCoverageSamples)), thresholds) << (8 * c);
+        out |= encode(sum * (1.0f / float(kCoverageSamples))) << (8 * c);
     }
     int alpha = selfWeight * int(self >> 24);
     for (int k = 0; k < kCoverageEntries; ++k) alpha += weights[k] * int(colours[k] >> 24);
@@ -47,7 +72,7 @@ uint64_t EdgeResolver::resolve(const uint32_t* coverage, int coverageStride, int
     if (mBands.size() < bands) mBands.resize(bands);
     const size_t coverageRow = size_t(coverageStride), imageRow = size_t(imageStride);
     const float* decode = srgbDecodeTable();
-    const float* thresholds = srgbCodeThresholds();
+    const Encoder& encode = encoder();
     // Two passes: the blends read the image as composited, then they are written.
     // The first grows its band's lists, which may throw: rethrown here.
     detail::parallelForRethrow(scheduler, bands, [&](uint32_t band) {
@@ -58,9 +83,18 @@ uint64_t EdgeResolver::resolve(const uint32_t* coverage, int coverageStride, int
         for (int y = y0; y < y1; ++y) {
             const uint32_t* row = coverage + size_t(y) * coverageRow;
             for (int x = 0; x < width; ++x) {
+                // Edge pixels are a few percent: skip four clear words at a time.
+                if ((x & 3) == 0 && x + 4 <= width) {
+                    uint64_t four[2];
+                    std::memcpy(four, row + x, sizeof(four));
+                    if ((four[0] | four[1]) == 0) {
+                        x += 3;
+                        continue;
+                    }
+                }
                 if (!row[x]) continue;
                 b.index.push_back(size_t(y) * imageRow + size_t(x));
-                b.colour.push_back(blendPixel(image, imageRow, x, y, width, height, row[x], decode, thresholds));
+                b.colour.push_back(blendPixel(image, imageRow, x, y, width, height, row[x], decode, encode));
             }
         }
     });

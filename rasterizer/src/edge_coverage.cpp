@@ -88,38 +88,40 @@ uint32_t coverageWord(const CoverageFrame& f, int px, int py, const float* depth
     }
     const int emptyDir = self == kNoPrimitive || backgroundDir < 0 ? 8 : backgroundDir;
     int count[9] = {};
-    uint32_t lastPrim = kNoPrimitive;
-    int lastDir = 8;
-    bool drawsKnown = false;
-    uint32_t selfDraw = ~0u, aroundDraw[8];
-    for (int s = 0; s < kSamples; ++s) {
-        if (!(depth[s] > 0.0f)) {
-            ++count[emptyDir];
-            continue;
+    // Sample masks: the empty ones, then those of the triangle the pixel shows,
+    // then of each neighbour's in direction order.
+    uint32_t assigned = 0;
+    for (int s = 0; s < kSamples; ++s) assigned |= uint32_t(!(depth[s] > 0.0f)) << s;
+    count[emptyDir] += std::popcount(assigned);
+    auto take = [&](uint32_t p, int dir) {
+        if (p == kNoPrimitive) return;
+        uint32_t m = 0;
+        for (int s = 0; s < kSamples; ++s) m |= uint32_t(prim[s] == p) << s;
+        m &= ~assigned;
+        count[dir] += std::popcount(m);
+        assigned |= m;
+    };
+    take(self, 8);
+    for (int d = 0; d < 8; ++d) take(around[d], d);
+    // The rest are triangles no centre around shows (thinner than a pixel): the
+    // colour of the same mesh instance nearby stands in for them.
+    uint32_t rest = ~assigned & 0xFFFFu;
+    if (rest) {
+        const uint32_t selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
+        uint32_t aroundDraw[8];
+        for (int d = 0; d < 8; ++d) aroundDraw[d] = around[d] == kNoPrimitive ? ~0u : drawOf(f, around[d]);
+        while (rest) {
+            const uint32_t p = prim[std::countr_zero(rest)];
+            const uint32_t draw = drawOf(f, p);
+            int dir = selfDraw == draw ? 8 : -1;
+            for (int d = 0; d < 8 && dir < 0; ++d)
+                if (aroundDraw[d] == draw) dir = d;
+            uint32_t m = 0;
+            for (int s = 0; s < kSamples; ++s) m |= uint32_t(prim[s] == p) << s;
+            m &= rest;
+            count[dir < 0 ? 8 : dir] += std::popcount(m);
+            rest &= ~m;
         }
-        const uint32_t p = prim[s];
-        if (p != lastPrim) {
-            lastPrim = p;
-            lastDir = -1;
-            if (p == self) lastDir = 8;
-            for (int d = 0; d < 8 && lastDir < 0; ++d)
-                if (around[d] == p) lastDir = d;
-            if (lastDir < 0) {
-                // A triangle no centre around shows (thinner than a pixel): the
-                // colour of the same mesh instance nearby stands in for it.
-                if (!drawsKnown) {
-                    selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
-                    for (int d = 0; d < 8; ++d) aroundDraw[d] = around[d] == kNoPrimitive ? ~0u : drawOf(f, around[d]);
-                    drawsKnown = true;
-                }
-                const uint32_t draw = drawOf(f, p);
-                if (selfDraw == draw) lastDir = 8;
-                for (int d = 0; d < 8 && lastDir < 0; ++d)
-                    if (aroundDraw[d] == draw) lastDir = d;
-                if (lastDir < 0) lastDir = 8;
-            }
-        }
-        ++count[lastDir];
     }
     uint32_t word = 0;
     for (int k = 0; k < kCoverageEntries; ++k) {
