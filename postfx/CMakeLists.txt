@@ -8,7 +8,8 @@ add_library(obscura_postfx STATIC
   src/upsample_pass.cpp
   src/ao_pipeline.cpp
   src/composite.cpp
-  src/edge_resolve.cpp)
+  src/edge_resolve.cpp
+  src/surface_shading.cpp)
 target_include_directories(obscura_postfx PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)
 # Post-fx reads G-buffer planes only: it needs the core, not the rasterizer.
 target_link_libraries(obscura_postfx PUBLIC obscura_core glm::glm PRIVATE hwy::hwy $<BUILD_INTERFACE:obscura_core_internal>)

@@ -80,6 +80,7 @@ struct FrameRenderer::Impl {
     std::vector<DrawCall> mDraws;
     std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
+    std::vector<SurfaceShading> mSurfaces;   // the frame's unlit and emissive draws, by primitive range
     uint32_t mLastRejectedDraws = 0;
 };
 
@@ -127,7 +128,9 @@ Status FrameRenderer::Impl::updateMesh(uint32_t meshIndex) {
 
 Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected) {
     mDraws.clear();
+    mSurfaces.clear();
     *rejected = 0;
+    uint32_t firstPrim = 0;  // the rasterizer's primitive ids: draws in order, triangles in order
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
     const Scene& scene = *mScene;
     for (uint32_t i = 0; i < numDraws; ++i) {
@@ -147,6 +150,10 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         d.world = inst.world;
         d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
         d.albedo = packAlbedo(material.baseColor);
+        const uint32_t numTriangles = uint32_t(mesh.indices.size() / 3);
+        if (material.unlit || material.emissive != glm::vec3(0.0f))
+            mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive});
+        firstPrim += numTriangles;
         d.alphaCutoff = material.alphaCutoff;
         if (material.baseColorTexture >= 0 && size_t(material.baseColorTexture) < mTextureViews.size() &&
             mesh.texcoords.size() == size_t(mesh.numVertices()) * 2) {
@@ -225,6 +232,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     const int imageStride = target ? target->stride : w;
     composite(gbuffer, ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite, image, imageStride, scheduler,
               mSettings.simd);
+    if (!mSettings.composite.aoOnly) applySurfaceShading(gbuffer, mSurfaces.data(), uint32_t(mSurfaces.size()), image, imageStride, scheduler);
     t.compositeMs = detail::msSince(compositeStart);
     if (gbuffer.coverage) {
         const auto resolveStart = std::chrono::steady_clock::now();

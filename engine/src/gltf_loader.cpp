@@ -160,6 +160,7 @@ private:
     }
     Status buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, bool* skipped);
     uint32_t material(int index);
+    void emissive(const tinygltf::Material& g, int index, Material* m);
     int texture(int gltfTexture);
     Status readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
 
@@ -260,6 +261,27 @@ Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& wh
     return Status::success();
 }
 
+// emissiveFactor times KHR_materials_emissive_strength; a bad value is warned and dropped.
+void Loader::emissive(const tinygltf::Material& g, int index, Material* m) {
+    const std::string where = "materials[" + std::to_string(index) + "]";
+    glm::vec3 factor(0.0f);
+    if (g.emissiveFactor.size() == 3) factor = glm::vec3(float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2]));
+    if (!(std::isfinite(factor.x) && std::isfinite(factor.y) && std::isfinite(factor.z)) || glm::any(glm::lessThan(factor, glm::vec3(0.0f)))) {
+        warn(where + ".emissiveFactor: expected three finite numbers >= 0; no emission");
+        factor = glm::vec3(0.0f);
+    }
+    float strength = 1.0f;
+    if (const auto ext = g.extensions.find("KHR_materials_emissive_strength"); ext != g.extensions.end()) {
+        const tinygltf::Value& v = ext->second.Get("emissiveStrength");
+        if (v.IsNumber() && std::isfinite(v.GetNumberAsDouble()) && v.GetNumberAsDouble() >= 0.0) {
+            strength = float(v.GetNumberAsDouble());
+        } else if (ext->second.Has("emissiveStrength")) {
+            warn(where + ".extensions.KHR_materials_emissive_strength.emissiveStrength: expected a number >= 0; 1 used");
+        }
+    }
+    m->emissive = factor * strength;
+}
+
 uint32_t Loader::material(int index) {
     auto it = mMaterials.find(index);
     if (it != mMaterials.end()) return it->second;
@@ -274,6 +296,8 @@ uint32_t Loader::material(int index) {
         m.doubleSided = g.doubleSided;
         m.baseColorTexture = texture(g.pbrMetallicRoughness.baseColorTexture.index);
         if (g.alphaMode == "MASK") m.alphaCutoff = std::isfinite(g.alphaCutoff) ? float(g.alphaCutoff) : 0.5f;
+        emissive(g, index, &m);
+        m.unlit = g.extensions.count("KHR_materials_unlit") > 0;
         if (g.alphaMode == "BLEND" && !mWarnedBlend) {
             warn("materials[" + std::to_string(index) + "]: alphaMode BLEND is drawn opaque");
             mWarnedBlend = true;

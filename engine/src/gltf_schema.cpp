@@ -112,7 +112,8 @@ const Schema kRoot{{{"asset", Kind::kObject, &kAsset},
                     {"extensionsUsed", Kind::kArray, nullptr, Kind::kString},
                     {"extensionsRequired", Kind::kArray, nullptr, Kind::kString}}};
 
-const std::set<std::string> kImplementedExtensions = {"KHR_mesh_quantization", "KHR_texture_transform"};
+const std::set<std::string> kImplementedExtensions = {"KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_unlit",
+                                                      "KHR_materials_emissive_strength"};
 
 const char* describe(const Json& v) {
     switch (v.type()) {
@@ -217,19 +218,14 @@ void materialFeatures(const Json& doc, std::vector<std::string>* out) {
         if (!m.is_object()) continue;
         for (const char* t : {"normalTexture", "occlusionTexture", "emissiveTexture"})
             if (m.contains(t) && m[t].is_object()) uses[t].push_back(i);
-        if (const auto e = m.find("emissiveFactor"); e != m.end() && e->is_array())
-            for (const Json& c : *e)
-                if (c.is_number() && c.get<double>() != 0.0) {
-                    uses["emissiveFactor"].push_back(i);
-                    break;
-                }
         if (const auto pbr = m.find("pbrMetallicRoughness"); pbr != m.end() && pbr->is_object())
             if (pbr->contains("metallicRoughnessTexture")) uses["pbrMetallicRoughness.metallicRoughnessTexture"].push_back(i);
         if (const auto ext = m.find("extensions"); ext != m.end() && ext->is_object())
-            for (auto it = ext->begin(); it != ext->end(); ++it) uses["extensions." + it.key()].push_back(i);
+            for (auto it = ext->begin(); it != ext->end(); ++it)
+                if (!kImplementedExtensions.count(it.key())) uses["extensions." + it.key()].push_back(i);
     }
     for (const auto& [feature, indices] : uses)
-        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, diffuse); ignored");
+        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, diffuse, emission); ignored");
     // Vertex colours.
     std::vector<size_t> coloured;
     if (const auto meshes = doc.find("meshes"); meshes != doc.end() && meshes->is_array())

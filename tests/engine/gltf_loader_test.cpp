@@ -266,16 +266,102 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
              "nodes[0].scale: expected 3 numbers, got 2",
              "extensionsUsed: KHR_materials_clearcoat is not implemented",
              "materials[1]: normalTexture is not drawn",
-             "materials[1]: emissiveFactor is not drawn",
              "materials[1]: extensions.KHR_materials_clearcoat is not drawn",
          })
         EXPECT_TRUE(has(expected)) << "no warning contains: " << expected;
     EXPECT_FALSE(has("extensionsUsed: KHR_texture_transform")) << "implemented: no warning";
+    EXPECT_FALSE(has("emissiveFactor")) << "drawn: no warning";
 }
 
 // assimp's wrongTypes files: every one renders and names its malformed field.
 // Inputs the fuzzers found (tests/engine/fuzz-regressions/): each loads to a clear
 // error or a scene, never a crash (the ASan build runs this too).
+// Two quads facing the camera at z = -3, left (x in [-2, -0.2]) and right (x in
+// [0.2, 2]), y in [-1, 1]; `materials` is the materials array, the left quad
+// uses material 0 and the right one material 1.
+std::string twoQuads(const std::string& materials, const std::string& extra = "") {
+    std::vector<uint8_t> buf;
+    for (const float x0 : {-2.0f, 0.2f}) append<float>(buf, {x0, -1, -3, x0 + 1.8f, -1, -3, x0 + 1.8f, 1, -3, x0, 1, -3});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    return R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}])" + extra + R"(,
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 2, "material": 0},
+                                 {"attributes": {"POSITION": 1}, "indices": 2, "material": 1}]}],
+      "materials": )" + materials + R"(,
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2,-1,-3], "max": [-0.2,1,-3]},
+                    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0.2,-1,-3], "max": [2,1,-3]},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+}
+
+// The quads' centre pixels, rendered at 64 x 32 from the origin, AO on.
+std::pair<uint32_t, uint32_t> renderTwoQuads(const Scene& scene) {
+    FrameSettings s;
+    s.width = 64;
+    s.height = 32;
+    FrameRenderer r(s);
+    EXPECT_TRUE(r.setScene(scene).ok());
+    test::ThreadPool pool(2);
+    Camera cam;
+    cam.eye = glm::vec3(0.0f);
+    cam.target = glm::vec3(0, 0, -1);
+    cam.fovYDegrees = 60.0f;
+    EXPECT_TRUE(r.render(cam, pool).ok());
+    // x = 1.1 at z = -3 lies at ndc 1.1 / (3 tan 30 deg * 2): pixel 32 +- 32 * that.
+    const double ndc = 1.1 / (3.0 * std::tan(glm::radians(30.0)) * 2.0);
+    const int left = int(32.0 - 32.0 * ndc), right = int(32.0 + 32.0 * ndc);
+    return {r.image()[16 * 64 + size_t(left)], r.image()[16 * 64 + size_t(right)]};
+}
+
+uint32_t srgbCode(double linear) {
+    const double c = std::clamp(linear, 0.0, 1.0);
+    return uint32_t(std::lround(255.0 * (c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055)));
+}
+
+uint32_t rgba(double r, double g, double b) { return srgbCode(r) | srgbCode(g) << 8 | srgbCode(b) << 16 | 0xFF000000u; }
+
+// Unlit: the base colour's sRGB code whatever the light and AO; emissive: a
+// black surface shows exactly its emission, emissiveFactor times the strength.
+TEST(GltfLoader, UnlitAndEmissiveSurfacesShowTheirExactColour) {
+    const std::string json = twoQuads(R"([{"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.6, 0.9, 1]},
+                                           "extensions": {"KHR_materials_unlit": {}}},
+                                          {"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1]},
+                                           "emissiveFactor": [0.5, 0.25, 0.1],
+                                           "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 2}}}])",
+                                      R"(, "extensionsUsed": ["KHR_materials_unlit", "KHR_materials_emissive_strength"])");
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("lit.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+    ASSERT_EQ(r.scene.materials.size(), 2u);
+    EXPECT_TRUE(r.scene.materials[0].unlit);
+    EXPECT_EQ(r.scene.materials[1].emissive, glm::vec3(1.0f, 0.5f, 0.2f));
+    const auto [unlit, emissive] = renderTwoQuads(r.scene);
+    EXPECT_EQ(unlit, rgba(0.2, 0.6, 0.9));
+    EXPECT_EQ(emissive, rgba(1.0, 0.5, 0.2));
+    // The same quads lit: different colours (the test sees the shading).
+    r.scene.materials[0].unlit = false;
+    r.scene.materials[1].emissive = glm::vec3(0.0f);
+    const auto [lit, dark] = renderTwoQuads(r.scene);
+    EXPECT_NE(lit, unlit);
+    EXPECT_EQ(dark, 0xFF000000u);
+}
+
+TEST(GltfLoader, BadEmissionIsWarnedAndDropped) {
+    const std::string json = twoQuads(R"([{"emissiveFactor": [1, -1, 0]},
+                                          {"extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": "bright"}}}])");
+    TempDir dir;
+    GltfLoadResult r;
+    ASSERT_TRUE(loadGltf(dir.write("bad.gltf", json), {}, &r).ok());
+    std::string all;
+    for (const std::string& w : r.warnings) all += w + "\n";
+    EXPECT_NE(all.find("materials[0].emissiveFactor: expected three finite numbers >= 0; no emission"), std::string::npos) << all;
+    EXPECT_NE(all.find("materials[1].extensions.KHR_materials_emissive_strength.emissiveStrength: expected a number >= 0; 1 used"),
+              std::string::npos) << all;
+    EXPECT_EQ(r.scene.materials[0].emissive, glm::vec3(0.0f));
+}
+
 TEST(GltfLoader, FuzzRegressionFilesFailCleanly) {
     const std::filesystem::path dir = OBSCURA_FUZZ_REGRESSIONS;
     size_t files = 0;

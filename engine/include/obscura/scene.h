@@ -27,6 +27,10 @@ struct Material {
     bool doubleSided = false;                     //!< no culling; back faces get flipped normals
     int baseColorTexture = -1;                    //!< index into Scene::textures, -1 = none
     float alphaCutoff = -1.0f;                    //!< alphaMode MASK: discard below it; < 0 = opaque
+    //! Linear radiance added after lighting (glTF emissiveFactor times
+    //! KHR_materials_emissive_strength), not darkened by AO.
+    glm::vec3 emissive{0.0f};
+    bool unlit = false;  //!< KHR_materials_unlit: the base colour as it is, without light or AO
 };
 
 //! RGBA8 texture (RGB sRGB-encoded, A linear, R in the low byte) with its mip chain.

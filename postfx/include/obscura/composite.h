@@ -25,5 +25,17 @@ struct CompositeSettings {
 void composite(const GBufferConstView& gbuffer, const float* ao, int aoStride, const CompositeSettings& settings,
                uint32_t* out, int outStride, Scheduler& scheduler, SimdTarget simd = SimdTarget::kBest);
 
+//! What a range of triangles shows instead of (or on top of) composite's lighting.
+struct SurfaceShading {
+    uint32_t firstPrim = 0, endPrim = 0;  //!< the G-buffer primIds [firstPrim, endPrim) it applies to
+    bool unlit = false;                   //!< the albedo as it is (no light, no AO)
+    glm::vec3 emissive{0.0f};             //!< linear radiance added to the lit colour
+};
+
+//! Applies `surfaces` (ascending, disjoint ranges) to the composited image:
+//! an unlit pixel becomes its albedo's RGB, an emissive one decode + emissive,
+//! encoded again (nearest sRGB code). Pixels of other triangles stay.
+void applySurfaceShading(const GBufferConstView& gbuffer, const SurfaceShading* surfaces, uint32_t numSurfaces, uint32_t* out,
+                         int outStride, Scheduler& scheduler);
 
 }  // namespace obscura

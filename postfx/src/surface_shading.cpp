@@ -1,0 +1,54 @@
+#include <algorithm>
+
+#include "core/parallel.h"
+#include "obscura/color.h"
+#include "obscura/composite.h"
+
+namespace obscura {
+namespace {
+
+constexpr int kRowsPerTask = 32;
+
+uint32_t nearestCode(float linear, const float* thresholds) {
+    const float v = std::clamp(linear, 0.0f, 1.0f);
+    return uint32_t(std::upper_bound(thresholds, thresholds + 255, v, [](float a, float t) { return a <= t; }) - thresholds);
+}
+
+}  // namespace
+
+void applySurfaceShading(const GBufferConstView& g, const SurfaceShading* surfaces, uint32_t numSurfaces, uint32_t* out, int outStride,
+                         Scheduler& scheduler) {
+    if (numSurfaces == 0) return;
+    const float* decode = srgbDecodeTable();
+    const float* thresholds = srgbCodeThresholds();
+    const uint32_t tasks = uint32_t((g.height + kRowsPerTask - 1) / kRowsPerTask);
+    detail::parallelForRethrow(scheduler, tasks, [&](uint32_t task) {
+        const int y0 = int(task) * kRowsPerTask, y1 = std::min(g.height, y0 + kRowsPerTask);
+        const SurfaceShading* end = surfaces + numSurfaces;
+        const SurfaceShading* last = surfaces;  // the surface of the previous pixel: runs of one are the rule
+        for (int y = y0; y < y1; ++y) {
+            const uint32_t* prims = g.primId + size_t(y) * size_t(g.stride);
+            const uint32_t* albedo = g.albedo + size_t(y) * size_t(g.stride);
+            uint32_t* row = out + size_t(y) * size_t(outStride);
+            for (int x = 0; x < g.width; ++x) {
+                const uint32_t p = prims[x];
+                if (p == kNoPrimitive) continue;
+                if (!(p >= last->firstPrim && p < last->endPrim)) {
+                    const SurfaceShading* s = std::upper_bound(surfaces, end, p, [](uint32_t v, const SurfaceShading& r) { return v < r.firstPrim; });
+                    if (s == surfaces || p >= (s - 1)->endPrim) continue;
+                    last = s - 1;
+                }
+                if (last->unlit) {
+                    row[x] = (albedo[x] & 0x00FFFFFFu) | 0xFF000000u;
+                    continue;
+                }
+                uint32_t c = 0xFF000000u;
+                for (int k = 0; k < 3; ++k)
+                    c |= nearestCode(decode[(row[x] >> (8 * k)) & 0xFFu] + last->emissive[k], thresholds) << (8 * k);
+                row[x] = c;
+            }
+        }
+    });
+}
+
+}  // namespace obscura
