@@ -23,6 +23,21 @@ uint32_t packAlbedo(const glm::vec4& linear) {
     return out | (uint32_t(std::lround(std::clamp(linear.a, 0.0f, 1.0f) * 255.0f)) << 24);
 }
 
+PunctualLight viewLight(const Light& l, const glm::mat4& view) {
+    PunctualLight v;
+    v.type = l.type == Light::Type::kDirectional ? PunctualLight::Type::kDirectional
+             : l.type == Light::Type::kPoint     ? PunctualLight::Type::kPoint
+                                                 : PunctualLight::Type::kSpot;
+    v.color = l.color;
+    v.intensity = l.intensity;
+    v.range = l.range;
+    v.position = glm::vec3(view * glm::vec4(l.position, 1.0f));
+    v.direction = glm::normalize(glm::mat3(view) * l.direction);
+    v.cosInner = std::cos(l.innerConeAngle);
+    v.cosOuter = std::cos(l.outerConeAngle);
+    return v;
+}
+
 }  // namespace
 
 const char* cameraProblem(const Camera& c) {
@@ -81,6 +96,7 @@ struct FrameRenderer::Impl {
     std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
     std::vector<SurfaceShading> mSurfaces;   // the frame's unlit and emissive draws, by primitive range
+    std::vector<PunctualLight> mViewLights;  // the scene's lights in the frame's view space
     uint32_t mLastRejectedDraws = 0;
 };
 
@@ -228,9 +244,19 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     // reading the planes, so fusing it into the upsample gains nothing.
     const auto compositeStart = std::chrono::steady_clock::now();
     const PlaneView aoPlane = mAo.ao();
+    CompositeSettings lighting = mSettings.composite;
+    lighting.projX = frame.projection[0][0];
+    lighting.projY = frame.projection[1][1];
+    lighting.upView = glm::normalize(glm::mat3(frame.view) * glm::vec3(0.0f, 1.0f, 0.0f));
+    if (!mScene->lights.empty()) {
+        mViewLights.resize(mScene->lights.size());
+        for (size_t i = 0; i < mScene->lights.size(); ++i) mViewLights[i] = viewLight(mScene->lights[i], frame.view);
+        lighting.lights = mViewLights.data();
+        lighting.numLights = uint32_t(mViewLights.size());
+    }
     uint32_t* const image = target ? target->pixels : mImage.data();
     const int imageStride = target ? target->stride : w;
-    composite(gbuffer, ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, mSettings.composite, image, imageStride, scheduler,
+    composite(gbuffer, ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, lighting, image, imageStride, scheduler,
               mSettings.simd);
     if (!mSettings.composite.aoOnly) applySurfaceShading(gbuffer, mSurfaces.data(), uint32_t(mSurfaces.size()), image, imageStride, scheduler);
     t.compositeMs = detail::msSince(compositeStart);

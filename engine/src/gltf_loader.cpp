@@ -161,6 +161,7 @@ private:
     Status buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, bool* skipped);
     uint32_t material(int index);
     void emissive(const tinygltf::Material& g, int index, Material* m);
+    void light(const tinygltf::Value& ext, const std::string& where, const glm::mat4& world);
     int texture(int gltfTexture);
     Status readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
 
@@ -259,6 +260,49 @@ Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& wh
     }
     mesh->texcoords = std::move(uv);
     return Status::success();
+}
+
+// A node's KHR_lights_punctual light, placed by the node's transform (it
+// points down the node's -Z); a malformed one is warned and skipped.
+void Loader::light(const tinygltf::Value& ext, const std::string& where, const glm::mat4& world) {
+    const tinygltf::Value& index = ext.Get("light");
+    if (!index.IsInt() || index.GetNumberAsInt() < 0 || size_t(index.GetNumberAsInt()) >= mModel.lights.size()) {
+        warn(where + ".extensions.KHR_lights_punctual.light: not an index of the file's lights; no light");
+        return;
+    }
+    const tinygltf::Light& g = mModel.lights[size_t(index.GetNumberAsInt())];
+    const std::string name = "extensions.KHR_lights_punctual.lights[" + std::to_string(index.GetNumberAsInt()) + "]";
+    Light l;
+    if (g.type == "directional") l.type = Light::Type::kDirectional;
+    else if (g.type == "point") l.type = Light::Type::kPoint;
+    else if (g.type == "spot") l.type = Light::Type::kSpot;
+    else {
+        warn(name + ".type: '" + g.type + "' is not directional, point or spot; no light");
+        return;
+    }
+    if (g.color.size() == 3) l.color = glm::vec3(float(g.color[0]), float(g.color[1]), float(g.color[2]));
+    l.intensity = float(g.intensity);
+    l.range = float(g.range);
+    l.innerConeAngle = float(g.spot.innerConeAngle);
+    l.outerConeAngle = float(g.spot.outerConeAngle);
+    const bool colourOk = std::isfinite(l.color.x) && std::isfinite(l.color.y) && std::isfinite(l.color.z) &&
+                          glm::all(glm::greaterThanEqual(l.color, glm::vec3(0.0f)));
+    if (!colourOk || !std::isfinite(l.intensity) || l.intensity < 0.0f || !std::isfinite(l.range) || l.range < 0.0f) {
+        warn(name + ": color, intensity and range must be finite and >= 0; no light");
+        return;
+    }
+    if (l.type == Light::Type::kSpot && !(l.innerConeAngle >= 0.0f && l.innerConeAngle < l.outerConeAngle && l.outerConeAngle <= 1.5707964f)) {
+        warn(name + ".spot: needs 0 <= innerConeAngle < outerConeAngle <= pi/2; no light");
+        return;
+    }
+    l.position = glm::vec3(world[3]);
+    const glm::vec3 forward = -glm::vec3(world[2]);
+    if (!(glm::length(forward) > 0.0f)) {
+        warn(where + ": a light under a degenerate transform; no light");
+        return;
+    }
+    l.direction = glm::normalize(forward);
+    mOut->scene.lights.push_back(l);
 }
 
 // emissiveFactor times KHR_materials_emissive_strength; a bad value is warned and dropped.
@@ -494,6 +538,7 @@ Status Loader::run(int sceneIndex) {
                 warn("cameras[" + std::to_string(n.camera) + "]: only perspective cameras are supported");
             }
         }
+        if (const auto ext = n.extensions.find("KHR_lights_punctual"); ext != n.extensions.end()) light(ext->second, where, world);
         stack.push_back({item.node, world, true, -1});
         for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) stack.push_back({*it, world, false, nodeSemantic});
     }

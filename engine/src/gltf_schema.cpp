@@ -113,7 +113,7 @@ const Schema kRoot{{{"asset", Kind::kObject, &kAsset},
                     {"extensionsRequired", Kind::kArray, nullptr, Kind::kString}}};
 
 const std::set<std::string> kImplementedExtensions = {"KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_unlit",
-                                                      "KHR_materials_emissive_strength"};
+                                                      "KHR_materials_emissive_strength", "KHR_lights_punctual"};
 
 const char* describe(const Json& v) {
     switch (v.type()) {

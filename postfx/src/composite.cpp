@@ -123,6 +123,17 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                                                 hn::Set(df, j.s->lightColor[2])};
     const auto background = hn::Set(du, j.s->background);
     const bool aoOnly = j.s->aoOnly;
+    // Lights, a hemisphere or an exposure: the general path, per pixel (a
+    // colour then depends on the pixel's position too, so no shortcut).
+    const CompositeSettings& cs = *j.s;
+    const bool general = !aoOnly && (cs.numLights > 0 || cs.groundAmbientColor != cs.ambientColor || cs.exposure != 1.0f);
+    const auto exposure = hn::Set(df, cs.exposure);
+    const auto upX = hn::Set(df, cs.upView.x), upY = hn::Set(df, cs.upView.y), upZ = hn::Set(df, cs.upView.z);
+    const hn::Vec<decltype(df)> skyToGround[3] = {hn::Set(df, cs.groundAmbientColor[0] - cs.ambientColor[0]),
+                                                 hn::Set(df, cs.groundAmbientColor[1] - cs.ambientColor[1]),
+                                                 hn::Set(df, cs.groundAmbientColor[2] - cs.ambientColor[2])};
+    const auto half = hn::Set(df, 0.5f);
+    const float pixelX = 2.0f / float(gb.width), pixelY = 2.0f / float(gb.height);
     // The last vector whose 16 pixels had one normal, one albedo and one AO
     // (bit for bit), and its colour: flat, open, untextured surfaces repeat it
     // vector after vector, and its colour is a function of those inputs alone,
@@ -149,6 +160,67 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             }
             const auto ao = aoRow ? loadF32(aoRow + x) : one;
             hn::Vec<decltype(du)> result;
+            if (general) {
+                const auto depth = loadDepth(gb.depth + rowStart + size_t(x));
+                hn::Vec<decltype(df)> nx, ny, nz;
+                decodeOctahedralNormals(df, hn::BitCast(di, loadU32(gb.normal + rowStart + size_t(x))), &nx, &ny, &nz);
+                hn::Vec<decltype(df)> direct[3];
+                if (cs.numLights == 0) {
+                    const auto d = hn::Max(hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz)), zero);
+                    for (int c = 0; c < 3; ++c) direct[c] = hn::Mul(lightColor[c], d);
+                } else {
+                    // The pixel's view-space position, from its depth and centre.
+                    const auto ndcX = hn::Sub(hn::Mul(hn::Add(hn::ConvertTo(df, hn::Iota(di, x)), half), hn::Set(df, pixelX)), one);
+                    const float ndcY = 1.0f - (float(y) + 0.5f) * pixelY;
+                    const auto px = hn::Div(hn::Mul(ndcX, depth), hn::Set(df, cs.projX));
+                    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, cs.projY));
+                    const auto pz = hn::Neg(depth);
+                    for (int c = 0; c < 3; ++c) direct[c] = zero;
+                    for (uint32_t i = 0; i < cs.numLights; ++i) {
+                        const PunctualLight& L = cs.lights[i];
+                        hn::Vec<decltype(df)> tx, ty, tz, att;  // unit vector towards the light, and attenuation
+                        if (L.type == PunctualLight::Type::kDirectional) {
+                            tx = hn::Set(df, -L.direction.x), ty = hn::Set(df, -L.direction.y), tz = hn::Set(df, -L.direction.z);
+                            att = one;
+                        } else {
+                            const auto dx = hn::Sub(hn::Set(df, L.position.x), px), dy = hn::Sub(hn::Set(df, L.position.y), py),
+                                       dz = hn::Sub(hn::Set(df, L.position.z), pz);
+                            const auto d2 = hn::Max(hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz)), hn::Set(df, 1e-12f));
+                            const auto inv = hn::Div(one, hn::Sqrt(d2));
+                            tx = hn::Mul(dx, inv), ty = hn::Mul(dy, inv), tz = hn::Mul(dz, inv);
+                            att = hn::Div(one, d2);
+                            if (L.range > 0.0f) {
+                                const auto r2 = hn::Div(d2, hn::Set(df, L.range * L.range));  // (d / range)^2
+                                const auto w = hn::Max(hn::Sub(one, hn::Mul(r2, r2)), zero);
+                                att = hn::Mul(att, hn::Mul(w, w));
+                            }
+                            if (L.type == PunctualLight::Type::kSpot) {
+                                const auto cd = hn::Neg(hn::Add(hn::Add(hn::Mul(tx, hn::Set(df, L.direction.x)), hn::Mul(ty, hn::Set(df, L.direction.y))),
+                                                                hn::Mul(tz, hn::Set(df, L.direction.z))));
+                                const float span = std::max(L.cosInner - L.cosOuter, 1e-4f);
+                                const auto t = hn::Min(hn::Max(hn::Div(hn::Sub(cd, hn::Set(df, L.cosOuter)), hn::Set(df, span)), zero), one);
+                                att = hn::Mul(att, hn::Mul(t, t));
+                            }
+                        }
+                        const auto ndl = hn::Max(hn::Add(hn::Add(hn::Mul(nx, tx), hn::Mul(ny, ty)), hn::Mul(nz, tz)), zero);
+                        const auto e = hn::Mul(hn::Mul(ndl, att), hn::Set(df, L.intensity));
+                        for (int c = 0; c < 3; ++c) direct[c] = hn::Add(direct[c], hn::Mul(e, hn::Set(df, L.color[c])));
+                    }
+                }
+                // Hemisphere ambient: the sky's where the normal points up, the ground's where down.
+                const auto down = hn::Sub(half, hn::Mul(half, hn::Add(hn::Add(hn::Mul(nx, upX), hn::Mul(ny, upY)), hn::Mul(nz, upZ))));
+                const auto albedo = hn::BitCast(di, loadU32(gb.albedo + rowStart + size_t(x)));
+                result = hn::Set(du, 0xFF000000u);
+                for (int c = 0; c < 3; ++c) {
+                    const auto amb = hn::Add(ambient[c], hn::Mul(skyToGround[c], down));
+                    const auto lightC = hn::Mul(hn::Add(hn::Mul(amb, ao), direct[c]), exposure);
+                    const auto decoded = hn::GatherIndex(df, decodeTable, hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8));
+                    const auto lin = hn::Min(hn::Max(hn::Mul(decoded, lightC), zero), one);
+                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, srgbCodes(df, lin)), 8 * c));
+                }
+                store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
+                return;
+            }
             const auto packedNormal = loadU32(gb.normal + rowStart + size_t(x));
             const auto albedoBits = loadU32(gb.albedo + rowStart + size_t(x));
             const auto aoBits = hn::BitCast(du, ao);

@@ -362,6 +362,148 @@ TEST(GltfLoader, BadEmissionIsWarnedAndDropped) {
     EXPECT_EQ(r.scene.materials[0].emissive, glm::vec3(0.0f));
 }
 
+// A white quad at z = -3 facing the camera, x and y in [-4, 4], lit by the
+// file's KHR_lights_punctual lights (`lights`, a JSON array), placed by
+// `lightNodes` (node objects, comma-separated), all roots of the scene.
+std::string litWall(const std::string& lights, const std::vector<std::string>& lightNodes) {
+    std::string roots = "0", nodes = R"({"mesh": 0})";
+    for (size_t i = 0; i < lightNodes.size(); ++i) {
+        roots += ", " + std::to_string(i + 1);
+        nodes += ", " + lightNodes[i];
+    }
+    std::vector<uint8_t> buf;
+    append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
+    append<float>(buf, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    return R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": )" + lights + R"(}},
+      "scenes": [{"nodes": [)" + roots + R"(]}], "nodes": [)" + nodes + R"(],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2, "material": 0}]}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]}}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
+                    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+}
+
+constexpr int kWallW = 96, kWallH = 64;
+
+// The wall at kWallW x kWallH from the origin (90 degree field of view), AO off, no ambient.
+std::vector<uint32_t> renderWall(const Scene& scene, SimdTarget simd = SimdTarget::kBest) {
+    FrameSettings s;
+    s.simd = simd;
+    s.width = kWallW;
+    s.height = kWallH;
+    s.ao.enabled = false;
+    s.antialias = false;
+    s.composite.ambientColor = s.composite.groundAmbientColor = glm::vec3(0.0f);
+    FrameRenderer r(s);
+    EXPECT_TRUE(r.setScene(scene).ok());
+    test::ThreadPool pool(2);
+    Camera cam;
+    cam.eye = glm::vec3(0.0f);
+    cam.target = glm::vec3(0, 0, -1);
+    cam.fovYDegrees = 90.0f;
+    EXPECT_TRUE(r.render(cam, pool).ok());
+    return r.image();
+}
+
+// Where pixel (x, y)'s centre ray meets the wall.
+glm::dvec3 wallPoint(int x, int y) {
+    const double aspect = double(kWallW) / kWallH;
+    return {3.0 * (2.0 * (x + 0.5) / kWallW - 1.0) * aspect, 3.0 * (1.0 - 2.0 * (y + 0.5) / kWallH), -3.0};
+}
+
+// glTF's point light on a Lambert wall: E = I cos(theta) / d^2 times the range
+// window (1 - (d / r)^4)^2, per pixel against the value from the geometry.
+TEST(GltfLoader, PointLightFallsOffAsTheSpecSays) {
+    const glm::dvec3 light(0.5, -0.25, -1.0);
+    for (const double range : {0.0, 4.0}) {
+        const std::string lights = R"([{"type": "point", "intensity": 3.0, "color": [1, 0.5, 0.25])" +
+                                   (range > 0 ? R"(, "range": )" + std::to_string(range) : std::string()) + "}]";
+        TempDir dir;
+        GltfLoadResult r;
+        const Status s = loadGltf(dir.write("point.gltf", litWall(lights, {R"({"translation": [0.5, -0.25, -1.0], "extensions": {"KHR_lights_punctual": {"light": 0}}})"})), {}, &r);
+        ASSERT_TRUE(s.ok()) << s.message;
+        for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+        ASSERT_EQ(r.scene.lights.size(), 1u);
+        const std::vector<uint32_t> image = renderWall(r.scene);
+        int checked = 0;
+        for (int y = 4; y < kWallH; y += 9)
+            for (int x = 3; x < kWallW; x += 7) {
+                const glm::dvec3 p = wallPoint(x, y), toLight = light - p;
+                if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;  // off the wall
+                const double d = glm::length(toLight), cosTheta = toLight.z / d;
+                double window = 1.0;
+                if (range > 0) window = std::pow(std::max(0.0, 1.0 - std::pow(d / range, 4.0)), 2.0);
+                const double e = 3.0 * cosTheta / (d * d) * window;
+                const uint32_t got = image[size_t(y) * kWallW + size_t(x)];
+                const double want[3] = {e, 0.5 * e, 0.25 * e};
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_NEAR(double((got >> (8 * c)) & 0xFF), double(srgbCode(want[c])), 1.0)
+                        << "pixel " << x << "," << y << " channel " << c << " range " << range;
+                ++checked;
+            }
+        EXPECT_GT(checked, 50);
+    }
+}
+
+// A spot straight at the wall: full inside the inner cone, dark outside the
+// outer one, the spec's t^2 between.
+TEST(GltfLoader, SpotLightConeAsTheSpecSays) {
+    const std::string lights = R"([{"type": "spot", "intensity": 2.0, "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.6}}])";
+    TempDir dir;
+    GltfLoadResult r;
+    ASSERT_TRUE(loadGltf(dir.write("spot.gltf", litWall(lights, {R"({"translation": [0, 0, 1.0], "extensions": {"KHR_lights_punctual": {"light": 0}}})"})), {}, &r).ok());
+    ASSERT_EQ(r.scene.lights.size(), 1u);
+    const std::vector<uint32_t> image = renderWall(r.scene);
+    // The spot at z = 1 points down -Z, at the wall's centre.
+    for (int y = 0; y < kWallH; y += 5)
+        for (int x = 0; x < kWallW; x += 5) {
+            const glm::dvec3 p = wallPoint(x, y), toLight = glm::dvec3(0, 0, 1.0) - p;
+            if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;  // off the wall
+            const double d = glm::length(toLight), cosAxis = toLight.z / d;
+            const double t = std::clamp((cosAxis - std::cos(0.6)) / (std::cos(0.3) - std::cos(0.6)), 0.0, 1.0);
+            const double e = 2.0 * cosAxis / (d * d) * t * t;
+            EXPECT_NEAR(double(image[size_t(y) * kWallW + size_t(x)] & 0xFF), double(srgbCode(e)), 1.0) << x << "," << y;
+        }
+}
+
+// Lights, a hemisphere ambient and an exposure take composite's general path:
+// the same bits on every SIMD target.
+TEST(GltfLoader, LitWallIsTheSameOnEveryTarget) {
+    const std::string lights = R"([{"type": "point", "intensity": 3.0}, {"type": "spot", "intensity": 2.0}, {"type": "directional", "intensity": 0.2}])";
+    std::vector<std::string> nodes;
+    for (int i = 0; i < 3; ++i)
+        nodes.push_back(R"({"translation": [)" + std::to_string(0.3 * i) + R"(, 0.2, 0.5], "extensions": {"KHR_lights_punctual": {"light": )" +
+                        std::to_string(i) + "}}}");
+    TempDir dir;
+    GltfLoadResult r;
+    ASSERT_TRUE(loadGltf(dir.write("lights.gltf", litWall(lights, nodes)), {}, &r).ok());
+    ASSERT_EQ(r.scene.lights.size(), 3u);
+    const std::vector<uint32_t> reference = renderWall(r.scene, SimdTarget::kScalar);
+    for (const SimdTarget t : kAllSimdTargets)
+        if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), reference) << simdTargetName(t);
+}
+
+TEST(GltfLoader, MalformedLightsAreWarnedAndSkipped) {
+    const std::string lights = R"([{"type": "area"}, {"type": "point", "intensity": -1}, {"type": "spot", "spot": {"innerConeAngle": 0.9, "outerConeAngle": 0.5}}])";
+    std::vector<std::string> nodes;
+    for (const int light : {0, 1, 2, 7}) nodes.push_back(R"({"extensions": {"KHR_lights_punctual": {"light": )" + std::to_string(light) + "}}}");
+    TempDir dir;
+    GltfLoadResult r;
+    ASSERT_TRUE(loadGltf(dir.write("badlights.gltf", litWall(lights, nodes)), {}, &r).ok());
+    EXPECT_TRUE(r.scene.lights.empty());
+    std::string all;
+    for (const std::string& w : r.warnings) all += w + "\n";
+    for (const char* expected : {"lights[0].type: 'area' is not directional, point or spot; no light",
+                                 "lights[1]: color, intensity and range must be finite and >= 0; no light",
+                                 "lights[2].spot: needs 0 <= innerConeAngle < outerConeAngle <= pi/2; no light",
+                                 "nodes[4].extensions.KHR_lights_punctual.light: not an index of the file's lights; no light"})
+        EXPECT_NE(all.find(expected), std::string::npos) << "missing: " << expected << "\nin:\n" << all;
+}
+
 TEST(GltfLoader, FuzzRegressionFilesFailCleanly) {
     const std::filesystem::path dir = OBSCURA_FUZZ_REGRESSIONS;
     size_t files = 0;

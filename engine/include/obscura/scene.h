@@ -61,6 +61,20 @@ struct Camera {
     float farPlane = 100.0f;    //!< world units, > nearPlane
 };
 
+//! A light of glTF's KHR_lights_punctual, in world space (see
+//! PunctualLight in obscura/composite.h for how it lights a surface).
+struct Light {
+    enum class Type : uint8_t { kDirectional, kPoint, kSpot };
+    Type type = Type::kDirectional;
+    glm::vec3 color{1.0f};            //!< linear
+    float intensity = 1.0f;           //!< directional: lux; point and spot: candela
+    float range = 0.0f;               //!< 0 = unlimited
+    glm::vec3 position{0.0f};         //!< point and spot
+    glm::vec3 direction{0, 0, -1};    //!< directional and spot: where it points (unit)
+    float innerConeAngle = 0.0f;      //!< spot, radians
+    float outerConeAngle = 0.7853982f;  //!< spot, radians, > innerConeAngle
+};
+
 struct BoundingSphere {
     glm::vec3 center{0.0f};
     float radius = 0.0f;
@@ -73,6 +87,8 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<Instance> instances;
     std::optional<Camera> defaultCamera;  //!< the scene's preferred view, if it has one
+    //! Lights; empty: the renderer's own light rig (CompositeSettings).
+    std::vector<Light> lights;
 
     uint64_t numTriangles() const;
     //! World-space bounds of all instanced geometry (centre of the AABB, radius

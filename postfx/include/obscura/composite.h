@@ -12,10 +12,37 @@
 
 namespace obscura {
 
+//! A light of glTF's KHR_lights_punctual, in view space. Its contribution to a
+//! surface is albedo x color x intensity x max(N.L, 0) x attenuation: for point
+//! and spot lights intensity / d^2 times the range window
+//! (1 - (d / range)^4)^2 (range 0: none), for spots also the cone factor
+//! t^2, t = clamp((cos angle - cos outer) / (cos inner - cos outer), 0, 1).
+struct PunctualLight {
+    enum class Type : uint8_t { kDirectional, kPoint, kSpot };
+    Type type = Type::kDirectional;
+    glm::vec3 color{1.0f};          //!< linear
+    float intensity = 1.0f;         //!< directional: lux; point and spot: candela
+    float range = 0.0f;             //!< world units; 0 = unlimited
+    glm::vec3 position{0.0f};       //!< point and spot: view space
+    glm::vec3 direction{0, 0, -1};  //!< directional and spot: where the light points, view space, unit
+    float cosInner = 1.0f, cosOuter = 0.7071f;  //!< spot cone: cosines of the inner and outer angles
+};
+
 struct CompositeSettings {
     glm::vec3 lightDirView{0.35f, 0.8f, 0.5f};  //!< direction towards the light, view space (normalized internally)
     glm::vec3 lightColor{0.85f, 0.82f, 0.78f};  //!< linear radiance scale of the direct term
-    glm::vec3 ambientColor{0.45f, 0.47f, 0.52f};//!< linear ambient term, multiplied by AO
+    glm::vec3 ambientColor{0.45f, 0.47f, 0.52f};//!< linear ambient from the sky (normals up), multiplied by AO
+    //! Linear ambient from the ground (normals down); between, blended by the
+    //! normal's up component. Equal to ambientColor: a flat ambient.
+    glm::vec3 groundAmbientColor{0.45f, 0.47f, 0.52f};
+    glm::vec3 upView{0.0f, 1.0f, 0.0f};         //!< world up in view space (unit), for the hemisphere
+    //! Optional: lights replacing the one above (borrowed for the call; null = that one).
+    const PunctualLight* lights = nullptr;
+    uint32_t numLights = 0;
+    //! Projection terms, for the view-space position of each pixel (point and
+    //! spot lights): P[0][0], P[1][1] of the perspective projection.
+    float projX = 1.0f, projY = 1.0f;
+    float exposure = 1.0f;  //!< linear scale of the lit colour before the sRGB encode (no tone curve: clamped at 1)
     uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels (depth 0)
     bool aoOnly = false;                        //!< show AO as grey instead of the lit image
 };
