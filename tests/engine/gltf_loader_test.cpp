@@ -473,14 +473,15 @@ TEST(GltfLoader, SpotLightConeAsTheSpecSays) {
 // Lights, a hemisphere ambient and an exposure take composite's general path:
 // the same bits on every SIMD target.
 TEST(GltfLoader, LitWallIsTheSameOnEveryTarget) {
-    const std::string lights = R"([{"type": "point", "intensity": 3.0}, {"type": "spot", "intensity": 2.0}, {"type": "directional", "intensity": 0.2}])";
+    const std::string lights = R"([{"type": "point", "intensity": 3.0}, {"type": "spot", "intensity": 2.0, "spot": {}}, {"type": "directional", "intensity": 0.2}])";
     std::vector<std::string> nodes;
     for (int i = 0; i < 3; ++i)
         nodes.push_back(R"({"translation": [)" + std::to_string(0.3 * i) + R"(, 0.2, 0.5], "extensions": {"KHR_lights_punctual": {"light": )" +
                         std::to_string(i) + "}}}");
     TempDir dir;
     GltfLoadResult r;
-    ASSERT_TRUE(loadGltf(dir.write("lights.gltf", litWall(lights, nodes)), {}, &r).ok());
+    const Status s = loadGltf(dir.write("lights.gltf", litWall(lights, nodes)), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
     ASSERT_EQ(r.scene.lights.size(), 3u);
     const std::vector<uint32_t> reference = renderWall(r.scene, SimdTarget::kScalar);
     for (const SimdTarget t : kAllSimdTargets)
