@@ -167,5 +167,41 @@ TEST(Composite, EncodesTheNearestSrgbCode) {
     }
 }
 
+// The hemisphere ambient and the exposure: a normal along up sees the sky's
+// colour, one against it the ground's, one across the mean, each scaled by the
+// exposure; on every target alike (random inputs, the general path).
+TEST(Composite, HemisphereAmbientAndExposure) {
+    Inputs in(3, 1);
+    const GBufferView v = in.gb.view();
+    const glm::vec3 normals[3] = {{0, 1, 0}, {0, -1, 0}, {1, 0, 0}};
+    for (int x = 0; x < 3; ++x) {
+        v.normal[x] = encodeOctahedral(normals[x]);
+        v.albedo[x] = 0xFFFFFFFFu;
+        v.depth[x] = 2.0f;
+        v.primId[x] = 0;
+        in.ao[size_t(x)] = 1.0f;
+    }
+    CompositeSettings s;
+    s.lightColor = glm::vec3(0.0f);
+    s.ambientColor = glm::vec3(0.2f, 0.3f, 0.4f);
+    s.groundAmbientColor = glm::vec3(0.1f, 0.05f, 0.0f);
+    s.exposure = 1.5f;
+    auto code = [](double linear) {
+        const double c = std::min(linear, 1.0);
+        return int(std::lround(255.0 * (c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055)));
+    };
+    const std::vector<uint32_t> out = run(in, s, SimdTarget::kScalar);
+    for (int c = 0; c < 3; ++c) {
+        const double sky = s.ambientColor[c] * 1.5, ground = s.groundAmbientColor[c] * 1.5;
+        EXPECT_NEAR(int(out[0] >> (8 * c) & 0xFF), code(sky), 1) << c;
+        EXPECT_NEAR(int(out[1] >> (8 * c) & 0xFF), code(ground), 1) << c;
+        EXPECT_NEAR(int(out[2] >> (8 * c) & 0xFF), code(0.5 * (sky + ground)), 1) << c;
+    }
+    const Inputs random = randomInputs(157, 41, 5);
+    const std::vector<uint32_t> reference = run(random, s, SimdTarget::kScalar);
+    for (SimdTarget t : kAllSimdTargets)
+        if (simdTargetSupported(t)) EXPECT_EQ(run(random, s, t), reference) << simdTargetName(t);
+}
+
 }  // namespace
 }  // namespace obscura
