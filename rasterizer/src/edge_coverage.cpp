@@ -18,6 +18,7 @@ constexpr int kBatch = 2048;  // 32 values and a flag per pixel fit the five pla
 
 // Sample i + 4 j of a pixel sits at ((i + 0.5) / 4, (j + 0.5) / 4).
 constexpr int64_t kFirstSample = kSubpixelScale / 8;
+constexpr int64_t kSampleStep = kSubpixelScale / 4;
 
 struct Batch {
     SamplePixelFn samplePixel;
@@ -176,11 +177,21 @@ void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRang
                 if (!touches) continue;
                 const bool alphaMasked = t.tex != kNoTexture && range.texs[t.tex].shading->alphaCutoff >= 0.0f;
                 const SampleTriangle st = sampleTriangle(t, v);
+                // Per edge, the sample of a pixel where it is largest: if it is
+                // negative there, the triangle misses the whole pixel.
+                int64_t reach[3];
+                for (int k = 0; k < 3; ++k)
+                    reach[k] = st.C[k] + st.A[k] * (kFirstSample + (st.A[k] > 0 ? 3 * kSampleStep : 0)) +
+                               st.B[k] * (kFirstSample + (st.B[k] > 0 ? 3 * kSampleStep : 0));
                 // The batch's pixels in the box, by their row bits.
                 for (int y = by0; y <= by1; ++y)
                     for (int word = 0; word < 2; ++word)
                         for (uint64_t bits = b.rowMask[y][word] & (word ? hi : lo); bits; bits &= bits - 1) {
                             const int x = 64 * word + std::countr_zero(bits);
+                            const int64_t px = int64_t(tileX + x) * kSubpixelScale, py = int64_t(tileY + y) * kSubpixelScale;
+                            if (reach[0] + st.A[0] * px + st.B[0] * py < 0 || reach[1] + st.A[1] * px + st.B[1] * py < 0 ||
+                                reach[2] + st.A[2] * px + st.B[2] * py < 0)
+                                continue;
                             const int slot = b.slotOf[y * kTile + x];
                             const size_t at = size_t(slot) * kSamples;
                             if (b.samplePixel(st, tileX + x, tileY + y, alphaMasked, b.depth + at, b.prim + at) && alphaMasked)
