@@ -89,40 +89,37 @@ uint32_t coverageWord(const CoverageFrame& f, int px, int py, const float* depth
     }
     const int emptyDir = self == kNoPrimitive || backgroundDir < 0 ? 8 : backgroundDir;
     int count[9] = {};
-    // Sample masks: the empty ones, then those of the triangle the pixel shows,
-    // then of each neighbour's in direction order.
-    uint32_t assigned = 0;
-    for (int s = 0; s < kSamples; ++s) assigned |= uint32_t(!(depth[s] > 0.0f)) << s;
-    count[emptyDir] += std::popcount(assigned);
-    auto take = [&](uint32_t p, int dir) {
-        if (p == kNoPrimitive) return;
-        uint32_t m = 0;
-        for (int s = 0; s < kSamples; ++s) m |= uint32_t(prim[s] == p) << s;
-        m &= ~assigned;
-        count[dir] += std::popcount(m);
-        assigned |= m;
-    };
-    take(self, 8);
-    for (int d = 0; d < 8; ++d) take(around[d], d);
-    // The rest are triangles no centre around shows (thinner than a pixel): the
-    // colour of the same mesh instance nearby stands in for them.
-    uint32_t rest = ~assigned & 0xFFFFu;
-    if (rest) {
-        const uint32_t selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
-        uint32_t aroundDraw[8];
-        for (int d = 0; d < 8; ++d) aroundDraw[d] = around[d] == kNoPrimitive ? ~0u : drawOf(f, around[d]);
-        while (rest) {
-            const uint32_t p = prim[std::countr_zero(rest)];
-            const uint32_t draw = drawOf(f, p);
-            int dir = selfDraw == draw ? 8 : -1;
-            for (int d = 0; d < 8 && dir < 0; ++d)
-                if (aroundDraw[d] == draw) dir = d;
-            uint32_t m = 0;
-            for (int s = 0; s < kSamples; ++s) m |= uint32_t(prim[s] == p) << s;
-            m &= rest;
-            count[dir < 0 ? 8 : dir] += std::popcount(m);
-            rest &= ~m;
+    uint32_t lastPrim = kNoPrimitive;  // runs of samples share a triangle
+    int lastDir = 8;
+    bool drawsKnown = false;
+    uint32_t selfDraw = ~0u, aroundDraw[8];
+    for (int s = 0; s < kSamples; ++s) {
+        if (!(depth[s] > 0.0f)) {
+            ++count[emptyDir];
+            continue;
         }
+        const uint32_t p = prim[s];
+        if (p != lastPrim) {
+            lastPrim = p;
+            lastDir = p == self ? 8 : -1;
+            for (int d = 0; d < 8 && lastDir < 0; ++d)
+                if (around[d] == p) lastDir = d;
+            if (lastDir < 0) {
+                // A triangle no centre around shows (thinner than a pixel): the
+                // colour of the same mesh instance nearby stands in for it.
+                if (!drawsKnown) {
+                    selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
+                    for (int d = 0; d < 8; ++d) aroundDraw[d] = around[d] == kNoPrimitive ? ~0u : drawOf(f, around[d]);
+                    drawsKnown = true;
+                }
+                const uint32_t draw = drawOf(f, p);
+                lastDir = selfDraw == draw ? 8 : -1;
+                for (int d = 0; d < 8 && lastDir < 0; ++d)
+                    if (aroundDraw[d] == draw) lastDir = d;
+                if (lastDir < 0) lastDir = 8;
+            }
+        }
+        ++count[lastDir];
     }
     uint32_t word = 0;
     for (int k = 0; k < kCoverageEntries; ++k) {
@@ -211,33 +208,16 @@ uint64_t coverageTile(const CoverageFrame& f, int tileX, int tileY, const TileRa
     const int w = std::min(kTile, g.width - tileX), h = std::min(kTile, g.height - tileY);
     int32_t* slotOf = reinterpret_cast<int32_t*>(scratch.invW);
     uint32_t* edgeList = scratch.winner;
-    // The edge test over the tile and a one-pixel ring around it, then every
-    // pixel within kEdgeReach of an edge pixel: features thinner than a pixel
-    // beside an edge (a moulding's lit rim) cover no centre and raise no edge.
-    constexpr int kRing = kEdgeReach, kSpan = kTile + 2 * kRing;
-    uint8_t found[kSpan * kSpan];
-    std::memset(found, 0, sizeof(found));
-    uint32_t* xs = edgeList;  // a row's edge pixels, before the list is built
-    bool any = false;
-    for (int y = std::max(tileY - kRing, 0); y < std::min(tileY + h + kRing, g.height); ++y) {
-        const size_t row = size_t(y) * stride;
-        const size_t up = y > 0 ? row - stride : row, down = y + 1 < g.height ? row + stride : row;
-        const int x0 = std::max(tileX - kRing, 0), x1 = std::min(tileX + w + kRing, g.width);
-        const uint32_t n = f.edgePixels(g.depth + up, g.depth + row, g.depth + down, g.normal + up, g.normal + row, g.normal + down,
-                                        x0, x1, g.width, xs);
-        for (uint32_t i = 0; i < n; ++i) found[(y - tileY + kRing) * kSpan + (int(xs[i]) - tileX + kRing)] = 1;
-        any = any || n > 0;
-    }
     uint32_t numEdges = 0;
     for (int y = 0; y < h; ++y) {
-        std::memset(g.coverage + size_t(tileY + y) * stride + size_t(tileX), 0, sizeof(uint32_t) * size_t(w));
-        if (!any) continue;
-        for (int x = 0; x < w; ++x) {
-            bool near = false;
-            for (int dy = 0; dy <= 2 * kRing && !near; ++dy)
-                for (int dx = 0; dx <= 2 * kRing && !near; ++dx) near = found[(y + dy) * kSpan + x + dx] != 0;
-            if (near) edgeList[numEdges++] = uint32_t(y * kTile + x);
-        }
+        const size_t row = size_t(tileY + y) * stride;
+        const size_t up = tileY + y > 0 ? row - stride : row, down = tileY + y + 1 < g.height ? row + stride : row;
+        std::memset(g.coverage + row + size_t(tileX), 0, sizeof(uint32_t) * size_t(w));
+        uint32_t* xs = edgeList + numEdges;
+        const uint32_t n = f.edgePixels(g.depth + up, g.depth + row, g.depth + down, g.normal + up, g.normal + row, g.normal + down,
+                                        tileX, tileX + w, g.width, xs);
+        for (uint32_t i = 0; i < n; ++i) xs[i] = uint32_t(y * kTile) + (xs[i] - uint32_t(tileX));
+        numEdges += n;
     }
     if (numEdges == 0) return 0;
     std::fill(slotOf, slotOf + kPixels, kNotEdge);

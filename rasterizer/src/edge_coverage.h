@@ -17,8 +17,6 @@ namespace obscura::detail {
 //! kEdgeNormalStep to a 4-neighbour.
 inline constexpr float kEdgeDepthCurvature = 1.0f / 128.0f;
 inline constexpr int kEdgeNormalStep = 3000;
-//! Coverage is sampled within this many pixels (Chebyshev) of an edge pixel.
-inline constexpr int kEdgeReach = 0;
 
 //! The edge test of pixel x (0 <= x < width) of a row, rows above and below
 //! given (the row itself at the image's border); the scalar reference of the kernel.
