@@ -97,6 +97,7 @@ struct FrameRenderer::Impl {
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
     std::vector<SurfaceShading> mSurfaces;   // the frame's unlit and emissive draws, by primitive range
     std::vector<PunctualLight> mViewLights;  // the scene's lights in the frame's view space
+    std::vector<SurfaceMaterial> mSurfaceMaterials;  // the frame's metallic-roughness draws, by primitive range
     uint32_t mLastRejectedDraws = 0;
 };
 
@@ -145,6 +146,7 @@ Status FrameRenderer::Impl::updateMesh(uint32_t meshIndex) {
 Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected) {
     mDraws.clear();
     mSurfaces.clear();
+    mSurfaceMaterials.clear();
     *rejected = 0;
     uint32_t firstPrim = 0;  // the rasterizer's primitive ids: draws in order, triangles in order
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
@@ -169,6 +171,8 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         const uint32_t numTriangles = uint32_t(mesh.indices.size() / 3);
         if (material.unlit || material.emissive != glm::vec3(0.0f))
             mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive});
+        if (material.metallicRoughness && !material.unlit && numTriangles > 0)
+            mSurfaceMaterials.push_back({firstPrim, firstPrim + numTriangles, material.metallic, material.roughness});
         firstPrim += numTriangles;
         d.alphaCutoff = material.alphaCutoff;
         if (material.baseColorTexture >= 0 && size_t(material.baseColorTexture) < mTextureViews.size() &&
@@ -248,6 +252,8 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     lighting.projX = frame.projection[0][0];
     lighting.projY = frame.projection[1][1];
     lighting.upView = glm::normalize(glm::mat3(frame.view) * glm::vec3(0.0f, 1.0f, 0.0f));
+    lighting.materials = mSurfaceMaterials.data();
+    lighting.numMaterials = uint32_t(mSurfaceMaterials.size());
     if (!mScene->lights.empty()) {
         mViewLights.resize(mScene->lights.size());
         for (size_t i = 0; i < mScene->lights.size(); ++i) mViewLights[i] = viewLight(mScene->lights[i], frame.view);

@@ -330,8 +330,17 @@ uint32_t Loader::material(int index) {
     auto it = mMaterials.find(index);
     if (it != mMaterials.end()) return it->second;
     Material m;
+    m.metallicRoughness = true;  // glTF's default material too: metallic 1, roughness 1
     if (index >= 0 && size_t(index) < mModel.materials.size()) {
         const tinygltf::Material& g = mModel.materials[size_t(index)];
+        const std::string where = "materials[" + std::to_string(index) + "].pbrMetallicRoughness.";
+        auto factor = [&](double v, const char* name) {
+            if (std::isfinite(v) && v >= 0.0 && v <= 1.0) return float(v);
+            warn(where + name + ": expected a number in [0, 1]; 1 used");
+            return 1.0f;
+        };
+        m.metallic = factor(g.pbrMetallicRoughness.metallicFactor, "metallicFactor");
+        m.roughness = factor(g.pbrMetallicRoughness.roughnessFactor, "roughnessFactor");
         const auto& f = g.pbrMetallicRoughness.baseColorFactor;
         if (f.size() == 4) m.baseColor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
         for (int c = 0; c < 4; ++c)

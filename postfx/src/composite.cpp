@@ -102,6 +102,172 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> srgbCodes(D df, hn::Vec<D> lin) {
     return nearestInt(df, code);
 }
 
+// The material range of the last lookup: pixels in a row mostly share one.
+struct MaterialCursor {
+    const SurfaceMaterial *begin, *end, *last;
+    // The range holding prim, or null.
+    const SurfaceMaterial* find(uint32_t prim) {
+        if (last != end && prim >= last->firstPrim && prim < last->endPrim) return last;
+        const SurfaceMaterial* m = std::upper_bound(begin, end, prim, [](uint32_t p, const SurfaceMaterial& r) { return p < r.firstPrim; });
+        if (m == begin || prim >= (m - 1)->endPrim) return nullptr;
+        return last = m - 1;
+    }
+};
+
+// The lanes' metallic and roughness (-1: Lambert, no material range).
+template <class D>
+HWY_INLINE void materialLanes(D df, hn::Vec<hn::RebindToUnsigned<D>> prims, MaterialCursor* cursor, hn::Vec<D>* metallic,
+                              hn::Vec<D>* roughness) {
+    const hn::RebindToUnsigned<D> du;
+    const uint32_t p0 = hn::GetLane(prims);
+    const SurfaceMaterial* m0 = cursor->find(p0);
+    // In range: prim - first <= count - 1, unsigned (wrapping below first).
+    if (m0) {
+        const auto offset = hn::Sub(prims, hn::Set(du, m0->firstPrim));
+        if (hn::AllTrue(du, hn::Eq(hn::Min(offset, hn::Set(du, m0->endPrim - m0->firstPrim - 1)), offset))) {
+            *metallic = hn::Set(df, m0->metallic);
+            *roughness = hn::Set(df, m0->roughness);
+            return;
+        }
+    }
+    alignas(64) uint32_t p[hn::MaxLanes(du)];
+    alignas(64) float mv[hn::MaxLanes(du)], rv[hn::MaxLanes(du)];
+    hn::Store(prims, du, p);
+    for (size_t i = 0; i < hn::Lanes(du); ++i) {
+        const SurfaceMaterial* m = p[i] == kNoPrimitive ? nullptr : cursor->find(p[i]);
+        mv[i] = m ? m->metallic : -1.0f;
+        rv[i] = m ? m->roughness : 1.0f;
+    }
+    *metallic = hn::Load(df, mv);
+    *roughness = hn::Load(df, rv);
+}
+
+// One light at the lanes' view-space positions: the unit vector towards it
+// and its irradiance at normal incidence (intensity x attenuation).
+template <class D>
+HWY_INLINE void lightAt(D df, const PunctualLight& L, hn::Vec<D> px, hn::Vec<D> py, hn::Vec<D> pz, hn::Vec<D>* tx, hn::Vec<D>* ty,
+                        hn::Vec<D>* tz, hn::Vec<D>* e) {
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    if (L.type == PunctualLight::Type::kDirectional) {
+        *tx = hn::Set(df, -L.direction.x), *ty = hn::Set(df, -L.direction.y), *tz = hn::Set(df, -L.direction.z);
+        *e = hn::Set(df, L.intensity);
+        return;
+    }
+    const auto dx = hn::Sub(hn::Set(df, L.position.x), px), dy = hn::Sub(hn::Set(df, L.position.y), py), dz = hn::Sub(hn::Set(df, L.position.z), pz);
+    const auto d2 = hn::Max(hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz)), hn::Set(df, 1e-12f));
+    const auto inv = hn::Div(one, hn::Sqrt(d2));
+    *tx = hn::Mul(dx, inv), *ty = hn::Mul(dy, inv), *tz = hn::Mul(dz, inv);
+    auto att = hn::Div(one, d2);
+    if (L.range > 0.0f) {
+        const auto r2 = hn::Div(d2, hn::Set(df, L.range * L.range));  // (d / range)^2
+        const auto w = hn::Max(hn::Sub(one, hn::Mul(r2, r2)), zero);
+        att = hn::Mul(att, hn::Mul(w, w));
+    }
+    if (L.type == PunctualLight::Type::kSpot) {
+        const auto cd = hn::Neg(hn::Add(hn::Add(hn::Mul(*tx, hn::Set(df, L.direction.x)), hn::Mul(*ty, hn::Set(df, L.direction.y))),
+                                        hn::Mul(*tz, hn::Set(df, L.direction.z))));
+        const float span = std::max(L.cosInner - L.cosOuter, 1e-4f);
+        const auto t = hn::Min(hn::Max(hn::Div(hn::Sub(cd, hn::Set(df, L.cosOuter)), hn::Set(df, span)), zero), one);
+        att = hn::Mul(att, hn::Mul(t, t));
+    }
+    *e = hn::Mul(att, hn::Set(df, L.intensity));
+}
+
+// The general path's colour of a vector: every light (or the built-in one),
+// Lambert or glTF's metallic-roughness BRDF (the spec's appendix B: GGX
+// distribution, height-correlated Smith visibility, Schlick Fresnel; times pi,
+// so that a light of 1 lights a white Lambert surface facing it to 1), the
+// hemisphere ambient times AO (for metallic-roughness surfaces times their
+// diffuse colour plus F0, a constant environment), the exposure.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadeGeneral(D df, const CompositeJob& j, int x, int y, hn::Vec<D> depth,
+                                                        hn::Vec<hn::RebindToUnsigned<D>> packedNormal,
+                                                        hn::Vec<hn::RebindToUnsigned<D>> albedoBits, hn::Vec<D> ao,
+                                                        hn::Vec<hn::RebindToUnsigned<D>> prims, MaterialCursor* cursor) {
+    const hn::RebindToSigned<D> di;
+    const hn::RebindToUnsigned<D> du;
+    const CompositeSettings& cs = *j.s;
+    const GBufferConstView& gb = *j.gb;
+    const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
+    hn::Vec<D> nx, ny, nz;
+    decodeOctahedralNormals(df, hn::BitCast(di, packedNormal), &nx, &ny, &nz);
+    // The pixel's view-space position, from its depth and centre.
+    const auto ndcX = hn::Sub(hn::Mul(hn::Add(hn::ConvertTo(df, hn::Iota(di, x)), half), hn::Set(df, 2.0f / float(gb.width))), one);
+    const float ndcY = 1.0f - (float(y) + 0.5f) * (2.0f / float(gb.height));
+    const auto px = hn::Div(hn::Mul(ndcX, depth), hn::Set(df, cs.projX));
+    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, cs.projY));
+    const auto pz = hn::Neg(depth);
+    hn::Vec<D> metallic = hn::Set(df, -1.0f), roughness = one;
+    if (cs.numMaterials > 0) materialLanes(df, prims, cursor, &metallic, &roughness);
+    const auto pbr = hn::Ge(metallic, zero);
+    const bool anyPbr = !hn::AllFalse(df, pbr);
+    const auto albedo = hn::BitCast(di, albedoBits);
+    hn::Vec<D> base[3], f0[3], diffuseColour[3], lambert[3], brdf[3];
+    for (int c = 0; c < 3; ++c) {
+        f0[c] = diffuseColour[c] = zero;
+        base[c] = hn::GatherIndex(df, j.decode, hn::And(hn::ShiftRightSame(albedo, 8 * c), hn::Set(di, 0xFF)));
+        lambert[c] = brdf[c] = zero;
+        if (anyPbr) {
+            const auto m = hn::Max(metallic, zero);
+            f0[c] = hn::Add(hn::Set(df, 0.04f), hn::Mul(hn::Sub(base[c], hn::Set(df, 0.04f)), m));
+            diffuseColour[c] = hn::Mul(base[c], hn::Sub(one, m));
+        }
+    }
+    // The view direction and the roughness terms, for the BRDF.
+    hn::Vec<D> vx = zero, vy = zero, vz = zero, nDotV = zero, alpha2 = zero;
+    if (anyPbr) {
+        const auto inv = hn::Div(one, hn::Sqrt(hn::Max(hn::Add(hn::Add(hn::Mul(px, px), hn::Mul(py, py)), hn::Mul(pz, pz)), hn::Set(df, 1e-30f))));
+        vx = hn::Neg(hn::Mul(px, inv)), vy = hn::Neg(hn::Mul(py, inv)), vz = hn::Neg(hn::Mul(pz, inv));
+        nDotV = hn::Max(hn::Add(hn::Add(hn::Mul(nx, vx), hn::Mul(ny, vy)), hn::Mul(nz, vz)), hn::Set(df, 1e-4f));
+        const auto alpha = hn::Mul(roughness, roughness);
+        alpha2 = hn::Max(hn::Mul(alpha, alpha), hn::Set(df, 1e-6f));
+    }
+    const PunctualLight builtIn{PunctualLight::Type::kDirectional, cs.lightColor, 1.0f, 0.0f, glm::vec3(0.0f), -j.light};
+    const PunctualLight* lights = cs.numLights ? cs.lights : &builtIn;
+    const uint32_t numLights = cs.numLights ? cs.numLights : 1;
+    for (uint32_t i = 0; i < numLights; ++i) {
+        const PunctualLight& L = lights[i];
+        hn::Vec<D> tx, ty, tz, e;
+        lightAt(df, L, px, py, pz, &tx, &ty, &tz, &e);
+        const auto nDotL = hn::Max(hn::Add(hn::Add(hn::Mul(nx, tx), hn::Mul(ny, ty)), hn::Mul(nz, tz)), zero);
+        const auto irradiance = hn::Mul(nDotL, e);
+        for (int c = 0; c < 3; ++c) lambert[c] = hn::Add(lambert[c], hn::Mul(irradiance, hn::Set(df, L.color[c])));
+        if (!anyPbr) continue;
+        auto hx = hn::Add(tx, vx), hy = hn::Add(ty, vy), hz = hn::Add(tz, vz);
+        const auto hInv = hn::Div(one, hn::Sqrt(hn::Max(hn::Add(hn::Add(hn::Mul(hx, hx), hn::Mul(hy, hy)), hn::Mul(hz, hz)), hn::Set(df, 1e-30f))));
+        hx = hn::Mul(hx, hInv), hy = hn::Mul(hy, hInv), hz = hn::Mul(hz, hInv);
+        const auto nDotH = hn::Max(hn::Add(hn::Add(hn::Mul(nx, hx), hn::Mul(ny, hy)), hn::Mul(nz, hz)), zero);
+        const auto vDotH = hn::Max(hn::Add(hn::Add(hn::Mul(vx, hx), hn::Mul(vy, hy)), hn::Mul(vz, hz)), zero);
+        const auto a2m1 = hn::Sub(alpha2, one);
+        const auto dDen = hn::Add(hn::Mul(hn::Mul(nDotH, nDotH), a2m1), one);
+        const auto dTerm = hn::Div(alpha2, hn::Mul(hn::Set(df, 3.14159265f), hn::Mul(dDen, dDen)));
+        const auto oneMinusA2 = hn::Sub(one, alpha2);
+        const auto gv = hn::Mul(nDotL, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(nDotV, nDotV), oneMinusA2), alpha2)));
+        const auto gl = hn::Mul(nDotV, hn::Sqrt(hn::Add(hn::Mul(hn::Mul(nDotL, nDotL), oneMinusA2), alpha2)));
+        const auto vis = hn::Div(half, hn::Max(hn::Add(gv, gl), hn::Set(df, 1e-12f)));
+        const auto w = hn::Sub(one, vDotH), w2 = hn::Mul(w, w), fresnel = hn::Mul(hn::Mul(w2, w2), w);
+        const auto specular = hn::Mul(dTerm, vis);
+        for (int c = 0; c < 3; ++c) {
+            const auto f = hn::Add(f0[c], hn::Mul(hn::Sub(one, f0[c]), fresnel));
+            // pi x (diffuse / pi + specular) = (1 - F) c_diff + pi F D V
+            const auto lobe = hn::Add(hn::Mul(hn::Sub(one, f), diffuseColour[c]), hn::Mul(hn::Mul(f, specular), hn::Set(df, 3.14159265f)));
+            brdf[c] = hn::Add(brdf[c], hn::Mul(hn::Mul(lobe, irradiance), hn::Set(df, L.color[c])));
+        }
+    }
+    // Hemisphere ambient: the sky's where the normal points up, the ground's where down.
+    const auto down = hn::Sub(half, hn::Mul(half, hn::Add(hn::Add(hn::Mul(nx, hn::Set(df, cs.upView.x)), hn::Mul(ny, hn::Set(df, cs.upView.y))),
+                                                          hn::Mul(nz, hn::Set(df, cs.upView.z)))));
+    const auto exposure = hn::Set(df, cs.exposure);
+    auto result = hn::Set(du, 0xFF000000u);
+    for (int c = 0; c < 3; ++c) {
+        const auto amb = hn::Mul(hn::Add(hn::Set(df, cs.ambientColor[c]), hn::Mul(hn::Set(df, cs.groundAmbientColor[c] - cs.ambientColor[c]), down)), ao);
+        auto lin = hn::Mul(base[c], hn::Mul(hn::Add(amb, lambert[c]), exposure));
+        if (anyPbr) lin = hn::IfThenElse(pbr, hn::Mul(hn::Add(hn::Mul(amb, hn::Add(diffuseColour[c], f0[c])), brdf[c]), exposure), lin);
+        result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, srgbCodes(df, hn::Min(hn::Max(lin, zero), one))), 8 * c));
+    }
+    return result;
+}
+
 // One function on purpose: the lighting constants and the repeated-vector
 // shortcut's state stay in registers along the row.
 void CompositeRows(const CompositeJob& j, int y0, int y1) {
@@ -123,17 +289,12 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                                                 hn::Set(df, j.s->lightColor[2])};
     const auto background = hn::Set(du, j.s->background);
     const bool aoOnly = j.s->aoOnly;
-    // Lights, a hemisphere or an exposure: the general path, per pixel (a
-    // colour then depends on the pixel's position too, so no shortcut).
+    // Lights, materials, a hemisphere or an exposure: the general path, per
+    // pixel (a colour then depends on the pixel's position too, so no shortcut).
     const CompositeSettings& cs = *j.s;
-    const bool general = !aoOnly && (cs.numLights > 0 || cs.groundAmbientColor != cs.ambientColor || cs.exposure != 1.0f);
-    const auto exposure = hn::Set(df, cs.exposure);
-    const auto upX = hn::Set(df, cs.upView.x), upY = hn::Set(df, cs.upView.y), upZ = hn::Set(df, cs.upView.z);
-    const hn::Vec<decltype(df)> skyToGround[3] = {hn::Set(df, cs.groundAmbientColor[0] - cs.ambientColor[0]),
-                                                 hn::Set(df, cs.groundAmbientColor[1] - cs.ambientColor[1]),
-                                                 hn::Set(df, cs.groundAmbientColor[2] - cs.ambientColor[2])};
-    const auto half = hn::Set(df, 0.5f);
-    const float pixelX = 2.0f / float(gb.width), pixelY = 2.0f / float(gb.height);
+    const bool general = !aoOnly && (cs.numLights > 0 || cs.numMaterials > 0 || cs.groundAmbientColor != cs.ambientColor ||
+                                     cs.exposure != 1.0f);
+    MaterialCursor material{cs.materials, cs.materials + cs.numMaterials, cs.materials};
     // The last vector whose 16 pixels had one normal, one albedo and one AO
     // (bit for bit), and its colour: flat, open, untextured surfaces repeat it
     // vector after vector, and its colour is a function of those inputs alone,
@@ -161,63 +322,8 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
             const auto ao = aoRow ? loadF32(aoRow + x) : one;
             hn::Vec<decltype(du)> result;
             if (general) {
-                const auto depth = loadDepth(gb.depth + rowStart + size_t(x));
-                hn::Vec<decltype(df)> nx, ny, nz;
-                decodeOctahedralNormals(df, hn::BitCast(di, loadU32(gb.normal + rowStart + size_t(x))), &nx, &ny, &nz);
-                hn::Vec<decltype(df)> direct[3];
-                if (cs.numLights == 0) {
-                    const auto d = hn::Max(hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz)), zero);
-                    for (int c = 0; c < 3; ++c) direct[c] = hn::Mul(lightColor[c], d);
-                } else {
-                    // The pixel's view-space position, from its depth and centre.
-                    const auto ndcX = hn::Sub(hn::Mul(hn::Add(hn::ConvertTo(df, hn::Iota(di, x)), half), hn::Set(df, pixelX)), one);
-                    const float ndcY = 1.0f - (float(y) + 0.5f) * pixelY;
-                    const auto px = hn::Div(hn::Mul(ndcX, depth), hn::Set(df, cs.projX));
-                    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, cs.projY));
-                    const auto pz = hn::Neg(depth);
-                    for (int c = 0; c < 3; ++c) direct[c] = zero;
-                    for (uint32_t i = 0; i < cs.numLights; ++i) {
-                        const PunctualLight& L = cs.lights[i];
-                        hn::Vec<decltype(df)> tx, ty, tz, att;  // unit vector towards the light, and attenuation
-                        if (L.type == PunctualLight::Type::kDirectional) {
-                            tx = hn::Set(df, -L.direction.x), ty = hn::Set(df, -L.direction.y), tz = hn::Set(df, -L.direction.z);
-                            att = one;
-                        } else {
-                            const auto dx = hn::Sub(hn::Set(df, L.position.x), px), dy = hn::Sub(hn::Set(df, L.position.y), py),
-                                       dz = hn::Sub(hn::Set(df, L.position.z), pz);
-                            const auto d2 = hn::Max(hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz)), hn::Set(df, 1e-12f));
-                            const auto inv = hn::Div(one, hn::Sqrt(d2));
-                            tx = hn::Mul(dx, inv), ty = hn::Mul(dy, inv), tz = hn::Mul(dz, inv);
-                            att = hn::Div(one, d2);
-                            if (L.range > 0.0f) {
-                                const auto r2 = hn::Div(d2, hn::Set(df, L.range * L.range));  // (d / range)^2
-                                const auto w = hn::Max(hn::Sub(one, hn::Mul(r2, r2)), zero);
-                                att = hn::Mul(att, hn::Mul(w, w));
-                            }
-                            if (L.type == PunctualLight::Type::kSpot) {
-                                const auto cd = hn::Neg(hn::Add(hn::Add(hn::Mul(tx, hn::Set(df, L.direction.x)), hn::Mul(ty, hn::Set(df, L.direction.y))),
-                                                                hn::Mul(tz, hn::Set(df, L.direction.z))));
-                                const float span = std::max(L.cosInner - L.cosOuter, 1e-4f);
-                                const auto t = hn::Min(hn::Max(hn::Div(hn::Sub(cd, hn::Set(df, L.cosOuter)), hn::Set(df, span)), zero), one);
-                                att = hn::Mul(att, hn::Mul(t, t));
-                            }
-                        }
-                        const auto ndl = hn::Max(hn::Add(hn::Add(hn::Mul(nx, tx), hn::Mul(ny, ty)), hn::Mul(nz, tz)), zero);
-                        const auto e = hn::Mul(hn::Mul(ndl, att), hn::Set(df, L.intensity));
-                        for (int c = 0; c < 3; ++c) direct[c] = hn::Add(direct[c], hn::Mul(e, hn::Set(df, L.color[c])));
-                    }
-                }
-                // Hemisphere ambient: the sky's where the normal points up, the ground's where down.
-                const auto down = hn::Sub(half, hn::Mul(half, hn::Add(hn::Add(hn::Mul(nx, upX), hn::Mul(ny, upY)), hn::Mul(nz, upZ))));
-                const auto albedo = hn::BitCast(di, loadU32(gb.albedo + rowStart + size_t(x)));
-                result = hn::Set(du, 0xFF000000u);
-                for (int c = 0; c < 3; ++c) {
-                    const auto amb = hn::Add(ambient[c], hn::Mul(skyToGround[c], down));
-                    const auto lightC = hn::Mul(hn::Add(hn::Mul(amb, ao), direct[c]), exposure);
-                    const auto decoded = hn::GatherIndex(df, decodeTable, hn::And(hn::ShiftRightSame(albedo, 8 * c), mask8));
-                    const auto lin = hn::Min(hn::Max(hn::Mul(decoded, lightC), zero), one);
-                    result = hn::Or(result, hn::ShiftLeftSame(hn::BitCast(du, srgbCodes(df, lin)), 8 * c));
-                }
+                result = shadeGeneral(df, j, x, y, loadDepth(gb.depth + rowStart + size_t(x)), loadU32(gb.normal + rowStart + size_t(x)),
+                                      loadU32(gb.albedo + rowStart + size_t(x)), ao, loadU32(gb.primId + rowStart + size_t(x)), &material);
                 store(hn::IfThenElse(hn::RebindMask(du, covered), result, background), out + x);
                 return;
             }

@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <set>
 
+#include "obscura/color.h"
 #include "obscura/frame_renderer.h"
 #include "obscura/gltf_loader.h"
 #include "test_util.h"
@@ -362,10 +363,24 @@ TEST(GltfLoader, BadEmissionIsWarnedAndDropped) {
     EXPECT_EQ(r.scene.materials[0].emissive, glm::vec3(0.0f));
 }
 
-// A white quad at z = -3 facing the camera, x and y in [-4, 4], lit by the
+// glTF's metallic-roughness BRDF (appendix B) in double: GGX, height-correlated
+// Smith, Schlick; times pi (a light of 1 on a white Lambert surface facing it gives 1).
+double brdfTimesPi(double base, double metallic, double roughness, const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3& v) {
+    const glm::dvec3 h = glm::normalize(l + v);
+    const double nl = std::max(glm::dot(n, l), 0.0), nv = std::max(glm::dot(n, v), 1e-4), nh = std::max(glm::dot(n, h), 0.0),
+                 vh = std::max(glm::dot(v, h), 0.0);
+    const double a2 = std::pow(roughness, 4.0), pi = 3.14159265358979;
+    const double d = a2 / (pi * std::pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
+    const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a2) + a2) + nv * std::sqrt(nl * nl * (1 - a2) + a2));
+    const double f0 = 0.04 + (base - 0.04) * metallic, f = f0 + (1.0 - f0) * std::pow(1.0 - vh, 5.0);
+    return (1.0 - f) * base * (1.0 - metallic) + pi * f * d * vis;
+}
+
+// A quad at z = -3 facing the camera (white rough dielectric unless `material`), x and y in [-4, 4], lit by the
 // file's KHR_lights_punctual lights (`lights`, a JSON array), placed by
 // `lightNodes` (node objects, comma-separated), all roots of the scene.
-std::string litWall(const std::string& lights, const std::vector<std::string>& lightNodes) {
+std::string litWall(const std::string& lights, const std::vector<std::string>& lightNodes,
+                    const std::string& material = R"({"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0}})") {
     std::string roots = "0", nodes = R"({"mesh": 0})";
     for (size_t i = 0; i < lightNodes.size(); ++i) {
         roots += ", " + std::to_string(i + 1);
@@ -379,7 +394,7 @@ std::string litWall(const std::string& lights, const std::vector<std::string>& l
       "extensions": {"KHR_lights_punctual": {"lights": )" + lights + R"(}},
       "scenes": [{"nodes": [)" + roots + R"(]}], "nodes": [)" + nodes + R"(],
       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2, "material": 0}]}],
-      "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]}}],
+      "materials": [)" + material + R"(],
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
                     {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
@@ -415,8 +430,8 @@ glm::dvec3 wallPoint(int x, int y) {
     return {3.0 * (2.0 * (x + 0.5) / kWallW - 1.0) * aspect, 3.0 * (1.0 - 2.0 * (y + 0.5) / kWallH), -3.0};
 }
 
-// glTF's point light on a Lambert wall: E = I cos(theta) / d^2 times the range
-// window (1 - (d / r)^4)^2, per pixel against the value from the geometry.
+// glTF's point light on a white wall: E = I cos(theta) / d^2 times the range
+// window (1 - (d / r)^4)^2, times the BRDF, per pixel against the value from the geometry.
 TEST(GltfLoader, PointLightFallsOffAsTheSpecSays) {
     const glm::dvec3 light(0.5, -0.25, -1.0);
     for (const double range : {0.0, 4.0}) {
@@ -437,7 +452,8 @@ TEST(GltfLoader, PointLightFallsOffAsTheSpecSays) {
                 const double d = glm::length(toLight), cosTheta = toLight.z / d;
                 double window = 1.0;
                 if (range > 0) window = std::pow(std::max(0.0, 1.0 - std::pow(d / range, 4.0)), 2.0);
-                const double e = 3.0 * cosTheta / (d * d) * window;
+                // The wall's default material: a white rough dielectric.
+                const double e = 3.0 * cosTheta / (d * d) * window * brdfTimesPi(1.0, 0.0, 1.0, {0, 0, 1}, toLight / d, glm::normalize(-p));
                 const uint32_t got = image[size_t(y) * kWallW + size_t(x)];
                 const double want[3] = {e, 0.5 * e, 0.25 * e};
                 for (int c = 0; c < 3; ++c)
@@ -465,7 +481,7 @@ TEST(GltfLoader, SpotLightConeAsTheSpecSays) {
             if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;  // off the wall
             const double d = glm::length(toLight), cosAxis = toLight.z / d;
             const double t = std::clamp((cosAxis - std::cos(0.6)) / (std::cos(0.3) - std::cos(0.6)), 0.0, 1.0);
-            const double e = 2.0 * cosAxis / (d * d) * t * t;
+            const double e = 2.0 * cosAxis / (d * d) * t * t * brdfTimesPi(1.0, 0.0, 1.0, {0, 0, 1}, toLight / d, glm::normalize(-p));
             EXPECT_NEAR(double(image[size_t(y) * kWallW + size_t(x)] & 0xFF), double(srgbCode(e)), 1.0) << x << "," << y;
         }
 }
@@ -486,6 +502,51 @@ TEST(GltfLoader, LitWallIsTheSameOnEveryTarget) {
     const std::vector<uint32_t> reference = renderWall(r.scene, SimdTarget::kScalar);
     for (const SimdTarget t : kAllSimdTargets)
         if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), reference) << simdTargetName(t);
+}
+
+// A metal and a dielectric wall under a directional light at a known angle,
+// against the BRDF evaluated here (no ambient): each pixel's own view direction.
+TEST(GltfLoader, MetallicRoughnessMatchesTheSpecsBrdf) {
+    const glm::dvec3 toLight = glm::normalize(glm::dvec3(0.3, 0.4, 1.0));
+    // The light points from +z towards the wall: its node's -Z is -toLight.
+    const glm::dvec3 axis = glm::normalize(glm::cross(glm::dvec3(0, 0, -1), -toLight));
+    const double angle = std::acos(glm::dot(glm::dvec3(0, 0, -1), -toLight));
+    const glm::dvec4 q(axis * std::sin(angle / 2.0), std::cos(angle / 2.0));
+    char node[256];
+    std::snprintf(node, sizeof node, R"({"rotation": [%.17g, %.17g, %.17g, %.17g], "extensions": {"KHR_lights_punctual": {"light": 0}}})", q.x, q.y,
+                  q.z, q.w);
+    struct Case {
+        double metallic, roughness;
+    };
+    for (const Case c : {Case{1.0, 0.5}, Case{0.0, 0.3}, Case{0.6, 0.8}}) {
+        char material[256];
+        std::snprintf(material, sizeof material,
+                      R"({"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.2, 1], "metallicFactor": %g, "roughnessFactor": %g}})",
+                      c.metallic, c.roughness);
+        TempDir dir;
+        GltfLoadResult r;
+        const Status s = loadGltf(dir.write("pbr.gltf", litWall(R"([{"type": "directional", "intensity": 1.5}])", {node}, material)), {}, &r);
+        ASSERT_TRUE(s.ok()) << s.message;
+        ASSERT_EQ(r.scene.lights.size(), 1u);
+        const std::vector<uint32_t> image = renderWall(r.scene);
+        const double base[3] = {srgbToLinear(float(srgbCode(0.8)) / 255.0f), srgbToLinear(float(srgbCode(0.6)) / 255.0f),
+                                srgbToLinear(float(srgbCode(0.2)) / 255.0f)};  // as the G-buffer stores it
+        int checked = 0;
+        for (int y = 2; y < kWallH; y += 6)
+            for (int x = 2; x < kWallW; x += 6) {
+                const glm::dvec3 p = wallPoint(x, y);
+                if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
+                const glm::dvec3 v = glm::normalize(-p);
+                const double nl = std::max(toLight.z, 0.0);
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double want = 1.5 * nl * brdfTimesPi(base[ch], c.metallic, c.roughness, {0, 0, 1}, toLight, v);
+                    EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
+                        << "metallic " << c.metallic << " roughness " << c.roughness << " pixel " << x << "," << y << " channel " << ch;
+                }
+                ++checked;
+            }
+        EXPECT_GT(checked, 100);
+    }
 }
 
 TEST(GltfLoader, MalformedLightsAreWarnedAndSkipped) {

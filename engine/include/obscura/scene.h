@@ -31,6 +31,11 @@ struct Material {
     //! KHR_materials_emissive_strength), not darkened by AO.
     glm::vec3 emissive{0.0f};
     bool unlit = false;  //!< KHR_materials_unlit: the base colour as it is, without light or AO
+    //! Shaded with glTF's metallic-roughness BRDF (the factors below); false:
+    //! Lambert (the built-in scenes' materials).
+    bool metallicRoughness = false;
+    float metallic = 1.0f;   //!< metallicFactor, [0, 1]
+    float roughness = 1.0f;  //!< roughnessFactor, [0, 1]
 };
 
 //! RGBA8 texture (RGB sRGB-encoded, A linear, R in the low byte) with its mip chain.

@@ -28,6 +28,13 @@ struct PunctualLight {
     float cosInner = 1.0f, cosOuter = 0.7071f;  //!< spot cone: cosines of the inner and outer angles
 };
 
+//! glTF metallic-roughness factors for a range of triangles (the G-buffer's
+//! primIds [firstPrim, endPrim)); other triangles are shaded Lambert.
+struct SurfaceMaterial {
+    uint32_t firstPrim = 0, endPrim = 0;
+    float metallic = 1.0f, roughness = 1.0f;  //!< in [0, 1]
+};
+
 struct CompositeSettings {
     glm::vec3 lightDirView{0.35f, 0.8f, 0.5f};  //!< direction towards the light, view space (normalized internally)
     glm::vec3 lightColor{0.85f, 0.82f, 0.78f};  //!< linear radiance scale of the direct term
@@ -39,6 +46,9 @@ struct CompositeSettings {
     //! Optional: lights replacing the one above (borrowed for the call; null = that one).
     const PunctualLight* lights = nullptr;
     uint32_t numLights = 0;
+    //! Optional: metallic-roughness surfaces, ascending disjoint ranges (borrowed; null = all Lambert).
+    const SurfaceMaterial* materials = nullptr;
+    uint32_t numMaterials = 0;
     //! Projection terms, for the view-space position of each pixel (point and
     //! spot lights): P[0][0], P[1][1] of the perspective projection.
     float projX = 1.0f, projY = 1.0f;
