@@ -170,6 +170,61 @@ Scene makeFillScene() {
     return s;
 }
 
+// The material model on show: a row of spheres from rough dielectric to
+// polished metal, a row of metals rough to smooth, an emissive and an unlit
+// sphere, under a warm key spot, a cool point light and a dim directional
+// fill, on a grey floor against a back wall.
+Scene makeMaterialsScene(float detail) {
+    Scene s;
+    s.name = "materials";
+    const float k = std::sqrt(std::max(detail, 0.05f));
+    auto pbr = [&](glm::vec3 color, float metallic, float roughness) {
+        const uint32_t m = addMaterial(s, color);
+        s.materials[m].metallicRoughness = true;
+        s.materials[m].metallic = metallic;
+        s.materials[m].roughness = roughness;
+        return m;
+    };
+    const uint32_t floorMat = pbr({0.45f, 0.45f, 0.47f}, 0.0f, 0.9f);
+    addMesh(s, floorMat, [&](MeshBuilder& b) {
+        b.grid({-8, 0, 10}, {16, 0, 0}, {0, 0, -14}, 64, 56);
+        b.grid({-8, 0, -4}, {16, 0, 0}, {0, 6, 0}, 64, 24);
+    });
+    const int seg = std::max(12, int(64 * k)), rings = std::max(6, int(32 * k));
+    for (int i = 0; i < 5; ++i) {
+        const float t = float(i) / 4.0f;
+        const float x = -4.0f + 2.0f * float(i);
+        addMesh(s, pbr({0.85f, 0.3f, 0.2f}, 0.0f, 1.0f - 0.85f * t), [&](MeshBuilder& b) { b.sphere({x, 0.7f, 1.2f}, 0.7f, seg, rings); });
+        addMesh(s, pbr({0.95f, 0.75f, 0.35f}, 1.0f, 1.0f - 0.85f * t), [&](MeshBuilder& b) { b.sphere({x, 0.7f, -1.2f}, 0.7f, seg, rings); });
+    }
+    const uint32_t glow = addMaterial(s, {0.05f, 0.05f, 0.05f});
+    s.materials[glow].emissive = glm::vec3(1.6f, 1.0f, 0.4f);
+    addMesh(s, glow, [&](MeshBuilder& b) { b.sphere({-1.0f, 0.35f, 3.0f}, 0.35f, seg, rings); });
+    const uint32_t flat = addMaterial(s, {0.2f, 0.55f, 0.9f});
+    s.materials[flat].unlit = true;
+    addMesh(s, flat, [&](MeshBuilder& b) { b.sphere({1.0f, 0.35f, 3.0f}, 0.35f, seg, rings); });
+    Light key;
+    key.type = Light::Type::kSpot;
+    key.color = {1.0f, 0.92f, 0.8f};
+    key.intensity = 60.0f;
+    key.position = {-3.0f, 6.0f, 5.0f};
+    key.direction = glm::normalize(glm::vec3(2.5f, -6.0f, -5.0f));
+    key.outerConeAngle = 0.6f;
+    key.innerConeAngle = 0.35f;
+    Light fill;
+    fill.type = Light::Type::kPoint;
+    fill.color = {0.6f, 0.75f, 1.0f};
+    fill.intensity = 8.0f;
+    fill.range = 12.0f;
+    fill.position = {5.0f, 2.5f, 3.0f};
+    Light sky;
+    sky.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.4f));
+    sky.intensity = 0.25f;
+    s.lights = {key, fill, sky};
+    s.defaultCamera = {.eye = {0.0f, 3.2f, 8.5f}, .target = {0.0f, 0.6f, 0.0f}, .fovYDegrees = 45.0f, .nearPlane = 0.1f, .farPlane = 40.0f};
+    return s;
+}
+
 }  // namespace
 
 const std::vector<BuiltinSceneInfo>& builtinScenes() {
@@ -180,6 +235,7 @@ const std::vector<BuiltinSceneInfo>& builtinScenes() {
         {"sphere-plane", "a sphere resting on a plane"},
         {"tiny-triangles", "about 1M triangles of 1-4 pixels each (benchmark)"},
         {"fill", "eight full-screen layers drawn back to front (fill-rate benchmark)"},
+        {"materials", "metallic-roughness spheres, an emissive and an unlit one, under a spot, a point and a directional light"},
         {"colonnade", "AO corpus: a 32 m hall with two rows of columns, beams, a dais and benches"},
         {"stairwell", "AO corpus: switchback stairs with thin balusters in a 12 m shaft"},
         {"heatsink", "AO corpus: a 10 cm heat sink with 1.5 mm fins and bored bosses"},
@@ -199,6 +255,7 @@ std::optional<Scene> makeBuiltinScene(const std::string& name, float detail) {
     if (name == "sphere-plane") return makeSpherePlaneScene(detail);
     if (name == "tiny-triangles") return makeTinyTrianglesScene(detail);
     if (name == "fill") return makeFillScene();
+    if (name == "materials") return makeMaterialsScene(detail);
     const float k = std::sqrt(std::max(detail, 0.05f));
     if (name == "colonnade") return scenes::makeColonnadeScene(k);
     if (name == "stairwell") return scenes::makeStairwellScene(k);
