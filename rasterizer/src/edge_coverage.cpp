@@ -23,6 +23,7 @@ constexpr int64_t kSampleStep = kSubpixelScale / 4;
 struct Batch {
     SamplePixelFn samplePixel;
     const uint64_t (*rowMask)[2];  // per tile row, bit x: pixel x is in the batch
+    const uint16_t* blockMask;     // per row of 8 x 8 blocks, bit b: block b holds a batch pixel
     int32_t* slotOf;      // per tile pixel, its slot in the batch or kNotEdge
     const uint32_t* pixels;  // tile-local indices of the batch's pixels
     int count;
@@ -156,10 +157,17 @@ void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRang
             const uint32_t first = range.runs[k].first & kBinIndexMask;
             for (uint32_t n = 0; n < range.runs[k].count; ++n) {
                 const SetupTri& t = range.tris[first + n];
-                // Its box (of pixel centres) a pixel beyond, against the batch's first.
-                if (int(t.minX) - 1 - tileX > maxX || int(t.maxX) + 1 - tileX < minX || int(t.minY) - 1 - tileY > maxY ||
-                    int(t.maxY) + 1 - tileY < minY)
-                    continue;
+                // Its box (of pixel centres) a pixel beyond, against the batch's
+                // box, then against the blocks that hold batch pixels.
+                const int cx0 = int(t.minX) - 1 - tileX, cx1 = int(t.maxX) + 1 - tileX;
+                const int cy0 = int(t.minY) - 1 - tileY, cy1 = int(t.maxY) + 1 - tileY;
+                if (cx0 > maxX || cx1 < minX || cy0 > maxY || cy1 < minY) continue;
+                const int kb0 = std::max(cx0, 0) / kBlock, kb1 = std::min(cx1, kTile - 1) / kBlock;
+                const uint16_t columns = uint16_t(((2u << kb1) - 1u) & ~((1u << kb0) - 1u));
+                bool inBlocks = false;
+                for (int r = std::max(cy0, 0) / kBlock; r <= std::min(cy1, kTile - 1) / kBlock && !inBlocks; ++r)
+                    inBlocks = (b.blockMask[r] & columns) != 0;
+                if (!inBlocks) continue;
                 const Vertices v = verticesOf(t);
                 // Then the pixels whose samples its vertices' box reaches.
                 const int bx0 = std::max(firstSamplePixel(std::min({v.X[0], v.X[1], v.X[2]})) - tileX, minX);
@@ -225,13 +233,16 @@ uint64_t coverageTile(const CoverageFrame& f, int tileX, int tileY, const TileRa
     uint32_t* prim = reinterpret_cast<uint32_t*>(depth + size_t(kBatch) * kSamples);
     uint8_t* masked = reinterpret_cast<uint8_t*>(prim + size_t(kBatch) * kSamples);
     uint64_t rowMask[kTile][2];
+    uint16_t blockMask[kBlocksPerTile];
     for (uint32_t start = 0; start < numEdges; start += uint32_t(kBatch)) {
-        const Batch b{f.samplePixel, rowMask, slotOf, edgeList + start, int(std::min<uint32_t>(uint32_t(kBatch), numEdges - start)), depth, prim, masked};
+        const Batch b{f.samplePixel, rowMask, blockMask, slotOf, edgeList + start, int(std::min<uint32_t>(uint32_t(kBatch), numEdges - start)), depth, prim, masked};
         std::memset(rowMask, 0, sizeof(rowMask));
+        std::memset(blockMask, 0, sizeof(blockMask));
         for (int i = 0; i < b.count; ++i) {
             slotOf[b.pixels[i]] = i;
             const uint32_t x = b.pixels[i] % kTile, y = b.pixels[i] / kTile;
             rowMask[y][x / 64] |= uint64_t(1) << (x % 64);
+            blockMask[y / kBlock] |= uint16_t(1u << (x / kBlock));
         }
         sampleBatch(tileX, tileY, ranges, numRanges, b);
         for (int i = 0; i < b.count; ++i) {
