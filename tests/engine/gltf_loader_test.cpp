@@ -295,23 +295,29 @@ std::string twoQuads(const std::string& materials, const std::string& extra = ""
       "buffers": [)" + embeddedBuffer(buf) + "]}";
 }
 
-// The quads' centre pixels, rendered at 64 x 32 from the origin, AO on.
-std::pair<uint32_t, uint32_t> renderTwoQuads(const Scene& scene) {
-    FrameSettings s;
-    s.width = 64;
-    s.height = 32;
-    FrameRenderer r(s);
+// The image of `scene` seen from the origin down -Z.
+std::vector<uint32_t> renderFromOrigin(const Scene& scene, const FrameSettings& settings, float fovYDegrees) {
+    FrameRenderer r(settings);
     EXPECT_TRUE(r.setScene(scene).ok());
     test::ThreadPool pool(2);
     Camera cam;
     cam.eye = glm::vec3(0.0f);
     cam.target = glm::vec3(0, 0, -1);
-    cam.fovYDegrees = 60.0f;
+    cam.fovYDegrees = fovYDegrees;
     EXPECT_TRUE(r.render(cam, pool).ok());
+    return r.image();
+}
+
+// The quads' centre pixels, rendered at 64 x 32 from the origin, AO on.
+std::pair<uint32_t, uint32_t> renderTwoQuads(const Scene& scene) {
+    FrameSettings s;
+    s.width = 64;
+    s.height = 32;
+    const std::vector<uint32_t> image = renderFromOrigin(scene, s, 60.0f);
     // x = 1.1 at z = -3 lies at ndc 1.1 / (3 tan 30 deg * 2): pixel 32 +- 32 * that.
     const double ndc = 1.1 / (3.0 * std::tan(glm::radians(30.0)) * 2.0);
     const int left = int(32.0 - 32.0 * ndc), right = int(32.0 + 32.0 * ndc);
-    return {r.image()[16 * 64 + size_t(left)], r.image()[16 * 64 + size_t(right)]};
+    return {image[16 * 64 + size_t(left)], image[16 * 64 + size_t(right)]};
 }
 
 uint32_t srgbCode(double linear) {
@@ -413,15 +419,7 @@ std::vector<uint32_t> renderWall(const Scene& scene, SimdTarget simd = SimdTarge
     s.ao.enabled = false;
     s.antialias = false;
     s.composite.ambientColor = s.composite.groundAmbientColor = glm::vec3(0.0f);
-    FrameRenderer r(s);
-    EXPECT_TRUE(r.setScene(scene).ok());
-    test::ThreadPool pool(2);
-    Camera cam;
-    cam.eye = glm::vec3(0.0f);
-    cam.target = glm::vec3(0, 0, -1);
-    cam.fovYDegrees = 90.0f;
-    EXPECT_TRUE(r.render(cam, pool).ok());
-    return r.image();
+    return renderFromOrigin(scene, s, 90.0f);
 }
 
 // Where pixel (x, y)'s centre ray meets the wall.
