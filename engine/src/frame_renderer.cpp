@@ -55,6 +55,8 @@ const char* cameraProblem(const Camera& c) {
         return "Camera: up is zero or parallel to the view direction (target - eye)";
     if (!(c.nearPlane > 0.0f) || !(c.farPlane > c.nearPlane)) return "Camera: needs 0 < nearPlane < farPlane";
     if (!(c.fovYDegrees > 0.0f) || !(c.fovYDegrees < 180.0f)) return "Camera: needs 0 < fovYDegrees < 180";
+    if (!(std::fabs(c.principalShift.x) <= 16.0f) || !(std::fabs(c.principalShift.y) <= 16.0f))
+        return "Camera: principalShift must be finite and within 16 (normalized device units)";
     const glm::mat4 view = viewMatrix(c);
     for (int i = 0; i < 4; ++i)
         if (!finite(glm::vec3(view[i])) || !std::isfinite(view[i][3]))
@@ -65,8 +67,11 @@ const char* cameraProblem(const Camera& c) {
 glm::mat4 viewMatrix(const Camera& camera) { return glm::lookAt(camera.eye, camera.target, camera.up); }
 
 glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
-    return glm::perspective(glm::radians(camera.fovYDegrees), float(width) / float(height), camera.nearPlane,
-                            camera.farPlane);
+    glm::mat4 p = glm::perspective(glm::radians(camera.fovYDegrees), float(width) / float(height), camera.nearPlane, camera.farPlane);
+    // x_ndc = P00 x / -z - P20: a shift s moves the image by s.
+    p[2][0] = -camera.principalShift.x;
+    p[2][1] = -camera.principalShift.y;
+    return p;
 }
 
 
@@ -251,6 +256,8 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     CompositeSettings lighting = mSettings.composite;
     lighting.projX = frame.projection[0][0];
     lighting.projY = frame.projection[1][1];
+    lighting.projShiftX = frame.projection[2][0];
+    lighting.projShiftY = frame.projection[2][1];
     lighting.upView = glm::normalize(glm::mat3(frame.view) * glm::vec3(0.0f, 1.0f, 0.0f));
     lighting.materials = mSurfaceMaterials.data();
     lighting.numMaterials = uint32_t(mSurfaceMaterials.size());

@@ -194,8 +194,9 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadeGeneral(D df, const CompositeJo
     // The pixel's view-space position, from its depth and centre.
     const auto ndcX = hn::Sub(hn::Mul(hn::Add(hn::ConvertTo(df, hn::Iota(di, x)), half), hn::Set(df, 2.0f / float(gb.width))), one);
     const float ndcY = 1.0f - (float(y) + 0.5f) * (2.0f / float(gb.height));
-    const auto px = hn::Div(hn::Mul(ndcX, depth), hn::Set(df, cs.projX));
-    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY), depth), hn::Set(df, cs.projY));
+    // x_ndc = P00 x / d - P20, so x = (x_ndc + P20) d / P00.
+    const auto px = hn::Div(hn::Mul(hn::Add(ndcX, hn::Set(df, cs.projShiftX)), depth), hn::Set(df, cs.projX));
+    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY + cs.projShiftY), depth), hn::Set(df, cs.projY));
     const auto pz = hn::Neg(depth);
     hn::Vec<D> metallic = hn::Set(df, -1.0f), roughness = one;
     if (cs.numMaterials > 0) materialLanes(df, prims, cursor, &metallic, &roughness);

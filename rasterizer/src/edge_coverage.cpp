@@ -165,8 +165,8 @@ void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRang
                 const int kb0 = std::max(cx0, 0) / kBlock, kb1 = std::min(cx1, kTile - 1) / kBlock;
                 const uint16_t columns = uint16_t(((2u << kb1) - 1u) & ~((1u << kb0) - 1u));
                 bool inBlocks = false;
-                for (int r = std::max(cy0, 0) / kBlock; r <= std::min(cy1, kTile - 1) / kBlock && !inBlocks; ++r)
-                    inBlocks = (b.blockMask[r] & columns) != 0;
+                for (int row = std::max(cy0, 0) / kBlock; row <= std::min(cy1, kTile - 1) / kBlock && !inBlocks; ++row)
+                    inBlocks = (b.blockMask[row] & columns) != 0;
                 if (!inBlocks) continue;
                 const Vertices v = verticesOf(t);
                 // Then the pixels whose samples its vertices' box reaches.
@@ -185,9 +185,9 @@ void sampleBatch(int tileX, int tileY, const TileRange* ranges, uint32_t numRang
                 // Per edge, the sample of a pixel where it is largest: if it is
                 // negative there, the triangle misses the whole pixel.
                 int64_t reach[3];
-                for (int k = 0; k < 3; ++k)
-                    reach[k] = st.C[k] + st.A[k] * (kFirstSample + (st.A[k] > 0 ? 3 * kSampleStep : 0)) +
-                               st.B[k] * (kFirstSample + (st.B[k] > 0 ? 3 * kSampleStep : 0));
+                for (int e = 0; e < 3; ++e)
+                    reach[e] = st.C[e] + st.A[e] * (kFirstSample + (st.A[e] > 0 ? 3 * kSampleStep : 0)) +
+                               st.B[e] * (kFirstSample + (st.B[e] > 0 ? 3 * kSampleStep : 0));
                 // The batch's pixels in the box, by their row bits.
                 for (int y = by0; y <= by1; ++y)
                     for (int word = 0; word < 2; ++word)

@@ -70,10 +70,14 @@ TEST(AntiAlias, CoverageOfAVerticalEdgeCountsTheSampleColumnsItCovers) {
             if (centreCovered) {
                 // The background's share comes from the right neighbour.
                 EXPECT_EQ(othersSamples(word), 16 - 4 * columns) << "f " << f << " y " << y;
-                if (columns < 4) EXPECT_EQ(coverageDir(word, 0), int(CoverageDir::kRight));
+                if (columns < 4) {
+                    EXPECT_EQ(coverageDir(word, 0), int(CoverageDir::kRight));
+                }
             } else {
                 EXPECT_EQ(othersSamples(word), 4 * columns) << "f " << f << " y " << y;
-                if (columns > 0) EXPECT_EQ(coverageDir(word, 0), int(CoverageDir::kLeft));
+                if (columns > 0) {
+                    EXPECT_EQ(coverageDir(word, 0), int(CoverageDir::kLeft));
+                }
             }
             // Pixels two away from the edge are whole.
             EXPECT_EQ(v.coverage[size_t(y) * W + 7], 0u);
@@ -114,7 +118,7 @@ TEST(AntiAlias, SilhouettesMatchASupersampledReference) {
     std::vector<uint8_t> edge(size_t(W) * H, 0), mask(size_t(W) * H, 0);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x)
-            for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+            for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
                 if (x + dx >= W || y + dy >= H) continue;
                 const float a = g.depth[size_t(y) * W + x], b = g.depth[size_t(y + dy) * W + x + dx];
                 if ((a > 0) != (b > 0) || std::fabs(a - b) > 0.05f * std::min(a, b)) {

@@ -498,8 +498,11 @@ TEST(GltfLoader, LitWallIsTheSameOnEveryTarget) {
     ASSERT_TRUE(s.ok()) << s.message;
     ASSERT_EQ(r.scene.lights.size(), 3u);
     const std::vector<uint32_t> reference = renderWall(r.scene, SimdTarget::kScalar);
-    for (const SimdTarget t : kAllSimdTargets)
-        if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), reference) << simdTargetName(t);
+    for (const SimdTarget t : kAllSimdTargets) {
+        if (simdTargetSupported(t)) {
+            EXPECT_EQ(renderWall(r.scene, t), reference) << simdTargetName(t);
+        }
+    }
 }
 
 // A metal and a dielectric wall under a directional light at a known angle,

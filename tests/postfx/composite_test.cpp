@@ -199,8 +199,11 @@ TEST(Composite, HemisphereAmbientAndExposure) {
     }
     const Inputs random = randomInputs(157, 41, 5);
     const std::vector<uint32_t> reference = run(random, s, SimdTarget::kScalar);
-    for (SimdTarget t : kAllSimdTargets)
-        if (simdTargetSupported(t)) EXPECT_EQ(run(random, s, t), reference) << simdTargetName(t);
+    for (SimdTarget t : kAllSimdTargets) {
+        if (simdTargetSupported(t)) {
+            EXPECT_EQ(run(random, s, t), reference) << simdTargetName(t);
+        }
+    }
 }
 
 }  // namespace

@@ -90,8 +90,27 @@ def test_from_intrinsics_gives_the_field_of_view_of_fy():
     assert cam.fov == pytest.approx(math.degrees(2 * math.atan(240 / 500)), rel=1e-6)
     P = np.asarray(cam.projection_matrix(640, 480))
     assert P[1, 1] == pytest.approx(500 / 240, rel=1e-5) and P[0, 0] == pytest.approx(500 / 320, rel=1e-5)
-    with pytest.raises(ValueError, match="principal point"):
-        obscura.Camera.from_intrinsics(fx=500, fy=500, cx=300, cy=240, width=640, height=480)
+    with pytest.raises(ValueError, match="fx"):
+        obscura.Camera.from_intrinsics(fx=500, fy=400, cx=320, cy=240, width=640, height=480)
+
+
+def test_an_off_centre_principal_point_moves_the_image_by_its_offset(room):
+    # With cx 12 px right of the centre and cy 8 px above it, the image moves 12 px right and
+    # 8 px up: every pixel shows what the centred camera shows 12 px to its left and 8 px below.
+    pose = np.linalg.inv(np.asarray(room.default_camera.view_matrix()))
+    centred = obscura.Camera.from_intrinsics(fx=200, fy=200, cx=W / 2, cy=H / 2, width=W, height=H, pose=pose,
+                                             convention="opengl")
+    shifted = obscura.Camera.from_intrinsics(fx=200, fy=200, cx=W / 2 + 12, cy=H / 2 - 8, width=W, height=H, pose=pose,
+                                             convention="opengl")
+    s = obscura.FrameSettings()
+    s.ao.enabled = False
+    a = render(room, centred, settings=s).primitive_id
+    b = render(room, shifted, settings=s).primitive_id
+    same = np.mean(b[:-8, 12:] == a[8:, :-12])
+    assert same > 0.995, same
+    assert np.mean(b == a) < 0.9  # it did move
+    info = render(room, shifted, settings=s).camera_info()
+    assert info["K"][0][2] == pytest.approx(W / 2 + 12, abs=1e-3) and info["K"][1][2] == pytest.approx(H / 2 - 8, abs=1e-3)
 
 
 def test_settings_use_the_cpp_names(room):

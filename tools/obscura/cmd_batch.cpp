@@ -80,8 +80,8 @@ glm::vec3 vec3(const Json& j, const char* field) {
 }
 
 // The view's camera: eye/target/up, or "pose" (16 numbers, row-major
-// camera-to-world, OpenGL axes), or "intrinsics" (fx, fy, cx, cy; centred
-// principal point) with an optional pose; fov, near and far as given.
+// camera-to-world, OpenGL axes), or "intrinsics" (fx, fy, cx, cy in pixels,
+// origin at the top-left corner) with an optional pose; fov, near and far as given.
 Camera parseCamera(const Json& c, int width, int height) {
     Camera cam;
     cam.fovYDegrees = c.value("fov", 50.0f);
@@ -91,9 +91,9 @@ Camera parseCamera(const Json& c, int width, int height) {
         const Json& k = c["intrinsics"];
         const float fx = k.at("fx").get<float>(), fy = k.at("fy").get<float>(), cx = k.at("cx").get<float>(), cy = k.at("cy").get<float>();
         if (!(fy > 0.0f) || std::fabs(fx - fy) > 1e-3f * fy) throw std::runtime_error("camera.intrinsics: fx must equal fy (square pixels)");
-        if (std::fabs(cx - 0.5f * float(width)) > 0.5f || std::fabs(cy - 0.5f * float(height)) > 0.5f)
-            throw std::runtime_error("camera.intrinsics: the principal point must be the image centre");
+        if (!std::isfinite(cx) || !std::isfinite(cy)) throw std::runtime_error("camera.intrinsics: cx and cy must be finite");
         cam.fovYDegrees = glm::degrees(2.0f * std::atan(0.5f * float(height) / fy));
+        cam.principalShift = {2.0f * cx / float(width) - 1.0f, 1.0f - 2.0f * cy / float(height)};
     }
     if (c.contains("pose")) {
         const Json& p = c["pose"];
@@ -273,7 +273,7 @@ int runBatch(int argc, char** argv) {
                     "   \"camera\": {\"eye\": [4, 2, 6], \"target\": [0, 0.5, 0], \"up\": [0, 1, 0], \"fov\": 50, \"near\": 0.1, \"far\": 100},\n"
                     "   \"aov\": [\"depth\", \"normal\"]}\n"
                     "(a camera may give \"pose\": 16 numbers, row-major camera-to-world, OpenGL axes, or \"intrinsics\":\n"
-                    "{\"fx\", \"fy\", \"cx\", \"cy\"} with a centred principal point; scene defaults to SCENE, name to the\n"
+                    "{\"fx\", \"fy\", \"cx\", \"cy\"} (pixels, origin at the top-left corner); scene defaults to SCENE, name to the\n"
                     "line number, width and height to --width and --height). Writes DIR/NAME.png (and NAME.AOV.exr),\n"
                     "DIR/results.jsonl (status and timings per view); each scene is loaded once. Exit status 3 if\n"
                     "any view failed (the others are still written).\n\n%s",

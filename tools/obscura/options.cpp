@@ -9,9 +9,15 @@
 
 #include "obscura/builtin_scenes.h"
 #include "obscura/frame_renderer.h"
-#include "outputs.h"
 
 namespace obscura::cli {
+
+bool isAovName(const std::string& name) {
+    for (const char* n : {"depth", "normal", "albedo", "ao", "ao-raw", "ao-half", "coverage"})
+        if (name == n) return true;
+    return false;
+}
+
 
 bool parseVec3(const std::string& text, glm::vec3* out) {
     float v[3];

@@ -48,6 +48,10 @@ struct CommonOptions {
     bool help = false;
 };
 
+//! The AOV names, comma-separated, as the usage messages list them.
+inline constexpr const char* kAovNames = "depth, normal, albedo, ao, ao-raw, ao-half, coverage";
+bool isAovName(const std::string& name);
+
 //! Parses argv[first..]; `extra` is called for options the command adds
 //! (returns the number of arguments it consumed, 0 if unknown, -1 on a bad value,
 //! after writing what it expected to *expected, e.g. "an integer in [1, 4096]").

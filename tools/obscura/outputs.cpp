@@ -23,12 +23,6 @@ OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer) {
     return f;
 }
 
-bool isAovName(const std::string& name) {
-    for (const char* n : {"depth", "normal", "albedo", "ao", "ao-raw", "ao-half", "coverage"})
-        if (name == n) return true;
-    return false;
-}
-
 OutputFile aovOutput(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo) {
     const GBufferConstView gb = renderer.gbuffer().view();
     OutputFile f;
@@ -91,6 +85,7 @@ std::string aovPath(const std::string& imagePath, const std::string& aov) {
 OutputFile cameraOutput(const std::string& path, const Camera& camera, int width, int height) {
     const glm::mat4 V = viewMatrix(camera), P = projectionMatrix(camera, width, height);
     const double fx = double(P[0][0]) * width / 2.0, fy = double(P[1][1]) * height / 2.0;
+    const double cx = (1.0 - double(P[2][0])) * width / 2.0, cy = (1.0 + double(P[2][1])) * height / 2.0;
     auto rows = [](const glm::mat4& m, bool opencv) {
         Json out = Json::array();
         for (int r = 0; r < 4; ++r) {
@@ -102,7 +97,7 @@ OutputFile cameraOutput(const std::string& path, const Camera& camera, int width
     OutputFile f;
     f.path = path;
     f.text = Json{{"width", width}, {"height", height},
-                {"K", {{fx, 0.0, width / 2.0}, {0.0, fy, height / 2.0}, {0.0, 0.0, 1.0}}},
+                {"K", {{fx, 0.0, cx}, {0.0, fy, cy}, {0.0, 0.0, 1.0}}},
                 {"world_to_camera_opengl", rows(V, false)}, {"world_to_camera_opencv", rows(V, true)},
                 {"near", camera.nearPlane}, {"far", camera.farPlane}, {"fov_y_degrees", camera.fovYDegrees},
                 {"depth", "view-space z, world units; 0 = background"}}.dump(2) + "\n";

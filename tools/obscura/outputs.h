@@ -19,10 +19,7 @@ struct OutputFile {
 
 //! The final image.
 OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer);
-//! The AOV names, comma-separated, as the usage messages list them.
-inline constexpr const char* kAovNames = "depth, normal, albedo, ao, ao-raw, ao-half, coverage";
-bool isAovName(const std::string& name);
-//! One AOV (kAovNames); `referenceAo` replaces the SSAO for "ao".
+//! One AOV (kAovNames, options.h); `referenceAo` replaces the SSAO for "ao".
 OutputFile aovOutput(const std::string& aov, const std::string& path, const FrameRenderer& renderer,
                      const PlaneView* referenceAo = nullptr);
 //! The path an AOV goes to beside `imagePath`: NAME.P.exr, or NAME.albedo.png.

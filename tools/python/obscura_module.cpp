@@ -309,6 +309,10 @@ PYBIND11_MODULE(_obscura, m) {
         .def_readonly("fov", &Camera::fovYDegrees)
         .def_readonly("near", &Camera::nearPlane)
         .def_readonly("far", &Camera::farPlane)
+        .def_property(
+            "principal_shift", [](const Camera& c) { return std::array<float, 2>{c.principalShift.x, c.principalShift.y}; },
+            [](Camera& c, std::array<float, 2> s) { c.principalShift = {s[0], s[1]}; },
+            "lens shift in normalized device units (x right, y up); intrinsics cx, cy give (2 cx / W - 1, 1 - 2 cy / H)")
         .def("view_matrix", [](const Camera& c) { return matrixArray(viewMatrix(c)); }, "world -> camera, OpenGL convention")
         .def("projection_matrix", [](const Camera& c, int w, int h) { return matrixArray(projectionMatrix(c, w, h)); },
              py::arg("width"), py::arg("height"))

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -64,6 +65,10 @@ struct Camera {
     float fovYDegrees = 50.0f;  //!< vertical field of view
     float nearPlane = 0.1f;     //!< world units, > 0
     float farPlane = 100.0f;    //!< world units, > nearPlane
+    //! Lens shift, in normalized device units (x right, y up): the projection of
+    //! the view axis lands here instead of the image centre. Pinhole intrinsics
+    //! cx, cy (pixels, origin at the top-left corner) give (2 cx / W - 1, 1 - 2 cy / H).
+    glm::vec2 principalShift{0.0f};
 };
 
 //! A light of glTF's KHR_lights_punctual, in world space (see

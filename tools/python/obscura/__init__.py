@@ -37,32 +37,34 @@ def _from_pose(pose, fov=50.0, near=0.1, far=100.0, convention="opengl"):
 
 
 def _from_intrinsics(fx, fy, cx, cy, width, height, pose=None, near=0.1, far=100.0, convention="opencv"):
-    """A camera from pinhole intrinsics (pixels) and a camera-to-world pose (identity when None).
-    The renderer's projection is symmetric with square pixels: fx must equal fy and the principal
-    point must be the image centre (within half a pixel); anything else raises ValueError."""
+    """A camera from pinhole intrinsics (pixels, origin at the image's top-left corner, so the centre
+    is (width / 2, height / 2)) and a camera-to-world pose (identity when None). Pixels are square:
+    fx must equal fy, else ValueError. The principal point (cx, cy) is honoured (a lens shift)."""
     if not (fx > 0 and fy > 0 and width > 0 and height > 0):
         raise ValueError("intrinsics: fx, fy, width and height must be positive")
     if abs(fx - fy) > 1e-3 * max(fx, fy):
         raise ValueError("intrinsics: fx %g != fy %g (non-square pixels are not supported)" % (fx, fy))
-    if abs(cx - width / 2.0) > 0.5 or abs(cy - height / 2.0) > 0.5:
-        raise ValueError("intrinsics: principal point (%g, %g) is not the image centre (%g, %g); "
-                         "off-centre projections are not supported" % (cx, cy, width / 2.0, height / 2.0))
+    if not (math.isfinite(cx) and math.isfinite(cy)):
+        raise ValueError("intrinsics: cx and cy must be finite")
     fov = math.degrees(2.0 * math.atan(height / (2.0 * fy)))
-    return _from_pose(np.eye(4) if pose is None else pose, fov, near, far, convention)
+    cam = _from_pose(np.eye(4) if pose is None else pose, fov, near, far, convention)
+    cam.principal_shift = (2.0 * cx / width - 1.0, 1.0 - 2.0 * cy / height)
+    return cam
 
 
 def _camera_info(frame):
     """The frame's camera as plain data (JSON-ready): image size, intrinsics K (pixels, OpenCV
-    convention: principal point at the image centre, y down), world-to-camera in the OpenGL
+    convention, y down, origin at the top-left corner), world-to-camera in the OpenGL
     convention (camera looks down -Z) and the OpenCV one (+Z forward, +Y down), near and far."""
     h, w = frame.depth.shape
     P = np.asarray(frame.projection_matrix, dtype=np.float64)
     V = np.asarray(frame.view_matrix, dtype=np.float64)
     fx, fy = P[0, 0] * w / 2.0, P[1, 1] * h / 2.0
+    cx, cy = (1.0 - P[0, 2]) * w / 2.0, (1.0 + P[1, 2]) * h / 2.0
     near, far = P[2, 3] / (P[2, 2] - 1.0), P[2, 3] / (P[2, 2] + 1.0)
     return {
         "width": int(w), "height": int(h),
-        "K": [[fx, 0.0, w / 2.0], [0.0, fy, h / 2.0], [0.0, 0.0, 1.0]],
+        "K": [[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]],
         "world_to_camera_opengl": V.tolist(),
         "world_to_camera_opencv": (np.diag([1.0, -1.0, -1.0, 1.0]) @ V).tolist(),
         "near": float(near), "far": float(far),
