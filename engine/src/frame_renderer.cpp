@@ -244,7 +244,8 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
 
     const AoSettings& ao = mSettings.ao;
     const auto postStart = std::chrono::steady_clock::now();
-    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], mSceneRadius, &frame.view[0][0], &frame.projection[0][0]};
+    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1],   mSceneRadius, -frame.projection[2][0],
+                            -frame.projection[2][1], &frame.view[0][0], &frame.projection[0][0]};
     s = mAo.run(gbuffer, aoCamera, ao, scheduler, &t.ao);
     if (!s.ok()) return s;
     t.postfxMs = detail::msSince(postStart);

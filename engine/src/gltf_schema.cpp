@@ -225,7 +225,7 @@ void materialFeatures(const Json& doc, std::vector<std::string>* out) {
                 if (!kImplementedExtensions.count(it.key())) uses["extensions." + it.key()].push_back(i);
     }
     for (const auto& [feature, indices] : uses)
-        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, diffuse, emission); ignored");
+        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, metallic-roughness factors, emission); ignored");
     // Vertex colours.
     std::vector<size_t> coloured;
     if (const auto meshes = doc.find("meshes"); meshes != doc.end() && meshes->is_array())

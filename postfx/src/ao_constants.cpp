@@ -72,6 +72,10 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     c.focalY = camera.focalY;
     c.invFocalX = 1.0f / camera.focalX;
     c.invFocalY = 1.0f / camera.focalY;
+    c.shiftX = camera.shiftX;
+    c.shiftY = camera.shiftY;
+    c.centreX = 0.5f * float(c.w) * (1.0f + camera.shiftX);
+    c.centreY = 0.5f * float(c.h) * (1.0f - camera.shiftY);
     c.radius = resolveAoRadius(s, camera.sceneRadius);
     c.biasWorld = s.bias * c.radius;
     // Neither estimate is cosine-weighted occlusion as it stands (the hemisphere's

@@ -23,6 +23,9 @@ struct AoConstants {
     int w = 0, h = 0;          //!< AO resolution
     int stride = 0;            //!< AO planes' row pitch, margins and padding included
     float focalX = 1, focalY = 1, invFocalX = 1, invFocalY = 1;
+    //! Where the view axis meets the AO image, in its pixels (the centre without a lens shift).
+    float centreX = 0, centreY = 0;
+    float shiftX = 0, shiftY = 0;  //!< the lens shift, normalized device units
     float radius = 0;          //!< world units, radius 0 resolved against the scene
     float biasWorld = 0;       //!< bias x radius
     float intensity = 1, power = 1;

@@ -51,7 +51,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     // unsigned compare also rejects huge, infinite and NaN coordinates. Cheaper
     // than two checked float-to-int conversions and four float compares.
     const hn::RebindToUnsigned<DF> du;
-    const float originU = 0.5f * float(f.w) - 0.5f, originV = 0.5f * float(f.h) - 0.5f;
+    const float originU = f.centreX - 0.5f, originV = f.centreY - 0.5f;
     const auto magic = hn::Set(df, 12582912.0f);
     const auto magicBits = hn::Set(di, 0x4B400000);
     const auto widthU = hn::Set(du, uint32_t(f.w)), heightU = hn::Set(du, uint32_t(f.h));
@@ -88,7 +88,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
         const auto [d, nxr, nyr, nzr, out] = aoRow(f, y);
         const auto rowY = hn::Set(df, float(y));
-        const float cy = 0.5f * float(f.h) - (float(y) + 0.5f);
+        const float cy = f.centreY - (float(y) + 0.5f);
         const float(*projX)[kLaneTable] = tiled ? f.laneTables->projX[y & 3] : nullptr;
         const float(*projY)[kLaneTable] = tiled ? f.laneTables->projY[y & 3] : nullptr;
         for (int x = 0; x < f.w; x += int(N)) {
@@ -239,7 +239,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
                 // when that reach, padded by 0.1% and a pixel, stays inside the image,
                 // every sample does.
                 const auto invReach = hn::Div(hn::Set(df, 1.001f), hn::Sub(depth, hn::Set(df, maxOffZ)));
-                const auto cx = hn::Sub(hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f)), hn::Set(df, 0.5f * float(f.w)));
+                const auto cx = hn::Sub(hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f)), hn::Set(df, f.centreX));
                 const auto reachX = hn::Add(hn::Mul(hn::Add(hn::Mul(hn::Abs(cx), hn::Set(df, maxOffZ)), hn::Set(df, maxOffX)), invReach), one);
                 const auto reachY = hn::Add(hn::Mul(hn::Add(hn::Set(df, std::fabs(cy) * maxOffZ), hn::Set(df, maxOffY)), invReach), one);
                 const auto px0 = hn::Add(hn::ConvertTo(df, xi), hn::Set(df, 0.5f));
@@ -288,7 +288,7 @@ namespace obscura::detail {
 
 // The operations of AoT's per-sample constants, in its order (same bits).
 void buildAoLaneTables(const AoFrame& f, AoLaneTables* out) {
-    const float originU = 0.5f * float(f.w) - 0.5f, originV = 0.5f * float(f.h) - 0.5f;
+    const float originU = f.centreX - 0.5f, originV = f.centreY - 0.5f;
     const float scaleX = f.radius * f.focalX * 0.5f * float(f.w), scaleY = f.radius * f.focalY * 0.5f * float(f.h);
     // Per frame, the tile shifts by an odd step so 16 frames visit all 16 rotations,
     // and the quarter-step offset interleaves a second set of 16 between them.

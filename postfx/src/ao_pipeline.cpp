@@ -268,11 +268,11 @@ void AoPipeline::accumulate(const GBufferConstView& gb, const AoCamera& camera, 
         TemporalState* ts;
         const float* current;
         glm::mat4 worldFromView, prevViewProj;
-        float invFx, invFy;
+        float invFx, invFy, shiftX, shiftY;
         bool reproject;
     };
-    Job job{&gb, &s, &ts, m.frame.aoFull, glm::inverse(view), ts.prevViewProj, 1.0f / camera.focalX, 1.0f / camera.focalY,
-            ts.valid && haveMatrices};
+    Job job{&gb,          &s,           &ts, m.frame.aoFull, glm::inverse(view), ts.prevViewProj, 1.0f / camera.focalX, 1.0f / camera.focalY,
+            camera.shiftX, camera.shiftY, ts.valid && haveMatrices};
     scheduler.parallelFor(
         uint32_t(gb.height),
         [](void* ctx, uint32_t yy) {
@@ -286,7 +286,8 @@ void AoPipeline::accumulate(const GBufferConstView& gb, const AoCamera& camera, 
                 uint16_t count = 1;
                 float ao = cur;
                 if (d > 0.0f && j.reproject) {
-                    const float ndcX = 2.0f * (float(x) + 0.5f) / float(W) - 1.0f, ndcY = 1.0f - 2.0f * (float(y) + 0.5f) / float(H);
+                    // Relative to where the view axis meets the image (a lens shift).
+                    const float ndcX = 2.0f * (float(x) + 0.5f) / float(W) - 1.0f - j.shiftX, ndcY = 1.0f - 2.0f * (float(y) + 0.5f) / float(H) - j.shiftY;
                     const glm::vec4 world = j.worldFromView * glm::vec4(ndcX * d * j.invFx, ndcY * d * j.invFy, -d, 1.0f);
                     const glm::vec4 prev = j.prevViewProj * world;
                     if (prev.w > 1e-6f) {

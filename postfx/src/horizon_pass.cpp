@@ -56,10 +56,10 @@ void Horizon(const AoFrame& f, int y0, int y1) {
     const size_t N = hn::Lanes(df);
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
     const auto tiny = hn::Set(df, 1e-20f);
-    // View x and y per unit depth are (pixel centre - image centre) / scale.
+    // View x and y per unit depth are (pixel centre - where the view axis meets the image) / scale.
     const float scaleX = f.focalX * 0.5f * float(f.w), scaleY = f.focalY * 0.5f * float(f.h);
     const auto invScaleX = hn::Set(df, 1.0f / scaleX), invScaleY = hn::Set(df, 1.0f / scaleY);
-    const auto halfW = hn::Set(df, 0.5f * float(f.w)), halfH = hn::Set(df, 0.5f * float(f.h));
+    const auto halfW = hn::Set(df, f.centreX), halfH = hn::Set(df, f.centreY);
     const auto radius2 = hn::Set(df, f.radius * f.radius), invRadius = hn::Set(df, 1.0f / f.radius);
     const auto radiusPixels = hn::Set(df, f.radius * scaleY);  // / depth: the radius's length on screen
     const auto widthU = hn::Set(du, uint32_t(f.w)), heightU = hn::Set(du, uint32_t(f.h));

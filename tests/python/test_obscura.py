@@ -237,3 +237,20 @@ def test_node_and_semantic_ids_come_from_the_file(tmp_path):
     row = f.semantic_id[30]
     assert row[44] == 7 and row[75] == 3 and row[60] == -1
     assert f.node_id[30, 44] == 0 and f.node_id[30, 75] == 1 and f.node_id[30, 60] == 0xFFFFFFFF
+
+
+def test_ao_follows_the_principal_point_too(room):
+    # The same shift by whole AO-noise tiles (16 and 8 px: 8 and 4 half-resolution pixels): the AO
+    # moves with the image (its view rays come from the shifted projection), away from the borders.
+    pose = np.linalg.inv(np.asarray(room.default_camera.view_matrix()))
+
+    def cam(dx, dy):
+        return obscura.Camera.from_intrinsics(fx=120, fy=120, cx=W / 2 + dx, cy=H / 2 - dy, width=W, height=H, pose=pose,
+                                              convention="opengl")
+
+    r = obscura.Renderer(width=W, height=H, threads=2)
+    a = r.render(room, cam(0, 0)).ao
+    b = r.render(room, cam(16, 8)).ao
+    m = 16
+    d = np.abs(b[m:-8 - m, 16 + m:-m] - a[8 + m:-m, m:-16 - m])
+    assert np.percentile(d, 99) < 0.005, np.percentile(d, 99)

@@ -90,6 +90,9 @@ struct AoCamera {
     float focalX = 1.0f;
     float focalY = 1.0f;
     float sceneRadius = 0.0f;  //!< bounding radius of the scene, for AoSettings::radius 0
+    //! Lens shift (Camera::principalShift, normalized device units, x right, y
+    //! up): where the view axis meets the image. 0: the centre.
+    float shiftX = 0.0f, shiftY = 0.0f;
     //! For temporal accumulation only: world -> view and view -> clip of this
     //! frame (column-major 4x4, glm layout). Null: no reprojection possible.
     const float* view = nullptr;
