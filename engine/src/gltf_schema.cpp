@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -259,6 +260,11 @@ std::string readJson(const std::string& path, bool binary, uint32_t* glbVersion)
     *glbVersion = u32(4);
     const uint32_t fileLength = u32(8), chunkLength = u32(12), chunkType = u32(16);
     if (*glbVersion != 2 || chunkType != 0x4E4F534Au || chunkLength > fileLength) return {};
+    // Against the bytes really there, not the header's claim: a 25-byte file
+    // declaring a 486 MB chunk allocated and zeroed it all (2.7 s).
+    std::error_code ec;
+    const uintmax_t actual = std::filesystem::file_size(path, ec);
+    if (ec || actual < sizeof head || chunkLength > actual - sizeof head) return {};
     std::string json(chunkLength, '\0');
     if (!in.read(json.data(), std::streamsize(chunkLength))) return {};
     return json;

@@ -198,6 +198,13 @@ void setupClippedTriangle(const ClipVertex& v0, const ClipVertex& v1, const Clip
     ClipVertex poly[16] = {v0, v1, v2};
     const int n = clipPolygon(poly, 3, vp);
     if (n < 3) return;
+    // A vertex beyond float range makes the clipped ones NaN, and a later plane's
+    // intersection can round w back below kMinW (to 0, at the eye): nothing
+    // sensible to draw there, and no integer to snap to.
+    for (int i = 0; i < n; ++i)
+        if (!(poly[i].pos.w >= kMinW) || !std::isfinite(poly[i].pos.x) || !std::isfinite(poly[i].pos.y) || !std::isfinite(poly[i].pos.z) ||
+            !std::isfinite(poly[i].pos.w))
+            return;
     ScreenVertex s[16];
     for (int i = 0; i < n; ++i) s[i] = project(poly[i], vp);
     for (int i = 1; i + 1 < n; ++i) emitTriangle(s[0], s[i], s[i + 1], cull, primId, albedo, shading, vp, sink);

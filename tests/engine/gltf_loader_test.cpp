@@ -574,6 +574,20 @@ TEST(GltfLoader, FuzzRegressionFilesFailCleanly) {
         GltfLoadResult r;
         const Status s = loadGltf(entry.path().string(), {}, &r);
         ++files;
+        if (s.ok()) {
+            // What loads must also render (or fail) cleanly: the fuzzers' whole-frame target found those too.
+            FrameSettings fs;
+            fs.width = 64;
+            fs.height = 48;
+            FrameRenderer renderer(fs);
+            test::ThreadPool pool(2);
+            if (renderer.setScene(r.scene).ok())
+                (void)renderer.render(r.scene.defaultCamera ? *r.scene.defaultCamera : frameSphere(r.scene.bounds()), pool);
+        }
+        if (entry.path().filename() == "glb-chunk-longer-than-the-file.glb") {
+            // A 25-byte file declaring a 486 MB JSON chunk: refused without allocating it.
+            EXPECT_FALSE(s.ok());
+        }
         if (entry.path().filename() == "bufferview-past-its-buffer.glb") {
             // tinygltf would hand the view's bytes, past the buffer's end, to the image decoder.
             EXPECT_EQ(s.code, StatusCode::kBadInput);
