@@ -5,42 +5,15 @@
 #include "obscura/antialias.h"
 #include "obscura/color.h"
 #include "obscura/edge_coverage.h"
+#include "srgb_encode.h"
 
 namespace obscura {
 namespace {
 
 constexpr int kRowsPerBand = 32;
 
-constexpr int kGuessCells = 4096;
-
-// The nearest sRGB code of a linear value: how many thresholds lie below it,
-// counted from the code of its cell's lower end (a few steps at most).
-struct Encoder {
-    const float* thresholds = srgbCodeThresholds();
-    uint8_t guess[kGuessCells + 1];
-    Encoder() {
-        int code = 0;
-        for (int i = 0; i <= kGuessCells; ++i) {
-            const float low = float(i) / float(kGuessCells);
-            while (code < 255 && low > thresholds[code]) ++code;
-            guess[i] = uint8_t(code);
-        }
-    }
-    uint32_t operator()(float linear) const {
-        const float v = std::clamp(linear, 0.0f, 1.0f);
-        uint32_t code = guess[int(v * float(kGuessCells))];
-        while (code < 255 && v > thresholds[code]) ++code;
-        return code;
-    }
-};
-
-const Encoder& encoder() {
-    static const Encoder e;
-    return e;
-}
-
 uint32_t blendPixel(const uint32_t* image, size_t stride, int x, int y, int width, int height, uint32_t word, const float* decode,
-                    const Encoder& encode) {
+                    const detail::SrgbEncoder& encode) {
     const uint32_t self = image[size_t(y) * stride + size_t(x)];
     uint32_t colours[kCoverageEntries];
     int weights[kCoverageEntries];
@@ -72,7 +45,7 @@ uint64_t EdgeResolver::resolve(const uint32_t* coverage, int coverageStride, int
     if (mBands.size() < bands) mBands.resize(bands);
     const size_t coverageRow = size_t(coverageStride), imageRow = size_t(imageStride);
     const float* decode = srgbDecodeTable();
-    const Encoder& encode = encoder();
+    const detail::SrgbEncoder& encode = detail::srgbEncoder();
     // Two passes: the blends read the image as composited, then they are written.
     // The first grows its band's lists, which may throw: rethrown here.
     detail::parallelForRethrow(scheduler, bands, [&](uint32_t band) {

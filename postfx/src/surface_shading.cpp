@@ -3,16 +3,12 @@
 #include "core/parallel.h"
 #include "obscura/color.h"
 #include "obscura/composite.h"
+#include "srgb_encode.h"
 
 namespace obscura {
 namespace {
 
 constexpr int kRowsPerTask = 32;
-
-uint32_t nearestCode(float linear, const float* thresholds) {
-    const float v = std::clamp(linear, 0.0f, 1.0f);
-    return uint32_t(std::upper_bound(thresholds, thresholds + 255, v, [](float a, float t) { return a <= t; }) - thresholds);
-}
 
 }  // namespace
 
@@ -20,7 +16,7 @@ void applySurfaceShading(const GBufferConstView& g, const SurfaceShading* surfac
                          Scheduler& scheduler) {
     if (numSurfaces == 0) return;
     const float* decode = srgbDecodeTable();
-    const float* thresholds = srgbCodeThresholds();
+    const detail::SrgbEncoder& encode = detail::srgbEncoder();
     const uint32_t tasks = uint32_t((g.height + kRowsPerTask - 1) / kRowsPerTask);
     detail::parallelForRethrow(scheduler, tasks, [&](uint32_t task) {
         const int y0 = int(task) * kRowsPerTask, y1 = std::min(g.height, y0 + kRowsPerTask);
@@ -44,7 +40,7 @@ void applySurfaceShading(const GBufferConstView& g, const SurfaceShading* surfac
                 }
                 uint32_t c = 0xFF000000u;
                 for (int k = 0; k < 3; ++k)
-                    c |= nearestCode(decode[(row[x] >> (8 * k)) & 0xFFu] + last->emissive[k], thresholds) << (8 * k);
+                    c |= encode(decode[(row[x] >> (8 * k)) & 0xFFu] + last->emissive[k]) << (8 * k);
                 row[x] = c;
             }
         }
