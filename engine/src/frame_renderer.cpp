@@ -185,6 +185,7 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             d.baseColorTexture = &mTextureViews[size_t(material.baseColorTexture)];
             d.texcoords = mesh.texcoords.data();
         }
+        if (mesh.colors.size() == size_t(mesh.numVertices()) * 4) d.colors = mesh.colors.data();
         if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
             d.clusters = mClusters[inst.mesh].data();
             d.numClusters = uint32_t(mClusters[inst.mesh].size());

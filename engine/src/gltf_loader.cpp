@@ -164,6 +164,7 @@ private:
     void light(const tinygltf::Value& ext, const std::string& where, const glm::mat4& world);
     int texture(int gltfTexture);
     Status readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
+    Status readColors(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
 
     const std::string& mPath;
     const tinygltf::Model& mModel;
@@ -259,6 +260,38 @@ Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& wh
         uv[i + 1] = std::isfinite(q.y) ? q.y : 0.0f;
     }
     mesh->texcoords = std::move(uv);
+    return Status::success();
+}
+
+// COLOR_0 as linear RGBA (VEC3 gets alpha 1; unsigned normalized components
+// are converted by readFloats). Set 1 and beyond are not drawn, as the spec allows.
+Status Loader::readColors(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh) {
+    const auto it = p.attributes.find("COLOR_0");
+    if (it == p.attributes.end()) return Status::success();
+    const int index = it->second;
+    if (index < 0 || size_t(index) >= mModel.accessors.size()) return err(where + ".attributes.COLOR_0: not an accessor index");
+    const int type = mModel.accessors[size_t(index)].type;
+    if (type != TINYGLTF_TYPE_VEC3 && type != TINYGLTF_TYPE_VEC4) {
+        warn(where + ".attributes.COLOR_0: accessors[" + std::to_string(index) + "] is not VEC3 or VEC4; vertex colours ignored");
+        return Status::success();
+    }
+    const int components = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    std::vector<float> c;
+    if (Status s = gltf::readFloats(mModel, index, components, &c); !s.ok()) return err(where + ".attributes.COLOR_0: " + s.message);
+    if (c.size() / size_t(components) != mesh->numVertices()) {
+        warn(where + ".attributes.COLOR_0: count differs from POSITION; vertex colours ignored");
+        return Status::success();
+    }
+    mesh->colors.resize(size_t(mesh->numVertices()) * 4);
+    bool clamped = false;
+    for (size_t v = 0; v < mesh->numVertices(); ++v)
+        for (int k = 0; k < 4; ++k) {
+            const float x = k < components ? c[v * size_t(components) + size_t(k)] : 1.0f;
+            const float y = std::isfinite(x) ? std::clamp(x, 0.0f, 1.0f) : 0.0f;
+            clamped = clamped || y != x;
+            mesh->colors[v * 4 + size_t(k)] = y;
+        }
+    if (clamped) warn(where + ".attributes.COLOR_0: values outside [0, 1] (or not finite) clamped");
     return Status::success();
 }
 
@@ -449,6 +482,7 @@ Status Loader::buildPrimitive(int meshIndex, int primIndex, uint32_t* meshOut, b
     // derives per face when a mesh has none; smoothing over shared vertices would
     // shade a box's faces as gradients.
     if (Status s = readTexcoords(p, where, &mesh); !s.ok()) return s;
+    if (Status s = readColors(p, where, &mesh); !s.ok()) return s;
     if (mesh.numVertices() >= (1u << 31)) return err(where + ": too many vertices");
     mOut->scene.meshes.push_back(std::move(mesh));
     const int id = int(mOut->scene.meshes.size() - 1);

@@ -226,21 +226,7 @@ void materialFeatures(const Json& doc, std::vector<std::string>* out) {
                 if (!kImplementedExtensions.count(it.key())) uses["extensions." + it.key()].push_back(i);
     }
     for (const auto& [feature, indices] : uses)
-        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, metallic-roughness factors, emission); ignored");
-    // Vertex colours.
-    std::vector<size_t> coloured;
-    if (const auto meshes = doc.find("meshes"); meshes != doc.end() && meshes->is_array())
-        for (size_t i = 0; i < meshes->size(); ++i) {
-            const Json& mesh = (*meshes)[i];
-            const auto prims = mesh.is_object() ? mesh.find("primitives") : mesh.end();
-            if (!mesh.is_object() || prims == mesh.end() || !prims->is_array()) continue;
-            for (const Json& p : *prims)
-                if (p.is_object() && p.contains("attributes") && p["attributes"].is_object() && p["attributes"].contains("COLOR_0")) {
-                    coloured.push_back(i);
-                    break;
-                }
-        }
-    if (!coloured.empty()) out->push_back(listOf("meshes", coloured) + ": COLOR_0 vertex colours are not drawn; ignored");
+        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, vertex colours, metallic-roughness factors, emission); ignored");
 }
 
 }  // namespace

@@ -67,6 +67,7 @@ void mergeVertexRange(std::vector<RangeT>* ranges, RangeT v) {
 struct DrawInfo {
     bool valid = false;
     bool textured = false;
+    bool coloured = false;  // vertex colours: every triangle goes through the scalar set-up
     detail::DrawShading shading{};
     uint32_t firstVertex = 0;   // into the post-transform vertex array
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
@@ -259,7 +260,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     for (uint32_t k = r.firstRun; k < r.endRun; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
     detail::SetupSink sink{triArena.data() + r.arenaOffset, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
-    const detail::DrawShading* shading = info.textured ? &info.shading : nullptr;
+    const detail::DrawShading* shading = info.textured || info.coloured ? &info.shading : nullptr;
     // The clip-space vertex, recomputed for the few triangles that need clipping
     // with the operations of the vertex kernel (glm's products).
     auto clipVertex = [&](uint32_t i) {
@@ -268,6 +269,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         c.normal = d.normals ? info.viewNormalFromObject * glm::vec3(d.normals[3 * i], d.normals[3 * i + 1], d.normals[3 * i + 2])
                              : glm::vec3(0.0f);
         c.uv = info.textured ? glm::vec2(d.texcoords[2 * i], d.texcoords[2 * i + 1]) : glm::vec2(0.0f);
+        if (info.coloured) c.color = glm::vec4(d.colors[4 * i], d.colors[4 * i + 1], d.colors[4 * i + 2], d.colors[4 * i + 3]);
         return c;
     };
     // Triangles that need no clipping are staged and set up a vector at a time
@@ -290,7 +292,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     auto setUp = [&](auto texturedTag, const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1,
                      uint32_t i2, CullMode cullMode, const float* uv, uint32_t prim) __attribute__((always_inline)) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
-        if (v0.needsClip | v1.needsClip | v2.needsClip) return false;
+        // Vertex colours are set up by the clipping path's scalar emitFacing: the
+        // vector set-up carries no colour planes, and such draws are rare.
+        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.coloured)) return false;
         auto emit = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
             batch.add(a, b, c, back, area, prim);
             if (batch.count == detail::kSetupBatch) flush();
@@ -485,15 +489,17 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
         }
         info.textured = d.baseColorTexture && d.texcoords && d.baseColorTexture->texels && d.baseColorTexture->numLevels > 0 &&
                         d.baseColorTexture->numLevels <= TextureView::kMaxLevels;
-        if (info.textured) {
-            info.shading.texture = d.baseColorTexture;
+        info.coloured = d.colors != nullptr;
+        if (info.textured || info.coloured) {
+            info.shading.texture = info.textured ? d.baseColorTexture : nullptr;
+            info.shading.vertexColors = info.coloured;
             // The albedo factor is sRGB-encoded; the texture multiplies in linear space.
             for (int c = 0; c < 3; ++c) info.shading.factor[c] = srgbToLinear(float((d.albedo >> (8 * c)) & 0xFF) / 255.0f);
             info.shading.factor[3] = float(d.albedo >> 24) / 255.0f;
         }
         totals.anyTextured = totals.anyTextured || info.textured;
         info.shading.alphaCutoff = d.alphaCutoff;
-        if (!info.textured && d.alphaCutoff >= 0.0f && float(d.albedo >> 24) / 255.0f < d.alphaCutoff) {
+        if (!info.textured && !info.coloured && d.alphaCutoff >= 0.0f && float(d.albedo >> 24) / 255.0f < d.alphaCutoff) {
             info.valid = false;  // alpha-masked away entirely
             continue;
         }

@@ -33,6 +33,7 @@ inline ClipVertex intersect(const ClipVertex& in, float dIn, const ClipVertex& o
     r.pos = in.pos + t * (out.pos - in.pos);
     r.normal = in.normal + t * (out.normal - in.normal);
     r.uv = in.uv + t * (out.uv - in.uv);
+    r.color = in.color + t * (out.color - in.color);
     return r;
 }
 
@@ -72,6 +73,7 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     s.invW = invW;
     s.nOverW = v.normal * invW;
     s.uvOverW = v.uv * invW;
+    s.colorOverW = v.color * invW;
     return s;
 }
 
@@ -159,15 +161,21 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
         x.shading = shading;
         x.u = makePlane(a.uvOverW.x, b.uvOverW.x, c.uvOverW.x, dx1, dy1, dx2, dy2, invArea);
         x.v = makePlane(a.uvOverW.y, b.uvOverW.y, c.uvOverW.y, dx1, dy1, dx2, dy2, invArea);
-        // One mip level per triangle: half log2 of texels per pixel, from the
-        // uv and screen areas (perspective variation inside a triangle ignored).
-        const TextureView& tex = *shading->texture;
-        const double u0 = a.uvOverW.x / a.invW, v0 = a.uvOverW.y / a.invW;
-        const double du1 = b.uvOverW.x / b.invW - u0, dv1 = b.uvOverW.y / b.invW - v0;
-        const double du2 = c.uvOverW.x / c.invW - u0, dv2 = c.uvOverW.y / c.invW - v0;
-        const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
-        const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
-        x.lod = mipLevel(texArea, pixArea, tex);
+        x.lod = 0.0f;
+        if (shading->texture) {
+            // One mip level per triangle: half log2 of texels per pixel, from the
+            // uv and screen areas (perspective variation inside a triangle ignored).
+            const TextureView& tex = *shading->texture;
+            const double u0 = a.uvOverW.x / a.invW, v0 = a.uvOverW.y / a.invW;
+            const double du1 = b.uvOverW.x / b.invW - u0, dv1 = b.uvOverW.y / b.invW - v0;
+            const double du2 = c.uvOverW.x / c.invW - u0, dv2 = c.uvOverW.y / c.invW - v0;
+            const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
+            const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
+            x.lod = mipLevel(texArea, pixArea, tex);
+        }
+        if (shading->vertexColors)
+            for (int k = 0; k < 4; ++k)
+                x.color[k] = makePlane(a.colorOverW[k], b.colorOverW[k], c.colorOverW[k], dx1, dy1, dx2, dy2, invArea);
         t.tex = uint32_t(sink.texs->size());
         sink.texs->push_back(x);
     }

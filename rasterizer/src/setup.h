@@ -27,9 +27,10 @@ struct Plane {
 
 //! Per-draw texturing state, owned by the rasterizer for the frame.
 struct DrawShading {
-    const TextureView* texture;  //!< never null in a DrawShading
+    const TextureView* texture;  //!< base colour texture; null: vertex colours only
     float factor[4];             //!< base colour factor, linear RGBA
     float alphaCutoff;           //!< < 0: alpha ignored
+    bool vertexColors;           //!< SetupTex::color holds the triangle's COLOR_0
 };
 
 //! Kept to 128 bytes (two cache lines): set-up writes one per triangle and the
@@ -108,6 +109,7 @@ struct SetupTex {
     Plane u, v;                  //!< texture coordinates divided by w
     const DrawShading* shading;
     float lod;                   //!< mip level for the whole triangle
+    Plane color[4];              //!< vertex colour (linear RGBA) divided by w, when shading->vertexColors
 };
 
 //! The mip level of a whole triangle: half log2 of texels per pixel, from its
@@ -121,6 +123,7 @@ struct ClipVertex {
     glm::vec4 pos;     //!< clip space
     glm::vec3 normal;  //!< view space
     glm::vec2 uv;
+    glm::vec4 color{1.0f};  //!< vertex colour, linear RGBA
 };
 
 struct ScreenVertex {
@@ -128,6 +131,7 @@ struct ScreenVertex {
     float invW;
     glm::vec3 nOverW;
     glm::vec2 uvOverW;
+    glm::vec4 colorOverW{0.0f};  //!< read for vertex-coloured draws only
 };
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.

@@ -44,37 +44,44 @@ float sane(float x) { return std::isfinite(x) ? std::clamp(x, -1.0e6f, 1.0e6f) :
 
 }  // namespace
 
-uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, float* alpha) {
-    const TextureView& t = *s.texture;
+uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float* alpha) {
     const Tables& tab = tables();
-    const int level = t.mipmapped ? std::clamp(int(lod + 0.5f), 0, t.numLevels - 1) : 0;
-    const bool nearest = (lod > 0.0f && level > 0) ? t.minNearest : (lod <= 0.0f ? t.magNearest : t.minNearest);
-    const int w = t.levelWidth[level], h = t.levelHeight[level];
-    const uint32_t* texels = t.texels + t.levelOffset[level];
-    const float x = sane(u) * float(w) - 0.5f, y = sane(v) * float(h) - 0.5f;
     float rgba[4] = {0, 0, 0, 0};
-    auto accumulate = [&](int ix, int iy, float weight) {
-        const uint32_t texel = texels[size_t(wrap(iy, h, t.wrapT)) * size_t(w) + size_t(wrap(ix, w, t.wrapS))];
-        for (int c = 0; c < 3; ++c) rgba[c] += weight * tab.decode[(texel >> (8 * c)) & 0xFF];
-        rgba[3] += weight * float(texel >> 24) * (1.0f / 255.0f);
-    };
-    if (nearest) {
-        accumulate(int(std::floor(x + 0.5f)), int(std::floor(y + 0.5f)), 1.0f);
+    if (!s.texture) {
+        for (float& c : rgba) c = 1.0f;
     } else {
-        const float fx0 = std::floor(x), fy0 = std::floor(y);
-        const int x0 = int(fx0), y0 = int(fy0);
-        const float fx = x - fx0, fy = y - fy0;
-        accumulate(x0, y0, (1 - fx) * (1 - fy));
-        accumulate(x0 + 1, y0, fx * (1 - fy));
-        accumulate(x0, y0 + 1, (1 - fx) * fy);
-        accumulate(x0 + 1, y0 + 1, fx * fy);
+        const TextureView& t = *s.texture;
+        const int level = t.mipmapped ? std::clamp(int(lod + 0.5f), 0, t.numLevels - 1) : 0;
+        const bool nearest = (lod > 0.0f && level > 0) ? t.minNearest : (lod <= 0.0f ? t.magNearest : t.minNearest);
+        const int w = t.levelWidth[level], h = t.levelHeight[level];
+        const uint32_t* texels = t.texels + t.levelOffset[level];
+        const float x = sane(u) * float(w) - 0.5f, y = sane(v) * float(h) - 0.5f;
+        auto accumulate = [&](int ix, int iy, float weight) {
+            const uint32_t texel = texels[size_t(wrap(iy, h, t.wrapT)) * size_t(w) + size_t(wrap(ix, w, t.wrapS))];
+            for (int c = 0; c < 3; ++c) rgba[c] += weight * tab.decode[(texel >> (8 * c)) & 0xFF];
+            rgba[3] += weight * float(texel >> 24) * (1.0f / 255.0f);
+        };
+        if (nearest) {
+            accumulate(int(std::floor(x + 0.5f)), int(std::floor(y + 0.5f)), 1.0f);
+        } else {
+            const float fx0 = std::floor(x), fy0 = std::floor(y);
+            const int x0 = int(fx0), y0 = int(fy0);
+            const float fx = x - fx0, fy = y - fy0;
+            accumulate(x0, y0, (1 - fx) * (1 - fy));
+            accumulate(x0 + 1, y0, fx * (1 - fy));
+            accumulate(x0, y0 + 1, (1 - fx) * fy);
+            accumulate(x0 + 1, y0 + 1, fx * fy);
+        }
     }
+    // A vertex colour interpolated past its range (a sample outside the triangle) is clamped with the rest.
+    const float one[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    const float* vc = vertexColor ? vertexColor : one;
     uint32_t out = 0;
     for (int c = 0; c < 3; ++c) {
-        const float lin = std::clamp(rgba[c] * s.factor[c], 0.0f, 1.0f);
+        const float lin = std::clamp(rgba[c] * s.factor[c] * sane(vc[c]), 0.0f, 1.0f);
         out |= uint32_t(tab.encode[size_t(lin * 4096.0f + 0.5f)]) << (8 * c);
     }
-    const float a = std::clamp(rgba[3] * s.factor[3], 0.0f, 1.0f);
+    const float a = std::clamp(rgba[3] * s.factor[3] * sane(vc[3]), 0.0f, 1.0f);
     *alpha = a;
     return out | (uint32_t(std::lround(a * 255.0f)) << 24);
 }

@@ -7,9 +7,10 @@
 
 namespace obscura::detail {
 
-//! Samples s.texture at (u, v) on mip level `lod` (rounded), bilinear in linear
-//! space unless the sampler asks for nearest, multiplies by the factor and
-//! returns RGBA8 (RGB sRGB-encoded). *alpha gets the linear alpha.
-uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, float* alpha);
+//! Samples s.texture (when there is one) at (u, v) on mip level `lod`
+//! (rounded), bilinear in linear space unless the sampler asks for nearest,
+//! multiplies by the factor and by `vertexColor` (linear RGBA) and returns
+//! RGBA8 (RGB sRGB-encoded). *alpha gets the linear alpha.
+uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float* alpha);
 
 }  // namespace obscura::detail

@@ -99,25 +99,36 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> encodeNormal(D df, V nx, V ny, V nz)
 
 // Depth test, then attribute writes, for a window of 8 x rows pixels at
 // tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
-// Base colour texture lookups for the active lanes: scalar, so every target gets
-// the same bits. Returns the texels; with `alphaPass`, also the lanes whose
-// alpha reaches the cutoff.
-HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Mask<DU> active,
-                                   hn::Mask<DU>* alphaPass = nullptr) {
+// Base colour texture and vertex colour lookups for the active lanes: scalar,
+// so every target gets the same bits. (dx, dy): the lanes' offsets from the
+// triangle's vertex 0, w their 1/(1/w), for the vertex colour planes. Returns
+// the texels; with `alphaPass`, also the lanes whose alpha reaches the cutoff.
+HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
+                                   hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr) {
     const DF df;
     const DU du;
     constexpr size_t kMaxLanes = 16;
     const size_t N = hn::Lanes(du);
-    alignas(64) float us[kMaxLanes], vs[kMaxLanes];
+    alignas(64) float us[kMaxLanes], vs[kMaxLanes], dxs[kMaxLanes], dys[kMaxLanes], ws[kMaxLanes];
     alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
     hn::Store(u, df, us);
     hn::Store(v, df, vs);
+    const bool coloured = x.shading->vertexColors;
+    if (coloured) {
+        hn::Store(dx, df, dxs);
+        hn::Store(dy, df, dys);
+        hn::Store(w, df, ws);
+    }
     hn::Store(hn::IfThenElseZero(active, hn::Set(du, 1u)), du, alive);
     for (size_t l = 0; l < N; ++l) {
         texel[l] = 0;
         if (!alive[l]) continue;
         float alpha = 1.0f;
-        texel[l] = sampleBaseColor(*x.shading, us[l], vs[l], x.lod, &alpha);
+        float color[4];
+        // The planes' evaluation order of the vector lanes, (c + a dx) + b dy.
+        if (coloured)
+            for (int k = 0; k < 4; ++k) color[k] = ((x.color[k].c + x.color[k].a * dxs[l]) + x.color[k].b * dys[l]) * ws[l];
+        texel[l] = sampleBaseColor(*x.shading, us[l], vs[l], x.lod, coloured ? color : nullptr, &alpha);
         if (alpha < x.shading->alphaCutoff) alive[l] = 0;
     }
     if (alphaPass) *alphaPass = hn::Ne(hn::Load(du, alive), hn::Zero(du));
@@ -159,11 +170,13 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     auto colX = [&](size_t c) { return int32_t((c / L.vectorsPerRow) * size_t(kBlock) + (c % L.vectorsPerRow) * N); };
     auto colOffset = [&](size_t c) { return (c / L.vectorsPerRow) * kBlockPixels + (c % L.vectorsPerRow) * N; };
     VF colPart[kPlanes][numCols];
+    VF colDx[numCols];  // for the vertex colour planes (textured triangles)
     VI edge[3][numCols];
     for (size_t col = 0; col < numCols; ++col) {
         const auto laneCol = hn::Add(L.col, hn::Set(di, colX(col)));
         const auto px = hn::Add(hn::Set(di, tileX + lx), laneCol);
         const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
+        colDx[col] = dx;
         for (int p = 0; p < kPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
@@ -221,7 +234,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 // Alpha-masked texture: the mask decides coverage, so it is sampled here.
                 const auto w = hn::Div(hn::Set(df, 1.0f), z);
                 hn::Mask<DU> alphaPass;
-                (void)sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), hn::RebindMask(du, pass), &alphaPass);
+                (void)sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), colDx[col], dy, w, hn::RebindMask(du, pass), &alphaPass);
                 pass = hn::RebindMask(df, alphaPass);
                 if (hn::AllFalse(df, pass)) continue;
             }
@@ -235,7 +248,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 auto albedo = albedoV;
                 if constexpr (kTextured) {
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
-                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), passU);
+                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), colDx[col], dy, w, passU);
                 }
                 // The normal is stored as three floats and encoded in the resolve:
                 // encoding here would divide on every passing vector, overdraw included.
@@ -427,7 +440,7 @@ uint32_t ShadeTris(const SetupTri* tris, const SetupTex* texs, const BinRun* run
                         auto albedo = albedoV;
                         if (x) {
                             const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
-                            albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), won);
+                            albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), dx, dy, w, won);
                         }
                         hn::BlendedStore(primIdV, won, du, tile.primId + off);
                         hn::BlendedStore(albedo, won, du, tile.albedo + off);

@@ -463,6 +463,56 @@ TEST(GltfLoader, PointLightFallsOffAsTheSpecSays) {
     }
 }
 
+// COLOR_0 (unsigned bytes, normalized) on an unlit wall: each pixel is the
+// base colour factor times the vertex colours' barycentric blend at its
+// centre (the wall faces the camera, so screen and world barycentrics agree).
+TEST(GltfLoader, VertexColoursBlendAcrossEachTriangle) {
+    std::vector<uint8_t> buf;
+    append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
+    append<uint8_t>(buf, {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    const std::string json = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_unlit"],
+      "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}, "indices": 2, "material": 0}]}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 0.5, 1, 1]}, "extensions": {"KHR_materials_unlit": {}}}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
+                    {"bufferView": 0, "byteOffset": 48, "componentType": 5121, "normalized": true, "count": 4, "type": "VEC4"},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 64}, {"buffer": 0, "byteOffset": 64, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("coloured.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+    ASSERT_EQ(r.scene.meshes.size(), 1u);
+    ASSERT_EQ(r.scene.meshes[0].colors.size(), 16u);
+    const std::vector<uint32_t> image = renderWall(r.scene);
+    const glm::dvec2 corner[4] = {{-4, -4}, {4, -4}, {4, 4}, {-4, 4}};
+    const glm::dvec3 colour[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    int checked = 0;
+    for (int y = 0; y < kWallH; ++y)
+        for (int x = 0; x < kWallW; ++x) {
+            const glm::dvec3 p = wallPoint(x, y);
+            if (std::fabs(p.x) > 3.95 || std::fabs(p.y) > 3.95) continue;  // off the wall or at its rim
+            // Triangle (0, 1, 2) holds the points below the diagonal from corner 0 to 2.
+            const int k[3] = {0, p.x >= p.y ? 1 : 2, p.x >= p.y ? 2 : 3};
+            const glm::dvec2 a = corner[k[0]], b = corner[k[1]], c = corner[k[2]], q(p.x, p.y);
+            const double area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+            const double wb = ((q.x - a.x) * (c.y - a.y) - (c.x - a.x) * (q.y - a.y)) / area;
+            const double wc = ((b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y)) / area;
+            const glm::dvec3 want = (colour[k[0]] * (1 - wb - wc) + colour[k[1]] * wb + colour[k[2]] * wc) * glm::dvec3(1, 0.5, 1);
+            const uint32_t got = image[size_t(y) * kWallW + size_t(x)];
+            for (int ch = 0; ch < 3; ++ch)
+                EXPECT_NEAR(double((got >> (8 * ch)) & 0xFF), double(srgbCode(want[ch])), 1.0) << "pixel " << x << "," << y << " channel " << ch;
+            ++checked;
+        }
+    EXPECT_GT(checked, 3000);
+    // Without the colours the wall is the plain factor.
+    r.scene.meshes[0].colors.clear();
+    EXPECT_EQ(renderWall(r.scene)[size_t(kWallH / 2) * kWallW + kWallW / 2], rgba(1, 0.5, 1));
+}
+
 // A spot straight at the wall: full inside the inner cone, dark outside the
 // outer one, the spec's t^2 between.
 TEST(GltfLoader, SpotLightConeAsTheSpecSays) {

@@ -374,6 +374,13 @@ int resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) {
     if (o.target) c.target = *o.target;
     if (o.up) c.up = *o.up;
     if (o.fov) c.fovYDegrees = *o.fov;
+    // Clip planes that framed the bounds from the framing eye clip them from
+    // another: they follow a moved eye unless given.
+    if ((o.eye || o.target) && !s.scene.defaultCamera && opt.gltfCamera < 0) {
+        const float d = glm::length(c.eye - sphere.center), r = sphere.radius > 0.0f ? sphere.radius : 1.0f;
+        c.nearPlane = std::max(d - r, std::max(d, r) * 1e-3f) * 0.99f;
+        c.farPlane = (d + r) * 1.01f;
+    }
     if (o.nearPlane) c.nearPlane = *o.nearPlane;
     if (o.farPlane) c.farPlane = *o.farPlane;
     if (const char* problem = cameraProblem(c)) {

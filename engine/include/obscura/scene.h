@@ -18,6 +18,7 @@ struct Mesh {
     std::vector<float> positions;   //!< xyz per vertex
     std::vector<float> normals;     //!< xyz per vertex, or empty (flat shading)
     std::vector<float> texcoords;   //!< uv per vertex for the material's texture (transform applied), or empty
+    std::vector<float> colors;      //!< linear RGBA per vertex (glTF COLOR_0), multiplying the base colour, or empty
     std::vector<uint32_t> indices;  //!< three per triangle
     uint32_t numVertices() const { return uint32_t(positions.size() / 3); }
     uint32_t numTriangles() const { return uint32_t(indices.size() / 3); }

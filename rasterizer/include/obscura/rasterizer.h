@@ -78,6 +78,9 @@ struct DrawCall {
     uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 written to the G-buffer (RGB sRGB-encoded); the texture's factor
     const float* texcoords = nullptr;  //!< uv per vertex (texture space, transforms applied); needed for a texture
     const TextureView* baseColorTexture = nullptr;  //!< multiplied (in linear space) by albedo; nullptr = none
+    //! Linear RGBA per vertex (glTF COLOR_0), multiplied with albedo and the
+    //! texture, interpolated perspective-correct; nullptr = none.
+    const float* colors = nullptr;
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
     //! Optional: clusters covering the draw's triangles in order, contiguous, from
     //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).
