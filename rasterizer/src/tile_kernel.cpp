@@ -103,7 +103,9 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> encodeNormal(D df, V nx, V ny, V nz)
 // so every target gets the same bits. (dx, dy): the lanes' offsets from the
 // triangle's vertex 0, w their 1/(1/w), for the vertex colour planes. Returns
 // the texels; with `alphaPass`, also the lanes whose alpha reaches the cutoff.
-HWY_INLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
+// Out of line: the per-lane calls dwarf a call, and inlined it grew the
+// untextured windows' code and slowed them.
+HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
                                    hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr) {
     const DF df;
     const DU du;
@@ -170,13 +172,16 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
     auto colX = [&](size_t c) { return int32_t((c / L.vectorsPerRow) * size_t(kBlock) + (c % L.vectorsPerRow) * N); };
     auto colOffset = [&](size_t c) { return (c / L.vectorsPerRow) * kBlockPixels + (c % L.vectorsPerRow) * N; };
     VF colPart[kPlanes][numCols];
-    VF colDx[numCols];  // for the vertex colour planes (textured triangles)
+    // A column's offsets from vertex 0, recomputed for the vertex colour planes of textured lanes.
+    auto dxOf = [&](size_t c) {
+        const auto px = hn::Add(hn::Set(di, tileX + lx), hn::Add(L.col, hn::Set(di, colX(c))));
+        return hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
+    };
     VI edge[3][numCols];
     for (size_t col = 0; col < numCols; ++col) {
         const auto laneCol = hn::Add(L.col, hn::Set(di, colX(col)));
         const auto px = hn::Add(hn::Set(di, tileX + lx), laneCol);
         const auto dx = hn::Sub(hn::Add(hn::ConvertTo(df, px), hn::Set(df, 0.5f)), hn::Set(df, t.x0));
-        colDx[col] = dx;
         for (int p = 0; p < kPlanes; ++p)
             colPart[p][col] = hn::Add(hn::Set(df, planes[p]->c), hn::Mul(hn::Set(df, planes[p]->a), dx));
         if constexpr (kTestEdges) {
@@ -234,7 +239,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 // Alpha-masked texture: the mask decides coverage, so it is sampled here.
                 const auto w = hn::Div(hn::Set(df, 1.0f), z);
                 hn::Mask<DU> alphaPass;
-                (void)sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), colDx[col], dy, w, hn::RebindMask(du, pass), &alphaPass);
+                (void)sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, hn::RebindMask(du, pass), &alphaPass);
                 pass = hn::RebindMask(df, alphaPass);
                 if (hn::AllFalse(df, pass)) continue;
             }
@@ -248,7 +253,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 auto albedo = albedoV;
                 if constexpr (kTextured) {
                     const auto w = hn::Div(hn::Set(df, 1.0f), z);
-                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), colDx[col], dy, w, passU);
+                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, passU);
                 }
                 // The normal is stored as three floats and encoded in the resolve:
                 // encoding here would divide on every passing vector, overdraw included.

@@ -508,6 +508,7 @@ TEST(GltfLoader, VertexColoursBlendAcrossEachTriangle) {
             ++checked;
         }
     EXPECT_GT(checked, 3000);
+    EXPECT_EQ(renderWall(r.scene, SimdTarget::kScalar), image);
     // Without the colours the wall is the plain factor.
     r.scene.meshes[0].colors.clear();
     EXPECT_EQ(renderWall(r.scene)[size_t(kWallH / 2) * kWallW + kWallW / 2], rgba(1, 0.5, 1));
