@@ -55,6 +55,8 @@ const char* cameraProblem(const Camera& c) {
         return "Camera: up is zero or parallel to the view direction (target - eye)";
     if (!(c.nearPlane > 0.0f) || !(c.farPlane > c.nearPlane)) return "Camera: needs 0 < nearPlane < farPlane";
     if (!(c.fovYDegrees > 0.0f) || !(c.fovYDegrees < 180.0f)) return "Camera: needs 0 < fovYDegrees < 180";
+    if (c.orthographic && !(c.orthoHalfHeight > 0.0f && c.orthoHalfHeight < 1e30f))
+        return "Camera: an orthographic camera needs 0 < orthoHalfHeight < 1e30";
     if (!(std::fabs(c.principalShift.x) <= 16.0f) || !(std::fabs(c.principalShift.y) <= 16.0f))
         return "Camera: principalShift must be finite and within 16 (normalized device units)";
     const glm::mat4 view = viewMatrix(c);
@@ -67,6 +69,14 @@ const char* cameraProblem(const Camera& c) {
 glm::mat4 viewMatrix(const Camera& camera) { return glm::lookAt(camera.eye, camera.target, camera.up); }
 
 glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
+    if (camera.orthographic) {
+        const float h = camera.orthoHalfHeight, w = h * float(width) / float(height);
+        glm::mat4 p = glm::ortho(-w, w, -h, h, camera.nearPlane, camera.farPlane);
+        // x_ndc = P00 x + P30: the shift moves the image by itself.
+        p[3][0] = camera.principalShift.x;
+        p[3][1] = camera.principalShift.y;
+        return p;
+    }
     glm::mat4 p = glm::perspective(glm::radians(camera.fovYDegrees), float(width) / float(height), camera.nearPlane, camera.farPlane);
     // x_ndc = P00 x / -z - P20: a shift s moves the image by s.
     p[2][0] = -camera.principalShift.x;
@@ -245,8 +255,8 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
 
     const AoSettings& ao = mSettings.ao;
     const auto postStart = std::chrono::steady_clock::now();
-    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1],   mSceneRadius, -frame.projection[2][0],
-                            -frame.projection[2][1], &frame.view[0][0], &frame.projection[0][0]};
+    const AoCamera aoCamera{frame.projection[0][0], frame.projection[1][1], mSceneRadius, camera.principalShift.x,
+                            camera.principalShift.y, &frame.view[0][0], &frame.projection[0][0], camera.orthographic};
     s = mAo.run(gbuffer, aoCamera, ao, scheduler, &t.ao);
     if (!s.ok()) return s;
     t.postfxMs = detail::msSince(postStart);
@@ -258,8 +268,9 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     CompositeSettings lighting = mSettings.composite;
     lighting.projX = frame.projection[0][0];
     lighting.projY = frame.projection[1][1];
-    lighting.projShiftX = frame.projection[2][0];
-    lighting.projShiftY = frame.projection[2][1];
+    lighting.projShiftX = -camera.principalShift.x;
+    lighting.projShiftY = -camera.principalShift.y;
+    lighting.orthographic = camera.orthographic;
     lighting.upView = glm::normalize(glm::mat3(frame.view) * glm::vec3(0.0f, 1.0f, 0.0f));
     lighting.materials = mSurfaceMaterials.data();
     lighting.numMaterials = uint32_t(mSurfaceMaterials.size());

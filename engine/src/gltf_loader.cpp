@@ -567,18 +567,30 @@ Status Loader::run(int sceneIndex) {
         }
         if (n.camera >= 0 && size_t(n.camera) < m.cameras.size()) {
             const tinygltf::Camera& c = m.cameras[size_t(n.camera)];
+            const std::string name = "cameras[" + std::to_string(n.camera) + "]";
+            GltfCamera gc;
+            gc.name = c.name;
+            gc.camera.eye = glm::vec3(world[3]);
+            gc.camera.target = gc.camera.eye - glm::normalize(glm::vec3(world[2]));
+            gc.camera.up = glm::normalize(glm::vec3(world[1]));
+            const tinygltf::OrthographicCamera& o = c.orthographic;
             if (c.type == "perspective" && c.perspective.yfov > 0 && c.perspective.znear > 0) {
-                GltfCamera gc;
-                gc.name = c.name;
-                gc.camera.eye = glm::vec3(world[3]);
-                gc.camera.target = gc.camera.eye - glm::normalize(glm::vec3(world[2]));
-                gc.camera.up = glm::normalize(glm::vec3(world[1]));
                 gc.camera.fovYDegrees = float(c.perspective.yfov * 180.0 / 3.14159265358979);
                 gc.camera.nearPlane = float(c.perspective.znear);
                 gc.camera.farPlane = c.perspective.zfar > c.perspective.znear ? float(c.perspective.zfar) : 0.0f;  // 0: derive
                 mOut->cameras.push_back(gc);
+            } else if (c.type == "orthographic" && o.ymag > 0 && std::isfinite(o.ymag) && o.znear >= 0 && o.zfar > o.znear &&
+                       std::isfinite(o.zfar)) {
+                // The image's aspect ratio sets the width, as for perspective cameras
+                // (xmag is not read); a near plane at 0 moves out by a millionth of the far one.
+                gc.camera.orthographic = true;
+                gc.camera.orthoHalfHeight = float(o.ymag);
+                gc.camera.nearPlane = float(std::max(o.znear, o.zfar * 1e-6));
+                gc.camera.farPlane = float(o.zfar);
+                mOut->cameras.push_back(gc);
             } else {
-                warn("cameras[" + std::to_string(n.camera) + "]: only perspective cameras are supported");
+                warn(name + ": type '" + c.type + "' with its parameters is not a camera Obscura can use (perspective: yfov > 0, " +
+                     "znear > 0; orthographic: ymag > 0, zfar > znear >= 0); skipped");
             }
         }
         if (const auto ext = n.extensions.find("KHR_lights_punctual"); ext != n.extensions.end()) light(ext->second, where, world);

@@ -74,6 +74,7 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     c.invFocalY = 1.0f / camera.focalY;
     c.shiftX = camera.shiftX;
     c.shiftY = camera.shiftY;
+    c.orthographic = camera.orthographic;
     c.centreX = 0.5f * float(c.w) * (1.0f + camera.shiftX);
     c.centreY = 0.5f * float(c.h) * (1.0f - camera.shiftY);
     c.radius = resolveAoRadius(s, camera.sceneRadius);
@@ -82,13 +83,13 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     // is a fraction of kernel points, the horizon's is damped where slices are
     // unreliable): these scales fit each to the ray-traced reference, so that
     // intensity 1 is calibrated (mean bias over the tuning views -0.010 and +0.002).
-    c.intensity = s.intensity * (s.method == AoMethod::kHemisphere ? kHemisphereOcclusionScale : kHorizonOcclusionScale);
+    c.intensity = s.intensity * (s.method == AoMethod::kHemisphere && !camera.orthographic ? kHemisphereOcclusionScale : kHorizonOcclusionScale);
     c.power = s.power;
     const AoKernelView kernel = builtinAoKernel(s.sampleCount);
     c.numSamples = kernel.numSamples;
     c.kernel = kernel.xyz;
     c.flip = s.debug.flipKernel;
-    c.method = s.method;
+    c.method = camera.orthographic ? AoMethod::kHorizon : s.method;
     // Up to 4 taps per side, then more slices (2 slices of 2 taps beat 1 of 4).
     c.horizonSteps = std::clamp(s.sampleCount / 2, 1, 4);
     c.horizonSlices = std::clamp(s.sampleCount / (2 * c.horizonSteps), 1, kMaxHorizonSlices);

@@ -26,6 +26,7 @@ struct AoConstants {
     //! Where the view axis meets the AO image, in its pixels (the centre without a lens shift).
     float centreX = 0, centreY = 0;
     float shiftX = 0, shiftY = 0;  //!< the lens shift, normalized device units
+    bool orthographic = false;     //!< parallel view rays (AoCamera::orthographic)
     float radius = 0;          //!< world units, radius 0 resolved against the scene
     float biasWorld = 0;       //!< bias x radius
     float intensity = 1, power = 1;

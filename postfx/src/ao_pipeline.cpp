@@ -272,7 +272,7 @@ void AoPipeline::accumulate(const GBufferConstView& gb, const AoCamera& camera, 
         bool reproject;
     };
     Job job{&gb,          &s,           &ts, m.frame.aoFull, glm::inverse(view), ts.prevViewProj, 1.0f / camera.focalX, 1.0f / camera.focalY,
-            camera.shiftX, camera.shiftY, ts.valid && haveMatrices};
+            camera.shiftX, camera.shiftY, ts.valid && haveMatrices && !camera.orthographic};
     scheduler.parallelFor(
         uint32_t(gb.height),
         [](void* ctx, uint32_t yy) {

@@ -194,9 +194,10 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadeGeneral(D df, const CompositeJo
     // The pixel's view-space position, from its depth and centre.
     const auto ndcX = hn::Sub(hn::Mul(hn::Add(hn::ConvertTo(df, hn::Iota(di, x)), half), hn::Set(df, 2.0f / float(gb.width))), one);
     const float ndcY = 1.0f - (float(y) + 0.5f) * (2.0f / float(gb.height));
-    // x_ndc = P00 x / d - P20, so x = (x_ndc + P20) d / P00.
-    const auto px = hn::Div(hn::Mul(hn::Add(ndcX, hn::Set(df, cs.projShiftX)), depth), hn::Set(df, cs.projX));
-    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY + cs.projShiftY), depth), hn::Set(df, cs.projY));
+    // x_ndc = P00 x / d - P20, so x = (x_ndc + P20) d / P00 (orthographic: no d).
+    const auto scale = cs.orthographic ? one : depth;
+    const auto px = hn::Div(hn::Mul(hn::Add(ndcX, hn::Set(df, cs.projShiftX)), scale), hn::Set(df, cs.projX));
+    const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY + cs.projShiftY), scale), hn::Set(df, cs.projY));
     const auto pz = hn::Neg(depth);
     hn::Vec<D> metallic = hn::Set(df, -1.0f), roughness = one;
     if (cs.numMaterials > 0) materialLanes(df, prims, cursor, &metallic, &roughness);
@@ -217,8 +218,12 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadeGeneral(D df, const CompositeJo
     // The view direction and the roughness terms, for the BRDF.
     hn::Vec<D> vx = zero, vy = zero, vz = zero, nDotV = zero, alpha2 = zero;
     if (anyPbr) {
-        const auto inv = hn::Div(one, hn::Sqrt(hn::Max(hn::Add(hn::Add(hn::Mul(px, px), hn::Mul(py, py)), hn::Mul(pz, pz)), hn::Set(df, 1e-30f))));
-        vx = hn::Neg(hn::Mul(px, inv)), vy = hn::Neg(hn::Mul(py, inv)), vz = hn::Neg(hn::Mul(pz, inv));
+        if (cs.orthographic) {
+            vz = one;
+        } else {
+            const auto inv = hn::Div(one, hn::Sqrt(hn::Max(hn::Add(hn::Add(hn::Mul(px, px), hn::Mul(py, py)), hn::Mul(pz, pz)), hn::Set(df, 1e-30f))));
+            vx = hn::Neg(hn::Mul(px, inv)), vy = hn::Neg(hn::Mul(py, inv)), vz = hn::Neg(hn::Mul(pz, inv));
+        }
         nDotV = hn::Max(hn::Add(hn::Add(hn::Mul(nx, vx), hn::Mul(ny, vy)), hn::Mul(nz, vz)), hn::Set(df, 1e-4f));
         const auto alpha = hn::Mul(roughness, roughness);
         alpha2 = hn::Max(hn::Mul(alpha, alpha), hn::Set(df, 1e-6f));

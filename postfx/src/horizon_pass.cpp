@@ -49,7 +49,10 @@ HWY_INLINE hn::Vec<DF> Arc(DF df, hn::Vec<DF> h, hn::Vec<DF> c, hn::Vec<DF> sinH
 // its view ray, from its depth on, first lies inside the ball. That finds what
 // hides behind near surfaces (the floor under a sphere), and nothing beyond the
 // radius occludes (the reference's rays end there too).
-void Horizon(const AoFrame& f, int y0, int y1) {
+// kOrtho: parallel view rays (an orthographic camera): positions do not scale
+// with depth, V is +z everywhere and a tap's ray runs straight down -z.
+template <bool kOrtho>
+void HorizonT(const AoFrame& f, int y0, int y1) {
     const DF df;
     const DI di;
     const hn::RebindToUnsigned<DF> du;
@@ -104,19 +107,28 @@ void Horizon(const AoFrame& f, int y0, int y1) {
             }
             const auto z = hn::IfThenElse(valid, depth, one);
             const auto colX = hn::ConvertTo(df, hn::Add(hn::Set(di, x), hn::Iota(di, 0)));
-            const auto px = hn::Mul(hn::Mul(hn::Sub(hn::Add(colX, half), halfW), invScaleX), z);  // rayX z
-            const auto py = hn::Mul(viewY, z);
-            // V = -P / |P| (view space looks down -z; depth is -P.z).
-            // |P| = z len0 with len0 the length of the pixel's ray at unit depth.
             const auto rayX = hn::Mul(hn::Sub(hn::Add(colX, half), halfW), invScaleX);
-            const auto len0 = hn::Sqrt(hn::Add(hn::Add(hn::Mul(rayX, rayX), hn::Mul(viewY, viewY)), one));
-            const auto invLen = hn::Div(one, hn::Mul(z, len0));
-            const auto vx = hn::Neg(hn::Mul(px, invLen)), vy = hn::Neg(hn::Mul(py, invLen)), vz = hn::Mul(z, invLen);
+            hn::Vec<DF> px, py, vx, vy, vz, reach;
+            if constexpr (kOrtho) {
+                px = rayX;
+                py = viewY;
+                vx = vy = zero;
+                vz = one;
+                reach = radiusPixels;
+            } else {
+                px = hn::Mul(rayX, z);
+                py = hn::Mul(viewY, z);
+                // V = -P / |P| (view space looks down -z; depth is -P.z).
+                // |P| = z len0 with len0 the length of the pixel's ray at unit depth.
+                const auto len0 = hn::Sqrt(hn::Add(hn::Add(hn::Mul(rayX, rayX), hn::Mul(viewY, viewY)), one));
+                const auto invLen = hn::Div(one, hn::Mul(z, len0));
+                vx = hn::Neg(hn::Mul(px, invLen)), vy = hn::Neg(hn::Mul(py, invLen)), vz = hn::Mul(z, invLen);
+                reach = hn::Mul(hn::Mul(radiusPixels, len0), invLen);  // radiusPixels / z
+            }
             const auto nx = hn::Load(df, nxr + x), ny = hn::Load(df, nyr + x), nz = hn::Load(df, nzr + x);
             const auto nDotV = hn::Add(hn::Add(hn::Mul(nx, vx), hn::Mul(ny, vy)), hn::Mul(nz, vz));
             const int phase = y & 3, lane = x & 3;
             const auto jitter = hn::LoadU(df, laneJitter[phase] + lane);
-            const auto reach = hn::Mul(hn::Mul(radiusPixels, len0), invLen);  // radiusPixels / z
             // Normal offset: the downsample keeps the nearest or the farthest of each
             // block and a tap reads its nearest pixel, so a tap on an inclined surface
             // lies off it by up to sin(tilt) x that many pixels along the normal. The
@@ -124,7 +136,7 @@ void Horizon(const AoFrame& f, int y0, int y1) {
             // bias it would be the slope times larger on grazing floors, and skip
             // whole walls).
             const auto tilt = hn::Sqrt(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)));
-            const auto lift = hn::Add(biasWorld, hn::Mul(hn::Mul(tilt, z), pixelAngle));
+            const auto lift = hn::Add(biasWorld, hn::Mul(kOrtho ? tilt : hn::Mul(tilt, z), pixelAngle));
             const auto ex = hn::Add(px, hn::Mul(nx, lift)), ey = hn::Add(py, hn::Mul(ny, lift));
             const auto ez = hn::Sub(z, hn::Mul(nz, lift));  // a depth: the normal's z points at the camera
             const auto ballC = hn::Sub(hn::Add(hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), hn::Mul(ez, ez)), radius2);
@@ -180,15 +192,31 @@ void Horizon(const AoFrame& f, int y0, int y1) {
                         // no division for t.
                         const auto rx = hn::Mul(hn::Sub(hn::Add(sx, half), halfW), invScaleX);
                         const auto ry = hn::Mul(hn::Sub(halfH, hn::Add(sy, half)), invScaleY);
-                        const auto a = hn::Add(hn::Add(hn::Mul(rx, rx), hn::Mul(ry, ry)), one);
-                        const auto b = hn::Add(hn::Add(hn::Mul(rx, ex), hn::Mul(ry, ey)), ez);
-                        const auto disc = hn::Sub(hn::Mul(b, b), hn::Mul(a, ballC));
+                        // Orthographic: the ray (rx, ry, -t), a = 1 and b = ez, and the ball's
+                        // constant term from the ray's own offset to E.
+                        hn::Vec<DF> a, b, c, rayToEx, rayToEy;
+                        if constexpr (kOrtho) {
+                            a = one;
+                            b = ez;
+                            rayToEx = hn::Sub(rx, ex), rayToEy = hn::Sub(ry, ey);
+                            c = hn::Sub(hn::Add(hn::Add(hn::Mul(rayToEx, rayToEx), hn::Mul(rayToEy, rayToEy)), hn::Mul(ez, ez)), radius2);
+                        } else {
+                            a = hn::Add(hn::Add(hn::Mul(rx, rx), hn::Mul(ry, ry)), one);
+                            b = hn::Add(hn::Add(hn::Mul(rx, ex), hn::Mul(ry, ey)), ez);
+                            c = ballC;
+                        }
+                        const auto disc = hn::Sub(hn::Mul(b, b), hn::Mul(a, c));
                         const auto root = hn::Sqrt(hn::Max(disc, zero));
                         const auto enterA = hn::Sub(b, root), zsA = hn::Mul(zs, a);
                         const auto ta = hn::Max(zsA, enterA);
                         const auto inBall = hn::And(covered, hn::And(disc >= zero, ta <= hn::Add(b, root)));
-                        const auto dx = hn::Sub(hn::Mul(rx, ta), hn::Mul(ex, a)), dy = hn::Sub(hn::Mul(ry, ta), hn::Mul(ey, a)),
-                                   dz = hn::Sub(hn::Mul(ez, a), ta);
+                        hn::Vec<DF> dx, dy;
+                        if constexpr (kOrtho) {
+                            dx = rayToEx, dy = rayToEy;
+                        } else {
+                            dx = hn::Sub(hn::Mul(rx, ta), hn::Mul(ex, a)), dy = hn::Sub(hn::Mul(ry, ta), hn::Mul(ey, a));
+                        }
+                        const auto dz = hn::Sub(hn::Mul(ez, a), ta);
                         // Only a point above the tangent plane can occlude; one below it would, past
                         // -V, read as a high horizon of the wrong side (grazing floors).
                         const auto above = hn::Add(hn::Add(hn::Mul(dx, nx), hn::Mul(dy, ny)), hn::Mul(dz, nz)) > zero;
@@ -240,6 +268,11 @@ void Horizon(const AoFrame& f, int y0, int y1) {
         if (f.power != 1.0f && f.power != 1.5f)
             for (int x = 0; x < f.w; ++x) out[x] = std::pow(out[x], f.power);
     }
+}
+
+void Horizon(const AoFrame& f, int y0, int y1) {
+    if (f.orthographic) HorizonT<true>(f, y0, y1);
+    else HorizonT<false>(f, y0, y1);
 }
 
 }  // namespace HWY_NAMESPACE

@@ -96,14 +96,15 @@ ClusterCullParams makeClusterCullParams(const glm::mat4& clipFromObject, const g
         }
     // Cones need viewFromObject to keep angles and orientation (a rotation
     // times a positive scale: the test below is scale-invariant), and a
-    // projection that does not mirror the image.
+    // perspective projection that does not mirror the image (an orthographic
+    // one sees every face from the same direction, not from an eye point).
     const glm::vec3 c0(viewFromObject[0]), c1(viewFromObject[1]), c2(viewFromObject[2]);
     const float l0 = glm::length(c0), l1 = glm::length(c1), l2 = glm::length(c2);
     const float tolerance = 1e-4f * l0;
     const bool similarity = l0 > 0.0f && std::fabs(l1 - l0) < tolerance && std::fabs(l2 - l0) < tolerance &&
                             std::fabs(glm::dot(c0, c1)) < tolerance * l0 && std::fabs(glm::dot(c0, c2)) < tolerance * l0 &&
                             std::fabs(glm::dot(c1, c2)) < tolerance * l0 && glm::dot(glm::cross(c0, c1), c2) > 0.0f;
-    p.cones = cull == CullMode::kBack && similarity && projection[0][0] > 0.0f && projection[1][1] > 0.0f;
+    p.cones = cull == CullMode::kBack && similarity && projection[0][0] > 0.0f && projection[1][1] > 0.0f && projection[3][3] == 0.0f;
     if (p.cones) {
         const glm::vec3 eye(glm::inverse(viewFromObject) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
         for (int k = 0; k < 3; ++k) p.eye[k] = eye[k];

@@ -223,7 +223,7 @@ uint64_t coverageTile(const CoverageFrame& f, int tileX, int tileY, const TileRa
         std::memset(g.coverage + row + size_t(tileX), 0, sizeof(uint32_t) * size_t(w));
         uint32_t* xs = edgeList + numEdges;
         const uint32_t n = f.edgePixels(g.depth + up, g.depth + row, g.depth + down, g.normal + up, g.normal + row, g.normal + down,
-                                        tileX, tileX + w, g.width, xs);
+                                        tileX, tileX + w, g.width, f.affineDepth, xs);
         for (uint32_t i = 0; i < n; ++i) xs[i] = uint32_t(y * kTile) + (xs[i] - uint32_t(tileX));
         numEdges += n;
     }

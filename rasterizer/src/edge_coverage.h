@@ -20,13 +20,15 @@ inline constexpr int kEdgeNormalStep = 3000;
 
 //! The edge test of pixel x (0 <= x < width) of a row, rows above and below
 //! given (the row itself at the image's border); the scalar reference of the kernel.
+//! affineDepth (an orthographic frame): depth itself, not its inverse, is
+//! affine across a plane.
 bool isEdgePixel(const float* up, const float* row, const float* down, const uint32_t* nUp, const uint32_t* nRow,
-                 const uint32_t* nDown, int x, int width);
+                 const uint32_t* nDown, int x, int width, bool affineDepth);
 
 //! Writes the edge pixels of [x0, x1) of a row, ascending, to xs; returns how
 //! many. Same arguments as isEdgePixel.
 using EdgePixelsFn = uint32_t (*)(const float* up, const float* row, const float* down, const uint32_t* nUp, const uint32_t* nRow,
-                                  const uint32_t* nDown, int x0, int x1, int width, uint32_t* xs);
+                                  const uint32_t* nDown, int x0, int x1, int width, bool affineDepth, uint32_t* xs);
 EdgePixelsFn edgePixelsKernel(SimdTarget target);
 
 //! A triangle ready for coverage samples, in 1/256 pixel: sample s of pixel
@@ -58,6 +60,7 @@ struct CoverageFrame {
     GBufferView target;                       //!< planes written by the raster pass; coverage written here
     EdgePixelsFn edgePixels = nullptr;
     SamplePixelFn samplePixel = nullptr;
+    bool affineDepth = false;  //!< orthographic frame (isEdgePixel)
 };
 
 //! Writes the coverage words of the tile whose top-left pixel is (tileX,

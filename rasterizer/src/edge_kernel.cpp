@@ -19,10 +19,12 @@
 namespace obscura::detail {
 namespace {
 
-bool depthEdge(float a, float p, float b) {
+bool depthEdge(float a, float p, float b, bool affine) {
     const bool ca = a > 0.0f, cp = p > 0.0f, cb = b > 0.0f;
     if (ca != cp || cb != cp) return true;
     if (!cp) return false;
+    // Orthographic: a + b - 2p against kEdgeDepthCurvature p.
+    if (affine) return std::fabs((a + b) - (p + p)) > kEdgeDepthCurvature * p;
     // 1/a + 1/b - 2/p against kEdgeDepthCurvature / p, both sides times a b p > 0.
     const float n = a * b;
     const float m = p * (a + b);
@@ -38,9 +40,9 @@ bool normalStep(uint32_t p, uint32_t q) {
 }  // namespace
 
 bool isEdgePixel(const float* up, const float* row, const float* down, const uint32_t* nUp, const uint32_t* nRow,
-                 const uint32_t* nDown, int x, int width) {
+                 const uint32_t* nDown, int x, int width, bool affineDepth) {
     const int l = x > 0 ? x - 1 : x, r = x + 1 < width ? x + 1 : x;
-    return depthEdge(row[l], row[x], row[r]) || depthEdge(up[x], row[x], down[x]) || normalStep(nRow[x], nRow[l]) ||
+    return depthEdge(row[l], row[x], row[r], affineDepth) || depthEdge(up[x], row[x], down[x], affineDepth) || normalStep(nRow[x], nRow[l]) ||
            normalStep(nRow[x], nRow[r]) || normalStep(nRow[x], nUp[x]) || normalStep(nRow[x], nDown[x]);
 }
 
@@ -53,7 +55,7 @@ namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 uint32_t EdgePixels(const float* up, const float* row, const float* down, const uint32_t* nUp, const uint32_t* nRow,
-                    const uint32_t* nDown, int x0, int x1, int width, uint32_t* xs) {
+                    const uint32_t* nDown, int x0, int x1, int width, bool affineDepth, uint32_t* xs) {
     const hn::ScalableTag<float> df;
     const hn::RebindToSigned<decltype(df)> di;
     const hn::RebindToUnsigned<decltype(df)> du;
@@ -62,8 +64,8 @@ uint32_t EdgePixels(const float* up, const float* row, const float* down, const 
     const auto step = hn::Set(di, kEdgeNormalStep);
     auto depthEdges = [&](hn::Vec<decltype(df)> a, hn::Vec<decltype(df)> p, hn::Vec<decltype(df)> b) {
         const auto ca = hn::Gt(a, zero), cp = hn::Gt(p, zero), cb = hn::Gt(b, zero);
-        const auto n = hn::Mul(a, b);
-        const auto m = hn::Mul(p, hn::Add(a, b));
+        const auto n = affineDepth ? p : hn::Mul(a, b);
+        const auto m = affineDepth ? hn::Add(a, b) : hn::Mul(p, hn::Add(a, b));
         const auto bent = hn::And(cp, hn::Gt(hn::Abs(hn::Sub(m, hn::Add(n, n))), hn::Mul(curvature, n)));
         return hn::Or(hn::Or(hn::Xor(ca, cp), hn::Xor(cb, cp)), bent);
     };
@@ -77,7 +79,7 @@ uint32_t EdgePixels(const float* up, const float* row, const float* down, const 
     int x = x0;
     auto scalarUpTo = [&](int end) {
         for (; x < end; ++x)
-            if (isEdgePixel(up, row, down, nUp, nRow, nDown, x, width)) xs[count++] = uint32_t(x);
+            if (isEdgePixel(up, row, down, nUp, nRow, nDown, x, width, affineDepth)) xs[count++] = uint32_t(x);
     };
     // Vectors need both horizontal neighbours inside the row.
     scalarUpTo(std::min(x1, std::max(x0, 1)));

@@ -132,6 +132,7 @@ struct Rasterizer::Impl {
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
+    detail::DepthKey depthKey;
     GBufferView target;
     detail::ViewportParams viewport{};
     int tilesX = 0, tilesY = 0;
@@ -402,7 +403,7 @@ void Rasterizer::Impl::rasterTile(uint32_t tile) {
     }
     const int w = std::min(kTile, target.width - tileX), h = std::min(kTile, target.height - tileY);
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
-    kernels.resolveTile(buf, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
+    kernels.resolveTile(buf, depthKey, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
                         target.albedo + origin, size_t(target.stride));
     tileScratch.release(slot);
 }
@@ -427,8 +428,11 @@ Status validateFrame(const RasterFrame& frame, const GBufferView& target) {
     const glm::mat4& P = frame.projection;
     if (!detail::isFinite(frame.view) || !detail::isFinite(P))
         return Status::error(StatusCode::kInvalidArgument, "view or projection matrix is not finite");
-    if (P[2][3] != -1.0f || P[3][3] != 0.0f || P[0][3] != 0.0f || P[1][3] != 0.0f)
-        return Status::error(StatusCode::kUnsupported, "projection must be perspective with w_clip = -z_view");
+    const bool perspective = P[2][3] == -1.0f && P[3][3] == 0.0f;
+    const bool orthographic = P[2][3] == 0.0f && P[3][3] == 1.0f && P[2][2] < 0.0f;
+    if (P[0][3] != 0.0f || P[1][3] != 0.0f || !(perspective || orthographic))
+        return Status::error(StatusCode::kUnsupported,
+                             "projection must be perspective with w_clip = -z_view, or orthographic with w_clip = 1 looking down -z");
     return Status::success();
 }
 
@@ -441,6 +445,9 @@ Status Rasterizer::Impl::render(Impl& m, const RasterFrame& frame, const GBuffer
     m.frame = &frame;
     m.target = target;
     m.viewport = detail::makeViewport(target.width, target.height, target.coverage != nullptr);
+    m.viewport.orthographic = frame.projection[3][3] == 1.0f;
+    m.depthKey = m.viewport.orthographic ? detail::DepthKey{true, 2.0f / frame.projection[2][2], (frame.projection[3][2] - 3.0f) / frame.projection[2][2]}
+                                         : detail::DepthKey{};
     m.tilesX = (target.width + kTile - 1) / kTile;
     m.tilesY = (target.height + kTile - 1) / kTile;
 
@@ -493,6 +500,7 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
         if (info.textured || info.coloured) {
             info.shading.texture = info.textured ? d.baseColorTexture : nullptr;
             info.shading.vertexColors = info.coloured;
+            info.shading.affine = viewport.orthographic;
             // The albedo factor is sRGB-encoded; the texture multiplies in linear space.
             for (int c = 0; c < 3; ++c) info.shading.factor[c] = srgbToLinear(float((d.albedo >> (8 * c)) & 0xFF) / 255.0f);
             info.shading.factor[3] = float(d.albedo >> 24) / 255.0f;
@@ -667,7 +675,7 @@ uint64_t Rasterizer::Impl::coverageStage(Scheduler& scheduler) {
 }
 
 void Rasterizer::Impl::coverageTile(uint32_t tile) {
-    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels, samplePixel};
+    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels, samplePixel, viewport.orthographic};
     const uint32_t slot = tileScratch.acquire();
     coverageEdges[tile] = detail::coverageTile(f, int(tile % uint32_t(tilesX)) * kTile, int(tile / uint32_t(tilesX)) * kTile,
                                                tileRanges.data() + tileRangeStart[tile], tileRangeStart[tile + 1] - tileRangeStart[tile],

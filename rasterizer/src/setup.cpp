@@ -70,7 +70,7 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     const float sy = (0.5f - v.pos.y * invW * 0.5f) * float(vp.height);
     s.X = int32_t(std::nearbyint(sx * float(kSubpixelScale)));
     s.Y = int32_t(std::nearbyint(sy * float(kSubpixelScale)));
-    s.invW = invW;
+    s.invW = vp.orthographic ? 1.5f - 0.5f * (v.pos.z * invW) : invW;
     s.nOverW = v.normal * invW;
     s.uvOverW = v.uv * invW;
     s.colorOverW = v.color * invW;
@@ -166,9 +166,10 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
             // One mip level per triangle: half log2 of texels per pixel, from the
             // uv and screen areas (perspective variation inside a triangle ignored).
             const TextureView& tex = *shading->texture;
-            const double u0 = a.uvOverW.x / a.invW, v0 = a.uvOverW.y / a.invW;
-            const double du1 = b.uvOverW.x / b.invW - u0, dv1 = b.uvOverW.y / b.invW - v0;
-            const double du2 = c.uvOverW.x / c.invW - u0, dv2 = c.uvOverW.y / c.invW - v0;
+            const float wa = vp.orthographic ? 1.0f : a.invW, wb = vp.orthographic ? 1.0f : b.invW, wc = vp.orthographic ? 1.0f : c.invW;
+            const double u0 = a.uvOverW.x / wa, v0 = a.uvOverW.y / wa;
+            const double du1 = b.uvOverW.x / wb - u0, dv1 = b.uvOverW.y / wb - v0;
+            const double du2 = c.uvOverW.x / wc - u0, dv2 = c.uvOverW.y / wc - v0;
             const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
             const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
             x.lod = mipLevel(texArea, pixArea, tex);
@@ -189,6 +190,7 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
 ViewportParams makeViewport(int width, int height, bool keepCentreless) {
     ViewportParams vp;
     vp.keepCentreless = keepCentreless;
+    vp.orthographic = false;
     vp.width = width;
     vp.height = height;
     vp.tilesX = (width + kTile - 1) / kTile;

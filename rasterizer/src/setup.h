@@ -31,6 +31,7 @@ struct DrawShading {
     float factor[4];             //!< base colour factor, linear RGBA
     float alphaCutoff;           //!< < 0: alpha ignored
     bool vertexColors;           //!< SetupTex::color holds the triangle's COLOR_0
+    bool affine;                 //!< orthographic frame: attributes need no perspective divide
 };
 
 //! Kept to 128 bytes (two cache lines): set-up writes one per triangle and the
@@ -162,6 +163,10 @@ struct ViewportParams {
     //! overlap: they make no fragment, but edge coverage samples them (a
     //! curved mesh's silhouette is mostly such slivers).
     bool keepCentreless;
+    //! An orthographic projection (w = 1): the invW fields and planes hold the
+    //! depth key 1.5 - z_ndc / 2 (in [1, 2], nearer larger, affine on screen),
+    //! and attributes are interpolated without a perspective divide.
+    bool orthographic;
 };
 
 ViewportParams makeViewport(int width, int height, bool keepCentreless = false);

@@ -262,7 +262,8 @@ HWY_INLINE void SetupTrianglesT(SetupBatch& b, uint32_t albedo, const DrawShadin
                 hn::Store(hn::DemoteTo(df, hn::Mul(hn::Sub(hn::Mul(d1, dy2), hn::Mul(d2, dy1)), invArea)), df, uvPlanes[3 * p]);
                 hn::Store(hn::DemoteTo(df, hn::Mul(hn::Sub(hn::Mul(d2, dx1), hn::Mul(d1, dx2)), invArea)), df, uvPlanes[3 * p + 1]);
                 hn::Store(ff[0], df, uvPlanes[3 * p + 2]);
-                for (int k = 0; k < 3; ++k) texel[k][p] = hn::PromoteTo(dd, hn::Div(ff[k], hn::Load(df, b.invW[k] + i0)));
+                for (int k = 0; k < 3; ++k)
+                    texel[k][p] = hn::PromoteTo(dd, vp.orthographic ? ff[k] : hn::Div(ff[k], hn::Load(df, b.invW[k] + i0)));
             }
             const VD du1 = hn::Sub(texel[1][0], texel[0][0]), dv1 = hn::Sub(texel[1][1], texel[0][1]);
             const VD du2 = hn::Sub(texel[2][0], texel[0][0]), dv2 = hn::Sub(texel[2][1], texel[0][1]);

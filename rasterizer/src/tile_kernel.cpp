@@ -97,6 +97,13 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> encodeNormal(D df, V nx, V ny, V nz)
     return hn::IfThenElseZero(hn::RebindMask(du, valid), packed);
 }
 
+// w, from the invW plane's value, for the attributes over w: 1 in an
+// orthographic frame (the plane holds the depth key there).
+HWY_INLINE hn::Vec<DF> perspectiveW(const SetupTex& x, hn::Vec<DF> invW) {
+    const DF df;
+    return x.shading->affine ? hn::Set(df, 1.0f) : hn::Div(hn::Set(df, 1.0f), invW);
+}
+
 // Depth test, then attribute writes, for a window of 8 x rows pixels at
 // tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
 // Base colour texture and vertex colour lookups for the active lanes: scalar,
@@ -237,7 +244,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
             if (skipEmpty && hn::AllFalse(df, pass)) continue;
             if (alphaTested) {
                 // Alpha-masked texture: the mask decides coverage, so it is sampled here.
-                const auto w = hn::Div(hn::Set(df, 1.0f), z);
+                const auto w = perspectiveW(*x, z);
                 hn::Mask<DU> alphaPass;
                 (void)sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, hn::RebindMask(du, pass), &alphaPass);
                 pass = hn::RebindMask(df, alphaPass);
@@ -252,7 +259,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 // these pixels writes its own attributes, in either pass.
                 auto albedo = albedoV;
                 if constexpr (kTextured) {
-                    const auto w = hn::Div(hn::Set(df, 1.0f), z);
+                    const auto w = perspectiveW(*x, z);
                     albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, passU);
                 }
                 // The normal is stored as three floats and encoded in the resolve:
@@ -444,7 +451,7 @@ uint32_t ShadeTris(const SetupTri* tris, const SetupTex* texs, const BinRun* run
                         };
                         auto albedo = albedoV;
                         if (x) {
-                            const auto w = hn::Div(hn::Set(df, 1.0f), eval(t.invW));
+                            const auto w = perspectiveW(*x, eval(t.invW));
                             albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), dx, dy, w, won);
                         }
                         hn::BlendedStore(primIdV, won, du, tile.primId + off);
@@ -471,7 +478,7 @@ struct Resolved {
 };
 
 template <class D>
-HWY_INLINE Resolved<D> resolvePixels(D df, const TileBuffer& tile, size_t src) {
+HWY_INLINE Resolved<D> resolvePixels(D df, const TileBuffer& tile, const DepthKey& key, size_t src) {
     const hn::RebindToUnsigned<D> du;
     const auto zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const auto v = hn::Load(df, tile.invW + src);
@@ -484,7 +491,8 @@ HWY_INLINE Resolved<D> resolvePixels(D df, const TileBuffer& tile, size_t src) {
         r.normal = r.albedo = hn::Zero(du);
         return r;
     }
-    r.depth = hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one)));
+    r.depth = key.affine ? hn::IfThenElseZero(covered, hn::Add(hn::Mul(hn::Set(df, key.scale), v), hn::Set(df, key.offset)))
+                         : hn::IfThenElseZero(covered, hn::Div(one, hn::IfThenElse(covered, v, one)));
     r.primId = hn::IfThenElse(coveredU, hn::Load(du, tile.primId + src), hn::Set(du, kNoPrimitive));
     r.normal = hn::IfThenElseZero(coveredU, encodeNormal(df, hn::Load(df, tile.normalX + src), hn::Load(df, tile.normalY + src),
                                                          hn::Load(df, tile.normalZ + src)));
@@ -493,7 +501,7 @@ HWY_INLINE Resolved<D> resolvePixels(D df, const TileBuffer& tile, size_t src) {
 }
 
 // Copies block rows out to the G-buffer's linear rows.
-void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId, uint32_t* normal,
+void ResolveTile(const TileBuffer& tile, const DepthKey& key, int width, int height, float* depth, uint32_t* primId, uint32_t* normal,
                  uint32_t* albedo, size_t stride) {
     const hn::CappedTag<float, 8> df;
     const hn::CappedTag<uint32_t, 8> du;
@@ -518,7 +526,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
             alignas(64) uint32_t pTail[kBlock], nTail[kBlock], aTail[kBlock];
             const bool whole = count == kBlock;
             for (size_t c = 0; c < size_t(kBlock); c += N) {
-                const auto r = resolvePixels(df, tile, src + c);
+                const auto r = resolvePixels(df, tile, key, src + c);
                 if (whole && aligned) {
                     hn::Stream(r.depth, df, dOut + x + c);
                     hn::Stream(r.primId, du, pOut + x + c);
@@ -557,7 +565,7 @@ void ResolveTile(const TileBuffer& tile, int width, int height, float* depth, ui
     for (; pairs && y + 1 < height; y += 2) {
         const size_t row0 = size_t(y) * stride, row1 = row0 + stride;
         for (int x = 0; x < wholeWidth; x += kBlock) {
-            const auto r = resolvePixels(d16, tile, tileOffset(x, y));
+            const auto r = resolvePixels(d16, tile, key, tileOffset(x, y));
             hn::Stream(hn::LowerHalf(dh, r.depth), dh, depth + row0 + x);
             hn::Stream(hn::UpperHalf(dh, r.depth), dh, depth + row1 + x);
             hn::Stream(hn::LowerHalf(uh, r.primId), uh, primId + row0 + x);

@@ -47,10 +47,17 @@ using RasterTrisFn = uint32_t (*)(const SetupTri* tris, const SetupTex* texs, co
 using ShadeTrisFn = uint32_t (*)(const SetupTri* tris, const SetupTex* texs, const BinRun* runs, uint32_t numRuns, uint32_t seqBase,
                                  int tileX, int tileY, TileBuffer tile);
 
+//! How the tile's invW plane turns into view depth: 1 / invW (perspective), or
+//! for an orthographic frame's depth key scale * key + offset.
+struct DepthKey {
+    bool affine = false;
+    float scale = 0.0f, offset = 0.0f;
+};
+
 //! Copies the tile's first `width` x `height` pixels into the G-buffer
-//! (depth = 1 / invW, the normal octahedral-encoded; where empty: depth 0, no
-//! primitive, zero normal and albedo).
-using ResolveTileFn = void (*)(const TileBuffer& tile, int width, int height, float* depth, uint32_t* primId,
+//! (depth from invW by `key`, the normal octahedral-encoded; where empty:
+//! depth 0, no primitive, zero normal and albedo).
+using ResolveTileFn = void (*)(const TileBuffer& tile, const DepthKey& key, int width, int height, float* depth, uint32_t* primId,
                                uint32_t* normal, uint32_t* albedo, size_t stride);
 
 struct TileKernels {

@@ -96,7 +96,8 @@ HWY_INLINE void transformGroup(const VertexBatch& b, const ViewportParams& vp, c
     auto put = [&](size_t f, VF x) { hn::Store(hn::BitCast(du, x), du, field[f]); };
     hn::Store(hn::BitCast(du, snap(sx)), du, field[0]);
     hn::Store(hn::BitCast(du, snap(sy)), du, field[1]);
-    put(2, invW);
+    // Orthographic: the depth key of setup.h's ViewportParams (w = 1, so cz is z_ndc).
+    put(2, vp.orthographic ? hn::Sub(hn::Set(df, 1.5f), hn::Mul(hn::Set(df, 0.5f), cz)) : invW);
     put(3, hn::Mul(nx, invW)); put(4, hn::Mul(ny, invW)); put(5, hn::Mul(nz, invW));
     hn::Store(outcode, du, field[6]);
     hn::Store(needsClip, du, field[7]);

@@ -187,5 +187,31 @@ TEST(AntiAlias, SameBitsOnEveryTargetAndThreadCount) {
     }
 }
 
+// An orthographic view, AO and anti-aliasing on: the depth key, the edge
+// test, the horizon estimator's parallel rays and the composite take other
+// paths there.
+TEST(AntiAlias, OrthographicFrameSameBitsOnEveryTargetAndThreadCount) {
+    const Scene scene = *makeBuiltinScene("default");
+    Camera cam = *scene.defaultCamera;
+    cam.orthographic = true;
+    cam.orthoHalfHeight = 5.0f;
+    auto render = [&](SimdTarget simd, unsigned threads) {
+        FrameSettings s;
+        s.width = 160;
+        s.height = 96;
+        s.simd = simd;
+        FrameRenderer r(s);
+        EXPECT_TRUE(r.setScene(scene).ok());
+        test::ThreadPool sched(threads);
+        EXPECT_TRUE(r.render(cam, sched).ok());
+        return r.image();
+    };
+    const std::vector<uint32_t> reference = render(SimdTarget::kScalar, 1);
+    for (const SimdTarget t : kAllSimdTargets) {
+        if (!simdTargetSupported(t)) continue;
+        for (const unsigned threads : {1u, 3u}) EXPECT_EQ(render(t, threads), reference) << simdTargetName(t) << " threads " << threads;
+    }
+}
+
 }  // namespace
 }  // namespace obscura

@@ -514,6 +514,111 @@ TEST(GltfLoader, VertexColoursBlendAcrossEachTriangle) {
     EXPECT_EQ(renderWall(r.scene)[size_t(kWallH / 2) * kWallW + kWallW / 2], rgba(1, 0.5, 1));
 }
 
+// An orthographic camera from the file: two equal quads, 3 and 8 units away,
+// cover exactly the pixels whose centres their edges enclose (the same count
+// at either distance), at their exact depths.
+TEST(GltfLoader, OrthographicCameraCoversTheExactPixelExtent) {
+    std::vector<uint8_t> buf;
+    // Quad A: x in [-3.61, -0.23], y in [-0.97, 0.98] at z = -3; quad B the same shifted by +3.9 in x, at z = -8.
+    for (const auto& [dx, z] : {std::pair{0.0f, -3.0f}, std::pair{3.9f, -8.0f}})
+        append<float>(buf, {-3.61f + dx, -0.97f, z, -0.23f + dx, -0.97f, z, -0.23f + dx, 0.98f, z, -3.61f + dx, 0.98f, z});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    const std::string json = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0, 1]}],
+      "nodes": [{"mesh": 0}, {"camera": 0, "translation": [0, 0, 0]}],
+      "cameras": [{"type": "orthographic", "orthographic": {"xmag": 4, "ymag": 2, "znear": 0.5, "zfar": 20}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 2}, {"attributes": {"POSITION": 1}, "indices": 2}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-3.61,-0.97,-3], "max": [-0.23,0.98,-3]},
+                    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0.29,-0.97,-8], "max": [3.67,0.98,-8]},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("ortho.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+    ASSERT_EQ(r.cameras.size(), 1u);
+    const Camera cam = r.cameras[0].camera;
+    ASSERT_TRUE(cam.orthographic);
+    EXPECT_EQ(cam.orthoHalfHeight, 2.0f);
+    // 64 x 32 pixels over 8 x 4 units: a pixel is 1/8 unit, centre i at x = -4 + (i + 1/2) / 8.
+    FrameSettings settings;
+    settings.width = 64;
+    settings.height = 32;
+    for (const bool aa : {false, true}) {
+        settings.antialias = aa;
+        FrameRenderer renderer(settings);
+        ASSERT_TRUE(renderer.setScene(r.scene).ok());
+        test::ThreadPool pool(2);
+        ASSERT_TRUE(renderer.render(cam, pool).ok());
+        const GBufferConstView g = renderer.gbuffer().view();
+        auto inside = [](double lo, double hi, double centre) { return centre > lo && centre < hi; };
+        int covered[2] = {0, 0};
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const double cx = -4.0 + (x + 0.5) / 8.0, cy = 2.0 - (y + 0.5) / 8.0;
+                const bool inRows = inside(-0.97, 0.98, cy);
+                const bool inA = inRows && inside(-3.61, -0.23, cx), inB = inRows && inside(-3.61 + 3.9, -0.23 + 3.9, cx);
+                const size_t i = size_t(y) * size_t(g.stride) + size_t(x);
+                const float want = inA ? 3.0f : inB ? 8.0f : 0.0f;
+                EXPECT_NEAR(g.depth[i], want, 1e-5f * want) << "pixel " << x << "," << y << " aa " << aa;
+                EXPECT_EQ(g.primId[i] == kNoPrimitive, !inA && !inB) << "pixel " << x << "," << y;
+                covered[0] += inA && g.primId[i] != kNoPrimitive;
+                covered[1] += inB && g.primId[i] != kNoPrimitive;
+            }
+        // Columns 3..29 and 34..60 (27 each), rows 8..23 (16): 432 pixels, near and far alike.
+        EXPECT_EQ(covered[0], 432);
+        EXPECT_EQ(covered[1], 432);
+        // A flat quad facing the view occludes nothing: AO stays 1 on it, away from the rim.
+        const PlaneView ao = renderer.ao().ao();
+        EXPECT_NEAR(ao.data[size_t(16) * size_t(ao.stride) + 16], 1.0f, 1e-3f);
+    }
+}
+
+// The point light's falloff under an orthographic camera (half height 3):
+// each pixel's wall point from parallel rays, the view vector +z everywhere,
+// and a glossy wall so that the view vector shows.
+TEST(GltfLoader, OrthographicViewLitAsTheSpecSays) {
+    const glm::dvec3 light(0.5, -0.25, -1.0);
+    const std::string lights = R"([{"type": "point", "intensity": 3.0}])";
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("point.gltf", litWall(lights, {R"({"translation": [0.5, -0.25, -1.0], "extensions": {"KHR_lights_punctual": {"light": 0}}})"},
+                                                            R"({"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0, "roughnessFactor": 0.5}})")),
+                              {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    FrameSettings settings;
+    settings.width = kWallW;
+    settings.height = kWallH;
+    settings.ao.enabled = false;
+    settings.antialias = false;
+    settings.composite.ambientColor = settings.composite.groundAmbientColor = glm::vec3(0.0f);
+    FrameRenderer renderer(settings);
+    ASSERT_TRUE(renderer.setScene(r.scene).ok());
+    Camera cam;
+    cam.eye = glm::vec3(0.0f);
+    cam.target = glm::vec3(0, 0, -1);
+    cam.orthographic = true;
+    cam.orthoHalfHeight = 3.0f;
+    test::ThreadPool pool(2);
+    ASSERT_TRUE(renderer.render(cam, pool).ok());
+    const std::vector<uint32_t>& image = renderer.image();
+    const double halfW = 3.0 * kWallW / kWallH;
+    int checked = 0;
+    for (int y = 4; y < kWallH; y += 9)
+        for (int x = 3; x < kWallW; x += 7) {
+            const glm::dvec3 p(halfW * (2.0 * (x + 0.5) / kWallW - 1.0), 3.0 * (1.0 - 2.0 * (y + 0.5) / kWallH), -3.0);
+            if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
+            const glm::dvec3 toLight = light - p;
+            const double d = glm::length(toLight);
+            const double e = 3.0 * (toLight.z / d) / (d * d) * brdfTimesPi(1.0, 0.0, 0.5, {0, 0, 1}, toLight / d, {0, 0, 1});
+            const uint32_t got = image[size_t(y) * kWallW + size_t(x)];
+            EXPECT_NEAR(double(got & 0xFF), double(srgbCode(e)), 1.0) << "pixel " << x << "," << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, 50);
+}
+
 // A spot straight at the wall: full inside the inner cone, dark outside the
 // outer one, the spec's t^2 between.
 TEST(GltfLoader, SpotLightConeAsTheSpecSays) {

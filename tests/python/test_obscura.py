@@ -254,3 +254,42 @@ def test_ao_follows_the_principal_point_too(room):
     m = 16
     d = np.abs(b[m:-8 - m, 16 + m:-m] - a[8 + m:-m, m:-16 - m])
     assert np.percentile(d, 99) < 0.005, np.percentile(d, 99)
+
+
+def test_an_orthographic_camera_has_parallel_rays_and_matches_the_cli(room):
+    cam = obscura.Camera.look_at((7.5, 2.6, 7.5), (-2, 1.6, -4), near=0.1, far=60, ortho_half_height=4.0)
+    assert cam.orthographic and cam.ortho_half_height == 4.0
+    f = render(room, cam)
+    covered = f.depth > 0
+    assert covered.any()
+    # Parallel rays: the distance along each ray is the depth.
+    np.testing.assert_array_equal(f.distance, f.depth)
+    info = f.camera_info()
+    assert info["projection"] == "orthographic" and "K" not in info
+    assert info["near"] == pytest.approx(0.1, rel=1e-4) and info["far"] == pytest.approx(60, rel=1e-4)
+    # Each covered pixel, back-projected along the view axis, projects onto itself with the
+    # documented pixels_per_unit and principal_point; the world point's depth is its view z.
+    sx, sy = info["pixels_per_unit"]
+    cx, cy = info["principal_point"]
+    assert sy == pytest.approx(H / 2 / 4.0) and sx == pytest.approx(sy)
+    ys, xs = np.nonzero(covered)
+    pick = slice(None, None, max(1, len(xs) // 200))
+    xs, ys = xs[pick], ys[pick]
+    z = f.depth[ys, xs].astype(np.float64)
+    cam_gl = np.stack([(xs + 0.5 - cx) / sx, (cy - (ys + 0.5)) / sy, -z, np.ones_like(z)])
+    world = np.linalg.inv(np.asarray(info["world_to_camera_opengl"])) @ cam_gl
+    back = np.asarray(info["world_to_camera_opengl"]) @ world
+    np.testing.assert_allclose(back[2], -z, rtol=1e-6)
+    # The world points lie along the view direction from the pixels' points on the eye plane.
+    forward = np.array([-2 - 7.5, 1.6 - 2.6, -4 - 7.5])
+    forward /= np.linalg.norm(forward)
+    eye_plane = world[:3] - forward[:, None] * z
+    np.testing.assert_allclose((eye_plane - np.array([[7.5], [2.6], [7.5]])).T @ forward, 0.0, atol=1e-3)
+    out = subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
+                          "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", "--ortho", "4", "--near", "0.1", "--far", "60",
+                          "--hash"], capture_output=True, text=True, check=True).stdout
+    line = next(l for l in out.splitlines() if l.startswith("hash image "))
+    digest = hashlib.sha256(f"{W}x{H} rgba8-srgb\n".encode() + f.color.tobytes()).hexdigest()
+    assert line.split()[-1] == digest
+    with pytest.raises(ValueError, match="ortho_half_height"):
+        obscura.Camera.look_at((0, 0, 1), (0, 0, 0), ortho_half_height=0)

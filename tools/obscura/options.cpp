@@ -129,11 +129,11 @@ OptionResult parseFrameOption(const std::string& a, const char* value, bool hasV
         (a == "--scene" ? out.gltfScene : out.gltfCamera) = int(n);
         return {2, ""};
     }
-    if (a == "--fov" || a == "--near" || a == "--far") {
+    if (a == "--fov" || a == "--near" || a == "--far" || a == "--ortho") {
         if (!hasValue) return {1, a + " needs a value"};
-        if (!parseFloat(value, &f) || !(f > 0.0f)) return {2, a + ": expected a positive number, got '" + value + "'"};
+        if (!parseFloat(value, &f) || !(f > 0.0f) || !(f < 1e30f)) return {2, a + ": expected a positive number, got '" + value + "'"};
         if (a == "--fov" && !(f < 180.0f)) return {2, "--fov: expected degrees in (0, 180)"};
-        (a == "--fov" ? out.camera.fov : a == "--near" ? out.camera.nearPlane : out.camera.farPlane) = f;
+        (a == "--fov" ? out.camera.fov : a == "--near" ? out.camera.nearPlane : a == "--far" ? out.camera.farPlane : out.camera.orthoHalfHeight) = f;
         return {2, ""};
     }
     return {};
@@ -292,6 +292,7 @@ const char* commonOptionsHelp() {
            "  --eye x,y,z --target x,y,z --up x,y,z\n"
            "                        camera position, look-at point and up vector (world units)\n"
            "  --fov DEG             vertical field of view in degrees\n"
+           "  --ortho H             orthographic camera: H world units from the image centre to its top edge\n"
            "  --near N --far F      clip distances (world units)\n"
            "  --threads N           worker threads (default: all hardware threads)\n"
            "  --simd T              scalar | sse4 | avx2 | avx512 | neon | best (default best)\n"
@@ -374,6 +375,11 @@ int resolveCamera(const LoadedScene& s, const CommonOptions& opt, Camera* out) {
     if (o.target) c.target = *o.target;
     if (o.up) c.up = *o.up;
     if (o.fov) c.fovYDegrees = *o.fov;
+    if (o.fov) c.orthographic = false;
+    if (o.orthoHalfHeight) {
+        c.orthographic = true;
+        c.orthoHalfHeight = *o.orthoHalfHeight;
+    }
     // Clip planes that framed the bounds from the framing eye clip them from
     // another: they follow a moved eye unless given.
     if ((o.eye || o.target) && !s.scene.defaultCamera && opt.gltfCamera < 0) {
@@ -414,9 +420,12 @@ FrameSettings frameSettings(const CommonOptions& opt) {
 
 std::string cameraFlags(const Camera& c) {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "--eye %.9g,%.9g,%.9g --target %.9g,%.9g,%.9g --up %.9g,%.9g,%.9g --fov %.9g --near %.9g --far %.9g",
-                  c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
-                  c.fovYDegrees, c.nearPlane, c.farPlane);
+    char lens[64];
+    if (c.orthographic) std::snprintf(lens, sizeof lens, "--ortho %.9g", c.orthoHalfHeight);
+    else std::snprintf(lens, sizeof lens, "--fov %.9g", c.fovYDegrees);
+    std::snprintf(buf, sizeof buf, "--eye %.9g,%.9g,%.9g --target %.9g,%.9g,%.9g --up %.9g,%.9g,%.9g %s --near %.9g --far %.9g",
+                  c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z, lens, c.nearPlane,
+                  c.farPlane);
     return buf;
 }
 

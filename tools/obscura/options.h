@@ -15,6 +15,7 @@ enum ExitCode { kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitBadInput = 3
 struct CameraOverrides {
     std::optional<glm::vec3> eye, target, up;
     std::optional<float> fov, nearPlane, farPlane;
+    std::optional<float> orthoHalfHeight;  //!< --ortho: an orthographic camera of this half height
 };
 
 // The library's AO defaults with radius 0: the renderer then scales it to the scene.

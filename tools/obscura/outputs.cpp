@@ -96,11 +96,24 @@ OutputFile cameraOutput(const std::string& path, const Camera& camera, int width
     };
     OutputFile f;
     f.path = path;
-    f.text = Json{{"width", width}, {"height", height},
-                {"K", {{fx, 0.0, cx}, {0.0, fy, cy}, {0.0, 0.0, 1.0}}},
-                {"world_to_camera_opengl", rows(V, false)}, {"world_to_camera_opencv", rows(V, true)},
-                {"near", camera.nearPlane}, {"far", camera.farPlane}, {"fov_y_degrees", camera.fovYDegrees},
-                {"depth", "view-space z, world units; 0 = background"}}.dump(2) + "\n";
+    Json j{{"width", width}, {"height", height}};
+    if (camera.orthographic) {
+        // Parallel rays: pixel (u, v) = (cx + sx x, cy - sy y) for camera-space (x, y) (OpenGL axes).
+        j["projection"] = "orthographic";
+        j["ortho_half_height"] = camera.orthoHalfHeight;
+        j["pixels_per_unit"] = {fx, fy};
+        j["principal_point"] = {(1.0 + double(P[3][0])) * width / 2.0, (1.0 - double(P[3][1])) * height / 2.0};
+    } else {
+        j["projection"] = "perspective";
+        j["K"] = {{fx, 0.0, cx}, {0.0, fy, cy}, {0.0, 0.0, 1.0}};
+        j["fov_y_degrees"] = camera.fovYDegrees;
+    }
+    j["world_to_camera_opengl"] = rows(V, false);
+    j["world_to_camera_opencv"] = rows(V, true);
+    j["near"] = camera.nearPlane;
+    j["far"] = camera.farPlane;
+    j["depth"] = "view-space z, world units; 0 = background";
+    f.text = j.dump(2) + "\n";
     return f;
 }
 

@@ -135,6 +135,7 @@ PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& cam
     auto nodeId = f.nodeId.mutable_unchecked<2>();
     auto semanticId = f.semanticId.mutable_unchecked<2>();
     const float invFx = 1.0f / f.projection[0][0], invFy = 1.0f / f.projection[1][1];
+    const bool parallelRays = camera.orthographic;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const uint32_t rgba = image[size_t(y) * size_t(W) + size_t(x)];
@@ -142,10 +143,11 @@ PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& cam
             const size_t gi = size_t(y) * size_t(g.stride) + size_t(x);
             const float d = g.depth[gi];
             depth(y, x) = d;
-            // Ray length to the surface: depth times the pixel's ray at unit depth.
-            const float rx = (2.0f * (float(x) + 0.5f) / float(W) - 1.0f) * invFx;
-            const float ry = (1.0f - 2.0f * (float(y) + 0.5f) / float(H)) * invFy;
-            distance(y, x) = d > 0.0f ? d * std::sqrt(rx * rx + ry * ry + 1.0f) : 0.0f;
+            // Ray length to the surface: depth times the pixel's ray at unit depth
+            // (relative to where the view axis meets the image); parallel rays: the depth.
+            const float rx = (2.0f * (float(x) + 0.5f) / float(W) - 1.0f - camera.principalShift.x) * invFx;
+            const float ry = (1.0f - 2.0f * (float(y) + 0.5f) / float(H) - camera.principalShift.y) * invFy;
+            distance(y, x) = !(d > 0.0f) ? 0.0f : parallelRays ? d : d * std::sqrt(rx * rx + ry * ry + 1.0f);
             const glm::vec3 n = d > 0.0f ? decodeOctahedral(g.normal[gi]) : glm::vec3(0.0f);
             for (int c = 0; c < 3; ++c) normal(y, x, c) = n[c];
             aoOut(y, x) = ao.data[size_t(y) * size_t(ao.stride) + size_t(x)];
@@ -313,14 +315,19 @@ PYBIND11_MODULE(_obscura, m) {
             "principal_shift", [](const Camera& c) { return std::array<float, 2>{c.principalShift.x, c.principalShift.y}; },
             [](Camera& c, std::array<float, 2> s) { c.principalShift = {s[0], s[1]}; },
             "lens shift in normalized device units (x right, y up); intrinsics cx, cy give (2 cx / W - 1, 1 - 2 cy / H)")
+        .def_readwrite("orthographic", &Camera::orthographic, "parallel projection instead of perspective (fov unused)")
+        .def_readwrite("ortho_half_height", &Camera::orthoHalfHeight,
+                       "orthographic: world units from the image centre to its top edge (glTF ymag)")
         .def("view_matrix", [](const Camera& c) { return matrixArray(viewMatrix(c)); }, "world -> camera, OpenGL convention")
         .def("projection_matrix", [](const Camera& c, int w, int h) { return matrixArray(projectionMatrix(c, w, h)); },
              py::arg("width"), py::arg("height"))
         .def("__repr__", [](const Camera& c) {
-            char buf[256];
-            std::snprintf(buf, sizeof buf, "Camera(eye=(%g, %g, %g), target=(%g, %g, %g), up=(%g, %g, %g), fov=%g, near=%g, far=%g)",
-                          c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
-                          c.fovYDegrees, c.nearPlane, c.farPlane);
+            char buf[256], lens[64];
+            if (c.orthographic) std::snprintf(lens, sizeof lens, "ortho_half_height=%g", c.orthoHalfHeight);
+            else std::snprintf(lens, sizeof lens, "fov=%g", c.fovYDegrees);
+            std::snprintf(buf, sizeof buf, "Camera(eye=(%g, %g, %g), target=(%g, %g, %g), up=(%g, %g, %g), %s, near=%g, far=%g)",
+                          c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z, lens,
+                          c.nearPlane, c.farPlane);
             return std::string(buf);
         });
 

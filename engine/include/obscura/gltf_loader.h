@@ -22,7 +22,7 @@ struct GltfLoadOptions {
 
 struct GltfCamera {
     std::string name;
-    Camera camera;  //!< perspective cameras only; world-space pose from the node
+    Camera camera;  //!< perspective or orthographic; world-space pose from the node
 };
 
 //! Where an instance of the scene came from (for data passes: ids to names).

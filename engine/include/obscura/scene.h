@@ -70,6 +70,11 @@ struct Camera {
     //! the view axis lands here instead of the image centre. Pinhole intrinsics
     //! cx, cy (pixels, origin at the top-left corner) give (2 cx / W - 1, 1 - 2 cy / H).
     glm::vec2 principalShift{0.0f};
+    //! Parallel projection instead of perspective (fovYDegrees unused): the
+    //! image spans orthoHalfHeight world units above and below the view axis
+    //! (glTF's ymag), and the width follows the image's aspect ratio.
+    bool orthographic = false;
+    float orthoHalfHeight = 1.0f;
 };
 
 //! A light of glTF's KHR_lights_punctual, in world space (see

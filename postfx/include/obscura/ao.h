@@ -85,7 +85,7 @@ inline constexpr float kAoSceneRadiusFraction = 0.03f;
 float resolveAoRadius(const AoSettings& settings, float sceneRadius);
 
 //! What post-fx knows of the view: the projection's focal lengths (P[0][0] and
-//! P[1][1] of an OpenGL perspective matrix) and the scene's size.
+//! P[1][1] of an OpenGL perspective or orthographic matrix) and the scene's size.
 struct AoCamera {
     float focalX = 1.0f;
     float focalY = 1.0f;
@@ -97,6 +97,10 @@ struct AoCamera {
     //! frame (column-major 4x4, glm layout). Null: no reprojection possible.
     const float* view = nullptr;
     const float* projection = nullptr;
+    //! Parallel rays: focalX, focalY are then 1 / the half width and height of
+    //! the view in world units, and the horizon estimator runs whatever
+    //! AoSettings::method says (the hemisphere kernel's projection is perspective's).
+    bool orthographic = false;
 };
 
 //! Wall time per pass, milliseconds.

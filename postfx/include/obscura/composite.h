@@ -50,9 +50,10 @@ struct CompositeSettings {
     const SurfaceMaterial* materials = nullptr;
     uint32_t numMaterials = 0;
     //! Projection terms, for the view-space position of each pixel (point and
-    //! spot lights): P[0][0], P[1][1] of the perspective projection.
+    //! spot lights): P[0][0], P[1][1] of the projection.
     float projX = 1.0f, projY = 1.0f;
-    float projShiftX = 0.0f, projShiftY = 0.0f;  //!< P[2][0], P[2][1]: a lens shift (0: centred)
+    float projShiftX = 0.0f, projShiftY = 0.0f;  //!< minus the lens shift (Camera::principalShift; 0: centred)
+    bool orthographic = false;  //!< parallel view rays: x = (x_ndc + projShiftX) / projX, the view vector +z
     float exposure = 1.0f;  //!< linear scale of the lit colour before the sRGB encode (no tone curve: clamped at 1)
     uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels (depth 0)
     bool aoOnly = false;                        //!< show AO as grey instead of the lit image

@@ -92,7 +92,9 @@ struct RasterFrame {
     const DrawCall* draws = nullptr;
     uint32_t numDraws = 0;
     glm::mat4 view{1.0f};        //!< world -> view (glm::lookAt)
-    glm::mat4 projection{1.0f};  //!< view -> clip, perspective (glm::perspective)
+    //! view -> clip: perspective (glm::perspective, w_clip = -z_view) or
+    //! orthographic (glm::ortho, w_clip = 1)
+    glm::mat4 projection{1.0f};
 };
 
 struct RasterSettings {

@@ -159,10 +159,14 @@ Status ReferenceAoTracer::renderImage(const GBufferConstView& gb, const Camera& 
         float* out;
         glm::mat4 worldFromView;
         float invFx, invFy;
+        glm::vec2 shift;
         glm::vec3 eye;
+        bool orthographic;
+        glm::vec3 backward;  // towards the camera, for parallel rays
     };
     const glm::mat4 view = viewMatrix(camera), proj = projectionMatrix(camera, gb.width, gb.height);
-    Job job{this, &gb, &s, out, glm::inverse(view), 1.0f / proj[0][0], 1.0f / proj[1][1], camera.eye};
+    Job job{this,         &gb, &s, out, glm::inverse(view), 1.0f / proj[0][0], 1.0f / proj[1][1], camera.principalShift, camera.eye,
+            camera.orthographic, glm::normalize(camera.eye - camera.target)};
     scheduler.parallelFor(
         uint32_t(gb.height),
         [](void* ctx, uint32_t y) {
@@ -175,12 +179,13 @@ Status ReferenceAoTracer::renderImage(const GBufferConstView& gb, const Camera& 
                     o = 1.0f;
                     continue;
                 }
-                const float ndcX = 2.0f * (float(x) + 0.5f) / float(g.width) - 1.0f;
-                const float ndcY = 1.0f - 2.0f * (float(y) + 0.5f) / float(g.height);
-                const float d = g.depth[i];
-                const glm::vec4 pv(ndcX * d * j.invFx, ndcY * d * j.invFy, -d, 1.0f);
+                // Relative to where the view axis meets the image (a lens shift).
+                const float ndcX = 2.0f * (float(x) + 0.5f) / float(g.width) - 1.0f - j.shift.x;
+                const float ndcY = 1.0f - 2.0f * (float(y) + 0.5f) / float(g.height) - j.shift.y;
+                const float d = g.depth[i], scale = j.orthographic ? 1.0f : d;
+                const glm::vec4 pv(ndcX * scale * j.invFx, ndcY * scale * j.invFy, -d, 1.0f);
                 const glm::vec3 p(j.worldFromView * pv);
-                const glm::vec3 n = j.self->faceNormal(g.primId[i], j.eye - p);
+                const glm::vec3 n = j.self->faceNormal(g.primId[i], j.orthographic ? j.backward : j.eye - p);
                 o = j.self->ambientOcclusion(p, n, *j.s, uint32_t(y) * uint32_t(g.width) + uint32_t(x));
             }
         },

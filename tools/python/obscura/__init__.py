@@ -17,14 +17,23 @@ __all__ = ["AoBlurMode", "AoMethod", "AoNoise", "AoResolution", "AoSettings", "A
            "CompositeSettings", "Frame", "FrameSettings", "Renderer", "Scene", "SimdTarget", "builtin_scenes", "load"]
 
 
-def _look_at(eye, target, up=(0.0, 1.0, 0.0), fov=50.0, near=0.1, far=100.0):
-    """A camera at `eye` looking at `target`; `fov` is the vertical field of view in degrees."""
-    return Camera(tuple(map(float, eye)), tuple(map(float, target)), tuple(map(float, up)), float(fov), float(near), float(far))
+def _look_at(eye, target, up=(0.0, 1.0, 0.0), fov=50.0, near=0.1, far=100.0, ortho_half_height=None):
+    """A camera at `eye` looking at `target`; `fov` is the vertical field of view in degrees. With
+    `ortho_half_height`, an orthographic camera instead: parallel rays, the image spanning that many
+    world units above and below the view axis (the width follows the image's aspect ratio)."""
+    cam = Camera(tuple(map(float, eye)), tuple(map(float, target)), tuple(map(float, up)), float(fov), float(near), float(far))
+    if ortho_half_height is not None:
+        h = float(ortho_half_height)
+        if not (h > 0 and math.isfinite(h)):
+            raise ValueError("ortho_half_height: expected a positive number, got %r" % (ortho_half_height,))
+        cam.orthographic = True
+        cam.ortho_half_height = h
+    return cam
 
 
-def _from_pose(pose, fov=50.0, near=0.1, far=100.0, convention="opengl"):
+def _from_pose(pose, fov=50.0, near=0.1, far=100.0, convention="opengl", ortho_half_height=None):
     """A camera from a 4x4 camera-to-world pose. convention "opengl": the camera looks down its -Z axis
-    with +Y up; "opencv": down +Z with -Y up."""
+    with +Y up; "opencv": down +Z with -Y up. ortho_half_height: as for look_at."""
     m = np.asarray(pose, dtype=np.float64)
     if m.shape != (4, 4) or not np.all(np.isfinite(m)):
         raise ValueError("pose: expected a finite 4x4 camera-to-world matrix")
@@ -33,7 +42,7 @@ def _from_pose(pose, fov=50.0, near=0.1, far=100.0, convention="opengl"):
     eye = m[:3, 3]
     forward = -m[:3, 2] if convention == "opengl" else m[:3, 2]
     up = m[:3, 1] if convention == "opengl" else -m[:3, 1]
-    return _look_at(eye, eye + forward, up, fov, near, far)
+    return _look_at(eye, eye + forward, up, fov, near, far, ortho_half_height)
 
 
 def _from_intrinsics(fx, fy, cx, cy, width, height, pose=None, near=0.1, far=100.0, convention="opencv"):
@@ -60,16 +69,22 @@ def _camera_info(frame):
     P = np.asarray(frame.projection_matrix, dtype=np.float64)
     V = np.asarray(frame.view_matrix, dtype=np.float64)
     fx, fy = P[0, 0] * w / 2.0, P[1, 1] * h / 2.0
-    cx, cy = (1.0 - P[0, 2]) * w / 2.0, (1.0 + P[1, 2]) * h / 2.0
-    near, far = P[2, 3] / (P[2, 2] - 1.0), P[2, 3] / (P[2, 2] + 1.0)
-    return {
+    info = {
         "width": int(w), "height": int(h),
-        "K": [[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]],
         "world_to_camera_opengl": V.tolist(),
         "world_to_camera_opencv": (np.diag([1.0, -1.0, -1.0, 1.0]) @ V).tolist(),
-        "near": float(near), "far": float(far),
         "depth": "view-space z, world units; 0 = background",
     }
+    if P[3, 3] == 1.0:
+        # Orthographic: pixel (u, v) = (cx + sx x, cy - sy y) for camera-space (x, y) (OpenGL axes).
+        info.update({"projection": "orthographic", "ortho_half_height": 1.0 / P[1, 1],
+                     "pixels_per_unit": [fx, fy], "principal_point": [(1.0 + P[0, 3]) * w / 2.0, (1.0 - P[1, 3]) * h / 2.0],
+                     "near": float((P[2, 3] + 1.0) / P[2, 2]), "far": float((P[2, 3] - 1.0) / P[2, 2])})
+    else:
+        cx, cy = (1.0 - P[0, 2]) * w / 2.0, (1.0 + P[1, 2]) * h / 2.0
+        info.update({"projection": "perspective", "K": [[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]],
+                     "near": float(P[2, 3] / (P[2, 2] - 1.0)), "far": float(P[2, 3] / (P[2, 2] + 1.0))})
+    return info
 
 
 Frame.camera_info = _camera_info
