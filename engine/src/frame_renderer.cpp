@@ -137,6 +137,7 @@ Status FrameRenderer::Impl::setScene(const Scene& scene) {
         v.magNearest = t.magNearest;
         v.minNearest = t.minNearest;
         v.mipmapped = t.mipmapped;
+        v.linear = t.linear;
     }
     mClusters.assign(scene.meshes.size(), {});
     for (uint32_t i = 0; i < scene.meshes.size(); ++i) (void)updateMesh(i);
@@ -196,6 +197,13 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             d.texcoords = mesh.texcoords.data();
         }
         if (mesh.colors.size() == size_t(mesh.numVertices()) * 4) d.colors = mesh.colors.data();
+        if (material.normalTexture >= 0 && size_t(material.normalTexture) < mTextureViews.size() &&
+            mesh.normalTexcoords.size() == size_t(mesh.numVertices()) * 2 && mesh.tangents.size() == size_t(mesh.numVertices()) * 4) {
+            d.normalTexture = &mTextureViews[size_t(material.normalTexture)];
+            d.normalTexcoords = mesh.normalTexcoords.data();
+            d.tangents = mesh.tangents.data();
+            d.normalScale = material.normalScale;
+        }
         if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
             d.clusters = mClusters[inst.mesh].data();
             d.numClusters = uint32_t(mClusters[inst.mesh].size());

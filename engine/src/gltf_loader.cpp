@@ -137,6 +137,46 @@ std::vector<float> computeNormals(const std::vector<float>& pos, const std::vect
     return out;
 }
 
+// Per-vertex tangents from texture coordinates (Lengyel's method: each
+// triangle's uv-aligned direction, area-weighted, summed at its vertices, made
+// orthogonal to the normal; w = the handedness of the sums). glTF's v runs
+// down the image and its normal maps' green up it, so the bitangent that w
+// orients is -dp/dv (as MikkTSpace on flipped v gives it). MikkTSpace,
+// which the glTF spec recommends, gives the same frames on meshes whose
+// triangles agree in handedness around each vertex; it also splits vertices
+// where they do not, which this does not.
+std::vector<float> computeTangents(const std::vector<float>& pos, const std::vector<float>& normals, const std::vector<float>& uv,
+                                   const std::vector<uint32_t>& idx) {
+    const size_t n = pos.size() / 3;
+    std::vector<glm::dvec3> tan(n, glm::dvec3(0.0)), bit(n, glm::dvec3(0.0));
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const uint32_t i[3] = {idx[t], idx[t + 1], idx[t + 2]};
+        auto p = [&](int k) { return glm::dvec3(pos[3 * i[k]], pos[3 * i[k] + 1], pos[3 * i[k] + 2]); };
+        auto q = [&](int k) { return glm::dvec2(uv[2 * i[k]], uv[2 * i[k] + 1]); };
+        const glm::dvec3 e1 = p(1) - p(0), e2 = p(2) - p(0);
+        const glm::dvec2 d1 = q(1) - q(0), d2 = q(2) - q(0);
+        const double det = d1.x * d2.y - d2.x * d1.y;
+        if (!(std::fabs(det) > 0.0) || !std::isfinite(det)) continue;
+        // Scaled by |det| / det: area-weighted (the cross of the edges' uv parts).
+        const double s = det > 0 ? 1.0 : -1.0;
+        const glm::dvec3 tdir = (e1 * d2.y - e2 * d1.y) * s, bdir = (e1 * d2.x - e2 * d1.x) * s;
+        for (const uint32_t v : i) {
+            tan[v] += tdir;
+            bit[v] += bdir;
+        }
+    }
+    std::vector<float> out(4 * n);
+    for (size_t v = 0; v < n; ++v) {
+        const glm::dvec3 nv = normals.size() == pos.size() ? glm::dvec3(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]) : glm::dvec3(0.0);
+        glm::dvec3 t = tan[v] - nv * glm::dot(nv, tan[v]);
+        const double len = glm::length(t);
+        t = len > 0.0 && std::isfinite(len) ? t / len : glm::dvec3(1, 0, 0);
+        const double w = glm::dot(glm::cross(nv, t), bit[v]) < 0.0 ? -1.0 : 1.0;
+        out[4 * v] = float(t.x), out[4 * v + 1] = float(t.y), out[4 * v + 2] = float(t.z), out[4 * v + 3] = float(w);
+    }
+    return out;
+}
+
 class Loader {
 public:
     Loader(const std::string& path, const tinygltf::Model& model, GltfLoadResult* out)
@@ -162,8 +202,11 @@ private:
     uint32_t material(int index);
     void emissive(const tinygltf::Material& g, int index, Material* m);
     void light(const tinygltf::Value& ext, const std::string& where, const glm::mat4& world);
-    int texture(int gltfTexture);
+    //! `linear`: data (a normal map), not sRGB colour.
+    int texture(int gltfTexture, bool linear = false);
     Status readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
+    Status readUv(const tinygltf::Primitive& p, int texCoord, const tinygltf::ExtensionMap& extensions, const std::string& where,
+                  const Mesh& mesh, std::vector<float>* uv);
     Status readColors(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh);
 
     const std::string& mPath;
@@ -171,15 +214,15 @@ private:
     GltfLoadResult* mOut;
     std::map<std::pair<int, int>, int> mPrimitiveMesh;  // (mesh, primitive) -> scene mesh, -1 = skipped
     std::map<int, uint32_t> mMaterials;
-    std::map<int, int> mTextures;  // glTF texture -> scene texture (-1: unusable)
+    std::map<std::pair<int, bool>, int> mTextures;  // glTF texture, linear -> scene texture (-1: unusable)
     size_t mTrianglePrimitives = 0;  // triangle-mode primitives met, valid or not
     bool mWarnedLines = false, mWarnedBlend = false, mWarnedSkins = false;
     size_t mRepairedNormals = 0, mDroppedTriangles = 0;
 };
 
-int Loader::texture(int index) {
+int Loader::texture(int index, bool linear) {
     if (index < 0) return -1;
-    if (auto it = mTextures.find(index); it != mTextures.end()) return it->second;
+    if (auto it = mTextures.find({index, linear}); it != mTextures.end()) return it->second;
     int id = -1;
     const std::string where = "textures[" + std::to_string(index) + "]";
     if (size_t(index) >= mModel.textures.size()) {
@@ -193,7 +236,7 @@ int Loader::texture(int index) {
             if (img.width > 0 && img.height > 0 && img.image.size() == size_t(img.width) * size_t(img.height) * 4) {
                 std::vector<uint32_t> texels(size_t(img.width) * size_t(img.height));
                 std::memcpy(texels.data(), img.image.data(), img.image.size());
-                Texture tex = makeTexture(std::move(texels), img.width, img.height);
+                Texture tex = makeTexture(std::move(texels), img.width, img.height, linear);
                 if (t.sampler >= 0 && size_t(t.sampler) < mModel.samplers.size()) {
                     const tinygltf::Sampler& smp = mModel.samplers[size_t(t.sampler)];
                     auto wrap = [](int w) {
@@ -216,19 +259,19 @@ int Loader::texture(int index) {
             }
         }
     }
-    mTextures[index] = id;
+    mTextures[{index, linear}] = id;
     return id;
 }
 
-// TEXCOORD_n of the material's base colour texture, with KHR_texture_transform
-// (offset, rotation, scale; texCoord override) baked in: a primitive has one material.
-Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh) {
-    if (p.material < 0 || size_t(p.material) >= mModel.materials.size()) return Status::success();
-    const tinygltf::TextureInfo& info = mModel.materials[size_t(p.material)].pbrMetallicRoughness.baseColorTexture;
-    if (info.index < 0) return Status::success();
-    int set = info.texCoord;
+// TEXCOORD_n of a texture reference (its texCoord, with KHR_texture_transform's
+// offset, rotation, scale and texCoord override baked in: a primitive has one
+// material). Leaves *uv empty, with a warning, when the set is unusable.
+Status Loader::readUv(const tinygltf::Primitive& p, int texCoord, const tinygltf::ExtensionMap& extensions, const std::string& where,
+                      const Mesh& mesh, std::vector<float>* uv) {
+    uv->clear();
+    int set = texCoord;
     glm::mat3 xf(1.0f);
-    if (auto ext = info.extensions.find("KHR_texture_transform"); ext != info.extensions.end() && ext->second.IsObject()) {
+    if (auto ext = extensions.find("KHR_texture_transform"); ext != extensions.end() && ext->second.IsObject()) {
         const tinygltf::Value& v = ext->second;
         auto num = [&](const tinygltf::Value& a, int i, double d) {
             return a.IsArray() && a.ArrayLen() > size_t(i) && a.Get(i).IsNumber() ? a.Get(i).GetNumberAsDouble() : d;
@@ -245,21 +288,49 @@ Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& wh
     }
     auto it = p.attributes.find("TEXCOORD_" + std::to_string(set));
     if (it == p.attributes.end()) {
-        warn(where + ": the material's texture needs TEXCOORD_" + std::to_string(set) + ", which is missing; untextured");
+        warn(where + ": the texture needs TEXCOORD_" + std::to_string(set) + ", which is missing; not drawn");
         return Status::success();
     }
-    std::vector<float> uv;
-    if (Status s = gltf::readFloats(mModel, it->second, 2, &uv); !s.ok()) return err(where + ": " + s.message);
-    if (uv.size() / 2 != mesh->numVertices()) {
-        warn(where + ": TEXCOORD_" + std::to_string(set) + " count differs from POSITION; untextured");
+    std::vector<float> out;
+    if (Status s = gltf::readFloats(mModel, it->second, 2, &out); !s.ok()) return err(where + ": " + s.message);
+    if (out.size() / 2 != mesh.numVertices()) {
+        warn(where + ": TEXCOORD_" + std::to_string(set) + " count differs from POSITION; not drawn");
         return Status::success();
     }
-    for (size_t i = 0; i < uv.size(); i += 2) {
-        const glm::vec3 q = xf * glm::vec3(uv[i], uv[i + 1], 1.0f);
-        uv[i] = std::isfinite(q.x) ? q.x : 0.0f;
-        uv[i + 1] = std::isfinite(q.y) ? q.y : 0.0f;
+    for (size_t i = 0; i < out.size(); i += 2) {
+        const glm::vec3 q = xf * glm::vec3(out[i], out[i + 1], 1.0f);
+        out[i] = std::isfinite(q.x) ? q.x : 0.0f;
+        out[i + 1] = std::isfinite(q.y) ? q.y : 0.0f;
     }
-    mesh->texcoords = std::move(uv);
+    *uv = std::move(out);
+    return Status::success();
+}
+
+// The base colour and normal textures' coordinates, and the normal texture's
+// tangents (TANGENT, else computed from its coordinates).
+Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh) {
+    if (p.material < 0 || size_t(p.material) >= mModel.materials.size()) return Status::success();
+    const tinygltf::Material& m = mModel.materials[size_t(p.material)];
+    const tinygltf::TextureInfo& base = m.pbrMetallicRoughness.baseColorTexture;
+    if (base.index >= 0)
+        if (Status s = readUv(p, base.texCoord, base.extensions, where + " (base colour)", *mesh, &mesh->texcoords); !s.ok()) return s;
+    const tinygltf::NormalTextureInfo& normal = m.normalTexture;
+    if (normal.index < 0) return Status::success();
+    if (Status s = readUv(p, normal.texCoord, normal.extensions, where + " (normal texture)", *mesh, &mesh->normalTexcoords); !s.ok())
+        return s;
+    if (mesh->normalTexcoords.empty()) return Status::success();
+    if (auto it = p.attributes.find("TANGENT"); it != p.attributes.end()) {
+        std::vector<float> t;
+        if (Status s = gltf::readFloats(mModel, it->second, 4, &t); !s.ok()) return err(where + ".attributes.TANGENT: " + s.message);
+        bool finite = t.size() == size_t(mesh->numVertices()) * 4;
+        for (size_t i = 0; finite && i < t.size(); ++i) finite = std::isfinite(t[i]);
+        if (finite) {
+            mesh->tangents = std::move(t);
+            return Status::success();
+        }
+        warn(where + ".attributes.TANGENT: not one finite VEC4 per vertex; computed from the texture coordinates instead");
+    }
+    mesh->tangents = computeTangents(mesh->positions, mesh->normals, mesh->normalTexcoords, mesh->indices);
     return Status::success();
 }
 
@@ -381,6 +452,12 @@ uint32_t Loader::material(int index) {
         m.baseColor = glm::clamp(m.baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
         m.doubleSided = g.doubleSided;
         m.baseColorTexture = texture(g.pbrMetallicRoughness.baseColorTexture.index);
+        m.normalTexture = texture(g.normalTexture.index, true);
+        if (std::isfinite(g.normalTexture.scale) && std::fabs(g.normalTexture.scale) < 1e6) {
+            m.normalScale = float(g.normalTexture.scale);
+        } else {
+            warn("materials[" + std::to_string(index) + "].normalTexture.scale: expected a finite number; 1 used");
+        }
         if (g.alphaMode == "MASK") m.alphaCutoff = std::isfinite(g.alphaCutoff) ? float(g.alphaCutoff) : 0.5f;
         emissive(g, index, &m);
         m.unlit = g.extensions.count("KHR_materials_unlit") > 0;

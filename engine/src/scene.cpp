@@ -60,10 +60,13 @@ BoundingSphere Scene::bounds() const {
     return s;
 }
 
-Texture makeTexture(std::vector<uint32_t> level0, int width, int height) {
+Texture makeTexture(std::vector<uint32_t> level0, int width, int height, bool linear) {
     Texture t;
-    auto decode = [](uint32_t c) { return srgbToLinear(float(c) / 255.0f); };
-    auto encode = [](float l) { return uint32_t(std::lround(std::clamp(linearToSrgb(l), 0.0f, 1.0f) * 255.0f)); };
+    t.linear = linear;
+    auto decode = [linear](uint32_t c) { return linear ? float(c) : srgbToLinear(float(c) / 255.0f); };
+    auto encode = [linear](float l) {
+        return linear ? uint32_t(std::lround(l)) : uint32_t(std::lround(std::clamp(linearToSrgb(l), 0.0f, 1.0f) * 255.0f));
+    };
     t.texels = std::move(level0);
     t.levelOffset.push_back(0);
     t.levelWidth.push_back(width);

@@ -68,6 +68,8 @@ struct DrawInfo {
     bool valid = false;
     bool textured = false;
     bool coloured = false;  // vertex colours: every triangle goes through the scalar set-up
+    bool normalMapped = false;  // so does a normal-mapped draw
+    glm::mat3 viewFromObject3{1.0f};  // for tangents
     detail::DrawShading shading{};
     uint32_t firstVertex = 0;   // into the post-transform vertex array
     uint32_t firstPrim = 0;     // global triangle index of the draw's first triangle
@@ -261,7 +263,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     for (uint32_t k = r.firstRun; k < r.endRun; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
     detail::SetupSink sink{triArena.data() + r.arenaOffset, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
-    const detail::DrawShading* shading = info.textured || info.coloured ? &info.shading : nullptr;
+    const detail::DrawShading* shading = info.textured || info.coloured || info.normalMapped ? &info.shading : nullptr;
     // The clip-space vertex, recomputed for the few triangles that need clipping
     // with the operations of the vertex kernel (glm's products).
     auto clipVertex = [&](uint32_t i) {
@@ -271,6 +273,11 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
                              : glm::vec3(0.0f);
         c.uv = info.textured ? glm::vec2(d.texcoords[2 * i], d.texcoords[2 * i + 1]) : glm::vec2(0.0f);
         if (info.coloured) c.color = glm::vec4(d.colors[4 * i], d.colors[4 * i + 1], d.colors[4 * i + 2], d.colors[4 * i + 3]);
+        if (info.normalMapped) {
+            const float* t = d.tangents + 4 * size_t(i);
+            c.tangent = glm::vec4(info.viewFromObject3 * glm::vec3(t[0], t[1], t[2]), t[3]);
+            c.uv2 = glm::vec2(d.normalTexcoords[2 * i], d.normalTexcoords[2 * i + 1]);
+        }
         return c;
     };
     // Triangles that need no clipping are staged and set up a vector at a time
@@ -295,7 +302,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
         // Vertex colours are set up by the clipping path's scalar emitFacing: the
         // vector set-up carries no colour planes, and such draws are rare.
-        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.coloured)) return false;
+        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.coloured | info.normalMapped)) return false;
         auto emit = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
             batch.add(a, b, c, back, area, prim);
             if (batch.count == detail::kSetupBatch) flush();
@@ -497,7 +504,12 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
         info.textured = d.baseColorTexture && d.texcoords && d.baseColorTexture->texels && d.baseColorTexture->numLevels > 0 &&
                         d.baseColorTexture->numLevels <= TextureView::kMaxLevels;
         info.coloured = d.colors != nullptr;
-        if (info.textured || info.coloured) {
+        info.normalMapped = d.normalTexture && d.normalTexcoords && d.tangents && d.normalTexture->texels &&
+                            d.normalTexture->numLevels > 0 && d.normalTexture->numLevels <= TextureView::kMaxLevels &&
+                            std::isfinite(d.normalScale);
+        info.shading.normalTexture = info.normalMapped ? d.normalTexture : nullptr;
+        info.shading.normalScale = d.normalScale;
+        if (info.textured || info.coloured || info.normalMapped) {
             info.shading.texture = info.textured ? d.baseColorTexture : nullptr;
             info.shading.vertexColors = info.coloured;
             info.shading.affine = viewport.orthographic;
@@ -514,6 +526,7 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
         const glm::mat4 viewFromObject = frame->view * d.world;
         info.clipFromObject = P * viewFromObject;
         info.viewNormalFromObject = glm::transpose(glm::inverse(glm::mat3(viewFromObject)));
+        info.viewFromObject3 = glm::mat3(viewFromObject);
         // Checked by the cull tasks (ClusterTaskOut), in parallel.
         info.clustered = d.clusters && d.numClusters > 0 && d.numIndices >= 3;
         if (info.clustered) {

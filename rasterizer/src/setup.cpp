@@ -34,6 +34,8 @@ inline ClipVertex intersect(const ClipVertex& in, float dIn, const ClipVertex& o
     r.normal = in.normal + t * (out.normal - in.normal);
     r.uv = in.uv + t * (out.uv - in.uv);
     r.color = in.color + t * (out.color - in.color);
+    r.tangent = in.tangent + t * (out.tangent - in.tangent);
+    r.uv2 = in.uv2 + t * (out.uv2 - in.uv2);
     return r;
 }
 
@@ -74,6 +76,9 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     s.nOverW = v.normal * invW;
     s.uvOverW = v.uv * invW;
     s.colorOverW = v.color * invW;
+    s.tangentOverW = glm::vec3(v.tangent) * invW;
+    s.uv2OverW = v.uv2 * invW;
+    s.tangentW = v.tangent.w;
     return s;
 }
 
@@ -177,6 +182,22 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
         if (shading->vertexColors)
             for (int k = 0; k < 4; ++k)
                 x.color[k] = makePlane(a.colorOverW[k], b.colorOverW[k], c.colorOverW[k], dx1, dy1, dx2, dy2, invArea);
+        if (shading->normalTexture) {
+            for (int k = 0; k < 3; ++k) {
+                x.tangent[k] = makePlane(a.tangentOverW[k], b.tangentOverW[k], c.tangentOverW[k], dx1, dy1, dx2, dy2, invArea);
+                if (backFacing) x.tangent[k] = {-x.tangent[k].a, -x.tangent[k].b, -x.tangent[k].c};
+            }
+            x.u2 = makePlane(a.uv2OverW.x, b.uv2OverW.x, c.uv2OverW.x, dx1, dy1, dx2, dy2, invArea);
+            x.v2 = makePlane(a.uv2OverW.y, b.uv2OverW.y, c.uv2OverW.y, dx1, dy1, dx2, dy2, invArea);
+            x.tangentSign = (a.tangentW < 0.0f ? -1.0f : 1.0f) * (backFacing ? -1.0f : 1.0f);
+            const TextureView& tex = *shading->normalTexture;
+            const float wa = vp.orthographic ? 1.0f : a.invW, wb = vp.orthographic ? 1.0f : b.invW, wc = vp.orthographic ? 1.0f : c.invW;
+            const double u0 = a.uv2OverW.x / wa, v0 = a.uv2OverW.y / wa;
+            const double du1 = b.uv2OverW.x / wb - u0, dv1 = b.uv2OverW.y / wb - v0;
+            const double du2 = c.uv2OverW.x / wc - u0, dv2 = c.uv2OverW.y / wc - v0;
+            const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
+            x.lod2 = mipLevel(texArea, std::fabs(dx1 * dy2 - dx2 * dy1), tex);
+        }
         t.tex = uint32_t(sink.texs->size());
         sink.texs->push_back(x);
     }

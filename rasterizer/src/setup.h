@@ -32,6 +32,8 @@ struct DrawShading {
     float alphaCutoff;           //!< < 0: alpha ignored
     bool vertexColors;           //!< SetupTex::color holds the triangle's COLOR_0
     bool affine;                 //!< orthographic frame: attributes need no perspective divide
+    const TextureView* normalTexture;  //!< tangent-space normal map (SetupTex::tangent, u2, v2), or null
+    float normalScale;
 };
 
 //! Kept to 128 bytes (two cache lines): set-up writes one per triangle and the
@@ -111,6 +113,14 @@ struct SetupTex {
     const DrawShading* shading;
     float lod;                   //!< mip level for the whole triangle
     Plane color[4];              //!< vertex colour (linear RGBA) divided by w, when shading->vertexColors
+    // With shading->normalTexture: the view-space tangent and the normal
+    // texture's coordinates, divided by w; the bitangent's sign (negated on back
+    // faces, whose tangent and normal planes are negated: the whole frame flips);
+    // the normal texture's mip level.
+    Plane tangent[3];
+    Plane u2, v2;
+    float tangentSign;
+    float lod2;
 };
 
 //! The mip level of a whole triangle: half log2 of texels per pixel, from its
@@ -125,6 +135,8 @@ struct ClipVertex {
     glm::vec3 normal;  //!< view space
     glm::vec2 uv;
     glm::vec4 color{1.0f};  //!< vertex colour, linear RGBA
+    glm::vec4 tangent{0.0f};  //!< view space xyz, bitangent sign w (normal-mapped draws)
+    glm::vec2 uv2{0.0f};      //!< normal texture coordinates
 };
 
 struct ScreenVertex {
@@ -133,6 +145,9 @@ struct ScreenVertex {
     glm::vec3 nOverW;
     glm::vec2 uvOverW;
     glm::vec4 colorOverW{0.0f};  //!< read for vertex-coloured draws only
+    glm::vec3 tangentOverW{0.0f};  //!< normal-mapped draws only, as the next two
+    glm::vec2 uv2OverW{0.0f};
+    float tangentW = 1.0f;
 };
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.

@@ -13,4 +13,10 @@ namespace obscura::detail {
 //! RGBA8 (RGB sRGB-encoded). *alpha gets the linear alpha.
 uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float* alpha);
 
+//! Replaces `normal` (view space, any length) by s.normalTexture's normal at
+//! (u, v), in the frame of the tangent (view space, made orthogonal to the
+//! normal) and the bitangent sign x cross(normal, tangent); not normalized
+//! (the G-buffer encode normalizes). A degenerate frame leaves it as it is.
+void mapNormal(const DrawShading& s, float u, float v, float lod, const float tangent[3], float sign, float normal[3]);
+
 }  // namespace obscura::detail

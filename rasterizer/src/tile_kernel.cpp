@@ -112,18 +112,23 @@ HWY_INLINE hn::Vec<DF> perspectiveW(const SetupTex& x, hn::Vec<DF> invW) {
 // the texels; with `alphaPass`, also the lanes whose alpha reaches the cutoff.
 // Out of line: the per-lane calls dwarf a call, and inlined it grew the
 // untextured windows' code and slowed them.
+// With `normal` (the lanes' interpolated normals, x y z) and a normal texture,
+// also replaces the normals by the mapped ones.
 HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
-                                   hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr) {
+                                   hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr, hn::Vec<DF>* normal = nullptr) {
     const DF df;
     const DU du;
     constexpr size_t kMaxLanes = 16;
     const size_t N = hn::Lanes(du);
-    alignas(64) float us[kMaxLanes], vs[kMaxLanes], dxs[kMaxLanes], dys[kMaxLanes], ws[kMaxLanes];
+    alignas(64) float us[kMaxLanes], vs[kMaxLanes], dxs[kMaxLanes], dys[kMaxLanes], ws[kMaxLanes], ns[3][kMaxLanes];
     alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
     hn::Store(u, df, us);
     hn::Store(v, df, vs);
     const bool coloured = x.shading->vertexColors;
-    if (coloured) {
+    const bool mapped = normal && x.shading->normalTexture;
+    if (mapped)
+        for (int k = 0; k < 3; ++k) hn::Store(normal[k], df, ns[k]);
+    if (coloured || mapped) {
         hn::Store(dx, df, dxs);
         hn::Store(dy, df, dys);
         hn::Store(w, df, ws);
@@ -139,7 +144,16 @@ HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
             for (int k = 0; k < 4; ++k) color[k] = ((x.color[k].c + x.color[k].a * dxs[l]) + x.color[k].b * dys[l]) * ws[l];
         texel[l] = sampleBaseColor(*x.shading, us[l], vs[l], x.lod, coloured ? color : nullptr, &alpha);
         if (alpha < x.shading->alphaCutoff) alive[l] = 0;
+        if (mapped) {
+            auto at = [&](const Plane& p) { return ((p.c + p.a * dxs[l]) + p.b * dys[l]) * ws[l]; };
+            const float tangent[3] = {at(x.tangent[0]), at(x.tangent[1]), at(x.tangent[2])};
+            float n[3] = {ns[0][l], ns[1][l], ns[2][l]};
+            mapNormal(*x.shading, at(x.u2), at(x.v2), x.lod2, tangent, x.tangentSign, n);
+            for (int k = 0; k < 3; ++k) ns[k][l] = n[k];
+        }
     }
+    if (mapped)
+        for (int k = 0; k < 3; ++k) normal[k] = hn::Load(df, ns[k]);
     if (alphaPass) *alphaPass = hn::Ne(hn::Load(du, alive), hn::Zero(du));
     return hn::Load(du, texel);
 }
@@ -258,17 +272,18 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 // the shading pass costs more than their overdraw. A later winner over
                 // these pixels writes its own attributes, in either pass.
                 auto albedo = albedoV;
+                VF normal[3] = {eval(1), eval(2), eval(3)};
                 if constexpr (kTextured) {
                     const auto w = perspectiveW(*x, z);
-                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, passU);
+                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, passU, nullptr, normal);
                 }
                 // The normal is stored as three floats and encoded in the resolve:
                 // encoding here would divide on every passing vector, overdraw included.
                 hn::BlendedStore(primIdV, passU, du, tile.primId + off);
                 hn::BlendedStore(albedo, passU, du, tile.albedo + off);
-                hn::BlendedStore(eval(1), pass, df, tile.normalX + off);
-                hn::BlendedStore(eval(2), pass, df, tile.normalY + off);
-                hn::BlendedStore(eval(3), pass, df, tile.normalZ + off);
+                hn::BlendedStore(normal[0], pass, df, tile.normalX + off);
+                hn::BlendedStore(normal[1], pass, df, tile.normalY + off);
+                hn::BlendedStore(normal[2], pass, df, tile.normalZ + off);
             }
         }
         if constexpr (kTestEdges) {
@@ -450,16 +465,17 @@ uint32_t ShadeTris(const SetupTri* tris, const SetupTex* texs, const BinRun* run
                             return hn::Add(hn::Add(hn::Set(df, p.c), hn::Mul(hn::Set(df, p.a), dx)), hn::Mul(hn::Set(df, p.b), dy));
                         };
                         auto albedo = albedoV;
+                        hn::Vec<DF> normal[3] = {eval(t.nx), eval(t.ny), eval(t.nz)};
                         if (x) {
                             const auto w = perspectiveW(*x, eval(t.invW));
-                            albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), dx, dy, w, won);
+                            albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), dx, dy, w, won, nullptr, normal);
                         }
                         hn::BlendedStore(primIdV, won, du, tile.primId + off);
                         hn::BlendedStore(albedo, won, du, tile.albedo + off);
                         const auto wonF = hn::RebindMask(df, won);
-                        hn::BlendedStore(eval(t.nx), wonF, df, tile.normalX + off);
-                        hn::BlendedStore(eval(t.ny), wonF, df, tile.normalY + off);
-                        hn::BlendedStore(eval(t.nz), wonF, df, tile.normalZ + off);
+                        hn::BlendedStore(normal[0], wonF, df, tile.normalX + off);
+                        hn::BlendedStore(normal[1], wonF, df, tile.normalY + off);
+                        hn::BlendedStore(normal[2], wonF, df, tile.normalZ + off);
                     }
                 }
             }

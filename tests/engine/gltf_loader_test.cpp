@@ -15,6 +15,7 @@
 #include "obscura/color.h"
 #include "obscura/frame_renderer.h"
 #include "obscura/gltf_loader.h"
+#include "obscura/image_io.h"
 #include "test_util.h"
 #include "thread_pool.h"
 
@@ -57,6 +58,7 @@ public:
         std::ofstream(p, std::ios::binary) << text;
         return p.string();
     }
+    std::string path(const std::string& name) const { return (mPath / name).string(); }
 
 private:
     fs::path mPath;
@@ -249,7 +251,7 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
     TempDir dir;
     const std::string extra = R"(, "extensionsUsed": ["KHR_materials_clearcoat", "KHR_texture_transform"],
       "materials": [{"pbrMetallicRoughness": ["not an object"], "doubleSided": "yes"},
-                    {"normalTexture": {"index": 0, "scale": "big"}, "emissiveFactor": [1, 0, 0],
+                    {"normalTexture": {"index": 0, "scale": "big"}, "occlusionTexture": {"index": 0}, "emissiveFactor": [1, 0, 0],
                      "extensions": {"KHR_materials_clearcoat": {}}}])";
     GltfLoadResult r;
     const Status s = loadGltf(dir.write("malformed.gltf", minimalBox(extra, R"(, "scale": [1, 1])")), {}, &r);
@@ -266,10 +268,11 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
              "materials[1].normalTexture.scale: expected a number, got a string",
              "nodes[0].scale: expected 3 numbers, got 2",
              "extensionsUsed: KHR_materials_clearcoat is not implemented",
-             "materials[1]: normalTexture is not drawn",
+             "materials[1]: occlusionTexture is not drawn",
              "materials[1]: extensions.KHR_materials_clearcoat is not drawn",
          })
         EXPECT_TRUE(has(expected)) << "no warning contains: " << expected;
+    EXPECT_FALSE(has("normalTexture is not drawn")) << "drawn: no warning";
     EXPECT_FALSE(has("extensionsUsed: KHR_texture_transform")) << "implemented: no warning";
     EXPECT_FALSE(has("emissiveFactor")) << "drawn: no warning";
 }
@@ -617,6 +620,72 @@ TEST(GltfLoader, OrthographicViewLitAsTheSpecSays) {
             ++checked;
         }
     EXPECT_GT(checked, 50);
+}
+
+// A normal-mapped wall facing the camera (u along +x, v down the wall, as an
+// image), one texel tilting the normal about 30 degrees towards +x and 15 up, under a
+// directional light from the right and above: each
+// pixel is the BRDF of the mapped normal (green is up the image, glTF's
+// convention). With the tangents from the file, the same pixels; with a
+// scale of 0 (x and y zeroed), the unmapped wall.
+TEST(GltfLoader, NormalMappedWallShadesWithTheMappedNormal) {
+    TempDir dir;
+    const uint32_t texel = 191u | 160u << 8 | 230u << 16 | 0xFF000000u;
+    const std::vector<uint32_t> image(16, texel);
+    ASSERT_TRUE(writeRgba8(dir.path("normal.png"), 4, 4, image.data(), 4).ok());
+    const glm::dvec3 mapped = glm::normalize(glm::dvec3(2.0 * 191 / 255 - 1, 2.0 * 160 / 255 - 1, 2.0 * 230 / 255 - 1));
+    const glm::dvec3 light = glm::normalize(glm::dvec3(0.5, 0.35, 0.8));  // towards the light
+    for (const int variant : {0, 1, 2}) {  // generated tangents, tangents from the file, scale 0
+        std::vector<uint8_t> buf;
+        append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
+        append<float>(buf, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+        append<float>(buf, {0, 1, 1, 1, 1, 0, 0, 0});
+        append<float>(buf, {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1});
+        append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+        const std::string tangent = variant == 1 ? R"(, "TANGENT": 3)" : "";
+        const std::string scale = variant == 2 ? R"(, "scale": 0)" : "";
+        const std::string json = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_lights_punctual"],
+          "extensions": {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 0.9}]}},
+          "scenes": [{"nodes": [0, 1]}],
+          "nodes": [{"mesh": 0}, {"rotation": [-0.18357676, 0.26225251, 0, 0.94737701], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+          "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2)" + tangent + R"(}, "indices": 4, "material": 0}]}],
+          "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0}, "normalTexture": {"index": 0)" + scale + R"(}}],
+          "textures": [{"source": 0}], "images": [{"uri": "normal.png"}],
+          "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
+                        {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
+                        {"bufferView": 0, "byteOffset": 96, "componentType": 5126, "count": 4, "type": "VEC2"},
+                        {"bufferView": 0, "byteOffset": 128, "componentType": 5126, "count": 4, "type": "VEC4"},
+                        {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+          "bufferViews": [{"buffer": 0, "byteLength": 192}, {"buffer": 0, "byteOffset": 192, "byteLength": 12}],
+          "buffers": [)" + embeddedBuffer(buf) + "]}";
+        GltfLoadResult r;
+        const Status s = loadGltf(dir.write("mapped.gltf", json), {}, &r);
+        ASSERT_TRUE(s.ok()) << s.message;
+        for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+        ASSERT_EQ(r.scene.meshes.size(), 1u);
+        ASSERT_EQ(r.scene.meshes[0].tangents.size(), 16u);
+        if (variant == 0) {  // u along +x, green (-v) up: T = +x, w = +1
+            for (int v = 0; v < 4; ++v) {
+                EXPECT_NEAR(r.scene.meshes[0].tangents[4 * v], 1.0f, 1e-6f);
+                EXPECT_EQ(r.scene.meshes[0].tangents[4 * v + 3], 1.0f);
+            }
+        }
+        const glm::dvec3 n = variant == 2 ? glm::dvec3(0, 0, 1) : mapped;
+        const std::vector<uint32_t> picture = renderWall(r.scene);
+        for (const SimdTarget t : kAllSimdTargets)
+            if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), picture) << simdTargetName(t);
+        int checked = 0;
+        for (int y = 4; y < kWallH; y += 9)
+            for (int x = 3; x < kWallW; x += 7) {
+                const glm::dvec3 p = wallPoint(x, y);
+                if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
+                const double e = 0.9 * std::max(glm::dot(n, light), 0.0) * brdfTimesPi(1.0, 0.0, 1.0, n, light, glm::normalize(-p));
+                const uint32_t got = picture[size_t(y) * kWallW + size_t(x)];
+                EXPECT_NEAR(double(got & 0xFF), double(srgbCode(e)), 1.0) << "pixel " << x << "," << y << " variant " << variant;
+                ++checked;
+            }
+        EXPECT_GT(checked, 50);
+    }
 }
 
 // A spot straight at the wall: full inside the inner cone, dark outside the

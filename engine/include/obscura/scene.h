@@ -19,6 +19,10 @@ struct Mesh {
     std::vector<float> normals;     //!< xyz per vertex, or empty (flat shading)
     std::vector<float> texcoords;   //!< uv per vertex for the material's texture (transform applied), or empty
     std::vector<float> colors;      //!< linear RGBA per vertex (glTF COLOR_0), multiplying the base colour, or empty
+    //! For the material's normal texture: uv per vertex (its transform applied)
+    //! and tangents, xyz plus the bitangent's sign w = +-1 (glTF TANGENT), or empty.
+    std::vector<float> normalTexcoords;
+    std::vector<float> tangents;
     std::vector<uint32_t> indices;  //!< three per triangle
     uint32_t numVertices() const { return uint32_t(positions.size() / 3); }
     uint32_t numTriangles() const { return uint32_t(indices.size() / 3); }
@@ -38,6 +42,10 @@ struct Material {
     bool metallicRoughness = false;
     float metallic = 1.0f;   //!< metallicFactor, [0, 1]
     float roughness = 1.0f;  //!< roughnessFactor, [0, 1]
+    //! Tangent-space normal map (index into Scene::textures, -1 = none; a linear
+    //! texture) and its scale, which multiplies the map's x and y.
+    int normalTexture = -1;
+    float normalScale = 1.0f;
 };
 
 //! RGBA8 texture (RGB sRGB-encoded, A linear, R in the low byte) with its mip chain.
@@ -47,10 +55,12 @@ struct Texture {
     std::vector<int> levelWidth, levelHeight;
     TextureWrap wrapS = TextureWrap::kRepeat, wrapT = TextureWrap::kRepeat;
     bool magNearest = false, minNearest = false, mipmapped = true;
+    bool linear = false;  //!< data, not colour (a normal map): RGB not sRGB-encoded
 };
 
-//! Builds the mip chain of a level-0 image (box filter in linear space).
-Texture makeTexture(std::vector<uint32_t> level0, int width, int height);
+//! Builds the mip chain of a level-0 image (box filter in linear space; a
+//! `linear` texture's values are averaged as they are).
+Texture makeTexture(std::vector<uint32_t> level0, int width, int height, bool linear = false);
 
 struct Instance {
     uint32_t mesh = 0;

@@ -81,6 +81,14 @@ struct DrawCall {
     //! Linear RGBA per vertex (glTF COLOR_0), multiplied with albedo and the
     //! texture, interpolated perspective-correct; nullptr = none.
     const float* colors = nullptr;
+    //! Optional tangent-space normal map (a linear TextureView): its uv per
+    //! vertex (transforms applied), tangents per vertex (object space xyz and
+    //! the bitangent's sign w, 4 floats) and the scale of its x and y. Needs
+    //! all three and vertex normals; the G-buffer normal is then the mapped one.
+    const TextureView* normalTexture = nullptr;
+    const float* normalTexcoords = nullptr;
+    const float* tangents = nullptr;
+    float normalScale = 1.0f;
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
     //! Optional: clusters covering the draw's triangles in order, contiguous, from
     //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).
