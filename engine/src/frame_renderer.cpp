@@ -114,6 +114,7 @@ struct FrameRenderer::Impl {
     std::vector<PunctualLight> mViewLights;  // the scene's lights in the frame's view space
     std::vector<SurfaceMaterial> mSurfaceMaterials;  // the frame's metallic-roughness draws, by primitive range
     uint32_t mLastRejectedDraws = 0;
+    bool mMaterialOcclusion = false;  // a draw has an occlusion texture
 };
 
 Status FrameRenderer::Impl::setScene(const Scene& scene) {
@@ -163,6 +164,7 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
     mDraws.clear();
     mSurfaces.clear();
     mSurfaceMaterials.clear();
+    mMaterialOcclusion = false;
     *rejected = 0;
     uint32_t firstPrim = 0;  // the rasterizer's primitive ids: draws in order, triangles in order
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
@@ -203,6 +205,13 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             d.normalTexcoords = mesh.normalTexcoords.data();
             d.tangents = mesh.tangents.data();
             d.normalScale = material.normalScale;
+        }
+        if (material.occlusionTexture >= 0 && size_t(material.occlusionTexture) < mTextureViews.size() &&
+            mesh.occlusionTexcoords.size() == size_t(mesh.numVertices()) * 2) {
+            d.occlusionTexture = &mTextureViews[size_t(material.occlusionTexture)];
+            d.occlusionTexcoords = mesh.occlusionTexcoords.data();
+            d.occlusionStrength = material.occlusionStrength;
+            mMaterialOcclusion = true;
         }
         if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
             d.clusters = mClusters[inst.mesh].data();
@@ -279,6 +288,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     lighting.projShiftX = -camera.principalShift.x;
     lighting.projShiftY = -camera.principalShift.y;
     lighting.orthographic = camera.orthographic;
+    lighting.materialOcclusion = mMaterialOcclusion;
     lighting.upView = glm::normalize(glm::mat3(frame.view) * glm::vec3(0.0f, 1.0f, 0.0f));
     lighting.materials = mSurfaceMaterials.data();
     lighting.numMaterials = uint32_t(mSurfaceMaterials.size());

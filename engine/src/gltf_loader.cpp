@@ -306,7 +306,7 @@ Status Loader::readUv(const tinygltf::Primitive& p, int texCoord, const tinygltf
     return Status::success();
 }
 
-// The base colour and normal textures' coordinates, and the normal texture's
+// The base colour, occlusion and normal textures' coordinates, and the normal texture's
 // tangents (TANGENT, else computed from its coordinates).
 Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh) {
     if (p.material < 0 || size_t(p.material) >= mModel.materials.size()) return Status::success();
@@ -314,6 +314,11 @@ Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& wh
     const tinygltf::TextureInfo& base = m.pbrMetallicRoughness.baseColorTexture;
     if (base.index >= 0)
         if (Status s = readUv(p, base.texCoord, base.extensions, where + " (base colour)", *mesh, &mesh->texcoords); !s.ok()) return s;
+    const tinygltf::OcclusionTextureInfo& occlusion = m.occlusionTexture;
+    if (occlusion.index >= 0)
+        if (Status s = readUv(p, occlusion.texCoord, occlusion.extensions, where + " (occlusion texture)", *mesh, &mesh->occlusionTexcoords);
+            !s.ok())
+            return s;
     const tinygltf::NormalTextureInfo& normal = m.normalTexture;
     if (normal.index < 0) return Status::success();
     if (Status s = readUv(p, normal.texCoord, normal.extensions, where + " (normal texture)", *mesh, &mesh->normalTexcoords); !s.ok())
@@ -453,6 +458,12 @@ uint32_t Loader::material(int index) {
         m.doubleSided = g.doubleSided;
         m.baseColorTexture = texture(g.pbrMetallicRoughness.baseColorTexture.index);
         m.normalTexture = texture(g.normalTexture.index, true);
+        m.occlusionTexture = texture(g.occlusionTexture.index, true);
+        if (std::isfinite(g.occlusionTexture.strength) && g.occlusionTexture.strength >= 0.0 && g.occlusionTexture.strength <= 1.0) {
+            m.occlusionStrength = float(g.occlusionTexture.strength);
+        } else {
+            warn("materials[" + std::to_string(index) + "].occlusionTexture.strength: expected a number in [0, 1]; 1 used");
+        }
         if (std::isfinite(g.normalTexture.scale) && std::fabs(g.normalTexture.scale) < 1e6) {
             m.normalScale = float(g.normalTexture.scale);
         } else {

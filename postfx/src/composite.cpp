@@ -295,6 +295,7 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                                                 hn::Set(df, j.s->lightColor[2])};
     const auto background = hn::Set(du, j.s->background);
     const bool aoOnly = j.s->aoOnly;
+    const bool materialOcclusion = j.s->materialOcclusion;
     // Lights, materials, a hemisphere or an exposure: the general path, per
     // pixel (a colour then depends on the pixel's position too, so no shortcut).
     const CompositeSettings& cs = *j.s;
@@ -325,7 +326,11 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
                 store(background, out + x);
                 return;
             }
-            const auto ao = aoRow ? loadF32(aoRow + x) : one;
+            auto ao = aoRow ? loadF32(aoRow + x) : one;
+            if (materialOcclusion && !aoOnly) {
+                const auto bakedCode = hn::ShiftRight<24>(loadU32(gb.albedo + rowStart + size_t(x)));
+                ao = hn::Min(ao, hn::Mul(hn::ConvertTo(df, hn::BitCast(di, bakedCode)), hn::Set(df, 1.0f / 255.0f)));
+            }
             hn::Vec<decltype(du)> result;
             if (general) {
                 result = shadeGeneral(df, j, x, y, loadDepth(gb.depth + rowStart + size_t(x)), loadU32(gb.normal + rowStart + size_t(x)),

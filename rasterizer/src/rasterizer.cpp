@@ -69,6 +69,7 @@ struct DrawInfo {
     bool textured = false;
     bool coloured = false;  // vertex colours: every triangle goes through the scalar set-up
     bool normalMapped = false;  // so does a normal-mapped draw
+    bool occluded = false;      // and one with an occlusion texture
     glm::mat3 viewFromObject3{1.0f};  // for tangents
     detail::DrawShading shading{};
     uint32_t firstVertex = 0;   // into the post-transform vertex array
@@ -263,7 +264,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     for (uint32_t k = r.firstRun; k < r.endRun; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
     detail::SetupSink sink{triArena.data() + r.arenaOffset, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
-    const detail::DrawShading* shading = info.textured || info.coloured || info.normalMapped ? &info.shading : nullptr;
+    const detail::DrawShading* shading = info.textured || info.coloured || info.normalMapped || info.occluded ? &info.shading : nullptr;
+    // The G-buffer's alpha is the material's occlusion: none for an untextured triangle.
+    const uint32_t albedo = (d.albedo & 0x00FFFFFFu) | 0xFF000000u;
     // The clip-space vertex, recomputed for the few triangles that need clipping
     // with the operations of the vertex kernel (glm's products).
     auto clipVertex = [&](uint32_t i) {
@@ -278,6 +281,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             c.tangent = glm::vec4(info.viewFromObject3 * glm::vec3(t[0], t[1], t[2]), t[3]);
             c.uv2 = glm::vec2(d.normalTexcoords[2 * i], d.normalTexcoords[2 * i + 1]);
         }
+        if (info.occluded) c.uv3 = glm::vec2(d.occlusionTexcoords[2 * i], d.occlusionTexcoords[2 * i + 1]);
         return c;
     };
     // Triangles that need no clipping are staged and set up a vector at a time
@@ -287,7 +291,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     // gather saves no loads over scalar ones.
     detail::SetupBatch batch;
     auto flush = [&] {
-        if (batch.count) setupTriangles(batch, d.albedo, shading, viewport, sink);
+        if (batch.count) setupTriangles(batch, albedo, shading, viewport, sink);
     };
     const float* uvs = info.textured ? vertexUv.data() + 2 * size_t(info.firstVertex) : nullptr;
     uint32_t rejected = 0;
@@ -302,7 +306,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
         // Vertex colours are set up by the clipping path's scalar emitFacing: the
         // vector set-up carries no colour planes, and such draws are rare.
-        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.coloured | info.normalMapped)) return false;
+        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.coloured | info.normalMapped | info.occluded)) return false;
         auto emit = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
             batch.add(a, b, c, back, area, prim);
             if (batch.count == detail::kSetupBatch) flush();
@@ -317,7 +321,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     };
     auto clip = [&](const detail::ClipVertex& c0, const detail::ClipVertex& c1, const detail::ClipVertex& c2, uint32_t primId) {
         flush();
-        detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, d.albedo, shading, viewport, sink);
+        detail::setupClippedTriangle(c0, c1, c2, d.cull, primId, albedo, shading, viewport, sink);
     };
     auto cullLoop = [&](auto normalsTag, auto texturedTag) {
         const uint32_t* const idx = d.indices;
@@ -509,7 +513,11 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
                             std::isfinite(d.normalScale);
         info.shading.normalTexture = info.normalMapped ? d.normalTexture : nullptr;
         info.shading.normalScale = d.normalScale;
-        if (info.textured || info.coloured || info.normalMapped) {
+        info.occluded = d.occlusionTexture && d.occlusionTexcoords && d.occlusionTexture->texels && d.occlusionTexture->numLevels > 0 &&
+                        d.occlusionTexture->numLevels <= TextureView::kMaxLevels && std::isfinite(d.occlusionStrength);
+        info.shading.occlusionTexture = info.occluded ? d.occlusionTexture : nullptr;
+        info.shading.occlusionStrength = d.occlusionStrength;
+        if (info.textured || info.coloured || info.normalMapped || info.occluded) {
             info.shading.texture = info.textured ? d.baseColorTexture : nullptr;
             info.shading.vertexColors = info.coloured;
             info.shading.affine = viewport.orthographic;

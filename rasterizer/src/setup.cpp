@@ -36,6 +36,7 @@ inline ClipVertex intersect(const ClipVertex& in, float dIn, const ClipVertex& o
     r.color = in.color + t * (out.color - in.color);
     r.tangent = in.tangent + t * (out.tangent - in.tangent);
     r.uv2 = in.uv2 + t * (out.uv2 - in.uv2);
+    r.uv3 = in.uv3 + t * (out.uv3 - in.uv3);
     return r;
 }
 
@@ -79,6 +80,7 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     s.tangentOverW = glm::vec3(v.tangent) * invW;
     s.uv2OverW = v.uv2 * invW;
     s.tangentW = v.tangent.w;
+    s.uv3OverW = v.uv3 * invW;
     return s;
 }
 
@@ -166,22 +168,25 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
         x.shading = shading;
         x.u = makePlane(a.uvOverW.x, b.uvOverW.x, c.uvOverW.x, dx1, dy1, dx2, dy2, invArea);
         x.v = makePlane(a.uvOverW.y, b.uvOverW.y, c.uvOverW.y, dx1, dy1, dx2, dy2, invArea);
-        x.lod = 0.0f;
-        if (shading->texture) {
-            // One mip level per triangle: half log2 of texels per pixel, from the
-            // uv and screen areas (perspective variation inside a triangle ignored).
-            const TextureView& tex = *shading->texture;
+        // One mip level per triangle and texture: half log2 of texels per pixel, from
+        // the uv and screen areas (perspective variation inside a triangle ignored).
+        auto lodOf = [&](glm::vec2 ta, glm::vec2 tb, glm::vec2 tc, const TextureView& tex) {
             const float wa = vp.orthographic ? 1.0f : a.invW, wb = vp.orthographic ? 1.0f : b.invW, wc = vp.orthographic ? 1.0f : c.invW;
-            const double u0 = a.uvOverW.x / wa, v0 = a.uvOverW.y / wa;
-            const double du1 = b.uvOverW.x / wb - u0, dv1 = b.uvOverW.y / wb - v0;
-            const double du2 = c.uvOverW.x / wc - u0, dv2 = c.uvOverW.y / wc - v0;
+            const double u0 = ta.x / wa, v0 = ta.y / wa;
+            const double du1 = tb.x / wb - u0, dv1 = tb.y / wb - v0;
+            const double du2 = tc.x / wc - u0, dv2 = tc.y / wc - v0;
             const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
-            const double pixArea = std::fabs(dx1 * dy2 - dx2 * dy1);
-            x.lod = mipLevel(texArea, pixArea, tex);
-        }
+            return mipLevel(texArea, std::fabs(dx1 * dy2 - dx2 * dy1), tex);
+        };
+        x.lod = shading->texture ? lodOf(a.uvOverW, b.uvOverW, c.uvOverW, *shading->texture) : 0.0f;
         if (shading->vertexColors)
             for (int k = 0; k < 4; ++k)
                 x.color[k] = makePlane(a.colorOverW[k], b.colorOverW[k], c.colorOverW[k], dx1, dy1, dx2, dy2, invArea);
+        if (shading->occlusionTexture) {
+            x.u3 = makePlane(a.uv3OverW.x, b.uv3OverW.x, c.uv3OverW.x, dx1, dy1, dx2, dy2, invArea);
+            x.v3 = makePlane(a.uv3OverW.y, b.uv3OverW.y, c.uv3OverW.y, dx1, dy1, dx2, dy2, invArea);
+            x.lod3 = lodOf(a.uv3OverW, b.uv3OverW, c.uv3OverW, *shading->occlusionTexture);
+        }
         if (shading->normalTexture) {
             for (int k = 0; k < 3; ++k) {
                 x.tangent[k] = makePlane(a.tangentOverW[k], b.tangentOverW[k], c.tangentOverW[k], dx1, dy1, dx2, dy2, invArea);
@@ -190,13 +195,7 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
             x.u2 = makePlane(a.uv2OverW.x, b.uv2OverW.x, c.uv2OverW.x, dx1, dy1, dx2, dy2, invArea);
             x.v2 = makePlane(a.uv2OverW.y, b.uv2OverW.y, c.uv2OverW.y, dx1, dy1, dx2, dy2, invArea);
             x.tangentSign = (a.tangentW < 0.0f ? -1.0f : 1.0f) * (backFacing ? -1.0f : 1.0f);
-            const TextureView& tex = *shading->normalTexture;
-            const float wa = vp.orthographic ? 1.0f : a.invW, wb = vp.orthographic ? 1.0f : b.invW, wc = vp.orthographic ? 1.0f : c.invW;
-            const double u0 = a.uv2OverW.x / wa, v0 = a.uv2OverW.y / wa;
-            const double du1 = b.uv2OverW.x / wb - u0, dv1 = b.uv2OverW.y / wb - v0;
-            const double du2 = c.uv2OverW.x / wc - u0, dv2 = c.uv2OverW.y / wc - v0;
-            const double texArea = std::fabs(du1 * dv2 - du2 * dv1) * tex.levelWidth[0] * tex.levelHeight[0];
-            x.lod2 = mipLevel(texArea, std::fabs(dx1 * dy2 - dx2 * dy1), tex);
+            x.lod2 = lodOf(a.uv2OverW, b.uv2OverW, c.uv2OverW, *shading->normalTexture);
         }
         t.tex = uint32_t(sink.texs->size());
         sink.texs->push_back(x);

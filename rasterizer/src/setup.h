@@ -34,6 +34,8 @@ struct DrawShading {
     bool affine;                 //!< orthographic frame: attributes need no perspective divide
     const TextureView* normalTexture;  //!< tangent-space normal map (SetupTex::tangent, u2, v2), or null
     float normalScale;
+    const TextureView* occlusionTexture;  //!< baked ambient occlusion (SetupTex::u3, v3), or null
+    float occlusionStrength;
 };
 
 //! Kept to 128 bytes (two cache lines): set-up writes one per triangle and the
@@ -121,6 +123,8 @@ struct SetupTex {
     Plane u2, v2;
     float tangentSign;
     float lod2;
+    Plane u3, v3;  //!< the occlusion texture's coordinates over w, with shading->occlusionTexture
+    float lod3;
 };
 
 //! The mip level of a whole triangle: half log2 of texels per pixel, from its
@@ -137,6 +141,7 @@ struct ClipVertex {
     glm::vec4 color{1.0f};  //!< vertex colour, linear RGBA
     glm::vec4 tangent{0.0f};  //!< view space xyz, bitangent sign w (normal-mapped draws)
     glm::vec2 uv2{0.0f};      //!< normal texture coordinates
+    glm::vec2 uv3{0.0f};      //!< occlusion texture coordinates
 };
 
 struct ScreenVertex {
@@ -148,6 +153,7 @@ struct ScreenVertex {
     glm::vec3 tangentOverW{0.0f};  //!< normal-mapped draws only, as the next two
     glm::vec2 uv2OverW{0.0f};
     float tangentW = 1.0f;
+    glm::vec2 uv3OverW{0.0f};  //!< occlusion-textured draws only
 };
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.

@@ -75,7 +75,7 @@ void sampleTexture(const TextureView& t, float u, float v, float lod, float rgba
     }
 }
 
-uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float* alpha) {
+uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float occlusion, float* alpha) {
     const Tables& tab = tables();
     float rgba[4] = {1.0f, 1.0f, 1.0f, 1.0f};
     if (s.texture) sampleTexture(*s.texture, u, v, lod, rgba);
@@ -89,7 +89,13 @@ uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, cons
     }
     const float a = std::clamp(rgba[3] * s.factor[3] * sane(vc[3]), 0.0f, 1.0f);
     *alpha = a;
-    return out | (uint32_t(std::lround(a * 255.0f)) << 24);
+    return out | (uint32_t(std::lround(std::clamp(occlusion, 0.0f, 1.0f) * 255.0f)) << 24);
+}
+
+float sampleOcclusion(const DrawShading& s, float u, float v, float lod) {
+    float texel[4];
+    sampleTexture(*s.occlusionTexture, u, v, lod, texel);
+    return std::clamp(1.0f + s.occlusionStrength * (texel[0] - 1.0f), 0.0f, 1.0f);
 }
 
 void mapNormal(const DrawShading& s, float u, float v, float lod, const float tangent[3], float sign, float normal[3]) {

@@ -10,8 +10,12 @@ namespace obscura::detail {
 //! Samples s.texture (when there is one) at (u, v) on mip level `lod`
 //! (rounded), bilinear in linear space unless the sampler asks for nearest,
 //! multiplies by the factor and by `vertexColor` (linear RGBA) and returns
-//! RGBA8 (RGB sRGB-encoded). *alpha gets the linear alpha.
-uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float* alpha);
+//! RGB8 (sRGB-encoded) with `occlusion` (in [0, 1]) as A. *alpha gets the
+//! linear alpha (for the alpha test).
+uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float occlusion, float* alpha);
+
+//! s.occlusionTexture's occlusion at (u, v): 1 + strength (R - 1), clamped to [0, 1].
+float sampleOcclusion(const DrawShading& s, float u, float v, float lod);
 
 //! Replaces `normal` (view space, any length) by s.normalTexture's normal at
 //! (u, v), in the frame of the tangent (view space, made orthogonal to the

@@ -126,26 +126,26 @@ HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
     hn::Store(v, df, vs);
     const bool coloured = x.shading->vertexColors;
     const bool mapped = normal && x.shading->normalTexture;
+    const bool occluded = x.shading->occlusionTexture != nullptr;
     if (mapped)
         for (int k = 0; k < 3; ++k) hn::Store(normal[k], df, ns[k]);
-    if (coloured || mapped) {
-        hn::Store(dx, df, dxs);
-        hn::Store(dy, df, dys);
-        hn::Store(w, df, ws);
-    }
+    hn::Store(dx, df, dxs);
+    hn::Store(dy, df, dys);
+    hn::Store(w, df, ws);
     hn::Store(hn::IfThenElseZero(active, hn::Set(du, 1u)), du, alive);
     for (size_t l = 0; l < N; ++l) {
         texel[l] = 0;
         if (!alive[l]) continue;
         float alpha = 1.0f;
+        // An attribute at the lane: the planes' evaluation order of the vector lanes, (c + a dx) + b dy, times w.
+        auto at = [&](const Plane& p) { return ((p.c + p.a * dxs[l]) + p.b * dys[l]) * ws[l]; };
         float color[4];
-        // The planes' evaluation order of the vector lanes, (c + a dx) + b dy.
         if (coloured)
-            for (int k = 0; k < 4; ++k) color[k] = ((x.color[k].c + x.color[k].a * dxs[l]) + x.color[k].b * dys[l]) * ws[l];
-        texel[l] = sampleBaseColor(*x.shading, us[l], vs[l], x.lod, coloured ? color : nullptr, &alpha);
+            for (int k = 0; k < 4; ++k) color[k] = at(x.color[k]);
+        const float occlusion = occluded ? sampleOcclusion(*x.shading, at(x.u3), at(x.v3), x.lod3) : 1.0f;
+        texel[l] = sampleBaseColor(*x.shading, us[l], vs[l], x.lod, coloured ? color : nullptr, occlusion, &alpha);
         if (alpha < x.shading->alphaCutoff) alive[l] = 0;
         if (mapped) {
-            auto at = [&](const Plane& p) { return ((p.c + p.a * dxs[l]) + p.b * dys[l]) * ws[l]; };
             const float tangent[3] = {at(x.tangent[0]), at(x.tangent[1]), at(x.tangent[2])};
             float n[3] = {ns[0][l], ns[1][l], ns[2][l]};
             mapNormal(*x.shading, at(x.u2), at(x.v2), x.lod2, tangent, x.tangentSign, n);

@@ -251,7 +251,7 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
     TempDir dir;
     const std::string extra = R"(, "extensionsUsed": ["KHR_materials_clearcoat", "KHR_texture_transform"],
       "materials": [{"pbrMetallicRoughness": ["not an object"], "doubleSided": "yes"},
-                    {"normalTexture": {"index": 0, "scale": "big"}, "occlusionTexture": {"index": 0}, "emissiveFactor": [1, 0, 0],
+                    {"normalTexture": {"index": 0, "scale": "big"}, "emissiveTexture": {"index": 0}, "emissiveFactor": [1, 0, 0],
                      "extensions": {"KHR_materials_clearcoat": {}}}])";
     GltfLoadResult r;
     const Status s = loadGltf(dir.write("malformed.gltf", minimalBox(extra, R"(, "scale": [1, 1])")), {}, &r);
@@ -268,7 +268,7 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
              "materials[1].normalTexture.scale: expected a number, got a string",
              "nodes[0].scale: expected 3 numbers, got 2",
              "extensionsUsed: KHR_materials_clearcoat is not implemented",
-             "materials[1]: occlusionTexture is not drawn",
+             "materials[1]: emissiveTexture is not drawn",
              "materials[1]: extensions.KHR_materials_clearcoat is not drawn",
          })
         EXPECT_TRUE(has(expected)) << "no warning contains: " << expected;
@@ -672,8 +672,11 @@ TEST(GltfLoader, NormalMappedWallShadesWithTheMappedNormal) {
         }
         const glm::dvec3 n = variant == 2 ? glm::dvec3(0, 0, 1) : mapped;
         const std::vector<uint32_t> picture = renderWall(r.scene);
-        for (const SimdTarget t : kAllSimdTargets)
-            if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), picture) << simdTargetName(t);
+        for (const SimdTarget t : kAllSimdTargets) {
+            if (simdTargetSupported(t)) {
+                EXPECT_EQ(renderWall(r.scene, t), picture) << simdTargetName(t);
+            }
+        }
         int checked = 0;
         for (int y = 4; y < kWallH; y += 9)
             for (int x = 3; x < kWallW; x += 7) {
@@ -685,6 +688,61 @@ TEST(GltfLoader, NormalMappedWallShadesWithTheMappedNormal) {
                 ++checked;
             }
         EXPECT_GT(checked, 50);
+    }
+}
+
+// An occlusion texture (R 128, strength 0.75) on a wall lit by the ambient
+// alone, SSAO off: the pixels are the ambient times 1 + 0.75 (128 / 255 - 1),
+// which the G-buffer's alpha holds; a wall without the texture gets the full
+// ambient and alpha 255.
+TEST(GltfLoader, OcclusionTextureDarkensTheAmbient) {
+    TempDir dir;
+    const uint32_t texel = 128u | 0xFF000000u;
+    ASSERT_TRUE(writeRgba8(dir.path("ao.png"), 1, 1, &texel, 1).ok());
+    std::vector<uint8_t> buf;
+    append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
+    append<float>(buf, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    append<float>(buf, {0, 1, 1, 1, 1, 0, 0, 0});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    const std::string json = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3, "material": 0}]}],
+      "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0}, "occlusionTexture": {"index": 0, "strength": 0.75}}],
+      "textures": [{"source": 0}], "images": [{"uri": "ao.png"}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
+                    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
+                    {"bufferView": 0, "byteOffset": 96, "componentType": 5126, "count": 4, "type": "VEC2"},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 128}, {"buffer": 0, "byteOffset": 128, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("occluded.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+    ASSERT_EQ(r.scene.materials.size(), 1u);
+    EXPECT_EQ(r.scene.materials[0].occlusionStrength, 0.75f);
+    const double occlusion = 1.0 + 0.75 * (128.0 / 255.0 - 1.0);
+    for (const bool textured : {true, false}) {
+        if (!textured) r.scene.materials[0].occlusionTexture = -1;
+        FrameSettings settings;
+        settings.width = kWallW;
+        settings.height = kWallH;
+        settings.antialias = false;
+        settings.ao.enabled = false;
+        settings.composite.lightColor = glm::vec3(0.0f);
+        settings.composite.ambientColor = settings.composite.groundAmbientColor = glm::vec3(0.5f);
+        FrameRenderer renderer(settings);
+        ASSERT_TRUE(renderer.setScene(r.scene).ok());
+        Camera cam;
+        cam.eye = glm::vec3(0.0f);
+        cam.target = glm::vec3(0, 0, -1);
+        cam.fovYDegrees = 90.0f;
+        test::ThreadPool pool(2);
+        ASSERT_TRUE(renderer.render(cam, pool).ok());
+        const size_t centre = size_t(kWallH / 2) * kWallW + kWallW / 2;
+        // The metallic-roughness ambient: the diffuse colour (white, metallic 0) plus F0 (0.04).
+        const double want = 0.5 * 1.04 * (textured ? occlusion : 1.0);
+        EXPECT_EQ(renderer.image()[centre], rgba(want, want, want)) << "textured " << textured;
+        EXPECT_EQ(renderer.gbuffer().view().albedo[centre] >> 24, textured ? uint32_t(std::lround(occlusion * 255.0)) : 255u);
     }
 }
 

@@ -374,7 +374,7 @@ PYBIND11_MODULE(_obscura, m) {
         .def_readonly("distance", &PyFrame::distance, "HxW float32, distance from the eye along the pixel's ray; 0 = background")
         .def_readonly("normal", &PyFrame::normal, "HxWx3 float32, unit normal in camera space (OpenGL axes); 0 = background")
         .def_readonly("ao", &PyFrame::ao, "HxW float32, ambient occlusion, 1 = open")
-        .def_readonly("albedo", &PyFrame::albedo, "HxWx4 uint8, the surface's base colour (sRGB RGB, linear A), unlit")
+        .def_readonly("albedo", &PyFrame::albedo, "HxWx4 uint8, the surface's base colour (sRGB RGB), unlit; A its material's baked occlusion (255 = none)")
         .def_readonly("primitive_id", &PyFrame::primitiveId, "HxW uint32, triangle index in draw order; 0xFFFFFFFF = background")
         .def_readonly("instance_id", &PyFrame::instanceId, "HxW uint32, index into the scene's instances (glTF: mesh nodes in traversal order); 0xFFFFFFFF = background")
         .def_readonly("mesh_id", &PyFrame::meshId, "HxW uint32, the instance's mesh; 0xFFFFFFFF = background")

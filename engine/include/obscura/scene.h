@@ -23,6 +23,7 @@ struct Mesh {
     //! and tangents, xyz plus the bitangent's sign w = +-1 (glTF TANGENT), or empty.
     std::vector<float> normalTexcoords;
     std::vector<float> tangents;
+    std::vector<float> occlusionTexcoords;  //!< uv per vertex for the material's occlusion texture, or empty
     std::vector<uint32_t> indices;  //!< three per triangle
     uint32_t numVertices() const { return uint32_t(positions.size() / 3); }
     uint32_t numTriangles() const { return uint32_t(indices.size() / 3); }
@@ -46,6 +47,10 @@ struct Material {
     //! texture) and its scale, which multiplies the map's x and y.
     int normalTexture = -1;
     float normalScale = 1.0f;
+    //! Baked ambient occlusion (its R channel; a linear texture, -1 = none) and
+    //! its strength: 1 + strength (R - 1) darkens the ambient light with SSAO.
+    int occlusionTexture = -1;
+    float occlusionStrength = 1.0f;
 };
 
 //! RGBA8 texture (RGB sRGB-encoded, A linear, R in the low byte) with its mip chain.

@@ -54,6 +54,10 @@ struct CompositeSettings {
     float projX = 1.0f, projY = 1.0f;
     float projShiftX = 0.0f, projShiftY = 0.0f;  //!< minus the lens shift (Camera::principalShift; 0: centred)
     bool orthographic = false;  //!< parallel view rays: x = (x_ndc + projShiftX) / projX, the view vector +z
+    //! The albedo plane's alpha holds the materials' baked occlusion: the ambient
+    //! term takes min(AO, it) (the two see the same creases; their product would
+    //! darken those twice). False: the alpha is not read.
+    bool materialOcclusion = false;
     float exposure = 1.0f;  //!< linear scale of the lit colour before the sRGB encode (no tone curve: clamped at 1)
     uint32_t background = 0xFF302824u;          //!< RGBA8 (sRGB) of uncovered pixels (depth 0)
     bool aoOnly = false;                        //!< show AO as grey instead of the lit image

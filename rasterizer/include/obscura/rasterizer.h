@@ -75,7 +75,7 @@ struct DrawCall {
     uint32_t numIndices = 0;           //!< multiple of 3
     glm::mat4 world{1.0f};             //!< object -> world
     CullMode cull = CullMode::kBack;
-    uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 written to the G-buffer (RGB sRGB-encoded); the texture's factor
+    uint32_t albedo = 0xFFFFFFFFu;     //!< RGBA8 base colour (RGB sRGB-encoded, A the alpha test's); the texture's factor
     const float* texcoords = nullptr;  //!< uv per vertex (texture space, transforms applied); needed for a texture
     const TextureView* baseColorTexture = nullptr;  //!< multiplied (in linear space) by albedo; nullptr = none
     //! Linear RGBA per vertex (glTF COLOR_0), multiplied with albedo and the
@@ -89,6 +89,12 @@ struct DrawCall {
     const float* normalTexcoords = nullptr;
     const float* tangents = nullptr;
     float normalScale = 1.0f;
+    //! Optional baked ambient occlusion (a linear TextureView, its R channel)
+    //! and its uv per vertex: 1 + strength (R - 1) goes to the G-buffer albedo's
+    //! alpha (255 = no occlusion, what every other pixel gets).
+    const TextureView* occlusionTexture = nullptr;
+    const float* occlusionTexcoords = nullptr;
+    float occlusionStrength = 1.0f;
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
     //! Optional: clusters covering the draw's triangles in order, contiguous, from
     //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).

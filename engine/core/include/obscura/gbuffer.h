@@ -25,7 +25,9 @@ struct GBufferView {
     int stride = 0;             //!< pixels between row starts, >= width
     float* depth = nullptr;     //!< linear view-space depth (distance along -Z, world units); 0 = background
     uint32_t* normal = nullptr; //!< view-space unit normal, octahedral, two snorm16: x in bits 0-15, y in 16-31
-    uint32_t* albedo = nullptr; //!< RGBA8, R in the low byte; RGB sRGB-encoded, A linear
+    //! RGBA8, R in the low byte; RGB the base colour, sRGB-encoded; A the
+    //! material's baked ambient occlusion (occlusion texture), 255 = none.
+    uint32_t* albedo = nullptr;
     uint32_t* primId = nullptr; //!< global triangle index in submission order; kNoPrimitive = background
     //! Optional: edge coverage words (edge_coverage.h), written when non-null.
     uint32_t* coverage = nullptr;
