@@ -107,4 +107,12 @@ Status writeFloat(const std::string& path, int width, int height, int channels, 
     return writeAtomically(path, spec, OIIO::TypeDesc::FLOAT, pixels, OIIO::stride_t(width) * channels * 4);
 }
 
+Status writeUint32(const std::string& path, int width, int height, const uint32_t* pixels) {
+    const std::string ext = extensionOf(path);
+    if (ext != ".exr" && ext != ".tif" && ext != ".tiff")
+        return Status::error(StatusCode::kInvalidArgument, path + ": 32-bit ids need .exr or .tif");
+    OIIO::ImageSpec spec(width, height, 1, OIIO::TypeDesc::UINT32);
+    return writeAtomically(path, spec, OIIO::TypeDesc::UINT32, pixels, OIIO::stride_t(width) * 4);
+}
+
 }  // namespace obscura

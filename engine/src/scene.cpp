@@ -114,4 +114,18 @@ Camera frameSphere(const BoundingSphere& sphere) {
     return c;
 }
 
+InstanceIds::InstanceIds(const Scene& scene) {
+    uint32_t total = 0;
+    for (const Instance& inst : scene.instances) {
+        mFirst.push_back(total);
+        total += inst.mesh < scene.meshes.size() ? scene.meshes[inst.mesh].numTriangles() : 0u;
+    }
+    mFirst.push_back(total);
+}
+
+uint32_t InstanceIds::instanceOf(uint32_t primId) const {
+    if (primId >= mFirst.back()) return 0xFFFFFFFFu;
+    return uint32_t(std::upper_bound(mFirst.begin(), mFirst.end(), primId) - mFirst.begin() - 1);
+}
+
 }  // namespace obscura

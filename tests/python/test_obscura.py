@@ -293,3 +293,26 @@ def test_an_orthographic_camera_has_parallel_rays_and_matches_the_cli(room):
     assert line.split()[-1] == digest
     with pytest.raises(ValueError, match="ortho_half_height"):
         obscura.Camera.look_at((0, 0, 1), (0, 0, 0), ortho_half_height=0)
+
+
+def test_the_cli_id_passes_are_the_python_arrays(tmp_path):
+    path = tmp_path / "quads.gltf"
+    write_two_quads(path)
+    scene = obscura.load(str(path))
+    f = obscura.Renderer(width=120, height=60, threads=2).render(scene, obscura.Camera.look_at((0, 0, 4), (0, 0, 0), fov=60))
+    passes = {"instance": f.instance_id, "semantic": f.semantic_id, "mesh": f.mesh_id, "material": f.material_id,
+              "node": f.node_id, "primitive": f.primitive_id}
+    out = subprocess.run([CLI, "render", str(path), "-o", str(tmp_path / "q.png"), "--width", "120", "--height", "60",
+                          "--eye", "0,0,4", "--target", "0,0,0", "--fov", "60", "--aov", ",".join(passes), "--hash"],
+                         capture_output=True, text=True, check=True).stdout
+    hashes = {l.split()[1]: l.split()[-1] for l in out.splitlines() if l.startswith("hash ")}
+    for name, array in passes.items():
+        # The CLI hashes "WxH u32\n" and then the plane's 32-bit values (background 0xFFFFFFFF; -1 in semantic_id).
+        digest = hashlib.sha256(b"120x60 u32\n" + np.ascontiguousarray(array).astype(np.uint32, copy=False).view(np.uint32).tobytes()).hexdigest()
+        assert hashes[name] == digest, name
+        assert (tmp_path / f"q.{name}.exr").is_file()
+    import json
+    ids = json.loads((tmp_path / "q.ids.json").read_text())
+    assert ids["background"] == 0xFFFFFFFF
+    assert [i["node_name"] for i in ids["instances"]] == ["left", "right"]
+    assert [i["semantic"] for i in ids["instances"]] == [7, 3]

@@ -239,11 +239,15 @@ Json renderView(const View& v, const CommonOptions& base, const BatchOptions& b,
     if (Status s = r.renderer->render(camera, scheduler, &t); !s.ok()) throw std::runtime_error(s.message);
     files->push_back(imageOutput(imagePath, *r.renderer));
     files->push_back(cameraOutput((std::filesystem::path(dir) / (name + ".camera.json")).string(), camera, opt.width, opt.height));
+    const IdSource ids{&slot->scene, &slot->instances};
+    bool anyIds = false;
     for (const Json& aov : j.value("aov", Json::array())) {
         const std::string a = aov.is_string() ? aov.get<std::string>() : "";
         if (!isAovName(a)) throw std::runtime_error("aov: unknown pass '" + aov.dump() + "' (" + kAovNames + ")");
-        files->push_back(aovOutput(a, aovPath(imagePath, a), *r.renderer));
+        files->push_back(aovOutput(a, aovPath(imagePath, a), *r.renderer, nullptr, &ids));
+        anyIds = anyIds || isIdAov(a);
     }
+    if (anyIds) files->push_back(idsOutput(aovPath(imagePath, "ids"), ids));
     result["render_ms"] = msSince(start);
     result["frame_ms"] = t.frameMs;
     return result;

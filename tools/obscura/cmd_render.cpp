@@ -125,8 +125,9 @@ int traceReference(const CommonOptions& opt, const LoadedScene& loaded, const Fr
 }
 
 // The image and the AOVs; with --hash, one line per output into `hashes`.
-int writeOutputs(const CommonOptions& opt, const FrameRenderer& renderer, const ReferenceFrame& reference,
+int writeOutputs(const CommonOptions& opt, const LoadedScene& loaded, const FrameRenderer& renderer, const ReferenceFrame& reference,
                  std::vector<std::string>* hashes) {
+    const IdSource ids{&loaded.scene, &loaded.instances};
     const uint32_t* finalImage = opt.aoReference ? reference.image.data() : renderer.image().data();
     if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width); !s.ok()) return fail(kExitOutput, s.message);
     const PlaneView referenceAo{reference.ao.data(), opt.width, opt.height, opt.width};
@@ -138,12 +139,19 @@ int writeOutputs(const CommonOptions& opt, const FrameRenderer& renderer, const 
     for (const std::string& aov : opt.aovs) {
         const std::string path = aovPath(opt.output, aov);
         const bool fromReference = aov == "ao" && opt.aoReference;
-        if (Status s = writeOutput(aovOutput(aov, path, renderer, opt.aoReference ? &referenceAo : nullptr)); !s.ok())
-            return fail(kExitOutput, s.message);
+        const OutputFile file = aovOutput(aov, path, renderer, opt.aoReference ? &referenceAo : nullptr, &ids);
+        if (Status s = writeOutput(file); !s.ok()) return fail(kExitOutput, s.message);
         std::printf("wrote %s\n", path.c_str());
         if (opt.hash)
             hashes->push_back("hash " + aov + " " +
-                              (fromReference ? hashLine(opt.width, opt.height, "f32", reference.ao.data()) : aovHash(renderer, aov)));
+                              (fromReference ? hashLine(opt.width, opt.height, "f32", reference.ao.data())
+                               : isIdAov(aov) ? hashLine(opt.width, opt.height, "u32", file.ids.data())
+                                              : aovHash(renderer, aov)));
+    }
+    if (std::any_of(opt.aovs.begin(), opt.aovs.end(), isIdAov)) {
+        const std::string path = aovPath(opt.output, "ids");
+        if (Status s = writeOutput(idsOutput(path, ids)); !s.ok()) return fail(kExitOutput, s.message);
+        std::printf("wrote %s\n", path.c_str());
     }
     return kExitOk;
 }
@@ -183,7 +191,7 @@ int runRender(int argc, char** argv) {
         if (int rc = traceReference(opt, loaded, renderer, camera, scheduler, &reference); rc != kExitOk) return rc;
     const auto writeStart = std::chrono::steady_clock::now();
     std::vector<std::string> hashes;
-    if (int rc = writeOutputs(opt, renderer, reference, &hashes); rc != kExitOk) return rc;
+    if (int rc = writeOutputs(opt, loaded, renderer, reference, &hashes); rc != kExitOk) return rc;
     if (!opt.cameraJson.empty())
         if (Status s = writeOutput(cameraOutput(opt.cameraJson, camera, opt.width, opt.height)); !s.ok()) return fail(kExitOutput, s.message);
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();

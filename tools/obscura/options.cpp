@@ -13,7 +13,8 @@
 namespace obscura::cli {
 
 bool isAovName(const std::string& name) {
-    for (const char* n : {"depth", "normal", "albedo", "ao", "ao-raw", "ao-half", "coverage"})
+    for (const char* n : {"depth", "normal", "albedo", "ao", "ao-raw", "ao-half", "coverage", "instance", "semantic", "mesh", "material",
+                          "node", "primitive"})
         if (name == n) return true;
     return false;
 }
@@ -339,6 +340,7 @@ int loadScene(const CommonOptions& opt, LoadedScene* out, bool printWarnings) {
         out->scene = std::move(r.scene);
         out->cameras = std::move(r.cameras);
         out->warnings = std::move(r.warnings);
+        out->instances = std::move(r.instances);
         out->numNodes = r.numNodes;
         out->numTextures = r.numTextures;
     } else {

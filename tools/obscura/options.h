@@ -50,7 +50,8 @@ struct CommonOptions {
 };
 
 //! The AOV names, comma-separated, as the usage messages list them.
-inline constexpr const char* kAovNames = "depth, normal, albedo, ao, ao-raw, ao-half, coverage";
+inline constexpr const char* kAovNames =
+    "depth, normal, albedo, ao, ao-raw, ao-half, coverage, instance, semantic, mesh, material, node, primitive";
 bool isAovName(const std::string& name);
 
 //! Parses argv[first..]; `extra` is called for options the command adds
@@ -67,6 +68,7 @@ struct LoadedScene {
     Scene scene;
     std::vector<GltfCamera> cameras;
     std::vector<std::string> warnings;
+    std::vector<GltfInstanceInfo> instances;  //!< a glTF file's, one per instance; empty for built-in scenes
     size_t numNodes = 0, numTextures = 0;
     double loadMs = 0;
 };

@@ -23,13 +23,45 @@ OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer) {
     return f;
 }
 
-OutputFile aovOutput(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo) {
+bool isIdAov(const std::string& aov) {
+    for (const char* n : {"instance", "semantic", "mesh", "material", "node", "primitive"})
+        if (aov == n) return true;
+    return false;
+}
+
+OutputFile aovOutput(const std::string& aov, const std::string& path, const FrameRenderer& renderer, const PlaneView* referenceAo,
+                     const IdSource* idSource) {
     const GBufferConstView gb = renderer.gbuffer().view();
     OutputFile f;
     f.path = path;
     f.width = gb.width;
     f.height = gb.height;
     const size_t n = size_t(gb.width) * size_t(gb.height);
+    if (isIdAov(aov)) {
+        f.channels = 1;
+        f.ids.assign(n, kNoId);
+        const Scene* scene = idSource ? idSource->scene : nullptr;
+        const InstanceIds instances = scene ? InstanceIds(*scene) : InstanceIds(Scene{});
+        const std::vector<GltfInstanceInfo>* info = idSource ? idSource->instances : nullptr;
+        for (int y = 0; y < gb.height; ++y)
+            for (int x = 0; x < gb.width; ++x) {
+                const uint32_t prim = gb.primId[size_t(y) * size_t(gb.stride) + size_t(x)];
+                uint32_t& out = f.ids[size_t(y) * size_t(gb.width) + size_t(x)];
+                if (aov == "primitive") {
+                    out = prim;
+                    continue;
+                }
+                const uint32_t i = instances.instanceOf(prim);
+                if (i == kNoId || !scene) continue;
+                const bool known = info && i < info->size();
+                if (aov == "instance") out = i;
+                else if (aov == "mesh") out = scene->instances[i].mesh;
+                else if (aov == "material") out = scene->instances[i].material;
+                else if (aov == "node") out = known ? uint32_t((*info)[i].node) : kNoId;
+                else if (aov == "semantic") out = known && (*info)[i].semanticId >= 0 ? uint32_t((*info)[i].semanticId) : kNoId;
+            }
+        return f;
+    }
     if (aov == "albedo") {
         f.channels = 4;
         for (int y = 0; y < gb.height; ++y)
@@ -75,9 +107,35 @@ OutputFile aovOutput(const std::string& aov, const std::string& path, const Fram
     return f;
 }
 
+OutputFile idsOutput(const std::string& path, const IdSource& ids) {
+    Json instances = Json::array();
+    const size_t count = ids.scene ? ids.scene->instances.size() : 0;
+    for (size_t i = 0; i < count; ++i) {
+        const Instance& inst = ids.scene->instances[i];
+        Json j{{"instance", i}, {"mesh", inst.mesh}, {"material", inst.material}};
+        if (ids.instances && i < ids.instances->size()) {
+            const GltfInstanceInfo& g = (*ids.instances)[i];
+            j["node"] = g.node;
+            j["node_name"] = g.nodeName;
+            j["mesh_name"] = g.meshName;
+            j["semantic"] = g.semanticId >= 0 ? Json(g.semanticId) : Json(nullptr);
+        }
+        instances.push_back(j);
+    }
+    OutputFile f;
+    f.path = path;
+    f.text = Json{{"background", kNoId},
+                  {"passes", "32-bit unsigned EXR, one channel: instance (index into instances), mesh, material, node "
+                             "(glTF node index), semantic (extras.semantic_id), primitive (triangle in draw order)"},
+                  {"instances", instances}}
+                 .dump(2) +
+             "\n";
+    return f;
+}
+
 std::string aovPath(const std::string& imagePath, const std::string& aov) {
     const std::filesystem::path base(imagePath);
-    return (base.parent_path() / base.stem()).string() + "." + aov + (aov == "albedo" ? ".png" : ".exr");
+    return (base.parent_path() / base.stem()).string() + "." + aov + (aov == "albedo" ? ".png" : aov == "ids" ? ".json" : ".exr");
 }
 
 // The view's camera as the Python package's Frame.camera_info gives it: size,
@@ -132,6 +190,7 @@ Status writeOutput(const OutputFile& f) {
         return Status::success();
     }
     if (!f.rgba.empty()) return writeRgba8(f.path, f.width, f.height, f.rgba.data(), f.width);
+    if (!f.ids.empty()) return writeUint32(f.path, f.width, f.height, f.ids.data());
     return writeFloat(f.path, f.width, f.height, f.channels, f.values.data());
 }
 

@@ -86,18 +86,6 @@ py::array_t<T> planeArray(int height, int width, int channels) {
     return py::array_t<T>({height, width, channels});
 }
 
-// Triangle ids are global in draw order, and the scene's instances are the draws:
-// each instance's first triangle id, for the instance of a pixel.
-std::vector<uint32_t> firstTriangles(const Scene& scene) {
-    std::vector<uint32_t> first;
-    uint32_t total = 0;
-    for (const Instance& inst : scene.instances) {
-        first.push_back(total);
-        total += scene.meshes[inst.mesh].numTriangles();
-    }
-    first.push_back(total);
-    return first;
-}
 
 PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& camera) {
     const Scene& scene = source.scene;
@@ -117,7 +105,7 @@ PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& cam
     f.materialId = planeArray<uint32_t>(H, W, 1);
     f.nodeId = planeArray<uint32_t>(H, W, 1);
     f.semanticId = planeArray<int32_t>(H, W, 1);
-    const std::vector<uint32_t> first = firstTriangles(scene);
+    const InstanceIds ids(scene);
     f.view = viewMatrix(camera);
     f.projection = projectionMatrix(camera, W, H);
     const std::vector<uint32_t>& image = r.image();
@@ -156,8 +144,8 @@ PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& cam
             for (int c = 0; c < 4; ++c) albedo(y, x, c) = uint8_t(g.albedo[gi] >> (8 * c));
             uint32_t instance = kNoPrimitive, mesh = kNoPrimitive, material = kNoPrimitive, node = kNoPrimitive;
             int32_t semantic = -1;
-            if (p != kNoPrimitive && p < first.back()) {
-                instance = uint32_t(std::upper_bound(first.begin(), first.end(), p) - first.begin() - 1);
+            if (const uint32_t i = ids.instanceOf(p); i != kNoPrimitive) {
+                instance = i;
                 mesh = scene.instances[instance].mesh;
                 material = scene.instances[instance].material;
                 if (instance < source.instances.size()) {

@@ -16,5 +16,7 @@ Status writeRgba8(const std::string& path, int width, int height, const uint32_t
 
 //! Writes `channels` float channels per pixel (interleaved, row 0 at the top).
 Status writeFloat(const std::string& path, int width, int height, int channels, const float* pixels);
+//! One 32-bit unsigned channel (ids), exactly: .exr or .tif only.
+Status writeUint32(const std::string& path, int width, int height, const uint32_t* pixels);
 
 }  // namespace obscura

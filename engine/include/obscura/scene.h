@@ -132,4 +132,16 @@ struct Scene {
 //! vertical field of view; near and far enclose the sphere.
 Camera frameSphere(const BoundingSphere& sphere);
 
+//! Which instance a G-buffer triangle id belongs to: FrameRenderer draws the
+//! scene's instances in order and numbers their triangles on.
+class InstanceIds {
+public:
+    explicit InstanceIds(const Scene& scene);
+    //! The instance index, or 0xFFFFFFFF for the background (or an id beyond the scene).
+    uint32_t instanceOf(uint32_t primId) const;
+
+private:
+    std::vector<uint32_t> mFirst;  // each instance's first triangle id, then the total
+};
+
 }  // namespace obscura
