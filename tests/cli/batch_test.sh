@@ -40,4 +40,15 @@ cmp room.camera.json out/room.camera.json || { echo "batch: camera.json differs 
 [ -s shard/pose.png ] && [ -s shard/room-default.png ] && [ ! -e shard/room.png ] || { echo "batch: --shard 1/2 picked the wrong views"; ls shard; exit 1; }
 "$obscura" batch views.jsonl default --detail 0.25 -o shard --shard 1/2 --skip-existing > /dev/null
 [ "$(grep -c '"status":"skipped"' shard/results.jsonl)" -eq 2 ] || { echo "batch: --skip-existing did not skip"; cat shard/results.jsonl; exit 1; }
+# --shard auto: a Slurm array task, then a Kubernetes Indexed Job (which needs --shard-count).
+SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 "$obscura" batch views.jsonl default --detail 0.25 -o slurm --shard auto > /dev/null
+JOB_COMPLETION_INDEX=1 "$obscura" batch views.jsonl default --detail 0.25 -o k8s --shard auto --shard-count 2 --results k8s/r.jsonl > /dev/null
+for d in slurm k8s; do
+  [ -s $d/pose.png ] && [ -s $d/room-default.png ] && [ ! -e $d/room.png ] || { echo "batch: --shard auto ($d) picked the wrong views"; ls $d; exit 1; }
+done
+[ -s k8s/r.jsonl ] && [ ! -e k8s/results.jsonl ] || { echo "batch: --results was not where the results went"; ls k8s; exit 1; }
+if JOB_COMPLETION_INDEX=1 "$obscura" batch views.jsonl default -o k8s --shard auto > /dev/null 2> err.txt; then
+  echo "batch: --shard auto with JOB_COMPLETION_INDEX but no --shard-count succeeded"; exit 1
+fi
+grep -q "shard-count" err.txt || { echo "batch: the error does not name --shard-count"; cat err.txt; exit 1; }
 echo "batch: ok"

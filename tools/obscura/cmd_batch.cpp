@@ -35,19 +35,20 @@ struct BatchOptions {
     std::string manifest;
     int shardIndex = 0, shardCount = 1;
     bool skipExisting = false;
+    std::string results;  // --results FILE; default DIR/results.jsonl
+    bool shardAuto = false;
+    int autoCount = 0;    // --shard-count N, for Kubernetes' JOB_COMPLETION_INDEX
 };
 
 double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-// --shard I/N, or auto: SLURM's array task id and count.
+// --shard I/N, or auto (resolved by resolveAutoShard once every option is read).
 bool parseShard(const std::string& text, BatchOptions* out) {
     if (text == "auto") {
-        const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-        const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-        if (!id || !count) return false;
-        return parseShard(std::string(id) + "/" + count, out);
+        out->shardAuto = true;
+        return true;
     }
     const size_t slash = text.find('/');
     if (slash == std::string::npos) return false;
@@ -68,10 +69,42 @@ int parseBatchOption(int ac, char** av, int i, void* ctx, std::string* expected)
         b->skipExisting = true;
         return 1;
     }
+    if (a == "--results") {
+        *expected = "a file name";
+        if (i + 1 >= ac) return -1;
+        b->results = av[i + 1];
+        return 2;
+    }
+    if (a == "--shard-count") {
+        *expected = "a positive integer";
+        char* end = nullptr;
+        const long n = i + 1 < ac ? std::strtol(av[i + 1], &end, 10) : 0;
+        if (i + 1 >= ac || *end != '\0' || n < 1 || n > (1 << 30)) return -1;
+        b->autoCount = int(n);
+        return 2;
+    }
     if (a != "--shard") return 0;
-    *expected = "I/N (0 <= I < N) or auto (SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT)";
+    *expected = "I/N (0 <= I < N) or auto (SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX with --shard-count)";
     if (i + 1 >= ac || !parseShard(av[i + 1], b)) return -1;
     return 2;
+}
+
+// --shard auto: a Slurm array task (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT), else a
+// Kubernetes Indexed Job (JOB_COMPLETION_INDEX of --shard-count). An error message, or empty.
+std::string resolveAutoShard(BatchOptions* b) {
+    if (!b->shardAuto) return "";
+    if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID"); id && std::getenv("SLURM_ARRAY_TASK_COUNT")) {
+        if (!parseShard(std::string(id) + "/" + std::getenv("SLURM_ARRAY_TASK_COUNT"), b))
+            return "--shard auto: SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT are not I and N with 0 <= I < N";
+        return "";
+    }
+    if (const char* index = std::getenv("JOB_COMPLETION_INDEX")) {
+        if (b->autoCount < 1) return "--shard auto: JOB_COMPLETION_INDEX is set; give the job's completions with --shard-count N";
+        if (!parseShard(std::string(index) + "/" + std::to_string(b->autoCount), b))
+            return "--shard auto: JOB_COMPLETION_INDEX is not an index below --shard-count";
+        return "";
+    }
+    return "--shard auto: neither SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT nor JOB_COMPLETION_INDEX is set";
 }
 
 glm::vec3 vec3(const Json& j, const char* field) {
@@ -271,7 +304,8 @@ int runBatch(int argc, char** argv) {
     BatchOptions b;
     CommonOptions opt;
     if (argc < 3 || argv[2][0] == '-') {
-        std::printf("usage: obscura batch MANIFEST.jsonl [SCENE] -o DIR [--shard I/N|auto] [--skip-existing] [options]\n\n"
+        std::printf("usage: obscura batch MANIFEST.jsonl [SCENE] -o DIR [--shard I/N|auto [--shard-count N]] [--skip-existing]\n"
+                    "                     [--results FILE] [options]\n\n"
                     "Renders one view per line of MANIFEST, a JSON object such as\n"
                     "  {\"scene\": \"model.glb\", \"width\": 640, \"height\": 480, \"name\": \"view0001\",\n"
                     "   \"camera\": {\"eye\": [4, 2, 6], \"target\": [0, 0.5, 0], \"up\": [0, 1, 0], \"fov\": 50, \"near\": 0.1, \"far\": 100},\n"
@@ -279,7 +313,7 @@ int runBatch(int argc, char** argv) {
                     "(a camera may give \"pose\": 16 numbers, row-major camera-to-world, OpenGL axes, or \"intrinsics\":\n"
                     "{\"fx\", \"fy\", \"cx\", \"cy\"} (pixels, origin at the top-left corner); scene defaults to SCENE, name to the\n"
                     "line number, width and height to --width and --height). Writes DIR/NAME.png (and NAME.AOV.exr),\n"
-                    "DIR/results.jsonl (status and timings per view); each scene is loaded once. Exit status 3 if\n"
+                    "DIR/results.jsonl or --results FILE (status and timings per view); each scene is loaded once. Exit status 3 if\n"
                     "any view failed (the others are still written).\n\n%s",
                     commonOptionsHelp());
         return argc < 3 ? kExitUsage : kExitOk;
@@ -291,6 +325,10 @@ int runBatch(int argc, char** argv) {
     }
     if (opt.output.empty()) {
         std::fprintf(stderr, "obscura batch: -o DIR is required\n");
+        return kExitUsage;
+    }
+    if (const std::string err = resolveAutoShard(&b); !err.empty()) {
+        std::fprintf(stderr, "obscura batch: %s\n", err.c_str());
         return kExitUsage;
     }
     std::error_code ec;
@@ -325,14 +363,14 @@ int runBatch(int argc, char** argv) {
         writer.push(result["name"], std::move(files), result);
     }
     const std::vector<Json> results = writer.finish();
-    std::ofstream out(std::filesystem::path(opt.output) / "results.jsonl");
+    const std::string resultsPath = b.results.empty() ? (std::filesystem::path(opt.output) / "results.jsonl").string() : b.results;
+    std::ofstream out(resultsPath);
     for (const Json& r : results) {
         out << r.dump() << "\n";
         if (r.value("status", "") == "error") ++failed;
     }
     out.close();
-    std::fprintf(stderr, "obscura batch: %zu views, %zu failed; results in %s/results.jsonl\n", results.size(), failed,
-                 opt.output.c_str());
+    std::fprintf(stderr, "obscura batch: %zu views, %zu failed; results in %s\n", results.size(), failed, resultsPath.c_str());
     return failed ? kExitBadInput : (out ? kExitOk : kExitOutput);
 }
 

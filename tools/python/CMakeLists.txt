@@ -16,7 +16,8 @@ set(OBSCURA_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")
 set_target_properties(_obscura PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura)
 # Copied at configure time; an edit re-runs the configure step.
 configure_file(obscura/__init__.py ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura/__init__.py COPYONLY)
+configure_file(obscura/dask.py ${OBSCURA_PYTHON_PACKAGE_DIR}/obscura/dask.py COPYONLY)
 # Relative to the install prefix: /usr/local/lib/python3.X/dist-packages, on Debian's python3 path.
 set(OBSCURA_PYTHON_SITE lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
 install(TARGETS _obscura LIBRARY DESTINATION ${OBSCURA_PYTHON_SITE}/obscura COMPONENT python)
-install(FILES obscura/__init__.py DESTINATION ${OBSCURA_PYTHON_SITE}/obscura COMPONENT python)
+install(FILES obscura/__init__.py obscura/dask.py DESTINATION ${OBSCURA_PYTHON_SITE}/obscura COMPONENT python)

@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev clang libclang-rt-14-dev
   assimp-testmodels fonts-dejavu-core
   libsdl2-dev xvfb xauth
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed
 )
 # Embree is optional at build time (the ray-traced reference AO); installed where Debian
 # ships it, so the reference and AO-quality tests run in CI instead of being skipped.
