@@ -64,7 +64,7 @@ Status writeAtomically(const std::string& path, OIIO::ImageSpec spec, OIIO::Type
 
 }  // namespace
 
-Status writeRgba8(const std::string& path, int width, int height, const uint32_t* pixels, int stride) {
+Status writeRgba8(const std::string& path, int width, int height, const uint32_t* pixels, int stride, bool opaque) {
     const std::string ext = extensionOf(path);
     if (ext == ".exr") {
         // EXR holds linear float: decode the sRGB codes (alpha is already linear).
@@ -80,7 +80,7 @@ Status writeRgba8(const std::string& path, int width, int height, const uint32_t
             }
         return writeFloat(path, width, height, 4, linear.data());
     }
-    const bool dropAlpha = ext == ".jpg" || ext == ".jpeg";
+    const bool dropAlpha = ext == ".jpg" || ext == ".jpeg" || opaque;
     const int channels = dropAlpha ? 3 : 4;
     std::vector<uint8_t> packed;
     const void* data = pixels;
@@ -96,6 +96,10 @@ Status writeRgba8(const std::string& path, int width, int height, const uint32_t
     }
     OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
+    // Batches of small renders were bound by the PNG encoder at zlib's default
+    // level and adaptive filtering; these cost 3% in size (docs/performance.md).
+    spec.attribute("png:compressionLevel", 1);
+    spec.attribute("png:filter", 8);  // PNG_FILTER_NONE
     return writeAtomically(path, spec, OIIO::TypeDesc::UINT8, data, yStride);
 }
 

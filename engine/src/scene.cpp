@@ -123,8 +123,9 @@ InstanceIds::InstanceIds(const Scene& scene) {
     mFirst.push_back(total);
 }
 
-uint32_t InstanceIds::instanceOf(uint32_t primId) const {
+uint32_t InstanceIds::instanceOf(uint32_t primId, uint32_t hint) const {
     if (primId >= mFirst.back()) return 0xFFFFFFFFu;
+    if (hint < mFirst.size() - 1 && primId >= mFirst[hint] && primId < mFirst[hint + 1]) return hint;
     return uint32_t(std::upper_bound(mFirst.begin(), mFirst.end(), primId) - mFirst.begin() - 1);
 }
 

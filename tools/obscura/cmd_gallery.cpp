@@ -87,7 +87,7 @@ int runGallery(int argc, char** argv) {
             return kExitUsage;
         }
         const std::string path = (std::filesystem::path(opt.output) / (std::string(fig.file) + ".png")).string();
-        if (Status s = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width); !s.ok()) {
+        if (Status s = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width, true); !s.ok()) {
             std::fprintf(stderr, "obscura gallery: %s\n", s.message.c_str());
             return kExitOutput;
         }

@@ -92,7 +92,7 @@ int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& s
         char suffix[32];
         std::snprintf(suffix, sizeof suffix, ".f%03d", f);
         const std::string path = ((out.parent_path() / out.stem()).string() + suffix) + out.extension().string();
-        if (Status w = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width); !w.ok())
+        if (Status w = writeRgba8(path, opt.width, opt.height, renderer.image().data(), opt.width, true); !w.ok())
             return fail(kExitOutput, w.message);
     }
     return kExitOk;
@@ -129,7 +129,7 @@ int writeOutputs(const CommonOptions& opt, const LoadedScene& loaded, const Fram
                  std::vector<std::string>* hashes) {
     const IdSource ids{&loaded.scene, &loaded.instances};
     const uint32_t* finalImage = opt.aoReference ? reference.image.data() : renderer.image().data();
-    if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width); !s.ok()) return fail(kExitOutput, s.message);
+    if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width, true); !s.ok()) return fail(kExitOutput, s.message);
     const PlaneView referenceAo{reference.ao.data(), opt.width, opt.height, opt.width};
     auto hashLine = [](int w, int h, const std::string& format, const void* data) {
         return std::to_string(w) + "x" + std::to_string(h) + " " + format + " " +

@@ -129,7 +129,7 @@ int saveScreenshot(const Window& w, int width, int height, const std::string& pa
         std::fprintf(stderr, "obscura view: cannot read the window back: %s\n", SDL_GetError());
         return kExitOutput;
     }
-    if (Status s = writeRgba8(path, width, height, shot.data(), width); !s.ok()) {
+    if (Status s = writeRgba8(path, width, height, shot.data(), width, true); !s.ok()) {
         std::fprintf(stderr, "obscura view: %s\n", s.message.c_str());
         return kExitOutput;
     }

@@ -20,6 +20,7 @@ OutputFile imageOutput(const std::string& path, const FrameRenderer& renderer) {
     f.height = renderer.settings().height;
     f.channels = 4;
     f.rgba = renderer.image();
+    f.opaque = true;
     return f;
 }
 
@@ -43,6 +44,7 @@ OutputFile aovOutput(const std::string& aov, const std::string& path, const Fram
         const Scene* scene = idSource ? idSource->scene : nullptr;
         const InstanceIds instances = scene ? InstanceIds(*scene) : InstanceIds(Scene{});
         const std::vector<GltfInstanceInfo>* info = idSource ? idSource->instances : nullptr;
+        uint32_t last = kNoId;
         for (int y = 0; y < gb.height; ++y)
             for (int x = 0; x < gb.width; ++x) {
                 const uint32_t prim = gb.primId[size_t(y) * size_t(gb.stride) + size_t(x)];
@@ -51,8 +53,9 @@ OutputFile aovOutput(const std::string& aov, const std::string& path, const Fram
                     out = prim;
                     continue;
                 }
-                const uint32_t i = instances.instanceOf(prim);
+                const uint32_t i = instances.instanceOf(prim, last);
                 if (i == kNoId || !scene) continue;
+                last = i;
                 const bool known = info && i < info->size();
                 if (aov == "instance") out = i;
                 else if (aov == "mesh") out = scene->instances[i].mesh;
@@ -189,7 +192,7 @@ Status writeOutput(const OutputFile& f) {
         if (ec) return Status::error(StatusCode::kIoError, f.path + ": " + ec.message());
         return Status::success();
     }
-    if (!f.rgba.empty()) return writeRgba8(f.path, f.width, f.height, f.rgba.data(), f.width);
+    if (!f.rgba.empty()) return writeRgba8(f.path, f.width, f.height, f.rgba.data(), f.width, f.opaque);
     if (!f.ids.empty()) return writeUint32(f.path, f.width, f.height, f.ids.data());
     return writeFloat(f.path, f.width, f.height, f.channels, f.values.data());
 }

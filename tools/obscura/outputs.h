@@ -17,6 +17,7 @@ struct OutputFile {
     std::vector<float> values;   // float passes, `channels` per pixel
     std::vector<uint32_t> ids;   // an id pass, one per pixel
     std::string text;            // a text file (when there are no pixels)
+    bool opaque = false;         // rgba: a rendered image, written without alpha (writeRgba8)
 };
 
 //! The final image.

@@ -106,6 +106,7 @@ PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& cam
     f.nodeId = planeArray<uint32_t>(H, W, 1);
     f.semanticId = planeArray<int32_t>(H, W, 1);
     const InstanceIds ids(scene);
+    uint32_t lastInstance = kNoPrimitive;
     f.view = viewMatrix(camera);
     f.projection = projectionMatrix(camera, W, H);
     const std::vector<uint32_t>& image = r.image();
@@ -144,8 +145,8 @@ PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& cam
             for (int c = 0; c < 4; ++c) albedo(y, x, c) = uint8_t(g.albedo[gi] >> (8 * c));
             uint32_t instance = kNoPrimitive, mesh = kNoPrimitive, material = kNoPrimitive, node = kNoPrimitive;
             int32_t semantic = -1;
-            if (const uint32_t i = ids.instanceOf(p); i != kNoPrimitive) {
-                instance = i;
+            if (const uint32_t i = ids.instanceOf(p, lastInstance); i != kNoPrimitive) {
+                instance = lastInstance = i;
                 mesh = scene.instances[instance].mesh;
                 material = scene.instances[instance].material;
                 if (instance < source.instances.size()) {

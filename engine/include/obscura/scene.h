@@ -137,8 +137,9 @@ Camera frameSphere(const BoundingSphere& sphere);
 class InstanceIds {
 public:
     explicit InstanceIds(const Scene& scene);
-    //! The instance index, or 0xFFFFFFFF for the background (or an id beyond the scene).
-    uint32_t instanceOf(uint32_t primId) const;
+    //! The instance index, or 0xFFFFFFFF for the background (or an id beyond the
+    //! scene). `hint`, the last answer, is tried first: neighbouring pixels mostly agree.
+    uint32_t instanceOf(uint32_t primId, uint32_t hint = 0xFFFFFFFFu) const;
 
 private:
     std::vector<uint32_t> mFirst;  // each instance's first triangle id, then the total

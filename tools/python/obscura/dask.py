@@ -49,10 +49,12 @@ def render_manifest(client, manifest, out_dir, scene=None, options=(), cli=None,
     manifest = os.path.abspath(manifest)
     out_dir = os.path.abspath(out_dir)
     cli = cli or os.environ.get("OBSCURA_CLI") or shutil.which("obscura") or "obscura"
+    client.wait_for_workers(1)
     workers = sorted(client.scheduler_info()["workers"])
-    count = shards or max(1, len(workers))
+    count = shards or len(workers)
+    # Shard i on worker i (round robin), so that each worker gets its share; another may take it over.
     futures = [client.submit(_run_shard, cli, manifest, scene, out_dir, i, count, tuple(options),
-                             workers=[workers[i % len(workers)]] if workers else None, allow_other_workers=True, pure=False)
+                             workers=[workers[i % len(workers)]], allow_other_workers=True, pure=False)
                for i in range(count)]
     results = []
     for shard in client.gather(futures):
