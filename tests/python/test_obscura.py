@@ -315,4 +315,15 @@ def test_the_cli_id_passes_are_the_python_arrays(tmp_path):
     ids = json.loads((tmp_path / "q.ids.json").read_text())
     assert ids["background"] == 0xFFFFFFFF
     assert [i["node_name"] for i in ids["instances"]] == ["left", "right"]
-    assert [i["semantic"] for i in ids["instances"]] == [7, 3]
+    assert [i["semantic_id"] for i in ids["instances"]] == [7, 3]
+
+
+def test_a_name_to_class_map_overrides_the_files_classes(tmp_path):
+    path = tmp_path / "quads.gltf"
+    write_two_quads(path)
+    # "left" names a node (class 7 in the file), "quad" the mesh both instances share.
+    scene = obscura.load(str(path), classes={"left": 11, "quad": 5})
+    f = obscura.Renderer(width=120, height=60, threads=2).render(scene, obscura.Camera.look_at((0, 0, 4), (0, 0, 0), fov=60))
+    row = f.semantic_id[30]
+    assert row[44] == 11 and row[75] == 5 and row[60] == -1
+    assert [i["semantic_id"] for i in scene.id_map()] == [11, 5]

@@ -121,7 +121,7 @@ OutputFile idsOutput(const std::string& path, const IdSource& ids) {
             j["node"] = g.node;
             j["node_name"] = g.nodeName;
             j["mesh_name"] = g.meshName;
-            j["semantic"] = g.semanticId >= 0 ? Json(g.semanticId) : Json(nullptr);
+            j["semantic_id"] = g.semanticId;  // -1: none (the pass's background value there)
         }
         instances.push_back(j);
     }

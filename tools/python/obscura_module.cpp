@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <map>
 
 #include <algorithm>
 #include <filesystem>
@@ -44,7 +45,7 @@ struct PyScene {
     std::vector<GltfInstanceInfo> instances;  // empty for built-in scenes
 };
 
-std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int sceneIndex) {
+std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int sceneIndex, const std::map<std::string, int>& classes) {
     auto out = std::make_shared<PyScene>();
     if (isGltfPath(nameOrPath) || std::filesystem::is_regular_file(nameOrPath)) {
         if (!std::filesystem::is_regular_file(nameOrPath)) {
@@ -60,6 +61,12 @@ std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int s
         out->cameras = std::move(result.cameras);
         out->warnings = std::move(result.warnings);
         out->instances = std::move(result.instances);
+        // The caller's classes by node name, else by mesh name, over the file's extras.
+        for (GltfInstanceInfo& info : out->instances) {
+            auto it = classes.find(info.nodeName);
+            if (it == classes.end() || info.nodeName.empty()) it = info.meshName.empty() ? classes.end() : classes.find(info.meshName);
+            if (it != classes.end()) info.semanticId = it->second;
+        }
         return out;
     }
     std::optional<Scene> builtin = makeBuiltinScene(nameOrPath, detail);
@@ -353,8 +360,11 @@ PYBIND11_MODULE(_obscura, m) {
         });
 
     m.def("load", &load, py::arg("scene"), py::arg("detail") = 1.0f, py::arg("gltf_scene") = -1,
+          py::arg("classes") = std::map<std::string, int>{},
           "A glTF 2.0 file (.gltf/.glb) or a built-in scene's name; raises ValueError for a missing file or an "
-          "unknown name, RuntimeError for a malformed or unsupported file (warnings in Scene.warnings)");
+          "unknown name, RuntimeError for a malformed or unsupported file (warnings in Scene.warnings). "
+          "classes: {name: class id}, the semantic_id of instances whose node (else mesh) has that name, "
+          "over the file's extras.semantic_id");
     m.def("builtin_scenes", &builtinNames, "the built-in scenes' names, the default one first");
 
     py::class_<PyFrame>(m, "Frame")
