@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <cstring>
 #include <optional>
 #include <string>
 
@@ -75,99 +76,184 @@ std::shared_ptr<PyScene> load(const std::string& nameOrPath, float detail, int s
     return out;
 }
 
-// One rendered frame: its own copies of the renderer's outputs (the renderer
-// reuses its buffers for the next frame).
+class BufferPool;
+
+// One rendered frame: its own copies of the renderer's planes (the renderer
+// reuses its buffers for the next frame), taken with one copy each. What is
+// derived from them (distance, decoded normals, ids) is computed on first use.
 struct PyFrame {
-    py::array_t<uint8_t> color;
-    py::array_t<float> depth, distance, normal, ao;
-    py::array_t<uint8_t> albedo;
-    py::array_t<uint32_t> primitiveId, instanceId, meshId, materialId, nodeId;
-    py::array_t<int32_t> semanticId;
+    int width = 0, height = 0;
+    py::array_t<uint8_t> color, albedo;  // HxWx4, views of RGBA8 words
+    py::array_t<float> depth, ao;
+    py::array_t<uint32_t> primitiveId;
+    std::vector<uint32_t> packedNormal;  // octahedral, as the G-buffer holds it
+    std::shared_ptr<const PyScene> scene;
+    std::shared_ptr<BufferPool> pool;
+    Camera camera;
     FrameTimings timings;
     glm::mat4 view{1.0f}, projection{1.0f};
+    // Computed on first use.
+    std::optional<py::array_t<float>> distance, normal;
+    std::optional<py::array_t<uint32_t>> instanceId, meshId, materialId, nodeId;
+    std::optional<py::array_t<int32_t>> semanticId;
+};
+
+// Buffers of frames Python has let go, kept for the next frames: a fresh
+// megabyte-sized allocation is a fresh mapping, and faulting its pages in cost
+// more than rendering a small frame. One pool per renderer, shared with the
+// arrays it handed out (they may outlive it). Used with the GIL held.
+class BufferPool {
+public:
+    ~BufferPool() {
+        for (auto& [bytes, list] : mFree)
+            for (void* p : list) std::free(p);
+    }
+    void* take(size_t bytes) {
+        auto& list = mFree[bytes];
+        if (list.empty()) return std::malloc(std::max<size_t>(bytes, 1));
+        void* p = list.back();
+        list.pop_back();
+        return p;
+    }
+    void give(size_t bytes, void* p) {
+        auto& list = mFree[bytes];
+        if (list.size() < kKeptPerSize) list.push_back(p);
+        else std::free(p);
+    }
+
+private:
+    static constexpr size_t kKeptPerSize = 32;  // frames alive at once, per plane kind, beyond which memory is returned
+    std::map<size_t, std::vector<void*>> mFree;
 };
 
 template <class T>
-py::array_t<T> planeArray(int height, int width, int channels) {
-    if (channels == 1) return py::array_t<T>({height, width});
-    return py::array_t<T>({height, width, channels});
+py::array_t<T> planeArray(const std::shared_ptr<BufferPool>& pool, int height, int width, int channels) {
+    const size_t bytes = size_t(height) * size_t(width) * size_t(channels) * sizeof(T);
+    void* data = pool->take(bytes);
+    if (!data) throw std::bad_alloc();
+    struct Lease {
+        std::shared_ptr<BufferPool> pool;
+        size_t bytes;
+        void* data;
+    };
+    py::capsule base(new Lease{pool, bytes, data}, [](void* lease) {
+        auto* l = static_cast<Lease*>(lease);
+        l->pool->give(l->bytes, l->data);
+        delete l;
+    });
+    std::vector<py::ssize_t> shape{height, width};
+    if (channels > 1) shape.push_back(channels);
+    return py::array_t<T>(shape, static_cast<T*>(data), base);
 }
 
+// Rows of a strided plane into a packed HxW(xC) array.
+template <class T, class U>
+void copyRows(const U* src, int stride, int width, int height, py::array_t<T>& dst) {
+    char* out = reinterpret_cast<char*>(dst.mutable_data());
+    const size_t rowBytes = size_t(width) * sizeof(U);
+    for (int y = 0; y < height; ++y) std::memcpy(out + size_t(y) * rowBytes, src + size_t(y) * size_t(stride), rowBytes);
+}
 
-PyFrame collect(const FrameRenderer& r, const PyScene& source, const Camera& camera) {
-    const Scene& scene = source.scene;
+PyFrame collect(const FrameRenderer& r, const std::shared_ptr<PyScene>& source, const Camera& camera,
+                const std::shared_ptr<BufferPool>& pool) {
     const FrameSettings& fs = r.settings();
     const int W = fs.width, H = fs.height;
     const GBufferConstView g = r.gbuffer().view();
     PyFrame f;
-    f.color = planeArray<uint8_t>(H, W, 4);
-    f.depth = planeArray<float>(H, W, 1);
-    f.distance = planeArray<float>(H, W, 1);
-    f.normal = planeArray<float>(H, W, 3);
-    f.ao = planeArray<float>(H, W, 1);
-    f.albedo = planeArray<uint8_t>(H, W, 4);
-    f.primitiveId = planeArray<uint32_t>(H, W, 1);
-    f.instanceId = planeArray<uint32_t>(H, W, 1);
-    f.meshId = planeArray<uint32_t>(H, W, 1);
-    f.materialId = planeArray<uint32_t>(H, W, 1);
-    f.nodeId = planeArray<uint32_t>(H, W, 1);
-    f.semanticId = planeArray<int32_t>(H, W, 1);
-    const InstanceIds ids(scene);
-    uint32_t lastInstance = kNoPrimitive;
+    f.width = W;
+    f.height = H;
+    f.scene = source;
+    f.pool = pool;
+    f.camera = camera;
     f.view = viewMatrix(camera);
     f.projection = projectionMatrix(camera, W, H);
-    const std::vector<uint32_t>& image = r.image();
+    f.color = planeArray<uint8_t>(pool, H, W, 4);
+    copyRows(r.image().data(), W, W, H, f.color);
+    f.depth = planeArray<float>(pool, H, W, 1);
+    copyRows(g.depth, g.stride, W, H, f.depth);
+    f.albedo = planeArray<uint8_t>(pool, H, W, 4);
+    copyRows(g.albedo, g.stride, W, H, f.albedo);
+    f.primitiveId = planeArray<uint32_t>(pool, H, W, 1);
+    copyRows(g.primId, g.stride, W, H, f.primitiveId);
     const PlaneView ao = r.ao().ao();
-    auto color = f.color.mutable_unchecked<3>();
-    auto depth = f.depth.mutable_unchecked<2>();
-    auto distance = f.distance.mutable_unchecked<2>();
-    auto normal = f.normal.mutable_unchecked<3>();
-    auto aoOut = f.ao.mutable_unchecked<2>();
-    auto prim = f.primitiveId.mutable_unchecked<2>();
-    auto albedo = f.albedo.mutable_unchecked<3>();
-    auto instanceId = f.instanceId.mutable_unchecked<2>();
-    auto meshId = f.meshId.mutable_unchecked<2>();
-    auto materialId = f.materialId.mutable_unchecked<2>();
-    auto nodeId = f.nodeId.mutable_unchecked<2>();
-    auto semanticId = f.semanticId.mutable_unchecked<2>();
+    f.ao = planeArray<float>(pool, H, W, 1);
+    copyRows(ao.data, ao.stride, W, H, f.ao);
+    f.packedNormal.resize(size_t(W) * size_t(H));
+    for (int y = 0; y < H; ++y)
+        std::memcpy(f.packedNormal.data() + size_t(y) * size_t(W), g.normal + size_t(y) * size_t(g.stride), size_t(W) * 4);
+    return f;
+}
+
+const py::array_t<float>& frameDistance(PyFrame& f) {
+    if (f.distance) return *f.distance;
+    const int W = f.width, H = f.height;
+    py::array_t<float> out = planeArray<float>(f.pool, H, W, 1);
+    auto distance = out.mutable_unchecked<2>();
+    auto depth = f.depth.unchecked<2>();
     const float invFx = 1.0f / f.projection[0][0], invFy = 1.0f / f.projection[1][1];
-    const bool parallelRays = camera.orthographic;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
-            const uint32_t rgba = image[size_t(y) * size_t(W) + size_t(x)];
-            for (int c = 0; c < 4; ++c) color(y, x, c) = uint8_t(rgba >> (8 * c));
-            const size_t gi = size_t(y) * size_t(g.stride) + size_t(x);
-            const float d = g.depth[gi];
-            depth(y, x) = d;
+            const float d = depth(y, x);
             // Ray length to the surface: depth times the pixel's ray at unit depth
             // (relative to where the view axis meets the image); parallel rays: the depth.
-            const float rx = (2.0f * (float(x) + 0.5f) / float(W) - 1.0f - camera.principalShift.x) * invFx;
-            const float ry = (1.0f - 2.0f * (float(y) + 0.5f) / float(H) - camera.principalShift.y) * invFy;
-            distance(y, x) = !(d > 0.0f) ? 0.0f : parallelRays ? d : d * std::sqrt(rx * rx + ry * ry + 1.0f);
-            const glm::vec3 n = d > 0.0f ? decodeOctahedral(g.normal[gi]) : glm::vec3(0.0f);
-            for (int c = 0; c < 3; ++c) normal(y, x, c) = n[c];
-            aoOut(y, x) = ao.data[size_t(y) * size_t(ao.stride) + size_t(x)];
-            const uint32_t p = g.primId[gi];
-            prim(y, x) = p;
-            for (int c = 0; c < 4; ++c) albedo(y, x, c) = uint8_t(g.albedo[gi] >> (8 * c));
-            uint32_t instance = kNoPrimitive, mesh = kNoPrimitive, material = kNoPrimitive, node = kNoPrimitive;
-            int32_t semantic = -1;
-            if (const uint32_t i = ids.instanceOf(p, lastInstance); i != kNoPrimitive) {
-                instance = lastInstance = i;
-                mesh = scene.instances[instance].mesh;
-                material = scene.instances[instance].material;
-                if (instance < source.instances.size()) {
-                    node = uint32_t(source.instances[instance].node);
-                    semantic = source.instances[instance].semanticId;
-                }
-            }
-            nodeId(y, x) = node;
-            semanticId(y, x) = semantic;
-            instanceId(y, x) = instance;
-            meshId(y, x) = mesh;
-            materialId(y, x) = material;
+            const float rx = (2.0f * (float(x) + 0.5f) / float(W) - 1.0f - f.camera.principalShift.x) * invFx;
+            const float ry = (1.0f - 2.0f * (float(y) + 0.5f) / float(H) - f.camera.principalShift.y) * invFy;
+            distance(y, x) = !(d > 0.0f) ? 0.0f : f.camera.orthographic ? d : d * std::sqrt(rx * rx + ry * ry + 1.0f);
         }
-    return f;
+    f.distance = std::move(out);
+    return *f.distance;
+}
+
+const py::array_t<float>& frameNormal(PyFrame& f) {
+    if (f.normal) return *f.normal;
+    py::array_t<float> out = planeArray<float>(f.pool, f.height, f.width, 3);
+    auto normal = out.mutable_unchecked<3>();
+    auto depth = f.depth.unchecked<2>();
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            const glm::vec3 n = depth(y, x) > 0.0f ? decodeOctahedral(f.packedNormal[size_t(y) * size_t(f.width) + size_t(x)]) : glm::vec3(0.0f);
+            for (int c = 0; c < 3; ++c) normal(y, x, c) = n[c];
+        }
+    f.normal = std::move(out);
+    return *f.normal;
+}
+
+// The five id planes at once (one instance lookup per pixel serves them all).
+void frameIds(PyFrame& f) {
+    if (f.instanceId) return;
+    const int W = f.width, H = f.height;
+    const PyScene& source = *f.scene;
+    const Scene& scene = source.scene;
+    py::array_t<uint32_t> instanceId = planeArray<uint32_t>(f.pool, H, W, 1), meshId = planeArray<uint32_t>(f.pool, H, W, 1),
+                          materialId = planeArray<uint32_t>(f.pool, H, W, 1), nodeId = planeArray<uint32_t>(f.pool, H, W, 1);
+    py::array_t<int32_t> semanticId = planeArray<int32_t>(f.pool, H, W, 1);
+    uint32_t* inst = instanceId.mutable_data();
+    uint32_t* mesh = meshId.mutable_data();
+    uint32_t* material = materialId.mutable_data();
+    uint32_t* node = nodeId.mutable_data();
+    int32_t* semantic = semanticId.mutable_data();
+    const uint32_t* prim = f.primitiveId.data();
+    const InstanceIds ids(scene);
+    uint32_t last = kNoPrimitive;
+    for (size_t i = 0; i < size_t(W) * size_t(H); ++i) {
+        inst[i] = mesh[i] = material[i] = node[i] = kNoPrimitive;
+        semantic[i] = -1;
+        const uint32_t k = ids.instanceOf(prim[i], last);
+        if (k == kNoPrimitive) continue;
+        last = k;
+        inst[i] = k;
+        mesh[i] = scene.instances[k].mesh;
+        material[i] = scene.instances[k].material;
+        if (k < source.instances.size()) {
+            node[i] = uint32_t(source.instances[k].node);
+            semantic[i] = source.instances[k].semanticId;
+        }
+    }
+    f.instanceId = std::move(instanceId);
+    f.meshId = std::move(meshId);
+    f.materialId = std::move(materialId);
+    f.nodeId = std::move(nodeId);
+    f.semanticId = std::move(semanticId);
 }
 
 // The renderer with its scheduler, and the scene it last uploaded.
@@ -194,7 +280,7 @@ public:
             if (s.ok()) s = mRenderer->render(camera, mScheduler, &timings);
         }
         throwIfFailed(s);
-        PyFrame f = collect(*mRenderer, *scene, camera);
+        PyFrame f = collect(*mRenderer, scene, camera, mPool);
         f.timings = timings;
         return f;
     }
@@ -216,6 +302,7 @@ private:
     FrameSettings mSettings;
     std::unique_ptr<FrameRenderer> mRenderer;
     std::shared_ptr<PyScene> mScene;  // keeps the borrowed scene alive
+    std::shared_ptr<BufferPool> mPool = std::make_shared<BufferPool>();
 };
 
 py::array_t<float> matrixArray(const glm::mat4& m) {
@@ -370,16 +457,23 @@ PYBIND11_MODULE(_obscura, m) {
     py::class_<PyFrame>(m, "Frame")
         .def_readonly("color", &PyFrame::color, "HxWx4 uint8, sRGB RGBA")
         .def_readonly("depth", &PyFrame::depth, "HxW float32, view-space z (distance along the view axis); 0 = background")
-        .def_readonly("distance", &PyFrame::distance, "HxW float32, distance from the eye along the pixel's ray; 0 = background")
-        .def_readonly("normal", &PyFrame::normal, "HxWx3 float32, unit normal in camera space (OpenGL axes); 0 = background")
+        .def_property_readonly("distance", &frameDistance,
+                               "HxW float32, distance from the eye along the pixel's ray (computed on first use); 0 = background")
+        .def_property_readonly("normal", &frameNormal,
+                               "HxWx3 float32, unit normal in camera space (OpenGL axes; computed on first use); 0 = background")
         .def_readonly("ao", &PyFrame::ao, "HxW float32, ambient occlusion, 1 = open")
         .def_readonly("albedo", &PyFrame::albedo, "HxWx4 uint8, the surface's base colour (sRGB RGB), unlit; A its material's baked occlusion (255 = none)")
         .def_readonly("primitive_id", &PyFrame::primitiveId, "HxW uint32, triangle index in draw order; 0xFFFFFFFF = background")
-        .def_readonly("instance_id", &PyFrame::instanceId, "HxW uint32, index into the scene's instances (glTF: mesh nodes in traversal order); 0xFFFFFFFF = background")
-        .def_readonly("mesh_id", &PyFrame::meshId, "HxW uint32, the instance's mesh; 0xFFFFFFFF = background")
-        .def_readonly("material_id", &PyFrame::materialId, "HxW uint32, the instance's material; 0xFFFFFFFF = background")
-        .def_readonly("node_id", &PyFrame::nodeId, "HxW uint32, the glTF node; 0xFFFFFFFF = background or a built-in scene")
-        .def_readonly("semantic_id", &PyFrame::semanticId, "HxW int32, extras.semantic_id of the node, its mesh or an ancestor; -1 = none or background")
+        .def_property_readonly("instance_id", [](PyFrame& f) { frameIds(f); return *f.instanceId; },
+                               "HxW uint32, index into the scene's instances (glTF: mesh nodes in traversal order); 0xFFFFFFFF = background")
+        .def_property_readonly("mesh_id", [](PyFrame& f) { frameIds(f); return *f.meshId; },
+                               "HxW uint32, the instance's mesh; 0xFFFFFFFF = background")
+        .def_property_readonly("material_id", [](PyFrame& f) { frameIds(f); return *f.materialId; },
+                               "HxW uint32, the instance's material; 0xFFFFFFFF = background")
+        .def_property_readonly("node_id", [](PyFrame& f) { frameIds(f); return *f.nodeId; },
+                               "HxW uint32, the glTF node; 0xFFFFFFFF = background or a built-in scene")
+        .def_property_readonly("semantic_id", [](PyFrame& f) { frameIds(f); return *f.semanticId; },
+                               "HxW int32, extras.semantic_id of the node, its mesh or an ancestor (or Scene classes); -1 = none or background")
         .def_property_readonly("view_matrix", [](const PyFrame& f) { return matrixArray(f.view); })
         .def_property_readonly("projection_matrix", [](const PyFrame& f) { return matrixArray(f.projection); })
         .def_property_readonly("frame_ms", [](const PyFrame& f) { return f.timings.frameMs; });
