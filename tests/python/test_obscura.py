@@ -327,3 +327,22 @@ def test_a_name_to_class_map_overrides_the_files_classes(tmp_path):
     row = f.semantic_id[30]
     assert row[44] == 11 and row[75] == 5 and row[60] == -1
     assert [i["semantic_id"] for i in scene.id_map()] == [11, 5]
+
+
+def test_saved_arrays_are_the_clis_files(room, tmp_path):
+    cam = obscura.Camera.look_at((7.5, 2.6, 7.5), (-2, 1.6, -4), fov=60, near=0.1, far=60)
+    frame = render(room, cam)
+    obscura.save(str(tmp_path / "py.png"), frame.color)
+    obscura.save(str(tmp_path / "py.depth.exr"), frame.depth)
+    obscura.save(str(tmp_path / "py.instance.exr"), frame.instance_id)
+    subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
+                    "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", "--fov", "60", "--near", "0.1", "--far", "60",
+                    "-o", str(tmp_path / "cli.png"), "--aov", "depth,instance"], capture_output=True, check=True)
+    import filecmp
+    for name in ("depth.exr", "instance.exr"):
+        assert filecmp.cmp(tmp_path / ("py." + name), tmp_path / ("cli." + name), shallow=False), name
+    done = subprocess.run([CLI, "diff", str(tmp_path / "py.png"), str(tmp_path / "cli.png"), "--fail-above", "0"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    with pytest.raises(ValueError, match="save: expected"):
+        obscura.save(str(tmp_path / "bad.exr"), np.zeros((4, 4), dtype=np.float64).astype(np.int8))

@@ -5,6 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOBSCURA_BUILD_PYTHON=ON >/dev/null
-cmake --build build -j"$(nproc)" --target _obscura
+cmake --build build -j"$(nproc)" --target _obscura _obscura_io
 cmake --install build --component python
 /usr/bin/python3 -c "import obscura; print('installed obscura for', __import__('sys').executable)"

@@ -14,7 +14,15 @@ from ._obscura import (AoBlurMode, AoMethod, AoNoise, AoResolution, AoSettings, 
                        CompositeSettings, Frame, FrameSettings, Renderer, Scene, SimdTarget, builtin_scenes, load)
 
 __all__ = ["AoBlurMode", "AoMethod", "AoNoise", "AoResolution", "AoSettings", "AoUpsample", "Camera",
-           "CompositeSettings", "Frame", "FrameSettings", "Renderer", "Scene", "SimdTarget", "builtin_scenes", "load"]
+           "CompositeSettings", "Frame", "FrameSettings", "Renderer", "Scene", "SimdTarget", "builtin_scenes", "load", "save"]
+
+
+def save(path, array):
+    """Writes an array to an image file (to a temporary name, then renamed: never half a file):
+    uint8 HxWx4 or HxWx3 colour (.png, .jpg, .tif, .exr; alpha kept unless every pixel is opaque),
+    float32 HxW or HxWxC (.exr, .tif; a depth map), uint32 or int32 HxW ids (.exr, .tif)."""
+    from ._obscura_io import save as _save  # OpenImageIO, loaded on first use
+    _save(str(path), array)
 
 
 def _look_at(eye, target, up=(0.0, 1.0, 0.0), fov=50.0, near=0.1, far=100.0, ortho_half_height=None):
