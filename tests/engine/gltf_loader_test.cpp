@@ -622,6 +622,36 @@ TEST(GltfLoader, OrthographicViewLitAsTheSpecSays) {
     EXPECT_GT(checked, 50);
 }
 
+// The wall at z = -3 (x and y in [-4, 4], facing +z) with normals, uv (u along
+// +x, v down the wall) and, with `tangents`, TANGENT (+x, w = 1); its one
+// material `material` uses the image file `image` as texture 0. lightIntensity
+// > 0: a directional light of that intensity, rotated by `lightRotation`.
+std::string texturedWall(const std::string& material, const std::string& image, bool tangents, double lightIntensity = 0,
+                         const std::string& lightRotation = "") {
+    std::vector<uint8_t> buf;
+    append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
+    append<float>(buf, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    append<float>(buf, {0, 1, 1, 1, 1, 0, 0, 0});
+    append<float>(buf, {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    const bool lit = lightIntensity > 0;
+    return R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": )" + std::to_string(lightIntensity) + R"(}]}},
+      "scenes": [{"nodes": [0)" + (lit ? ", 1" : "") + R"(]}],
+      "nodes": [{"mesh": 0}, {"rotation": [)" + (lit ? lightRotation : "0, 0, 0, 1") + R"(], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2)" + (tangents ? R"(, "TANGENT": 3)" : "") +
+           R"(}, "indices": 4, "material": 0}]}],
+      "materials": [)" + material + R"(],
+      "textures": [{"source": 0}], "images": [{"uri": ")" + image + R"("}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
+                    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
+                    {"bufferView": 0, "byteOffset": 96, "componentType": 5126, "count": 4, "type": "VEC2"},
+                    {"bufferView": 0, "byteOffset": 128, "componentType": 5126, "count": 4, "type": "VEC4"},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 192}, {"buffer": 0, "byteOffset": 192, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+}
+
 // A normal-mapped wall facing the camera (u along +x, v down the wall, as an
 // image), one texel tilting the normal about 30 degrees towards +x and 15 up, under a
 // directional light from the right and above: each
@@ -636,28 +666,9 @@ TEST(GltfLoader, NormalMappedWallShadesWithTheMappedNormal) {
     const glm::dvec3 mapped = glm::normalize(glm::dvec3(2.0 * 191 / 255 - 1, 2.0 * 160 / 255 - 1, 2.0 * 230 / 255 - 1));
     const glm::dvec3 light = glm::normalize(glm::dvec3(0.5, 0.35, 0.8));  // towards the light
     for (const int variant : {0, 1, 2}) {  // generated tangents, tangents from the file, scale 0
-        std::vector<uint8_t> buf;
-        append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
-        append<float>(buf, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
-        append<float>(buf, {0, 1, 1, 1, 1, 0, 0, 0});
-        append<float>(buf, {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1});
-        append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
-        const std::string tangent = variant == 1 ? R"(, "TANGENT": 3)" : "";
         const std::string scale = variant == 2 ? R"(, "scale": 0)" : "";
-        const std::string json = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_lights_punctual"],
-          "extensions": {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 0.9}]}},
-          "scenes": [{"nodes": [0, 1]}],
-          "nodes": [{"mesh": 0}, {"rotation": [-0.18357676, 0.26225251, 0, 0.94737701], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
-          "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2)" + tangent + R"(}, "indices": 4, "material": 0}]}],
-          "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0}, "normalTexture": {"index": 0)" + scale + R"(}}],
-          "textures": [{"source": 0}], "images": [{"uri": "normal.png"}],
-          "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
-                        {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
-                        {"bufferView": 0, "byteOffset": 96, "componentType": 5126, "count": 4, "type": "VEC2"},
-                        {"bufferView": 0, "byteOffset": 128, "componentType": 5126, "count": 4, "type": "VEC4"},
-                        {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
-          "bufferViews": [{"buffer": 0, "byteLength": 192}, {"buffer": 0, "byteOffset": 192, "byteLength": 12}],
-          "buffers": [)" + embeddedBuffer(buf) + "]}";
+        const std::string json = texturedWall(R"({"pbrMetallicRoughness": {"metallicFactor": 0}, "normalTexture": {"index": 0)" + scale + "}}",
+                                              "normal.png", variant == 1, 0.9, "-0.18357676, 0.26225251, 0, 0.94737701");
         GltfLoadResult r;
         const Status s = loadGltf(dir.write("mapped.gltf", json), {}, &r);
         ASSERT_TRUE(s.ok()) << s.message;
@@ -699,21 +710,8 @@ TEST(GltfLoader, OcclusionTextureDarkensTheAmbient) {
     TempDir dir;
     const uint32_t texel = 128u | 0xFF000000u;
     ASSERT_TRUE(writeRgba8(dir.path("ao.png"), 1, 1, &texel, 1).ok());
-    std::vector<uint8_t> buf;
-    append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
-    append<float>(buf, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
-    append<float>(buf, {0, 1, 1, 1, 1, 0, 0, 0});
-    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
-    const std::string json = R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3, "material": 0}]}],
-      "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0}, "occlusionTexture": {"index": 0, "strength": 0.75}}],
-      "textures": [{"source": 0}], "images": [{"uri": "ao.png"}],
-      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
-                    {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC3"},
-                    {"bufferView": 0, "byteOffset": 96, "componentType": 5126, "count": 4, "type": "VEC2"},
-                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
-      "bufferViews": [{"buffer": 0, "byteLength": 128}, {"buffer": 0, "byteOffset": 128, "byteLength": 12}],
-      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    const std::string json =
+        texturedWall(R"({"pbrMetallicRoughness": {"metallicFactor": 0}, "occlusionTexture": {"index": 0, "strength": 0.75}})", "ao.png", false);
     GltfLoadResult r;
     const Status s = loadGltf(dir.write("occluded.gltf", json), {}, &r);
     ASSERT_TRUE(s.ok()) << s.message;

@@ -24,16 +24,23 @@ def render(scene, camera, **kw):
     return obscura.Renderer(width=W, height=H, threads=2, **kw).render(scene, camera)
 
 
+def cli_image_hash(*lens):
+    """The CLI's hash of the room at W x H from (7.5, 2.6, 7.5) towards (-2, 1.6, -4), near 0.1, far 60."""
+    out = subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
+                          "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", *lens, "--near", "0.1", "--far", "60",
+                          "--hash"], capture_output=True, text=True, check=True).stdout
+    return next(l for l in out.splitlines() if l.startswith("hash image ")).split()[-1]
+
+
+def image_hash(frame):
+    # The CLI hashes "WxH FORMAT\n" and then the pixels' bytes.
+    return hashlib.sha256(f"{W}x{H} rgba8-srgb\n".encode() + frame.color.tobytes()).hexdigest()
+
+
 def test_color_matches_the_cli_bit_for_bit(room):
     cam = obscura.Camera.look_at((7.5, 2.6, 7.5), (-2, 1.6, -4), fov=60, near=0.1, far=60)
     frame = render(room, cam)
-    out = subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
-                          "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", "--fov", "60", "--near", "0.1", "--far", "60",
-                          "--hash"], capture_output=True, text=True, check=True).stdout
-    line = next(l for l in out.splitlines() if l.startswith("hash image "))
-    # The CLI hashes "WxH FORMAT\n" and then the pixels' bytes.
-    digest = hashlib.sha256(f"{W}x{H} rgba8-srgb\n".encode() + frame.color.tobytes()).hexdigest()
-    assert line.split()[-1] == digest
+    assert cli_image_hash("--fov", "60") == image_hash(frame)
 
 
 def test_arrays_have_the_documented_shapes_and_types(room):
@@ -285,12 +292,7 @@ def test_an_orthographic_camera_has_parallel_rays_and_matches_the_cli(room):
     forward /= np.linalg.norm(forward)
     eye_plane = world[:3] - forward[:, None] * z
     np.testing.assert_allclose((eye_plane - np.array([[7.5], [2.6], [7.5]])).T @ forward, 0.0, atol=1e-3)
-    out = subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
-                          "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", "--ortho", "4", "--near", "0.1", "--far", "60",
-                          "--hash"], capture_output=True, text=True, check=True).stdout
-    line = next(l for l in out.splitlines() if l.startswith("hash image "))
-    digest = hashlib.sha256(f"{W}x{H} rgba8-srgb\n".encode() + f.color.tobytes()).hexdigest()
-    assert line.split()[-1] == digest
+    assert cli_image_hash("--ortho", "4") == image_hash(f)
     with pytest.raises(ValueError, match="ortho_half_height"):
         obscura.Camera.look_at((0, 0, 1), (0, 0, 0), ortho_half_height=0)
 
