@@ -346,5 +346,14 @@ def test_saved_arrays_are_the_clis_files(room, tmp_path):
     done = subprocess.run([CLI, "diff", str(tmp_path / "py.png"), str(tmp_path / "cli.png"), "--fail-above", "0"],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
+    # An RGBA file against the CLI's RGB one: the RGB one counts as opaque, so only the pixel
+    # whose alpha is not 1 differs, by that alpha's step.
+    translucent = frame.color.copy()
+    translucent[5, 7, 3] = 254
+    obscura.save(str(tmp_path / "rgba.png"), translucent)
+    out = subprocess.run([CLI, "diff", str(tmp_path / "rgba.png"), str(tmp_path / "cli.png")],
+                         capture_output=True, text=True, check=True).stdout
+    fields = dict(f.split("=") for f in out.splitlines()[-1].split()[1:])
+    assert float(fields["max"]) == pytest.approx(1 / 255, rel=1e-4) and fields["differing"] == "1", out
     with pytest.raises(ValueError, match="save: expected"):
         obscura.save(str(tmp_path / "bad.exr"), np.zeros((4, 4), dtype=np.float64).astype(np.int8))

@@ -72,6 +72,15 @@ Status diffImages(const std::string& a, const std::string& b, const std::string&
     OIIO::ImageBuf A(a), B(b);
     if (!A.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return Status::error(StatusCode::kBadInput, a + ": " + A.geterror());
     if (!B.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return Status::error(StatusCode::kBadInput, b + ": " + B.geterror());
+    // An RGB image against an RGBA one: the RGB one is opaque (rendered images
+    // are written without their alpha of 1).
+    auto withAlpha = [](OIIO::ImageBuf& img) {
+        const int order[4] = {0, 1, 2, -1};
+        const float fill[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+        img = OIIO::ImageBufAlgo::channels(img, 4, order, fill);
+    };
+    if (A.spec().nchannels == 3 && B.spec().nchannels == 4) withAlpha(A);
+    if (A.spec().nchannels == 4 && B.spec().nchannels == 3) withAlpha(B);
     const OIIO::ImageSpec &sa = A.spec(), &sb = B.spec();
     if (sa.width != sb.width || sa.height != sb.height || sa.nchannels != sb.nchannels)
         return Status::error(StatusCode::kBadInput, a + " is " + std::to_string(sa.width) + "x" + std::to_string(sa.height) + "x" +
@@ -85,7 +94,7 @@ Status diffImages(const std::string& a, const std::string& b, const std::string&
     out->maxError = r.maxerror;
     out->meanError = r.meanerror;
     out->psnr = r.PSNR;
-    out->differingPixels = uint64_t(r.nfail + r.nwarn);
+    out->differingPixels = uint64_t(r.nfail);  // with both thresholds 0, a differing pixel is in nwarn too
     if (!heatmapPath.empty()) {
         OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(A, B);
         OIIO::ImageBuf worst = OIIO::ImageBufAlgo::maxchan(diff);
