@@ -13,15 +13,24 @@ namespace {
 struct Tables {
     std::array<float, 256> decode;
     std::array<uint8_t, 4097> encode;
+    std::array<uint32_t, 4097> encodeWide;
     Tables() {
         for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbToLinear(float(i) / 255.0f);
         for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = uint8_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
+        for (size_t i = 0; i < encode.size(); ++i) encodeWide[i] = encode[i];
     }
 };
 const Tables& tables() {
     static const Tables t;
     return t;
 }
+
+}  // namespace
+
+const float* textureDecodeTable() { return tables().decode.data(); }
+const uint32_t* textureEncodeTable() { return tables().encodeWide.data(); }
+
+namespace {
 
 int wrap(int i, int n, TextureWrap mode) {
     switch (mode) {

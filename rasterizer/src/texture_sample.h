@@ -14,6 +14,11 @@ namespace obscura::detail {
 //! linear alpha (for the alpha test).
 uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float occlusion, float* alpha);
 
+//! The tables sampleBaseColor uses: sRGB code -> linear (256), and linear x
+//! 4096 (rounded down after + 1/2) -> sRGB code (4097, widened for gathers).
+const float* textureDecodeTable();
+const uint32_t* textureEncodeTable();
+
 //! s.occlusionTexture's occlusion at (u, v): 1 + strength (R - 1), clamped to [0, 1].
 float sampleOcclusion(const DrawShading& s, float u, float v, float lod);
 

@@ -112,6 +112,98 @@ HWY_INLINE hn::Vec<DF> perspectiveW(const SetupTex& x, hn::Vec<DF> invW) {
 // the texels; with `alphaPass`, also the lanes whose alpha reaches the cutoff.
 // Out of line: the per-lane calls dwarf a call, and inlined it grew the
 // untextured windows' code and slowed them.
+// i mod n in [0, n) for |i| < 2^23 (exact in float): the float quotient's
+// floor is off by at most one, which the corrections take back.
+HWY_INLINE hn::Vec<DI> modLanes(hn::Vec<DI> i, int n) {
+    const DI di;
+    const DF df;
+    const auto nv = hn::Set(di, n), zero = hn::Zero(di);
+    const auto q = hn::ConvertTo(di, hn::Floor(hn::Div(hn::ConvertTo(df, i), hn::Set(df, float(n)))));
+    auto m = hn::Sub(i, hn::Mul(q, nv));
+    m = hn::IfThenElse(m < zero, hn::Add(m, nv), m);
+    return hn::IfThenElse(m < nv, m, hn::Sub(m, nv));
+}
+
+// A wrapped texel coordinate, as texture_sample.cpp's wrap.
+HWY_INLINE hn::Vec<DI> wrapLanes(hn::Vec<DI> i, int n, TextureWrap mode) {
+    const DI di;
+    if (mode == TextureWrap::kClampToEdge) return hn::Min(hn::Max(i, hn::Zero(di)), hn::Set(di, n - 1));
+    if (mode == TextureWrap::kRepeat) return modLanes(i, n);
+    const auto m = modLanes(i, 2 * n);
+    return hn::IfThenElse(m < hn::Set(di, n), m, hn::Sub(hn::Set(di, 2 * n - 1), m));
+}
+
+// sampleBaseColor for a vector of lanes, with its operations in its order (the
+// same bits), for a triangle with a base colour texture only. False where that
+// cannot hold, coordinates beyond 2^22 texels (modLanes' range, with the
+// bilinear neighbour); the scalar lookups run.
+HWY_INLINE bool sampleBaseColorLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Mask<DU> active, hn::Vec<DU>* colour,
+                                     hn::Mask<DU>* alphaPass) {
+    const DF df;
+    const DI di;
+    const DU du;
+    const DrawShading& s = *x.shading;
+    const TextureView& t = *s.texture;
+    const float lod = x.lod;
+    const int level = t.mipmapped ? std::clamp(int(lod + 0.5f), 0, t.numLevels - 1) : 0;
+    const bool nearest = (lod > 0.0f && level > 0) ? t.minNearest : (lod <= 0.0f ? t.magNearest : t.minNearest);
+    const int w = t.levelWidth[level], h = t.levelHeight[level];
+    // sane(): non-finite to 0, else clamped to +-1e6.
+    const auto limit = hn::Set(df, 1.0e6f);
+    auto sane = [&](hn::Vec<DF> a) {
+        const auto finite = hn::IsFinite(a);
+        return hn::IfThenElseZero(finite, hn::Min(hn::Max(a, hn::Neg(limit)), limit));
+    };
+    const auto half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+    const auto xs = hn::Sub(hn::Mul(sane(u), hn::Set(df, float(w))), half);
+    const auto ys = hn::Sub(hn::Mul(sane(v), hn::Set(df, float(h))), half);
+    const auto reach = hn::Set(df, 4194304.0f);
+    if (!hn::AllTrue(df, hn::And(hn::Lt(hn::Abs(xs), reach), hn::Lt(hn::Abs(ys), reach)))) return false;
+    const uint32_t* texels = t.texels + t.levelOffset[level];
+    const float* decode = textureDecodeTable();
+    const auto mask8 = hn::Set(di, 0xFF);
+    hn::Vec<DF> rgba[4];
+    bool first = true;
+    auto accumulate = [&](hn::Vec<DI> ix, hn::Vec<DI> iy, hn::Vec<DF> weight) {
+        const auto index = hn::Add(hn::Mul(wrapLanes(iy, h, t.wrapT), hn::Set(di, w)), wrapLanes(ix, w, t.wrapS));
+        const auto texel = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(texels), index);  // every lane's index is wrapped into the level
+        for (int c = 0; c < 3; ++c) {
+            const auto term = hn::Mul(weight, hn::GatherIndex(df, decode, hn::And(hn::ShiftRightSame(texel, 8 * c), mask8)));
+            rgba[c] = first ? term : hn::Add(rgba[c], term);
+        }
+        const auto a = hn::ConvertTo(df, hn::BitCast(di, hn::ShiftRight<24>(hn::BitCast(du, texel))));
+        const auto term = hn::Mul(hn::Mul(weight, a), hn::Set(df, 1.0f / 255.0f));
+        rgba[3] = first ? term : hn::Add(rgba[3], term);
+        first = false;
+    };
+    if (nearest) {
+        accumulate(hn::ConvertTo(di, hn::Floor(hn::Add(xs, half))), hn::ConvertTo(di, hn::Floor(hn::Add(ys, half))), one);
+    } else {
+        const auto fx0 = hn::Floor(xs), fy0 = hn::Floor(ys);
+        const auto x0 = hn::ConvertTo(di, fx0), y0 = hn::ConvertTo(di, fy0);
+        const auto fx = hn::Sub(xs, fx0), fy = hn::Sub(ys, fy0);
+        const auto x1 = hn::Add(x0, hn::Set(di, 1)), y1 = hn::Add(y0, hn::Set(di, 1));
+        accumulate(x0, y0, hn::Mul(hn::Sub(one, fx), hn::Sub(one, fy)));
+        accumulate(x1, y0, hn::Mul(fx, hn::Sub(one, fy)));
+        accumulate(x0, y1, hn::Mul(hn::Sub(one, fx), fy));
+        accumulate(x1, y1, hn::Mul(fx, fy));
+    }
+    const uint32_t* encode = textureEncodeTable();
+    auto out = hn::Set(du, 0xFF000000u);  // no occlusion texture: alpha 255
+    for (int c = 0; c < 3; ++c) {
+        // (rgba x factor) x 1: the vertex colour's factor, as sampleBaseColor multiplies it.
+        const auto lin = hn::Min(hn::Max(hn::Mul(hn::Mul(rgba[c], hn::Set(df, s.factor[c])), one), zero), one);
+        const auto code = hn::GatherIndex(du, encode, hn::ConvertTo(di, hn::Add(hn::Mul(lin, hn::Set(df, 4096.0f)), half)));
+        out = hn::Or(out, hn::ShiftLeftSame(code, 8 * c));
+    }
+    if (alphaPass) {
+        const auto a = hn::Min(hn::Max(hn::Mul(hn::Mul(rgba[3], hn::Set(df, s.factor[3])), one), zero), one);
+        *alphaPass = hn::And(active, hn::RebindMask(du, hn::Not(hn::Lt(a, hn::Set(df, s.alphaCutoff)))));
+    }
+    *colour = hn::IfThenElseZero(active, out);
+    return true;
+}
+
 // With `normal` (the lanes' interpolated normals, x y z) and a normal texture,
 // also replaces the normals by the mapped ones.
 HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
@@ -127,6 +219,10 @@ HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
     const bool coloured = x.shading->vertexColors;
     const bool mapped = normal && x.shading->normalTexture;
     const bool occluded = x.shading->occlusionTexture != nullptr;
+    if (!coloured && !mapped && !occluded && x.shading->texture) {
+        hn::Vec<DU> colour;
+        if (sampleBaseColorLanes(x, u, v, active, &colour, alphaPass)) return colour;
+    }
     if (mapped)
         for (int k = 0; k < 3; ++k) hn::Store(normal[k], df, ns[k]);
     hn::Store(dx, df, dxs);

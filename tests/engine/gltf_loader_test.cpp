@@ -744,6 +744,54 @@ TEST(GltfLoader, OcclusionTextureDarkensTheAmbient) {
     }
 }
 
+// Texel lookups take a vector path for plain textured triangles and the
+// scalar one with vertex colours: with white vertex colours (a factor of
+// exactly 1) the two must give the same bits, for every wrap mode and filter
+// of a 7 x 5 texture (not a power of two) over coordinates from -1.3 to 2.7.
+TEST(GltfLoader, TexelLookupsAgreeWithTheScalarPath) {
+    TempDir dir;
+    std::vector<uint32_t> texels(35);
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint32_t(i * 2654435761u) | 0xFF000000u;
+    ASSERT_TRUE(writeRgba8(dir.path("odd.png"), 7, 5, texels.data(), 7).ok());
+    for (const int wrap : {10497, 33071, 33648})
+        for (const int filter : {9728, 9729}) {
+            std::vector<uint32_t> plain;  // the scalar target's image without vertex colours
+            for (const bool coloured : {false, true}) {
+                SCOPED_TRACE("wrap " + std::to_string(wrap) + " filter " + std::to_string(filter));
+                std::vector<uint8_t> buf;
+                append<float>(buf, {-4, -4, -3, 4, -4, -3, 4, 4, -3, -4, 4, -3});
+                append<float>(buf, {-1.3f, 2.7f, 2.7f, 2.7f, 2.7f, -1.3f, -1.3f, -1.3f});
+                append<float>(buf, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1});
+                append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+                const std::string json = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_unlit"],
+                  "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+                  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1)" + std::string(coloured ? R"(, "COLOR_0": 2)" : "") +
+                                         R"(}, "indices": 3, "material": 0}]}],
+                  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.8, 0.7, 1], "baseColorTexture": {"index": 0}},
+                                 "extensions": {"KHR_materials_unlit": {}}}],
+                  "samplers": [{"magFilter": )" + std::to_string(filter) + R"(, "minFilter": )" + std::to_string(filter) +
+                                         R"(, "wrapS": )" + std::to_string(wrap) + R"(, "wrapT": )" + std::to_string(wrap) + R"(}],
+                  "textures": [{"source": 0, "sampler": 0}], "images": [{"uri": "odd.png"}],
+                  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-4,-4,-3], "max": [4,4,-3]},
+                                {"bufferView": 0, "byteOffset": 48, "componentType": 5126, "count": 4, "type": "VEC2"},
+                                {"bufferView": 0, "byteOffset": 80, "componentType": 5126, "count": 4, "type": "VEC4"},
+                                {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+                  "bufferViews": [{"buffer": 0, "byteLength": 144}, {"buffer": 0, "byteOffset": 144, "byteLength": 12}],
+                  "buffers": [)" + embeddedBuffer(buf) + "]}";
+                GltfLoadResult r;
+                const Status st = loadGltf(dir.write("odd.gltf", json), {}, &r);
+                ASSERT_TRUE(st.ok()) << st.message;
+                for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+                for (const SimdTarget t : kAllSimdTargets) {
+                    if (!simdTargetSupported(t)) continue;
+                    const std::vector<uint32_t> image = renderWall(r.scene, t);
+                    if (!coloured && t == SimdTarget::kScalar) plain = image;
+                    EXPECT_EQ(image, plain) << simdTargetName(t) << (coloured ? " (scalar lookups)" : "");
+                }
+            }
+        }
+}
+
 // A spot straight at the wall: full inside the inner cone, dark outside the
 // outer one, the spec's t^2 between.
 TEST(GltfLoader, SpotLightConeAsTheSpecSays) {
