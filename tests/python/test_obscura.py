@@ -357,3 +357,17 @@ def test_saved_arrays_are_the_clis_files(room, tmp_path):
     assert float(fields["max"]) == pytest.approx(1 / 255, rel=1e-4) and fields["differing"] == "1", out
     with pytest.raises(ValueError, match="save: expected"):
         obscura.save(str(tmp_path / "bad.exr"), np.zeros((4, 4), dtype=np.float64).astype(np.int8))
+
+
+def test_world_normals_are_the_camera_normals_turned_back(room):
+    cam = obscura.Camera.look_at((3, 1.5, 4), (0, 0.5, 0), fov=55, near=0.1, far=60)
+    f = render(room, cam)
+    world = f.world_normal
+    assert world.shape == (H, W, 3) and world.dtype == np.float32
+    covered = f.depth > 0
+    np.testing.assert_array_equal(world[~covered], 0)
+    # The view matrix's rotation takes them back to camera space.
+    R = np.asarray(f.view_matrix, dtype=np.float64)[:3, :3]
+    np.testing.assert_allclose(world[covered] @ R.T, f.normal[covered], atol=1e-5)
+    # The floor, at the bottom of the image, faces up in the world.
+    assert np.allclose(world[H - 2, W // 2], (0, 1, 0), atol=2e-3), world[H - 2, W // 2]

@@ -95,7 +95,14 @@ def _camera_info(frame):
     return info
 
 
+def _world_normal(frame):
+    """HxWx3 float32, the unit normal in world space (frame.normal is in camera space); 0 = background."""
+    rotation = np.asarray(frame.view_matrix, dtype=np.float32)[:3, :3]  # world -> camera
+    return frame.normal @ rotation  # n_world = R^T n_camera, per pixel as a row vector
+
+
 Frame.camera_info = _camera_info
+Frame.world_normal = property(_world_normal)
 Camera.look_at = staticmethod(_look_at)
 Camera.from_pose = staticmethod(_from_pose)
 Camera.from_intrinsics = staticmethod(_from_intrinsics)
