@@ -193,22 +193,19 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             mSurfaceMaterials.push_back({firstPrim, firstPrim + numTriangles, material.metallic, material.roughness});
         firstPrim += numTriangles;
         d.alphaCutoff = material.alphaCutoff;
-        if (material.baseColorTexture >= 0 && size_t(material.baseColorTexture) < mTextureViews.size() &&
-            mesh.texcoords.size() == size_t(mesh.numVertices()) * 2) {
-            d.baseColorTexture = &mTextureViews[size_t(material.baseColorTexture)];
-            d.texcoords = mesh.texcoords.data();
-        }
-        if (mesh.colors.size() == size_t(mesh.numVertices()) * 4) d.colors = mesh.colors.data();
-        if (material.normalTexture >= 0 && size_t(material.normalTexture) < mTextureViews.size() &&
-            mesh.normalTexcoords.size() == size_t(mesh.numVertices()) * 2 && mesh.tangents.size() == size_t(mesh.numVertices()) * 4) {
-            d.normalTexture = &mTextureViews[size_t(material.normalTexture)];
+        // A material's texture with the mesh's coordinates for it, or none.
+        const size_t numVertices = mesh.numVertices();
+        auto texture = [&](int index, const std::vector<float>& uv) -> const TextureView* {
+            return index >= 0 && size_t(index) < mTextureViews.size() && uv.size() == numVertices * 2 ? &mTextureViews[size_t(index)] : nullptr;
+        };
+        if ((d.baseColorTexture = texture(material.baseColorTexture, mesh.texcoords))) d.texcoords = mesh.texcoords.data();
+        if (mesh.colors.size() == numVertices * 4) d.colors = mesh.colors.data();
+        if (mesh.tangents.size() == numVertices * 4 && (d.normalTexture = texture(material.normalTexture, mesh.normalTexcoords))) {
             d.normalTexcoords = mesh.normalTexcoords.data();
             d.tangents = mesh.tangents.data();
             d.normalScale = material.normalScale;
         }
-        if (material.occlusionTexture >= 0 && size_t(material.occlusionTexture) < mTextureViews.size() &&
-            mesh.occlusionTexcoords.size() == size_t(mesh.numVertices()) * 2) {
-            d.occlusionTexture = &mTextureViews[size_t(material.occlusionTexture)];
+        if ((d.occlusionTexture = texture(material.occlusionTexture, mesh.occlusionTexcoords))) {
             d.occlusionTexcoords = mesh.occlusionTexcoords.data();
             d.occlusionStrength = material.occlusionStrength;
             mMaterialOcclusion = true;

@@ -67,9 +67,13 @@ void mergeVertexRange(std::vector<RangeT>* ranges, RangeT v) {
 struct DrawInfo {
     bool valid = false;
     bool textured = false;
-    bool coloured = false;  // vertex colours: every triangle goes through the scalar set-up
-    bool normalMapped = false;  // so does a normal-mapped draw
-    bool occluded = false;      // and one with an occlusion texture
+    bool coloured = false;      // vertex colours
+    bool normalMapped = false;  // a normal texture
+    bool occluded = false;      // an occlusion texture
+    // Every triangle through the scalar set-up: the vector one carries no
+    // colour, tangent or second and third uv planes, and such draws are rare.
+    bool scalarSetup() const { return coloured || normalMapped || occluded; }
+    bool shaded() const { return textured || scalarSetup(); }  // it needs a DrawShading
     glm::mat3 viewFromObject3{1.0f};  // for tangents
     detail::DrawShading shading{};
     uint32_t firstVertex = 0;   // into the post-transform vertex array
@@ -264,7 +268,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     for (uint32_t k = r.firstRun; k < r.endRun; ++k) chunkTris += chunkRuns[k].end - chunkRuns[k].begin;
     detail::SetupSink sink{triArena.data() + r.arenaOffset, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
-    const detail::DrawShading* shading = info.textured || info.coloured || info.normalMapped || info.occluded ? &info.shading : nullptr;
+    const detail::DrawShading* shading = info.shaded() ? &info.shading : nullptr;
     // The G-buffer's alpha is the material's occlusion: none for an untextured triangle.
     const uint32_t albedo = (d.albedo & 0x00FFFFFFu) | 0xFF000000u;
     // The clip-space vertex, recomputed for the few triangles that need clipping
@@ -304,9 +308,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     auto setUp = [&](auto texturedTag, const PostVertex& v0, const PostVertex& v1, const PostVertex& v2, uint32_t i0, uint32_t i1,
                      uint32_t i2, CullMode cullMode, const float* uv, uint32_t prim) __attribute__((always_inline)) {
         if (v0.outcode & v1.outcode & v2.outcode) return true;  // all outside one frustum plane
-        // Vertex colours are set up by the clipping path's scalar emitFacing: the
-        // vector set-up carries no colour planes, and such draws are rare.
-        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.coloured | info.normalMapped | info.occluded)) return false;
+        // The clipping path's emitFacing sets up what the vector set-up cannot (DrawInfo::scalarSetup).
+        if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.scalarSetup())) return false;
         auto emit = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
             batch.add(a, b, c, back, area, prim);
             if (batch.count == detail::kSetupBatch) flush();
@@ -505,19 +508,16 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
             ++stats.rejectedDraws;
             continue;
         }
-        info.textured = d.baseColorTexture && d.texcoords && d.baseColorTexture->texels && d.baseColorTexture->numLevels > 0 &&
-                        d.baseColorTexture->numLevels <= TextureView::kMaxLevels;
+        auto usable = [](const TextureView* t) { return t && t->texels && t->numLevels > 0 && t->numLevels <= TextureView::kMaxLevels; };
+        info.textured = usable(d.baseColorTexture) && d.texcoords;
         info.coloured = d.colors != nullptr;
-        info.normalMapped = d.normalTexture && d.normalTexcoords && d.tangents && d.normalTexture->texels &&
-                            d.normalTexture->numLevels > 0 && d.normalTexture->numLevels <= TextureView::kMaxLevels &&
-                            std::isfinite(d.normalScale);
+        info.normalMapped = usable(d.normalTexture) && d.normalTexcoords && d.tangents && std::isfinite(d.normalScale);
         info.shading.normalTexture = info.normalMapped ? d.normalTexture : nullptr;
         info.shading.normalScale = d.normalScale;
-        info.occluded = d.occlusionTexture && d.occlusionTexcoords && d.occlusionTexture->texels && d.occlusionTexture->numLevels > 0 &&
-                        d.occlusionTexture->numLevels <= TextureView::kMaxLevels && std::isfinite(d.occlusionStrength);
+        info.occluded = usable(d.occlusionTexture) && d.occlusionTexcoords && std::isfinite(d.occlusionStrength);
         info.shading.occlusionTexture = info.occluded ? d.occlusionTexture : nullptr;
         info.shading.occlusionStrength = d.occlusionStrength;
-        if (info.textured || info.coloured || info.normalMapped || info.occluded) {
+        if (info.shaded()) {
             info.shading.texture = info.textured ? d.baseColorTexture : nullptr;
             info.shading.vertexColors = info.coloured;
             info.shading.affine = viewport.orthographic;

@@ -12,12 +12,10 @@ namespace {
 // Built once, immutable afterwards.
 struct Tables {
     std::array<float, 256> decode;
-    std::array<uint8_t, 4097> encode;
-    std::array<uint32_t, 4097> encodeWide;
+    std::array<uint32_t, 4097> encode;  // 32-bit entries: the vector lookups gather them
     Tables() {
         for (int i = 0; i < 256; ++i) decode[size_t(i)] = srgbToLinear(float(i) / 255.0f);
-        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = uint8_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
-        for (size_t i = 0; i < encode.size(); ++i) encodeWide[i] = encode[i];
+        for (int i = 0; i <= 4096; ++i) encode[size_t(i)] = uint32_t(std::lround(linearToSrgb(float(i) / 4096.0f) * 255.0f));
     }
 };
 const Tables& tables() {
@@ -28,7 +26,7 @@ const Tables& tables() {
 }  // namespace
 
 const float* textureDecodeTable() { return tables().decode.data(); }
-const uint32_t* textureEncodeTable() { return tables().encodeWide.data(); }
+const uint32_t* textureEncodeTable() { return tables().encode.data(); }
 
 namespace {
 
@@ -94,7 +92,7 @@ uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, cons
     uint32_t out = 0;
     for (int c = 0; c < 3; ++c) {
         const float lin = std::clamp(rgba[c] * s.factor[c] * sane(vc[c]), 0.0f, 1.0f);
-        out |= uint32_t(tab.encode[size_t(lin * 4096.0f + 0.5f)]) << (8 * c);
+        out |= tab.encode[size_t(lin * 4096.0f + 0.5f)] << (8 * c);
     }
     const float a = std::clamp(rgba[3] * s.factor[3] * sane(vc[3]), 0.0f, 1.0f);
     *alpha = a;

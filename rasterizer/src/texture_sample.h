@@ -15,7 +15,7 @@ namespace obscura::detail {
 uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float occlusion, float* alpha);
 
 //! The tables sampleBaseColor uses: sRGB code -> linear (256), and linear x
-//! 4096 (rounded down after + 1/2) -> sRGB code (4097, widened for gathers).
+//! 4096 (rounded down after + 1/2) -> sRGB code (4097, 32-bit entries).
 const float* textureDecodeTable();
 const uint32_t* textureEncodeTable();
 

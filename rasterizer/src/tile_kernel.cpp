@@ -104,14 +104,6 @@ HWY_INLINE hn::Vec<DF> perspectiveW(const SetupTex& x, hn::Vec<DF> invW) {
     return x.shading->affine ? hn::Set(df, 1.0f) : hn::Div(hn::Set(df, 1.0f), invW);
 }
 
-// Depth test, then attribute writes, for a window of 8 x rows pixels at
-// tile-local (lx, ly). kTestEdges = false: the window is inside the triangle.
-// Base colour texture and vertex colour lookups for the active lanes: scalar,
-// so every target gets the same bits. (dx, dy): the lanes' offsets from the
-// triangle's vertex 0, w their 1/(1/w), for the vertex colour planes. Returns
-// the texels; with `alphaPass`, also the lanes whose alpha reaches the cutoff.
-// Out of line: the per-lane calls dwarf a call, and inlined it grew the
-// untextured windows' code and slowed them.
 // i mod n in [0, n) for |i| < 2^23 (exact in float): the float quotient's
 // floor is off by at most one, which the corrections take back.
 HWY_INLINE hn::Vec<DI> modLanes(hn::Vec<DI> i, int n) {
@@ -204,8 +196,15 @@ HWY_INLINE bool sampleBaseColorLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
     return true;
 }
 
-// With `normal` (the lanes' interpolated normals, x y z) and a normal texture,
-// also replaces the normals by the mapped ones.
+// Texture and vertex colour lookups for the active lanes: a plain base colour
+// texture by sampleBaseColorLanes, the rest per lane in scalar code; either way
+// every target gets the same bits. (dx, dy): the lanes' offsets from the
+// triangle's vertex 0, w their 1/(1/w), for the per-vertex planes. Returns the
+// texels; with `alphaPass`, also the lanes whose alpha reaches the cutoff. With
+// `normal` (the lanes' interpolated normals, x y z) and a normal texture, also
+// replaces the normals by the mapped ones.
+// Out of line: the per-lane calls dwarf a call, and inlined it grew the
+// untextured windows' code and slowed them.
 HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
                                    hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr, hn::Vec<DF>* normal = nullptr) {
     const DF df;

@@ -86,7 +86,7 @@ struct PyFrame {
     py::array_t<uint8_t> color, albedo;  // HxWx4, views of RGBA8 words
     py::array_t<float> depth, ao;
     py::array_t<uint32_t> primitiveId;
-    std::vector<uint32_t> packedNormal;  // octahedral, as the G-buffer holds it
+    py::array_t<uint32_t> packedNormal;  // octahedral, as the G-buffer holds it (not exposed)
     std::shared_ptr<const PyScene> scene;
     std::shared_ptr<BufferPool> pool;
     Camera camera;
@@ -178,9 +178,8 @@ PyFrame collect(const FrameRenderer& r, const std::shared_ptr<PyScene>& source, 
     const PlaneView ao = r.ao().ao();
     f.ao = planeArray<float>(pool, H, W, 1);
     copyRows(ao.data, ao.stride, W, H, f.ao);
-    f.packedNormal.resize(size_t(W) * size_t(H));
-    for (int y = 0; y < H; ++y)
-        std::memcpy(f.packedNormal.data() + size_t(y) * size_t(W), g.normal + size_t(y) * size_t(g.stride), size_t(W) * 4);
+    f.packedNormal = planeArray<uint32_t>(pool, H, W, 1);
+    copyRows(g.normal, g.stride, W, H, f.packedNormal);
     return f;
 }
 
@@ -211,7 +210,7 @@ const py::array_t<float>& frameNormal(PyFrame& f) {
     auto depth = f.depth.unchecked<2>();
     for (int y = 0; y < f.height; ++y)
         for (int x = 0; x < f.width; ++x) {
-            const glm::vec3 n = depth(y, x) > 0.0f ? decodeOctahedral(f.packedNormal[size_t(y) * size_t(f.width) + size_t(x)]) : glm::vec3(0.0f);
+            const glm::vec3 n = depth(y, x) > 0.0f ? decodeOctahedral(f.packedNormal.data()[size_t(y) * size_t(f.width) + size_t(x)]) : glm::vec3(0.0f);
             for (int c = 0; c < 3; ++c) normal(y, x, c) = n[c];
         }
     f.normal = std::move(out);
