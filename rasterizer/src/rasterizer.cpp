@@ -298,6 +298,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         if (batch.count) setupTriangles(batch, albedo, shading, viewport, sink);
     };
     const float* uvs = info.textured ? vertexUv.data() + 2 * size_t(info.firstVertex) : nullptr;
+    const bool keepCentreless = viewport.keepCentreless;
     uint32_t rejected = 0;
     // Culls (frustum first) and sets up one triangle unless it needs clipping
     // (returns false: the caller clips its clip-space vertices). Everything the
@@ -311,6 +312,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
         // The clipping path's emitFacing sets up what the vector set-up cannot (DrawInfo::scalarSetup).
         if (v0.needsClip | v1.needsClip | v2.needsClip | uint32_t(info.scalarSetup())) return false;
         auto emit = [&](const auto& a, const auto& b, const auto& c, bool back, int64_t area) {
+            // A dense mesh far away is mostly such triangles: dropped before they are staged.
+            if (!keepCentreless && !detail::boxHoldsACentre(a, b, c)) return;
             batch.add(a, b, c, back, area, prim);
             if (batch.count == detail::kSetupBatch) flush();
         };

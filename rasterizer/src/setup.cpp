@@ -106,9 +106,6 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
     const int32_t minXf = std::min({a.X, b.X, c.X}), maxXf = std::max({a.X, b.X, c.X});
     const int32_t minYf = std::min({a.Y, b.Y, c.Y}), maxYf = std::max({a.Y, b.Y, c.Y});
     constexpr int32_t kHalf = kSubpixelScale / 2;
-    // ceil((v - 128) / 256) for the first centre >= v; floor for the last <= v.
-    auto firstCentre = [](int32_t v) { return int32_t((int64_t(v) - kHalf + kSubpixelScale - 1) >> kSubpixelBits); };
-    auto lastCentre = [](int32_t v) { return int32_t((int64_t(v) - kHalf) >> kSubpixelBits); };
     int32_t minX = std::max(firstCentre(minXf), 0), maxX = std::min(lastCentre(maxXf), vp.width - 1);
     int32_t minY = std::max(firstCentre(minYf), 0), maxY = std::min(lastCentre(maxYf), vp.height - 1);
     // The pixels the triangle overlaps, for one between pixel centres.

@@ -246,7 +246,7 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
 //! Inline: most triangles of a scene are culled here, without a call. V is a
 //! ScreenVertex or a PostVertex.
 template <class V, class Emit>
-inline void cullTriangle(const V& a, const V& b, const V& c, CullMode cull, Emit&& emit) {
+__attribute__((always_inline)) inline void cullTriangle(const V& a, const V& b, const V& c, CullMode cull, Emit&& emit) {
     // Doubled signed area in y-down screen space; front faces (CCW in NDC) are negative.
     const int64_t area = int64_t(b.X - a.X) * int64_t(c.Y - a.Y) - int64_t(b.Y - a.Y) * int64_t(c.X - a.X);
     if (area == 0) return;
@@ -257,6 +257,19 @@ inline void cullTriangle(const V& a, const V& b, const V& c, CullMode cull, Emit
     } else {
         emit(a, c, b, false, -area);
     }
+}
+
+//! The first / last pixel whose centre (x + 0.5) is >= / <= v (1/256 pixel):
+//! ceil and floor of (v - 128) / 256, an arithmetic shift being the floor.
+inline int32_t firstCentre(int32_t v) { return int32_t((int64_t(v) - kSubpixelScale / 2 + kSubpixelScale - 1) >> kSubpixelBits); }
+inline int32_t lastCentre(int32_t v) { return int32_t((int64_t(v) - kSubpixelScale / 2) >> kSubpixelBits); }
+
+//! Whether the box of the vertices holds a pixel centre; a triangle whose box
+//! holds none covers none.
+template <class V>
+inline bool boxHoldsACentre(const V& a, const V& b, const V& c) {
+    return firstCentre(std::min({a.X, b.X, c.X})) <= lastCentre(std::max({a.X, b.X, c.X})) &&
+           firstCentre(std::min({a.Y, b.Y, c.Y})) <= lastCentre(std::max({a.Y, b.Y, c.Y}));
 }
 
 //! Culls and sets up one unclipped triangle with emitFacing.
