@@ -80,47 +80,58 @@ uint32_t drawOf(const CoverageFrame& f, uint32_t prim) {
 uint32_t coverageWord(const CoverageFrame& f, int px, int py, const float* depth, const uint32_t* prim) {
     const GBufferView& g = f.target;
     const size_t stride = size_t(g.stride);
-    const uint32_t self = g.primId[size_t(py) * stride + size_t(px)];
-    uint32_t around[8];
+    // The pixel's own triangle first, then its neighbours': a triangle seen at
+    // several centres counts for the first.
+    uint32_t candidates[kSampleCandidates];
+    const uint32_t self = candidates[0] = g.primId[size_t(py) * stride + size_t(px)];
+    const uint32_t* around = candidates + 1;
     int backgroundDir = -1;
     for (int d = 0; d < 8; ++d) {
         const int x = px + kCoverageDx[d], y = py + kCoverageDy[d];
-        around[d] = (x < 0 || y < 0 || x >= g.width || y >= g.height) ? self : g.primId[size_t(y) * stride + size_t(x)];
+        candidates[1 + d] = (x < 0 || y < 0 || x >= g.width || y >= g.height) ? self : g.primId[size_t(y) * stride + size_t(x)];
         if (around[d] == kNoPrimitive && backgroundDir < 0) backgroundDir = d;
     }
     const int emptyDir = self == kNoPrimitive || backgroundDir < 0 ? 8 : backgroundDir;
+    uint32_t masks[1 + kSampleCandidates];
+    f.matchSamples(depth, prim, candidates, masks);
     int count[9] = {};
-    uint32_t lastPrim = kNoPrimitive;  // runs of samples share a triangle
-    int lastDir = 8;
-    bool drawsKnown = false;
-    uint32_t selfDraw = ~0u, aroundDraw[8];
-    for (int s = 0; s < kSamples; ++s) {
-        if (!(depth[s] > 0.0f)) {
-            ++count[emptyDir];
-            continue;
-        }
-        const uint32_t p = prim[s];
-        if (p != lastPrim) {
-            lastPrim = p;
-            lastDir = p == self ? 8 : -1;
-            for (int d = 0; d < 8 && lastDir < 0; ++d)
-                if (around[d] == p) lastDir = d;
-            if (lastDir < 0) {
-                // A triangle no centre around shows (thinner than a pixel): the
-                // colour of the same mesh instance nearby stands in for it.
-                if (!drawsKnown) {
-                    selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
+    count[emptyDir] += std::popcount(~masks[0] & 0xFFFFu);
+    uint32_t left = masks[0];
+    for (int c = 0; c < kSampleCandidates; ++c) {
+        const uint32_t m = left & masks[1 + c];
+        count[c == 0 ? 8 : c - 1] += std::popcount(m);
+        left &= ~m;
+    }
+    if (left) {
+        // Triangles no centre around shows (thinner than a pixel): the colour of
+        // the same mesh instance nearby stands in for each. Mostly the pixel's
+        // own instance, told by its range of triangle ids.
+        const uint32_t selfDraw = self == kNoPrimitive ? ~0u : drawOf(f, self);
+        const uint32_t selfFirst = selfDraw == ~0u || selfDraw == 0 ? 0 : f.drawFirstPrim[selfDraw - 1];
+        const uint32_t selfEnd = selfDraw == ~0u ? 0 : selfDraw < f.numDraws ? f.drawFirstPrim[selfDraw] : ~0u;
+        uint32_t aroundDraw[8];
+        bool aroundKnown = false;
+        while (left) {
+            const uint32_t p = prim[std::countr_zero(left)];
+            uint32_t same = 0;
+            for (int s = 0; s < kSamples; ++s) same |= uint32_t(prim[s] == p) << s;
+            same &= left;
+            int dir = 8;
+            if (p < selfFirst || p >= selfEnd) {
+                if (!aroundKnown) {
                     for (int d = 0; d < 8; ++d) aroundDraw[d] = around[d] == kNoPrimitive ? ~0u : drawOf(f, around[d]);
-                    drawsKnown = true;
+                    aroundKnown = true;
                 }
                 const uint32_t draw = drawOf(f, p);
-                lastDir = selfDraw == draw ? 8 : -1;
-                for (int d = 0; d < 8 && lastDir < 0; ++d)
-                    if (aroundDraw[d] == draw) lastDir = d;
-                if (lastDir < 0) lastDir = 8;
+                for (int d = 0; d < 8; ++d)
+                    if (aroundDraw[d] == draw) {
+                        dir = d;
+                        break;
+                    }
             }
+            count[dir] += std::popcount(same);
+            left &= ~same;
         }
-        ++count[lastDir];
     }
     uint32_t word = 0;
     for (int k = 0; k < kCoverageEntries; ++k) {

@@ -54,12 +54,23 @@ inline constexpr float kSampleY[16] = {0.125f, 0.125f, 0.125f, 0.125f, 0.375f, 0
 using SamplePixelFn = bool (*)(const SampleTriangle& t, int px, int py, bool testOnly, float* depth, uint32_t* prim);
 SamplePixelFn samplePixelKernel(SimdTarget target);
 
+//! Candidates a pixel's samples are matched against: the pixel's own triangle,
+//! then its 8 neighbours' in CoverageDir order.
+inline constexpr int kSampleCandidates = 9;
+
+//! Sample masks of one pixel (bit s for sample s): masks[0] the samples that
+//! hold a triangle (depth > 0), masks[1 + c] those whose triangle is
+//! candidates[c].
+using MatchSamplesFn = void (*)(const float* depth, const uint32_t* prim, const uint32_t* candidates, uint32_t* masks);
+MatchSamplesFn matchSamplesKernel(SimdTarget target);
+
 struct CoverageFrame {
     const uint32_t* drawFirstPrim = nullptr;  //!< ascending: each draw's first global triangle id
     uint32_t numDraws = 0;
     GBufferView target;                       //!< planes written by the raster pass; coverage written here
     EdgePixelsFn edgePixels = nullptr;
     SamplePixelFn samplePixel = nullptr;
+    MatchSamplesFn matchSamples = nullptr;
     bool affineDepth = false;  //!< orthographic frame (isEdgePixel)
 };
 

@@ -141,6 +141,22 @@ bool SamplePixel(const SampleTriangle& t, int px, int py, bool testOnly, float* 
     return true;
 }
 
+void MatchSamples(const float* depth, const uint32_t* prim, const uint32_t* candidates, uint32_t* masks) {
+    const hn::CappedTag<float, 16> df;
+    const hn::RebindToUnsigned<decltype(df)> du;
+    auto bitsOf = [](auto d, auto m, size_t s) {
+        uint8_t bits[8] = {};
+        hn::StoreMaskBits(d, m, bits);
+        return (uint32_t(bits[0]) | uint32_t(bits[1]) << 8) << s;
+    };
+    for (int m = 0; m <= kSampleCandidates; ++m) masks[m] = 0;
+    for (size_t s = 0; s < 16; s += hn::Lanes(df)) {
+        masks[0] |= bitsOf(df, hn::Gt(hn::LoadU(df, depth + s), hn::Zero(df)), s);
+        const auto p = hn::LoadU(du, prim + s);
+        for (int c = 0; c < kSampleCandidates; ++c) masks[1 + c] |= bitsOf(du, hn::Eq(p, hn::Set(du, candidates[c])), s);
+    }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace obscura::detail
 HWY_AFTER_NAMESPACE();
@@ -151,9 +167,11 @@ HWY_AFTER_NAMESPACE();
 namespace obscura::detail {
 HWY_EXPORT(EdgePixels);
 HWY_EXPORT(SamplePixel);
+HWY_EXPORT(MatchSamples);
 
 EdgePixelsFn edgePixelsKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(EdgePixels), target); }
 SamplePixelFn samplePixelKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(SamplePixel), target); }
+MatchSamplesFn matchSamplesKernel(SimdTarget target) { return pickKernel(HWY_DISPATCH_TABLE(MatchSamples), target); }
 
 }  // namespace obscura::detail
 #endif

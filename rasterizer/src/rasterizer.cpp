@@ -136,6 +136,7 @@ struct Rasterizer::Impl {
     detail::CullClustersFn cullClusterKernel = nullptr;
     detail::EdgePixelsFn edgePixels = nullptr;
     detail::SamplePixelFn samplePixel = nullptr;
+    detail::MatchSamplesFn matchSamples = nullptr;
 
     // Per-frame inputs, valid during render().
     const RasterFrame* frame = nullptr;
@@ -194,6 +195,7 @@ Rasterizer::Rasterizer(const RasterSettings& settings) : mImpl(std::make_unique<
     mImpl->cullClusterKernel = detail::clusterKernel(target);
     mImpl->edgePixels = detail::edgePixelsKernel(target);
     mImpl->samplePixel = detail::samplePixelKernel(target);
+    mImpl->matchSamples = detail::matchSamplesKernel(target);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -699,7 +701,7 @@ uint64_t Rasterizer::Impl::coverageStage(Scheduler& scheduler) {
 }
 
 void Rasterizer::Impl::coverageTile(uint32_t tile) {
-    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels, samplePixel, viewport.orthographic};
+    const detail::CoverageFrame f{coverageFirstPrim.data(), frame->numDraws, target, edgePixels, samplePixel, matchSamples, viewport.orthographic};
     const uint32_t slot = tileScratch.acquire();
     coverageEdges[tile] = detail::coverageTile(f, int(tile % uint32_t(tilesX)) * kTile, int(tile / uint32_t(tilesX)) * kTile,
                                                tileRanges.data() + tileRangeStart[tile], tileRangeStart[tile + 1] - tileRangeStart[tile],
