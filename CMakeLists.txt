@@ -54,6 +54,7 @@ find_package(hwy CONFIG REQUIRED)
 if(NOT OBSCURA_CORE_ONLY)
   find_package(TBB CONFIG REQUIRED)
   find_package(TinyGLTF CONFIG REQUIRED)
+  find_package(meshoptimizer CONFIG REQUIRED)
   find_package(PkgConfig REQUIRED)
   # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
   # directory and fails at generate time without libopencv-dev; the .pc file is clean.

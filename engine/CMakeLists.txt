@@ -4,12 +4,13 @@ add_library(obscura_engine STATIC
   src/gltf_accessor.cpp
   src/gltf_loader.cpp
   src/gltf_schema.cpp
+  src/mesh_levels.cpp
   src/scene.cpp
   src/tbb_scheduler.cpp)
 target_include_directories(obscura_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE src)
 target_link_libraries(obscura_engine
   PUBLIC obscura_core obscura_rasterizer obscura_postfx glm::glm
-  PRIVATE TBB::tbb TinyGLTF::TinyGLTF $<BUILD_INTERFACE:obscura_core_internal>)
+  PRIVATE TBB::tbb TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer $<BUILD_INTERFACE:obscura_core_internal>)
 obscura_warnings(obscura_engine)
 
 # Image files (PNG, EXR, ...) through OpenImageIO: a separate library, so that a

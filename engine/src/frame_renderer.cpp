@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/api_guard.h"
+#include "mesh_levels.h"
 #include "core/timing.h"
 #include "obscura/color.h"
 #include "obscura/detail/large_alloc.h"
@@ -97,6 +98,8 @@ struct FrameRenderer::Impl {
     Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
                        FrameTimings* timings, const RgbaTarget* target);
     Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
+    //! Points each draw at the coarsest level of its mesh that lodPixelError allows.
+    void chooseLevels(const Camera& camera, const glm::mat4& projection);
     float aoRadius() const { return resolveAoRadius(mSettings.ao, mSceneRadius); }
 
     FrameSettings mSettings;
@@ -109,6 +112,9 @@ struct FrameRenderer::Impl {
     float mSceneRadius = 0.0f;  // bounding radius of the uploaded scene
     std::vector<DrawCall> mDraws;
     std::vector<std::vector<TriangleCluster>> mClusters;  // per scene mesh, built by setScene
+    std::vector<detail::MeshLevels> mLevels;  // per scene mesh, built on first use (lodPixelError > 0)
+    std::vector<uint8_t> mLevelsBuilt;
+    std::vector<uint32_t> mDrawMesh;          // per draw of mDraws, its scene mesh
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
     std::vector<SurfaceShading> mSurfaces;   // the frame's unlit and emissive draws, by primitive range
     std::vector<PunctualLight> mViewLights;  // the scene's lights in the frame's view space
@@ -141,6 +147,8 @@ Status FrameRenderer::Impl::setScene(const Scene& scene) {
         v.linear = t.linear;
     }
     mClusters.assign(scene.meshes.size(), {});
+    mLevels.assign(scene.meshes.size(), {});
+    mLevelsBuilt.assign(scene.meshes.size(), 0);
     for (uint32_t i = 0; i < scene.meshes.size(); ++i) (void)updateMesh(i);
     uint32_t rejected = 0;
     if (Status s = buildDraws(scene.instances.data(), uint32_t(scene.instances.size()), &rejected); !s.ok()) return s;
@@ -153,6 +161,11 @@ Status FrameRenderer::Impl::updateMesh(uint32_t meshIndex) {
     if (meshIndex >= mScene->meshes.size())
         return Status::error(StatusCode::kInvalidArgument, "updateMesh: mesh " + std::to_string(meshIndex) + " is not in the scene");
     if (mClusters.size() < mScene->meshes.size()) mClusters.resize(mScene->meshes.size());
+    if (mLevelsBuilt.size() < mScene->meshes.size()) {
+        mLevels.resize(mScene->meshes.size());
+        mLevelsBuilt.resize(mScene->meshes.size(), 0);
+    }
+    mLevelsBuilt[meshIndex] = 0;
     const Mesh& mesh = mScene->meshes[meshIndex];
     mClusters[meshIndex] = mSettings.clusterCulling ? buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(),
                                                                            uint32_t(mesh.indices.size()))
@@ -162,6 +175,7 @@ Status FrameRenderer::Impl::updateMesh(uint32_t meshIndex) {
 
 Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected) {
     mDraws.clear();
+    mDrawMesh.clear();
     mSurfaces.clear();
     mSurfaceMaterials.clear();
     mMaterialOcclusion = false;
@@ -183,6 +197,7 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         d.indices = mesh.indices.data();
         d.numVertices = mesh.numVertices();
         d.numIndices = uint32_t(mesh.indices.size());
+        d.idCount = d.numIndices / 3;
         d.world = inst.world;
         d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
         d.albedo = packAlbedo(material.baseColor);
@@ -215,8 +230,39 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             d.numClusters = uint32_t(mClusters[inst.mesh].size());
         }
         mDraws.push_back(d);
+        mDrawMesh.push_back(inst.mesh);
     }
     return Status::success();
+}
+
+void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& projection) {
+    const float pixelsPerUnit = projection[1][1] * 0.5f * float(mSettings.height);
+    for (size_t i = 0; i < mDraws.size(); ++i) {
+        const uint32_t m = mDrawMesh[i];
+        if (!mLevelsBuilt[m]) {
+            mLevels[m] = detail::buildMeshLevels(mScene->meshes[m], mSettings.clusterCulling);
+            mLevelsBuilt[m] = 1;
+        }
+        const int k = detail::chooseMeshLevel(mLevels[m], mDraws[i].world, camera, pixelsPerUnit, mSettings.lodPixelError);
+        if (k < 0) continue;
+        const detail::MeshLevel& level = mLevels[m].levels[size_t(k)];
+        const Mesh& lm = level.mesh;
+        DrawCall& d = mDraws[i];
+        // The draw's streams, each only where the full mesh's was used.
+        d.positions = lm.positions.data();
+        if (d.normals) d.normals = lm.normals.data();
+        if (d.texcoords) d.texcoords = lm.texcoords.data();
+        if (d.colors) d.colors = lm.colors.data();
+        if (d.normalTexcoords) d.normalTexcoords = lm.normalTexcoords.data();
+        if (d.tangents) d.tangents = lm.tangents.data();
+        if (d.occlusionTexcoords) d.occlusionTexcoords = lm.occlusionTexcoords.data();
+        d.numVertices = lm.numVertices();
+        d.indices = lm.indices.data();
+        d.numIndices = uint32_t(lm.indices.size());
+        d.triangleIds = level.triangleIds.data();
+        d.clusters = level.clusters.empty() ? nullptr : level.clusters.data();
+        d.numClusters = uint32_t(level.clusters.size());
+    }
 }
 
 Status FrameRenderer::Impl::resize(int width, int height) {
@@ -256,10 +302,11 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     if (!target) detail::resizeWithHugePages(mImage, size_t(w) * h);
 
     RasterFrame frame;
-    frame.draws = mDraws.data();
-    frame.numDraws = uint32_t(mDraws.size());
     frame.view = viewMatrix(camera);
     frame.projection = projectionMatrix(camera, w, h);
+    if (mSettings.lodPixelError > 0.0f) chooseLevels(camera, frame.projection);
+    frame.draws = mDraws.data();
+    frame.numDraws = uint32_t(mDraws.size());
     Status s = mRasterizer.render(frame, gbuffer, scheduler, &t.raster);
     if (!s.ok()) return s;
     t.vertexMs = t.raster.vertexMs;

@@ -334,6 +334,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     auto cullLoop = [&](auto normalsTag, auto texturedTag) {
         const uint32_t* const idx = d.indices;
         const uint32_t nv = d.numVertices, prim0 = info.firstPrim;
+        const uint32_t* const triangleIds = d.triangleIds;
         const PostVertex* const vb = base;
         const CullMode cullMode = d.cull;
         const float* const uv = uvs;
@@ -345,7 +346,7 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
                     ++rejected;
                     continue;
                 }
-                const uint32_t prim = prim0 + tri;
+                const uint32_t prim = prim0 + (triangleIds ? triangleIds[tri] : tri);
                 if constexpr (decltype(normalsTag)::value) {
                     if (setUp(texturedTag, vb[i0], vb[i1], vb[i2], i0, i1, i2, cullMode, uv, prim)) continue;
                     clip(clipVertex(i0), clipVertex(i1), clipVertex(i2), prim);
@@ -505,10 +506,10 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
     for (uint32_t i = 0; i < frame->numDraws; ++i) {
         const DrawCall& d = frame->draws[i];
         DrawInfo& info = draws[i];
-        info.valid = d.positions && d.indices && d.numIndices % 3 == 0 && detail::isFinite(d.world);
+        info.valid = d.positions && d.indices && d.numIndices % 3 == 0 && detail::isFinite(d.world) && (!d.triangleIds || d.idCount > 0);
         info.firstVertex = totals.vertices;
         info.firstPrim = numPrims;
-        numPrims += d.numIndices / 3;  // primitive ids stay stable even for rejected draws
+        numPrims += d.idCount ? d.idCount : d.numIndices / 3;  // primitive ids stay stable even for rejected draws
         if (!info.valid) {
             ++stats.rejectedDraws;
             continue;

@@ -116,6 +116,15 @@ OptionResult parseFrameOption(const std::string& a, const char* value, bool hasV
         out.antialias = mode == "on";
         return {2, ""};
     }
+    if (a == "--lod") {
+        if (!hasValue) return {1, a + " needs a value"};
+        char* end = nullptr;
+        const float px = std::strtof(value, &end);
+        if (end == value || *end != '\0' || !(px >= 0.0f) || !(px <= 1e6f))
+            return {2, a + ": expected a number of pixels >= 0 (0 = full meshes), got '" + std::string(value) + "'"};
+        out.lodPixelError = px;
+        return {2, ""};
+    }
     if (a == "--cluster-culling") {
         out.clusterCulling = true;
         return {1, ""};
@@ -187,6 +196,7 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
         out.ao.sampleCount = p.sampleCount;
         out.ao.blurTaps = p.blurTaps;
         out.ao.blurStride = p.blurStride;
+        out.lodPixelError = text == "low" ? 1.0f : 0.0f;
         return {2, ""};
     }
     if (a == "--view" || a == "--ao-res" || a == "--ao-method" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
@@ -299,13 +309,16 @@ const char* commonOptionsHelp() {
            "  --simd T              scalar | sse4 | avx2 | avx512 | neon | best (default best)\n"
            "  --detail D            tessellation scale of procedural scenes (default 1; 8 = ~2M triangles)\n"
            "  --aa on|off           anti-aliasing of the image (default on; data AOVs are never anti-aliased)\n"
+           "  --lod PIXELS          draw meshes simplified where that moves them at most PIXELS on screen\n"
+           "                        (default 0: the full meshes; --preset low sets 1)\n"
            "ambient occlusion:\n"
            "  --no-ao               disable SSAO\n"
            "  --no-cluster-culling  skip the cull of 32-triangle clusters before vertex processing\n"
            "                        (on by default; --cluster-culling turns it back on; same pixels)\n"
            "  --ao ssao|reference   reference: ray-traced ground truth (Embree) instead of SSAO\n"
            "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
-           "  --preset quality|balanced|low   AO resolution, samples and blur taps (later flags override)\n"
+           "  --preset quality|balanced|low   AO resolution, samples and blur taps, and low --lod 1\n"
+           "                        (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
            "  --ao-samples N        depth taps (horizon) or kernel points: 4, 8, 12, 16, 24, 32, 64 (default 8)\n"
            "  --ao-radius R         world units (default 3% of the scene's bounding radius)\n"
@@ -416,6 +429,7 @@ FrameSettings frameSettings(const CommonOptions& opt) {
     settings.ao = opt.ao;
     settings.clusterCulling = opt.clusterCulling;
     settings.antialias = opt.antialias;
+    settings.lodPixelError = opt.lodPixelError;
     settings.composite.aoOnly = opt.aoOnly;
     return settings;
 }

@@ -41,6 +41,7 @@ struct CommonOptions {
     bool hash = false;     // --hash
     bool clusterCulling = true;  // --no-cluster-culling, --cluster-culling
     bool antialias = true;       // --aa on|off
+    float lodPixelError = 0.0f;  // --lod PIXELS (--preset low: 1)
     bool aoReference = false;  // --ao reference
     int referenceRays = 256;   // --ao-reference-rays
     int frames = 1;            // render --frames N (temporal accumulation)

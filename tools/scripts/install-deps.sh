@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  libglm-dev libtinygltf-dev nlohmann-json3-dev libopenimageio-dev openimageio-tools libtbb-dev libhwy-dev
+  libglm-dev libtinygltf-dev nlohmann-json3-dev libopenimageio-dev openimageio-tools libtbb-dev libhwy-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev clang libclang-rt-14-dev
   assimp-testmodels fonts-dejavu-core
   libsdl2-dev xvfb xauth

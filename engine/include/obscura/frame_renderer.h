@@ -30,6 +30,12 @@ struct FrameSettings {
     //! in linear light (obscura/edge_coverage.h). Depth, normal, id and AO
     //! planes stay point-sampled at pixel centres either way.
     bool antialias = true;
+    //! Level of detail: draw each mesh of 256+ triangles simplified (meshoptimizer,
+    //! positions only, borders kept) as far as that moves its surface by at most
+    //! this many pixels on screen, estimated per draw from its bounding sphere;
+    //! primitive ids keep naming the full mesh's triangles. 0: always the full
+    //! meshes. The levels of a mesh are built on its first frame drawn with it.
+    float lodPixelError = 0.0f;
     LogSink log;  //!< warnings (rejected draws) and the reason of every failed call
 };
 

@@ -100,6 +100,12 @@ struct DrawCall {
     //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).
     const TriangleCluster* clusters = nullptr;
     uint32_t numClusters = 0;
+    //! Optional: per triangle, the id it takes within the draw (< idCount), for
+    //! a simplified mesh drawn with its full mesh's triangle ids. Null: its
+    //! position in indices. idCount: how many ids the draw spans (the next
+    //! draw's ids start after them); 0 = numIndices / 3.
+    const uint32_t* triangleIds = nullptr;
+    uint32_t idCount = 0;
 };
 
 struct RasterFrame {

@@ -1,0 +1,135 @@
+#include "mesh_levels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <meshoptimizer.h>
+
+namespace obscura::detail {
+namespace {
+
+constexpr int kMaxLevels = 8;
+
+// The vertices `indices` uses, in the order first used, with every attribute
+// stream of `full`: a level's draw then transforms only its own vertices.
+Mesh compactLevel(const Mesh& full, const std::vector<uint32_t>& indices) {
+    constexpr uint32_t kUnused = ~0u;
+    std::vector<uint32_t> remap(full.numVertices(), kUnused);
+    std::vector<uint32_t> source;
+    Mesh out;
+    out.indices.resize(indices.size());
+    for (size_t k = 0; k < indices.size(); ++k) {
+        uint32_t& r = remap[indices[k]];
+        if (r == kUnused) {
+            r = uint32_t(source.size());
+            source.push_back(indices[k]);
+        }
+        out.indices[k] = r;
+    }
+    auto stream = [&](const std::vector<float>& from, std::vector<float>& to) {
+        const size_t n = full.numVertices() ? from.size() / full.numVertices() : 0;
+        if (from.empty() || n * full.numVertices() != from.size()) return;
+        to.resize(source.size() * n);
+        for (size_t v = 0; v < source.size(); ++v) std::copy_n(from.begin() + std::ptrdiff_t(source[v] * n), n, to.begin() + std::ptrdiff_t(v * n));
+    };
+    stream(full.positions, out.positions);
+    stream(full.normals, out.normals);
+    stream(full.texcoords, out.texcoords);
+    stream(full.colors, out.colors);
+    stream(full.normalTexcoords, out.normalTexcoords);
+    stream(full.tangents, out.tangents);
+    stream(full.occlusionTexcoords, out.occlusionTexcoords);
+    return out;
+}
+
+}  // namespace
+
+MeshLevels buildMeshLevels(const Mesh& mesh, bool withClusters) {
+    MeshLevels out;
+    const uint32_t numVertices = mesh.numVertices();
+    const size_t numIndices = mesh.indices.size();
+    if (numIndices / 3 < kMinLevelTriangles || numIndices % 3 != 0) return out;
+    for (const uint32_t i : mesh.indices)
+        if (i >= numVertices) return out;  // the rasterizer rejects such a draw: nothing to simplify
+    for (size_t k = 0; k < numIndices; k += 3) {
+        auto at = [&](size_t i) { return glm::vec3(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]); };
+        const glm::vec3 a = at(mesh.indices[k]), b = at(mesh.indices[k + 1]), c = at(mesh.indices[k + 2]);
+        out.area += 0.5f * glm::length(glm::cross(b - a, c - a));
+    }
+    for (const TriangleCluster& c : buildTriangleClusters(mesh.positions.data(), numVertices, mesh.indices.data(), uint32_t(numIndices)))
+        out.parts.push_back({c.center, glm::length(c.halfExtent)});
+    // The full mesh's first triangle at each vertex: a simplified triangle's id.
+    std::vector<uint32_t> firstTriangle(numVertices, 0);
+    std::vector<uint8_t> seen(numVertices, 0);
+    for (size_t k = 0; k < numIndices; ++k)
+        if (!seen[mesh.indices[k]]) {
+            seen[mesh.indices[k]] = 1;
+            firstTriangle[mesh.indices[k]] = uint32_t(k / 3);
+        }
+    const float scale = meshopt_simplifyScale(mesh.positions.data(), numVertices, 3 * sizeof(float));
+    // Each level from the one before, on the full mesh's vertices; compacted after.
+    std::deque<std::vector<uint32_t>> chain;
+    std::vector<float> errors;
+    const std::vector<uint32_t>* previous = &mesh.indices;
+    float error = 0.0f;
+    std::vector<uint32_t> simplified;
+    for (int level = 0; level < kMaxLevels; ++level) {
+        const size_t count = previous->size();
+        simplified.resize(count);
+        float relativeError = 0.0f;
+        // Borders stay where they are: where a mesh meets another, or splits its
+        // vertices for a seam of normals or texture coordinates, no crack opens.
+        const size_t kept = meshopt_simplify(simplified.data(), previous->data(), count, mesh.positions.data(), numVertices,
+                                             3 * sizeof(float), count / 2 / 3 * 3, 1.0f, meshopt_SimplifyLockBorder, &relativeError);
+        // Stop where simplification stalls (the borders hold it) or little is left.
+        if (kept == 0 || kept > count * 9 / 10) break;
+        error += relativeError * scale;
+        chain.emplace_back(simplified.begin(), simplified.begin() + std::ptrdiff_t(kept));
+        errors.push_back(error);
+        previous = &chain.back();
+        if (kept / 3 < kMinLevelTriangles / 4) break;
+    }
+    for (size_t k = 0; k < chain.size(); ++k) {
+        MeshLevel l;
+        l.triangleIds.resize(chain[k].size() / 3);
+        for (size_t t = 0; t < l.triangleIds.size(); ++t) l.triangleIds[t] = firstTriangle[chain[k][3 * t]];
+        l.mesh = compactLevel(mesh, chain[k]);
+        if (withClusters)
+            l.clusters = buildTriangleClusters(l.mesh.positions.data(), l.mesh.numVertices(), l.mesh.indices.data(), uint32_t(l.mesh.indices.size()));
+        l.error = errors[k];
+        out.levels.push_back(std::move(l));
+    }
+    return out;
+}
+
+int chooseMeshLevel(const MeshLevels& m, const glm::mat4& world, const Camera& camera, float pixelsPerUnit, float maxPixels) {
+    if (m.levels.empty()) return -1;
+    const float scale = std::max({glm::length(glm::vec3(world[0])), glm::length(glm::vec3(world[1])), glm::length(glm::vec3(world[2]))});
+    // Pixels per object unit at the nearest part.
+    float nearestPixelsPerUnit = 0.0f;
+    for (const BoundingSphere& part : m.parts) {
+        const float radius = part.radius * scale;
+        float perUnit = pixelsPerUnit;
+        if (!camera.orthographic) {
+            const float distance = glm::length(glm::vec3(world * glm::vec4(part.center, 1.0f)) - camera.eye) - radius;
+            if (!(distance > camera.nearPlane)) return -1;
+            perUnit /= distance;
+        }
+        nearestPixelsPerUnit = std::max(nearestPixelsPerUnit, perUnit * scale);
+    }
+    // A level whose triangles would grow past kMaxLevelTrianglePixels on average
+    // (all as near as the nearest part, facing the camera) is not taken: big
+    // triangles cost the raster its shading pass, more than set-up saves.
+    const float surfacePixels = m.area * nearestPixelsPerUnit * nearestPixelsPerUnit;
+    for (int k = int(m.levels.size()) - 1; k >= 0; --k) {
+        const MeshLevel& level = m.levels[size_t(k)];
+        const float trianglePixels = surfacePixels / float(level.mesh.numTriangles());
+        if (trianglePixels <= kMaxLevelTrianglePixels && level.error * nearestPixelsPerUnit <= maxPixels) return k;
+    }
+    return -1;
+}
+
+}  // namespace obscura::detail
