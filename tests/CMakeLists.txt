@@ -31,7 +31,7 @@ obscura_test_executable(obscura_engine_tests
   SOURCES engine/gltf_loader_test.cpp engine/api_test.cpp engine/determinism_test.cpp engine/temporal_test.cpp
           engine/reference_ao_test.cpp engine/ao_reference_regression_test.cpp engine/ao_kernel_generator_test.cpp
           engine/raster_shading_test.cpp engine/cluster_test.cpp engine/scene_watertight_test.cpp
-          engine/threading_test.cpp engine/soak_test.cpp engine/antialias_test.cpp
+          engine/threading_test.cpp engine/soak_test.cpp engine/antialias_test.cpp engine/lod_test.cpp
   LIBS obscura_engine obscura_eval obscura_scenes)
 target_compile_definitions(obscura_engine_tests PRIVATE OBSCURA_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/engine/fuzz-regressions")
 

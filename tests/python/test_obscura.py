@@ -371,3 +371,15 @@ def test_world_normals_are_the_camera_normals_turned_back(room):
     np.testing.assert_allclose(world[covered] @ R.T, f.normal[covered], atol=1e-5)
     # The floor, at the bottom of the image, faces up in the world.
     assert np.allclose(world[H - 2, W // 2], (0, 1, 0), atol=2e-3), world[H - 2, W // 2]
+
+
+def test_level_of_detail_keeps_the_instance_ids(room):
+    # The room's balls far away: simplified meshes, the same instances where they were.
+    cam = obscura.Camera.look_at((24, 6, 30), (0, 0.5, 0), fov=30, near=0.5, far=200)
+    s = obscura.FrameSettings()
+    s.ao.enabled = False
+    full = render(room, cam, settings=s)
+    s.lodPixelError = 1.0
+    lod = render(room, cam, settings=s)
+    assert np.mean(lod.instance_id == full.instance_id) > 0.99
+    assert np.mean(lod.color == full.color) < 1.0  # something was drawn simplified

@@ -378,7 +378,8 @@ PYBIND11_MODULE(_obscura, m) {
         .def_readwrite("ao", &FrameSettings::ao)
         .def_readwrite("composite", &FrameSettings::composite)
         .def_readwrite("clusterCulling", &FrameSettings::clusterCulling)
-        .def_readwrite("antialias", &FrameSettings::antialias);
+        .def_readwrite("antialias", &FrameSettings::antialias)
+        .def_readwrite("lodPixelError", &FrameSettings::lodPixelError);
 
     py::class_<Camera>(m, "Camera")
         .def(py::init([](std::array<float, 3> eye, std::array<float, 3> target, std::array<float, 3> up, float fov,
