@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/api_guard.h"
+#include "core/parallel.h"
 #include "mesh_levels.h"
 #include "core/timing.h"
 #include "obscura/color.h"
@@ -99,7 +100,7 @@ struct FrameRenderer::Impl {
                        FrameTimings* timings, const RgbaTarget* target);
     Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
     //! Points each draw at the coarsest level of its mesh that lodPixelError allows.
-    void chooseLevels(const Camera& camera, const glm::mat4& projection);
+    void chooseLevels(const Camera& camera, const glm::mat4& projection, Scheduler& scheduler);
     float aoRadius() const { return resolveAoRadius(mSettings.ao, mSceneRadius); }
 
     FrameSettings mSettings;
@@ -115,6 +116,7 @@ struct FrameRenderer::Impl {
     std::vector<detail::MeshLevels> mLevels;  // per scene mesh, built on first use (lodPixelError > 0)
     std::vector<uint8_t> mLevelsBuilt;
     std::vector<uint32_t> mDrawMesh;          // per draw of mDraws, its scene mesh
+    std::vector<uint32_t> mLevelsToBuild;
     std::vector<TextureView> mTextureViews;  // one per scene texture; DrawCalls point into it
     std::vector<SurfaceShading> mSurfaces;   // the frame's unlit and emissive draws, by primitive range
     std::vector<PunctualLight> mViewLights;  // the scene's lights in the frame's view space
@@ -235,14 +237,28 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
     return Status::success();
 }
 
-void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& projection) {
+void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& projection, Scheduler& scheduler) {
+    // The levels of meshes drawn for the first time, a mesh per task.
+    mLevelsToBuild.clear();
+    for (const uint32_t m : mDrawMesh)
+        if (!mLevelsBuilt[m]) {
+            mLevelsBuilt[m] = 1;
+            mLevelsToBuild.push_back(m);
+        }
+    if (!mLevelsToBuild.empty()) {
+        try {
+            detail::parallelForRethrow(scheduler, uint32_t(mLevelsToBuild.size()), [&](uint32_t i) {
+                const uint32_t m = mLevelsToBuild[i];
+                mLevels[m] = detail::buildMeshLevels(mScene->meshes[m], mSettings.clusterCulling);
+            });
+        } catch (...) {
+            for (const uint32_t m : mLevelsToBuild) mLevelsBuilt[m] = 0;  // built again by a later frame
+            throw;
+        }
+    }
     const float pixelsPerUnit = projection[1][1] * 0.5f * float(mSettings.height);
     for (size_t i = 0; i < mDraws.size(); ++i) {
         const uint32_t m = mDrawMesh[i];
-        if (!mLevelsBuilt[m]) {
-            mLevels[m] = detail::buildMeshLevels(mScene->meshes[m], mSettings.clusterCulling);
-            mLevelsBuilt[m] = 1;
-        }
         const int k = detail::chooseMeshLevel(mLevels[m], mDraws[i].world, camera, pixelsPerUnit, mSettings.lodPixelError);
         if (k < 0) continue;
         const detail::MeshLevel& level = mLevels[m].levels[size_t(k)];
@@ -304,7 +320,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     RasterFrame frame;
     frame.view = viewMatrix(camera);
     frame.projection = projectionMatrix(camera, w, h);
-    if (mSettings.lodPixelError > 0.0f) chooseLevels(camera, frame.projection);
+    if (mSettings.lodPixelError > 0.0f) chooseLevels(camera, frame.projection, scheduler);
     frame.draws = mDraws.data();
     frame.numDraws = uint32_t(mDraws.size());
     Status s = mRasterizer.render(frame, gbuffer, scheduler, &t.raster);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -14,11 +13,12 @@ namespace {
 constexpr int kMaxLevels = 8;
 
 // The vertices `indices` uses, in the order first used, with every attribute
-// stream of `full`: a level's draw then transforms only its own vertices.
-Mesh compactLevel(const Mesh& full, const std::vector<uint32_t>& indices) {
+// stream of `full`: a level's draw then transforms only its own vertices, and
+// the next level is simplified from these. source: the vertex of `full` each came from.
+Mesh compactLevel(const Mesh& full, const std::vector<uint32_t>& indices, std::vector<uint32_t>& source) {
     constexpr uint32_t kUnused = ~0u;
     std::vector<uint32_t> remap(full.numVertices(), kUnused);
-    std::vector<uint32_t> source;
+    source.clear();
     Mesh out;
     out.indices.resize(indices.size());
     for (size_t k = 0; k < indices.size(); ++k) {
@@ -70,37 +70,40 @@ MeshLevels buildMeshLevels(const Mesh& mesh, bool withClusters) {
             firstTriangle[mesh.indices[k]] = uint32_t(k / 3);
         }
     const float scale = meshopt_simplifyScale(mesh.positions.data(), numVertices, 3 * sizeof(float));
-    // Each level from the one before, on the full mesh's vertices; compacted after.
-    std::deque<std::vector<uint32_t>> chain;
-    std::vector<float> errors;
-    const std::vector<uint32_t>* previous = &mesh.indices;
+    // Each level from the one before, on that one's own vertices; `original`
+    // maps them back to the full mesh's.
+    const Mesh* previous = &mesh;
+    std::vector<uint32_t> original(numVertices), source, simplified;
+    for (uint32_t v = 0; v < numVertices; ++v) original[v] = v;
     float error = 0.0f;
-    std::vector<uint32_t> simplified;
+    out.levels.reserve(kMaxLevels);  // `previous` points into it
     for (int level = 0; level < kMaxLevels; ++level) {
-        const size_t count = previous->size();
+        const size_t count = previous->indices.size();
         simplified.resize(count);
         float relativeError = 0.0f;
         // Borders stay where they are: where a mesh meets another, or splits its
         // vertices for a seam of normals or texture coordinates, no crack opens.
-        const size_t kept = meshopt_simplify(simplified.data(), previous->data(), count, mesh.positions.data(), numVertices,
-                                             3 * sizeof(float), count / 2 / 3 * 3, 1.0f, meshopt_SimplifyLockBorder, &relativeError);
+        const size_t kept = meshopt_simplify(simplified.data(), previous->indices.data(), count, previous->positions.data(),
+                                             previous->numVertices(), 3 * sizeof(float), count / 2 / 3 * 3, 1.0f,
+                                             meshopt_SimplifyLockBorder, &relativeError);
         // Stop where simplification stalls (the borders hold it) or little is left.
         if (kept == 0 || kept > count * 9 / 10) break;
+        simplified.resize(kept);
+        // meshoptimizer's error is relative to the extent of the mesh it was given,
+        // which simplification keeps.
         error += relativeError * scale;
-        chain.emplace_back(simplified.begin(), simplified.begin() + std::ptrdiff_t(kept));
-        errors.push_back(error);
-        previous = &chain.back();
-        if (kept / 3 < kMinLevelTriangles / 4) break;
-    }
-    for (size_t k = 0; k < chain.size(); ++k) {
         MeshLevel l;
-        l.triangleIds.resize(chain[k].size() / 3);
-        for (size_t t = 0; t < l.triangleIds.size(); ++t) l.triangleIds[t] = firstTriangle[chain[k][3 * t]];
-        l.mesh = compactLevel(mesh, chain[k]);
+        l.mesh = compactLevel(*previous, simplified, source);
+        for (uint32_t& v : source) v = original[v];
+        original = source;
+        l.triangleIds.resize(kept / 3);
+        for (size_t t = 0; t < kept / 3; ++t) l.triangleIds[t] = firstTriangle[original[l.mesh.indices[3 * t]]];
         if (withClusters)
-            l.clusters = buildTriangleClusters(l.mesh.positions.data(), l.mesh.numVertices(), l.mesh.indices.data(), uint32_t(l.mesh.indices.size()));
-        l.error = errors[k];
+            l.clusters = buildTriangleClusters(l.mesh.positions.data(), l.mesh.numVertices(), l.mesh.indices.data(), uint32_t(kept));
+        l.error = error;
         out.levels.push_back(std::move(l));
+        previous = &out.levels.back().mesh;
+        if (kept / 3 < kMinLevelTriangles / 4) break;
     }
     return out;
 }

@@ -196,7 +196,9 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
         out.ao.sampleCount = p.sampleCount;
         out.ao.blurTaps = p.blurTaps;
         out.ao.blurStride = p.blurStride;
+        // low: the cheapest frame, for small targets on one core (docs/cli.md).
         out.lodPixelError = text == "low" ? 1.0f : 0.0f;
+        out.antialias = text != "low";
         return {2, ""};
     }
     if (a == "--view" || a == "--ao-res" || a == "--ao-method" || a == "--ao-noise" || a == "--blur-mode" || a == "--upsample" ||
@@ -317,8 +319,8 @@ const char* commonOptionsHelp() {
            "                        (on by default; --cluster-culling turns it back on; same pixels)\n"
            "  --ao ssao|reference   reference: ray-traced ground truth (Embree) instead of SSAO\n"
            "  --ao-reference-rays N rays per pixel for the reference (default 256)\n"
-           "  --preset quality|balanced|low   AO resolution, samples and blur taps, and low --lod 1\n"
-           "                        (later flags override)\n"
+           "  --preset quality|balanced|low   AO resolution, samples and blur taps; low also sets\n"
+           "                        --lod 1 --aa off (later flags override)\n"
            "  --ao-res full|half|quarter   AO resolution (default half)\n"
            "  --ao-samples N        depth taps (horizon) or kernel points: 4, 8, 12, 16, 24, 32, 64 (default 8)\n"
            "  --ao-radius R         world units (default 3% of the scene's bounding radius)\n"
