@@ -18,8 +18,8 @@ endfunction()
 
 obscura_test_executable(obscura_rasterizer_tests
   SOURCES rasterizer/raster_coverage_test.cpp rasterizer/raster_watertight_test.cpp rasterizer/setup_kernel_test.cpp
-          rasterizer/texture_test.cpp
-  LIBS obscura_rasterizer)
+          rasterizer/texture_test.cpp rasterizer/edge_coverage_test.cpp
+  LIBS obscura_rasterizer obscura_postfx)
 obscura_test_executable(obscura_postfx_tests
   SOURCES postfx/ao_test.cpp postfx/ao_constants_test.cpp postfx/composite_test.cpp
   LIBS obscura_postfx)

@@ -44,11 +44,13 @@ struct Geometry {
     }
 };
 
-//! Renders `draws` with view = identity and the given projection.
+//! Renders `draws` with view = identity and the given projection (and the
+//! coverage plane with `coverage`).
 inline GBuffer renderDraws(const std::vector<DrawCall>& draws, int width, int height, const glm::mat4& projection,
-                           Scheduler& scheduler, SimdTarget simd = SimdTarget::kBest) {
+                           Scheduler& scheduler, SimdTarget simd = SimdTarget::kBest, bool coverage = false) {
     Rasterizer r(RasterSettings{simd});
     GBuffer gb(width, height);
+    if (coverage) gb.withCoverage();
     RasterFrame frame;
     frame.draws = draws.data();
     frame.numDraws = uint32_t(draws.size());

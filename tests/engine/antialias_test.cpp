@@ -36,17 +36,9 @@ Geometry quadUpTo(double edgeX, int W, int H) {
 }
 
 GBuffer renderWithCoverage(const Geometry& g, int W, int H, SimdTarget simd = SimdTarget::kBest) {
-    Rasterizer r(RasterSettings{simd});
-    GBuffer gb(W, H);
-    gb.withCoverage();
-    const std::vector<DrawCall> draws = {g.draw(CullMode::kNone)};
-    RasterFrame frame;
-    frame.draws = draws.data();
-    frame.numDraws = 1;
-    frame.projection = glm::perspective(glm::radians(90.0f), float(W) / float(H), 0.1f, 100.0f);
     SerialScheduler sched;
-    EXPECT_TRUE(r.render(frame, gb.view(), sched).ok());
-    return gb;
+    return test::renderDraws({g.draw(CullMode::kNone)}, W, H, glm::perspective(glm::radians(90.0f), float(W) / float(H), 0.1f, 100.0f),
+                             sched, simd, true);
 }
 
 int othersSamples(uint32_t word) {
