@@ -107,6 +107,15 @@ TEST(Alloc, WithoutClusterCullingToo) {
     EXPECT_EQ(steadyStateAllocations(s, pool), 0u) << "allocations in 100 steady-state frames without cluster culling";
 }
 
+// The levels of detail are built on a mesh's first frame; then frames choose
+// among them without allocating.
+TEST(Alloc, WithLevelOfDetailToo) {
+    FrameSettings s = smallFrames();
+    s.lodPixelError = 1.0f;
+    test::ThreadPool pool(1);
+    EXPECT_EQ(steadyStateAllocations(s, pool), 0u) << "allocations in 100 steady-state frames with levels of detail";
+}
+
 TEST(Alloc, TbbSchedulerSteadyState) {
     TbbScheduler tbb(2);
     EXPECT_EQ(steadyStateAllocations(smallFrames(), tbb), 0u)
@@ -145,12 +154,13 @@ TEST(Alloc, FailedFrameAllocationIsAStatusAndTheRendererRecovers) {
 // failed in turn: each call returns kOutOfMemory or succeeds (a failure some
 // library absorbed), nothing escapes, and the same renderer's next frame, with
 // memory there, is exactly a fresh renderer's.
-void failEachAllocation(Scheduler& scheduler, bool afterResize) {
+void failEachAllocation(Scheduler& scheduler, bool afterResize, float lodPixels = 0.0f) {
     const Scene scene = *makeBuiltinScene("sphere-plane", 0.5f);
     const Camera camera = *scene.defaultCamera;
     FrameSettings settings = smallFrames();
     settings.width = 96;
     settings.height = 64;
+    settings.lodPixelError = lodPixels;
     FrameRenderer reference(settings);
     ASSERT_TRUE(reference.setScene(scene).ok());
     ASSERT_TRUE(reference.render(camera, scheduler).ok());
@@ -196,8 +206,9 @@ void failEachAllocation(Scheduler& scheduler, bool afterResize) {
         ASSERT_TRUE(r.image() == reference.image()) << "allocation " << k << " of " << count << ": the next frame differs";
     }
     EXPECT_GT(failures, count / 2) << failures << " of " << count << " failed allocations surfaced as kOutOfMemory";
-    std::printf("%s%s: %llu allocations, %llu surfaced as kOutOfMemory\n", afterResize ? "after a resize" : "first frame",
-                scheduler.concurrency() > 1 ? " (threads)" : "", (unsigned long long)count, (unsigned long long)failures);
+    std::printf("%s%s%s: %llu allocations, %llu surfaced as kOutOfMemory\n", afterResize ? "after a resize" : "first frame",
+                scheduler.concurrency() > 1 ? " (threads)" : "", lodPixels > 0.0f ? " (levels of detail)" : "", (unsigned long long)count,
+                (unsigned long long)failures);
 }
 
 TEST(Alloc, EveryAllocationOfAFirstFrameFailedInTurn) {
@@ -205,6 +216,13 @@ TEST(Alloc, EveryAllocationOfAFirstFrameFailedInTurn) {
     failEachAllocation(serial, false);
     test::ThreadPool pool(1);
     failEachAllocation(pool, false);
+}
+
+// The first frame builds the sphere's levels of detail: a failure there is a
+// status too, and the next frame builds them again.
+TEST(Alloc, EveryAllocationOfAFirstFrameWithLevelsOfDetailFailedInTurn) {
+    test::ThreadPool pool(1);
+    failEachAllocation(pool, false, 1.0f);
 }
 
 TEST(Alloc, EveryAllocationOfAFrameAfterAResizeFailedInTurn) {
