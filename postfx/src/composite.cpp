@@ -401,17 +401,20 @@ void CompositeRows(const CompositeJob& j, int y0, int y1) {
         // Tail: pad into a small buffer so the same vector code shades it.
         if (x < gb.width) {
             const int rest = gb.width - x;
-            alignas(64) uint32_t tn[64] = {}, ta[64] = {}, to[64];
+            alignas(64) uint32_t tn[64] = {}, ta[64] = {}, tp[64], to[64];
             alignas(64) float tao[64], td[64] = {};
             for (int i = 0; i < int(N); ++i) {
                 td[i] = i < rest ? gb.depth[rowStart + size_t(x + i)] : 0.0f;
                 tn[i] = i < rest ? gb.normal[rowStart + size_t(x + i)] : 0u;
                 ta[i] = i < rest ? gb.albedo[rowStart + size_t(x + i)] : 0u;
+                tp[i] = i < rest ? gb.primId[rowStart + size_t(x + i)] : kNoPrimitive;
                 tao[i] = (aoRow && i < rest) ? aoRow[x + i] : 1.0f;
             }
             const int base = x;
+            // The padded copy of whichever plane the shading asks for.
             auto pick = [&](const uint32_t* p) {
-                const uint32_t* src = p == gb.normal + rowStart + size_t(base) ? tn : ta;
+                const size_t at = rowStart + size_t(base);
+                const uint32_t* src = p == gb.normal + at ? tn : p == gb.albedo + at ? ta : tp;
                 return hn::Load(du, src);
             };
             shade(N, pick, [&](const float*) { return hn::Load(df, tao); }, [&](const float*) { return hn::Load(df, td); },

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# test-aarch64.sh: cross-builds the core, rasterizer and post-fx libraries and their tests
-# for aarch64 with Debian's cross toolchain and runs them under qemu-aarch64-static (NEON
+# test-aarch64.sh: cross-builds the core, rasterizer, post-fx and frame-renderer libraries and
+# their tests for aarch64 with Debian's cross toolchain and runs them under qemu-aarch64-static (NEON
 # and scalar, each NEON kernel checked bit for bit against the scalar one). Installs what
 # it needs (the arm64 architecture, crossbuild-essential-arm64, qemu-user-static and the
 # arm64 -dev packages). Exit status non-zero on any failure.
@@ -9,7 +9,7 @@ cd "$(dirname "$0")/../.."
 start=$(date +%s)
 sudo_cmd=()
 [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-packages=(crossbuild-essential-arm64 qemu-user-static libhwy-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64 libglm-dev)
+packages=(crossbuild-essential-arm64 qemu-user-static libhwy-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64 libglm-dev libmeshoptimizer-dev:arm64)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
