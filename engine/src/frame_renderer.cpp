@@ -249,7 +249,7 @@ void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& pr
         try {
             detail::parallelForRethrow(scheduler, uint32_t(mLevelsToBuild.size()), [&](uint32_t i) {
                 const uint32_t m = mLevelsToBuild[i];
-                mLevels[m] = detail::buildMeshLevels(mScene->meshes[m], mSettings.clusterCulling);
+                mLevels[m] = detail::buildMeshLevels(mScene->meshes[m], mClusters[m], mSettings.clusterCulling);
             });
         } catch (...) {
             for (const uint32_t m : mLevelsToBuild) mLevelsBuilt[m] = 0;  // built again by a later frame

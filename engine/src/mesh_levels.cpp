@@ -47,7 +47,7 @@ Mesh compactLevel(const Mesh& full, const std::vector<uint32_t>& indices, std::v
 
 }  // namespace
 
-MeshLevels buildMeshLevels(const Mesh& mesh, bool withClusters) {
+MeshLevels buildMeshLevels(const Mesh& mesh, const std::vector<TriangleCluster>& fullClusters, bool withClusters) {
     MeshLevels out;
     const uint32_t numVertices = mesh.numVertices();
     const size_t numIndices = mesh.indices.size();
@@ -59,8 +59,10 @@ MeshLevels buildMeshLevels(const Mesh& mesh, bool withClusters) {
         const glm::vec3 a = at(mesh.indices[k]), b = at(mesh.indices[k + 1]), c = at(mesh.indices[k + 2]);
         out.area += 0.5f * glm::length(glm::cross(b - a, c - a));
     }
-    for (const TriangleCluster& c : buildTriangleClusters(mesh.positions.data(), numVertices, mesh.indices.data(), uint32_t(numIndices)))
-        out.parts.push_back({c.center, glm::length(c.halfExtent)});
+    const std::vector<TriangleCluster> built =
+        fullClusters.empty() ? buildTriangleClusters(mesh.positions.data(), numVertices, mesh.indices.data(), uint32_t(numIndices))
+                             : std::vector<TriangleCluster>{};
+    for (const TriangleCluster& c : fullClusters.empty() ? built : fullClusters) out.parts.push_back({c.center, glm::length(c.halfExtent)});
     // The full mesh's first triangle at each vertex: a simplified triangle's id.
     std::vector<uint32_t> firstTriangle(numVertices, 0);
     std::vector<uint8_t> seen(numVertices, 0);

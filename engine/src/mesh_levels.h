@@ -32,8 +32,10 @@ struct MeshLevels {
     std::vector<MeshLevel> levels;  //!< each with about half the triangles of the one before
 };
 
-//! The levels of a mesh of at least kMinLevelTriangles triangles (none for a smaller one).
-MeshLevels buildMeshLevels(const Mesh& mesh, bool withClusters);
+//! The levels of a mesh of at least kMinLevelTriangles triangles (none for a
+//! smaller one). fullClusters: the full mesh's clusters, if the caller has them
+//! (built here otherwise); withClusters: each level gets its own.
+MeshLevels buildMeshLevels(const Mesh& mesh, const std::vector<TriangleCluster>& fullClusters, bool withClusters);
 inline constexpr uint32_t kMinLevelTriangles = 256;
 inline constexpr float kMaxLevelTrianglePixels = 256.0f;
 

@@ -118,9 +118,8 @@ OptionResult parseFrameOption(const std::string& a, const char* value, bool hasV
     }
     if (a == "--lod") {
         if (!hasValue) return {1, a + " needs a value"};
-        char* end = nullptr;
-        const float px = std::strtof(value, &end);
-        if (end == value || *end != '\0' || !(px >= 0.0f) || !(px <= 1e6f))
+        float px = 0.0f;
+        if (!parseFloat(value, &px) || px < 0.0f || px > 1e6f)
             return {2, a + ": expected a number of pixels >= 0 (0 = full meshes), got '" + std::string(value) + "'"};
         out.lodPixelError = px;
         return {2, ""};
