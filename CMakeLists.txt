@@ -8,12 +8,13 @@ option(OBSCURA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(OBSCURA_TSAN "Build with ThreadSanitizer (tools/scripts/tsan.sh)" OFF)
 option(OBSCURA_FUZZ "Build the libFuzzer targets (clang; tools/scripts/fuzz.sh)" OFF)
 option(OBSCURA_BUILD_PYTHON "Build the Python package (pybind11, numpy; tools/python)" ${PROJECT_IS_TOP_LEVEL})
+option(OBSCURA_IMAGE_FILES "Write (and, in the tools, read) image files through OpenImageIO; off: the writers fail with kUnsupported and the CLI can still hash (render --hash-only)" ON)
 option(OBSCURA_CORE_ONLY "Build only the core, rasterizer, post-fx and frame-renderer libraries (GLM, Highway, meshoptimizer; their tests need GoogleTest)" OFF)
 if(OBSCURA_CORE_ONLY)
   set(OBSCURA_BUILD_TOOLS OFF)
 endif()
 # The extension module loads into a python3 built without sanitizers: not with them.
-if(OBSCURA_CORE_ONLY OR OBSCURA_SANITIZE OR OBSCURA_TSAN OR OBSCURA_FUZZ)
+if(OBSCURA_CORE_ONLY OR OBSCURA_SANITIZE OR OBSCURA_TSAN OR OBSCURA_FUZZ OR NOT OBSCURA_IMAGE_FILES)
   set(OBSCURA_BUILD_PYTHON OFF)
 endif()
 if(OBSCURA_BUILD_PYTHON)
@@ -55,6 +56,8 @@ find_package(meshoptimizer CONFIG REQUIRED)
 if(NOT OBSCURA_CORE_ONLY)
   find_package(TBB CONFIG REQUIRED)
   find_package(TinyGLTF CONFIG REQUIRED)
+endif()
+if(NOT OBSCURA_CORE_ONLY AND OBSCURA_IMAGE_FILES)
   find_package(PkgConfig REQUIRED)
   # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 as an include
   # directory and fails at generate time without libopencv-dev; the .pc file is clean.
@@ -113,9 +116,12 @@ install(TARGETS ${OBSCURA_EXPORTED} EXPORT ObscuraTargets
 install(DIRECTORY engine/core/include/ rasterizer/include/ postfx/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT ObscuraTargets NAMESPACE Obscura:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 if(NOT OBSCURA_CORE_ONLY)
+  install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+# Without image files the package has no "image" component (its writers would only fail).
+if(NOT OBSCURA_CORE_ONLY AND OBSCURA_IMAGE_FILES)
   install(TARGETS obscura_image EXPORT ObscuraImageTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY engine/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT ObscuraImageTargets NAMESPACE Obscura:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Obscura)
 endif()
 set(OBSCURA_CONFIG_CORE_ONLY ${OBSCURA_CORE_ONLY})

@@ -27,7 +27,12 @@ obscura_warnings(obscura_engine)
 
 # Image files (PNG, EXR, ...) through OpenImageIO: a separate library, so that a
 # game that hands the renderer its own buffers needs no image library at all.
-add_library(obscura_image STATIC src/image_io.cpp)
+if(OBSCURA_IMAGE_FILES)
+  add_library(obscura_image STATIC src/image_io.cpp)
+  target_link_libraries(obscura_image PUBLIC obscura_core PRIVATE PkgConfig::OIIO)
+else()
+  add_library(obscura_image STATIC src/image_io_unavailable.cpp)
+  target_link_libraries(obscura_image PUBLIC obscura_core)
+endif()
 target_include_directories(obscura_image PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(obscura_image PUBLIC obscura_core PRIVATE PkgConfig::OIIO)
 obscura_warnings(obscura_image)

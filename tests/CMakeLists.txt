@@ -29,6 +29,20 @@ obscura_test_executable(obscura_frame_tests
 if(OBSCURA_CORE_ONLY)
   return()
 endif()
+# Without image files (the aarch64 cross-build): the golden manifest's hashes from the CLI,
+# for the best SIMD target and for scalar, through the emulator when cross-compiling.
+if(NOT OBSCURA_IMAGE_FILES)
+  if(TARGET obscura)
+    string(REPLACE ";" " " emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
+    foreach(simd best scalar)
+      add_test(NAME golden_hashes_${simd}
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden/check.sh $<TARGET_FILE:obscura> ${CMAKE_CURRENT_BINARY_DIR}/golden-${simd}
+                --hash-only --simd ${simd})
+      set_tests_properties(golden_hashes_${simd} PROPERTIES ENVIRONMENT "OBSCURA_EMULATOR=${emulator}")
+    endforeach()
+  endif()
+  return()
+endif()
 
 obscura_test_executable(obscura_engine_tests
   SOURCES engine/gltf_loader_test.cpp engine/api_test.cpp engine/determinism_test.cpp engine/temporal_test.cpp

@@ -67,3 +67,15 @@ execute_process(COMMAND ${OBSCURA} render ${OUT}/far.gltf -o ${OUT}/far.png --wi
 if(NOT rc EQUAL 0 OR NOT EXISTS ${OUT}/far.png)
   message(FATAL_ERROR "flags giving the camera should render the far scene (${rc}): ${err}")
 endif()
+# --hash-only prints the hash lines --hash prints, and writes nothing (not even the AOVs).
+execute_process(COMMAND ${OBSCURA} render sphere-plane -o ${OUT}/hashed.png --width 48 --height 32 --aov depth,instance --hash
+                RESULT_VARIABLE rc OUTPUT_VARIABLE written ERROR_QUIET)
+execute_process(COMMAND ${OBSCURA} render sphere-plane -o ${OUT}/hash-only.png --width 48 --height 32 --aov depth,instance --hash-only
+                RESULT_VARIABLE rc2 OUTPUT_VARIABLE hashed ERROR_QUIET)
+string(REGEX MATCHALL "hash [^\n]*" written_hashes "${written}")
+string(REGEX MATCHALL "hash [^\n]*" hashed_hashes "${hashed}")
+file(GLOB hash_only_files ${OUT}/hash-only*)
+list(LENGTH written_hashes n)
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT n EQUAL 3 OR NOT written_hashes STREQUAL hashed_hashes OR hash_only_files)
+  message(FATAL_ERROR "--hash-only should print --hash's ${n} lines and write nothing (${rc}, ${rc2}): ${hashed} files: ${hash_only_files}")
+endif()

@@ -4,11 +4,17 @@
 add_library(obscura_eval STATIC
   src/ao_kernel_generator.cpp
   src/ao_metrics.cpp
-  src/image_compare.cpp
+  src/pixel_hash.cpp
   src/reference_ao.cpp)
 target_include_directories(obscura_eval PUBLIC include PRIVATE src)
 target_link_libraries(obscura_eval PUBLIC obscura_engine obscura_image glm::glm
-  PRIVATE PkgConfig::OIIO OpenSSL::Crypto $<BUILD_INTERFACE:obscura_core_internal>)
+  PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:obscura_core_internal>)
+if(OBSCURA_IMAGE_FILES)
+  target_sources(obscura_eval PRIVATE src/image_compare.cpp)
+  target_link_libraries(obscura_eval PRIVATE PkgConfig::OIIO)
+else()
+  target_sources(obscura_eval PRIVATE src/image_compare_unavailable.cpp)
+endif()
 obscura_warnings(obscura_eval)
 
 # Ground-truth AO is optional: without Embree the tools build and say so at run time.

@@ -37,9 +37,14 @@ std::string aovHash(const FrameRenderer& r, const std::string& aov) {
 
 namespace {
 
-// The options of `render` beyond the common ones: --frames, --orbit-step, --camera-json.
+// The options of `render` beyond the common ones: --frames, --orbit-step, --camera-json, --hash-only.
 int parseRenderOption(int ac, char** av, int i, void* ctx, std::string* expected) {
     const std::string a = av[i];
+    if (a == "--hash-only") {
+        static_cast<CommonOptions*>(ctx)->hashOnly = true;
+        static_cast<CommonOptions*>(ctx)->hash = true;
+        return 1;
+    }
     if (a == "--camera-json") {
         *expected = "a file name";
         if (i + 1 >= ac) return -1;
@@ -87,7 +92,7 @@ int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& s
             camera->eye = base.target + glm::vec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
         }
         if (Status s = renderer.render(*camera, scheduler, t); !s.ok()) return renderFailure(s, opt);
-        if (opt.orbitStep == 0.0f) continue;
+        if (opt.orbitStep == 0.0f || opt.hashOnly) continue;
         const std::filesystem::path out(opt.output);
         char suffix[32];
         std::snprintf(suffix, sizeof suffix, ".f%03d", f);
@@ -129,7 +134,9 @@ int writeOutputs(const CommonOptions& opt, const LoadedScene& loaded, const Fram
                  std::vector<std::string>* hashes) {
     const IdSource ids{&loaded.scene, &loaded.instances};
     const uint32_t* finalImage = opt.aoReference ? reference.image.data() : renderer.image().data();
-    if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width, true); !s.ok()) return fail(kExitOutput, s.message);
+    const bool write = !opt.hashOnly;
+    if (write)
+        if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width, true); !s.ok()) return fail(kExitOutput, s.message);
     const PlaneView referenceAo{reference.ao.data(), opt.width, opt.height, opt.width};
     auto hashLine = [](int w, int h, const std::string& format, const void* data) {
         return std::to_string(w) + "x" + std::to_string(h) + " " + format + " " +
@@ -140,15 +147,17 @@ int writeOutputs(const CommonOptions& opt, const LoadedScene& loaded, const Fram
         const std::string path = aovPath(opt.output, aov);
         const bool fromReference = aov == "ao" && opt.aoReference;
         const OutputFile file = aovOutput(aov, path, renderer, opt.aoReference ? &referenceAo : nullptr, &ids);
-        if (Status s = writeOutput(file); !s.ok()) return fail(kExitOutput, s.message);
-        std::printf("wrote %s\n", path.c_str());
+        if (write) {
+            if (Status s = writeOutput(file); !s.ok()) return fail(kExitOutput, s.message);
+            std::printf("wrote %s\n", path.c_str());
+        }
         if (opt.hash)
             hashes->push_back("hash " + aov + " " +
                               (fromReference ? hashLine(opt.width, opt.height, "f32", reference.ao.data())
                                : isIdAov(aov) ? hashLine(opt.width, opt.height, "u32", file.ids.data())
                                               : aovHash(renderer, aov)));
     }
-    if (std::any_of(opt.aovs.begin(), opt.aovs.end(), isIdAov)) {
+    if (write && std::any_of(opt.aovs.begin(), opt.aovs.end(), isIdAov)) {
         const std::string path = aovPath(opt.output, "ids");
         if (Status s = writeOutput(idsOutput(path, ids)); !s.ok()) return fail(kExitOutput, s.message);
         std::printf("wrote %s\n", path.c_str());
@@ -163,12 +172,14 @@ int runRender(int argc, char** argv) {
     opt.output = "obscura.png";
     if (const std::string err = parseCommon(argc, argv, 2, opt, parseRenderOption, &opt); !err.empty()) return fail(kExitUsage, err);
     if (opt.help) {
-        std::printf("usage: obscura render [SCENE] [-o FILE] [options] [--frames N]\n\n"
+        std::printf("usage: obscura render [SCENE] [-o FILE] [options] [--frames N] [--hash-only]\n\n"
                     "Renders one frame and writes it to FILE (default obscura.png). --frames N renders N\n"
                     "frames of the same view with temporal AO accumulation and writes the last; with\n"
                     "--orbit-step DEG the eye turns about the target each frame and every frame is written\n"
                     "as NAME.fNNN.EXT (to look for ghosting). --camera-json FILE writes the camera as data\n"
-                    "(image size, intrinsics K, world-to-camera in OpenGL and OpenCV axes, near, far).\n\n%s",
+                    "(image size, intrinsics K, world-to-camera in OpenGL and OpenCV axes, near, far).\n"
+                    "--hash-only prints the --hash lines and writes no file (golden checks; builds without\n"
+                    "image files).\n\n%s",
                     commonOptionsHelp());
         return kExitOk;
     }
@@ -192,13 +203,14 @@ int runRender(int argc, char** argv) {
     const auto writeStart = std::chrono::steady_clock::now();
     std::vector<std::string> hashes;
     if (int rc = writeOutputs(opt, loaded, renderer, reference, &hashes); rc != kExitOk) return rc;
-    if (!opt.cameraJson.empty())
+    if (!opt.cameraJson.empty() && !opt.hashOnly)
         if (Status s = writeOutput(cameraOutput(opt.cameraJson, camera, opt.width, opt.height)); !s.ok()) return fail(kExitOutput, s.message);
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count();
 
     std::error_code ec;
     const std::string shown = std::filesystem::absolute(opt.output, ec).string();
-    std::printf("wrote %s (%dx%d, scene '%s', %llu triangles, %u threads, simd %s)\n", shown.c_str(), opt.width,
+    std::printf("%s (%dx%d, scene '%s', %llu triangles, %u threads, simd %s)\n",
+                opt.hashOnly ? "rendered, no file written" : ("wrote " + shown).c_str(), opt.width,
                 opt.height, loaded.scene.name.c_str(), (unsigned long long)loaded.scene.numTriangles(), scheduler.concurrency(),
                 simdTargetName(resolveSimdTarget(opt.simd)));
     std::printf("camera: %s\n", cameraFlags(camera).c_str());

@@ -47,6 +47,7 @@ struct CommonOptions {
     int frames = 1;            // render --frames N (temporal accumulation)
     float orbitStep = 0.0f;    // render --orbit-step DEG: turn the eye about the target each frame, write every frame
     std::string cameraJson;    // render --camera-json FILE
+    bool hashOnly = false;     // render --hash-only: the hash lines, no files
     bool help = false;
 };
 

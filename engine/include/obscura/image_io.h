@@ -1,7 +1,8 @@
 #pragma once
 // Image output through OpenImageIO. Files are written to a temporary file in
 // the destination folder and renamed into place, so a failed or interrupted
-// write never leaves a half-written image and never replaces a good one.
+// write never leaves a half-written image and never replaces a good one. A build
+// configured with -DOBSCURA_IMAGE_FILES=OFF has no OpenImageIO: every writer fails with kUnsupported.
 #include <cstdint>
 #include <string>
 #include <vector>

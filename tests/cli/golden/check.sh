@@ -2,6 +2,8 @@
 # check.sh OBSCURA OUTDIR [EXTRA RENDER ARGS...]: renders every golden entry and compares
 # its pixel hashes with tests/cli/golden/manifest.txt. On a mismatch it keeps the new image,
 # writes a heat map against the reference PNG when there is one, and says where they are.
+# With --hash-only among the extra arguments nothing is written: only the hashes are compared
+# (a build without image files, the aarch64 cross-build under qemu).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 obscura=$1 out=$2
@@ -18,10 +20,11 @@ while IFS='|' read -r name args; do
   checked=$((checked + 1))
   if [ "$got" != "$want" ]; then
     failed=$((failed + 1))
-    echo "golden MISMATCH: $name (new image: $out/$name.png)"
+    if [ -f "$out/$name.png" ]; then echo "golden MISMATCH: $name (new image: $out/$name.png)"; else echo "golden MISMATCH: $name"; fi
     diff <(echo "$want") <(echo "$got") | sed 's/^/    /'
-    if [ -f "$here/ref/$name.png" ]; then
-      "$obscura" diff "$here/ref/$name.png" "$out/$name.png" -o "$out/$name.heatmap.png" | tail -1
+    if [ -f "$here/ref/$name.png" ] && [ -f "$out/$name.png" ]; then
+      # shellcheck disable=SC2086
+      ${OBSCURA_EMULATOR:-} "$obscura" diff "$here/ref/$name.png" "$out/$name.png" -o "$out/$name.heatmap.png" | tail -1
       echo "    heat map: $out/$name.heatmap.png"
     fi
   fi

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <OpenImageIO/imagebuf.h>
-
 namespace obscura {
 namespace {
 
@@ -69,17 +67,6 @@ AoErrorMetrics aoErrorMetrics(const float* a, const float* b, const float* mask,
     }
     m.ssim = ssim / N;
     return m;
-}
-
-Status readChannel0(const std::string& path, std::vector<float>* out, int* width, int* height) {
-    OIIO::ImageBuf buf(path);
-    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return Status::error(StatusCode::kBadInput, path + ": " + buf.geterror());
-    const OIIO::ImageSpec& s = buf.spec();
-    *width = s.width;
-    *height = s.height;
-    out->resize(size_t(s.width) * size_t(s.height));
-    buf.get_pixels(OIIO::ROI(0, s.width, 0, s.height, 0, 1, 0, 1), OIIO::TypeDesc::FLOAT, out->data());
-    return Status::success();
 }
 
 }  // namespace obscura

@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <openssl/evp.h>
-
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -45,27 +43,6 @@ Status writeContactSheet(const std::string& path, const std::vector<SheetImage>&
     std::vector<uint32_t> pixels(size_t(sheetW) * size_t(sheetH));
     sheet.get_pixels(OIIO::ROI(0, sheetW, 0, sheetH, 0, 1, 0, 4), OIIO::TypeDesc::UINT8, pixels.data());
     return writeRgba8(path, sheetW, sheetH, pixels.data(), sheetW);
-}
-
-std::string pixelHash(int width, int height, const std::string& format, const void* data, size_t rowBytes,
-                      size_t strideBytes) {
-    EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-    EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
-    const std::string header = std::to_string(width) + "x" + std::to_string(height) + " " + format + "\n";
-    EVP_DigestUpdate(ctx, header.data(), header.size());
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (int y = 0; y < height; ++y) EVP_DigestUpdate(ctx, bytes + size_t(y) * strideBytes, rowBytes);
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int len = 0;
-    EVP_DigestFinal_ex(ctx, digest, &len);
-    EVP_MD_CTX_free(ctx);
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    for (unsigned int i = 0; i < len; ++i) {
-        out += hex[digest[i] >> 4];
-        out += hex[digest[i] & 15];
-    }
-    return out;
 }
 
 Status diffImages(const std::string& a, const std::string& b, const std::string& heatmapPath, ImageDiff* out) {
@@ -111,6 +88,17 @@ Status diffImages(const std::string& a, const std::string& b, const std::string&
         }
         if (Status s = writeRgba8(heatmapPath, sa.width, sa.height, rgba.data(), sa.width); !s.ok()) return s;
     }
+    return Status::success();
+}
+
+Status readChannel0(const std::string& path, std::vector<float>* out, int* width, int* height) {
+    OIIO::ImageBuf buf(path);
+    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return Status::error(StatusCode::kBadInput, path + ": " + buf.geterror());
+    const OIIO::ImageSpec& s = buf.spec();
+    *width = s.width;
+    *height = s.height;
+    out->resize(size_t(s.width) * size_t(s.height));
+    buf.get_pixels(OIIO::ROI(0, s.width, 0, s.height, 0, 1, 0, 1), OIIO::TypeDesc::FLOAT, out->data());
     return Status::success();
 }
 

@@ -22,7 +22,4 @@ struct AoErrorMetrics {
 //! else pixels whose mask value is > 0.
 AoErrorMetrics aoErrorMetrics(const float* a, const float* b, const float* mask, int width, int height);
 
-//! Channel 0 of an image file as floats (any format OpenImageIO reads).
-Status readChannel0(const std::string& path, std::vector<float>* out, int* width, int* height);
-
 }  // namespace obscura

@@ -1,7 +1,8 @@
 #pragma once
 // Comparing and presenting images: pixel hashes (goldens), file diffs with a
 // heat map, and labelled contact sheets. Evaluation code: the tools and tests
-// use it, the engine does not.
+// use it, the engine does not. Without image files (-DOBSCURA_IMAGE_FILES=OFF) only
+// the hashes work; the rest fails with kUnsupported.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -38,5 +39,8 @@ struct ImageDiff {
 //! values normalized to [0, 1]; optionally writes a heat map of the per-pixel
 //! maximum channel difference (inferno colour map, scaled to the largest error).
 Status diffImages(const std::string& a, const std::string& b, const std::string& heatmapPath, ImageDiff* out);
+
+//! Channel 0 of an image file as floats (any format OpenImageIO reads).
+Status readChannel0(const std::string& path, std::vector<float>* out, int* width, int* height);
 
 }  // namespace obscura
