@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # consumer_test.sh SOURCE_DIR BUILD_DIR WORK_DIR: installs the build, then builds and runs
 # tests/consumer against it with find_package(Obscura), and again with add_subdirectory;
-# finally configures, builds and tests the core alone (OBSCURA_CORE_ONLY: GLM + Highway, GoogleTest).
+# finally configures and builds the core alone (OBSCURA_CORE_ONLY: GLM, Highway, meshoptimizer; its
+# tests are the main build's and the aarch64 build's, so they are not built a third time here).
 # The installed consumer is configured as if OpenSSL and Embree were absent, and
 # must link neither them nor OpenImageIO; installed headers name nothing private.
 set -euo pipefail
@@ -31,7 +32,6 @@ cp /usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb "$work
 cmake -S "$src/tests/consumer" -B "$work/subdir" -DOBSCURA_SOURCE_DIR="$src" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/subdir" -j2 --target consumer >/dev/null
 "$work/subdir/consumer"
-cmake -S "$src" -B "$work/core" -DOBSCURA_CORE_ONLY=ON -DOBSCURA_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S "$src" -B "$work/core" -DOBSCURA_CORE_ONLY=ON -DOBSCURA_BUILD_TESTS=OFF -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/core" -j2 >/dev/null
-ctest --test-dir "$work/core" -j2 --no-tests=error --output-on-failure | tail -3
 echo "consumer: installed package, the README example, add_subdirectory and core-only build all work"
