@@ -24,7 +24,7 @@ obscura_test_executable(obscura_postfx_tests
   SOURCES postfx/ao_test.cpp postfx/ao_constants_test.cpp postfx/composite_test.cpp
   LIBS obscura_postfx)
 obscura_test_executable(obscura_frame_tests
-  SOURCES frame/architecture_test.cpp
+  SOURCES frame/architecture_test.cpp frame/portable_math_test.cpp
   LIBS obscura_frame obscura_scenes)
 if(OBSCURA_CORE_ONLY)
   return()

@@ -1,7 +1,8 @@
 # The foundation the stages share: status, scheduler, SIMD target selection,
-# the G-buffer and its allocator, the sRGB transfer functions.
+# the G-buffer and its allocator, the sRGB transfer functions, libm-free transcendentals.
 add_library(obscura_core STATIC
   src/color.cpp
+  src/portable_math.cpp
   src/simd.cpp)
 target_include_directories(obscura_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(obscura_core PUBLIC glm::glm PRIVATE hwy::hwy)

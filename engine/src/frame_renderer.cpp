@@ -10,8 +10,9 @@
 
 #include "core/api_guard.h"
 #include "core/parallel.h"
-#include "mesh_levels.h"
+#include "core/portable_math.h"
 #include "core/timing.h"
+#include "mesh_levels.h"
 #include "obscura/color.h"
 #include "obscura/detail/large_alloc.h"
 
@@ -35,8 +36,8 @@ PunctualLight viewLight(const Light& l, const glm::mat4& view) {
     v.range = l.range;
     v.position = glm::vec3(view * glm::vec4(l.position, 1.0f));
     v.direction = glm::normalize(glm::mat3(view) * l.direction);
-    v.cosInner = std::cos(l.innerConeAngle);
-    v.cosOuter = std::cos(l.outerConeAngle);
+    v.cosInner = float(portable::cos(double(l.innerConeAngle)));
+    v.cosOuter = float(portable::cos(double(l.outerConeAngle)));
     return v;
 }
 
@@ -79,7 +80,15 @@ glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
         p[3][1] = camera.principalShift.y;
         return p;
     }
-    glm::mat4 p = glm::perspective(glm::radians(camera.fovYDegrees), float(width) / float(height), camera.nearPlane, camera.farPlane);
+    // glm::perspective's matrix, with the tangent from portable::tan rather than libm's.
+    const float aspect = float(width) / float(height), n = camera.nearPlane, f = camera.farPlane;
+    const float tanHalfFov = float(portable::tan(double(glm::radians(camera.fovYDegrees) / 2.0f)));
+    glm::mat4 p(0.0f);
+    p[0][0] = 1.0f / (aspect * tanHalfFov);
+    p[1][1] = 1.0f / tanHalfFov;
+    p[2][2] = -(f + n) / (f - n);
+    p[2][3] = -1.0f;
+    p[3][2] = -(2.0f * f * n) / (f - n);
     // x_ndc = P00 x / -z - P20: a shift s moves the image by s.
     p[2][0] = -camera.principalShift.x;
     p[2][1] = -camera.principalShift.y;

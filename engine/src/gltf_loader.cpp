@@ -17,6 +17,7 @@
 
 #include "core/api_guard.h"
 #include "core/matrix_checks.h"
+#include "core/portable_math.h"
 #include "gltf_accessor.h"
 #include "gltf_schema.h"
 
@@ -282,7 +283,8 @@ Status Loader::readUv(const tinygltf::Primitive& p, int texCoord, const tinygltf
         if (v.Has("texCoord") && v.Get("texCoord").IsInt()) set = v.Get("texCoord").Get<int>();
         // glTF: matrix = T * R * S with R = [cos sin; -sin cos] (column vectors, uv' = M uv).
         const glm::mat3 T(1, 0, 0, 0, 1, 0, float(ox), float(oy), 1);
-        const glm::mat3 R(float(std::cos(r)), float(-std::sin(r)), 0, float(std::sin(r)), float(std::cos(r)), 0, 0, 0, 1);
+        const float c = float(portable::cos(r)), s = float(portable::sin(r));
+        const glm::mat3 R(c, -s, 0, s, c, 0, 0, 0, 1);
         const glm::mat3 S(float(sx), 0, 0, 0, float(sy), 0, 0, 0, 1);
         xf = T * R * S;
     }

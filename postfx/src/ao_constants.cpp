@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ao_kernel.h"
+#include "core/portable_math.h"
 
 namespace obscura::detail {
 namespace {
@@ -38,7 +39,7 @@ void makeTaps(const AoSettings& s, AoConstants& c) {
             spacing = std::max(0.5f * (hi - lo), 1.0f);
         }
         c.tapOffset[i] = int(p);
-        c.tapWeight[i] = std::exp(-p * p / (2.0f * sigma * sigma)) * spacing;
+        c.tapWeight[i] = float(portable::exp(double(-p * p / (2.0f * sigma * sigma)))) * spacing;
     }
 }
 
@@ -50,8 +51,8 @@ void makeHorizonTables(AoConstants& c) {
         const uint32_t rank = (uint32_t(b) + shift) & 15u;
         for (int j = 0; j < c.horizonSlices; ++j) {
             const double angle = 3.14159265358979323846 * (double(j) + (double(rank) + 0.5) / 16.0) / double(c.horizonSlices);
-            c.sliceCos[j * 16 + b] = float(std::cos(angle));
-            c.sliceSin[j * 16 + b] = float(std::sin(angle));
+            c.sliceCos[j * 16 + b] = float(portable::cos(angle));
+            c.sliceSin[j * 16 + b] = float(portable::sin(angle));
         }
         // An odd multiple of the rank: a pixel's tap jitter is not its slice's order.
         c.stepJitter[b] = (float((rank * 7u) & 15u) + 0.5f) / 16.0f;
@@ -98,7 +99,7 @@ AoConstants makeAoConstants(const AoSettings& s, int width, int height, const Ao
     c.blurStride = s.blurStride;
     c.blurJitter = s.blurJitter && s.blurStride > 1;
     c.depthSigma = s.blurDepthSigma;
-    c.normalSquarings = int(std::lround(std::log2(std::clamp(s.blurNormalPower, 1.0f, 16.0f))));
+    c.normalSquarings = int(std::lround(portable::log2(double(std::clamp(s.blurNormalPower, 1.0f, 16.0f)))));
     c.upsample = s.upsample;
     c.frameIndex = frameIndex;
     makeHorizonTables(c);

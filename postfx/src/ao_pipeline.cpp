@@ -13,11 +13,12 @@
 #include <glm/matrix.hpp>
 #include <hwy/aligned_allocator.h>
 
-#include "ao_passes.h"
-#include "obscura/ao.h"
 #include "ao_kernel.h"
+#include "ao_passes.h"
 #include "core/api_guard.h"
+#include "core/portable_math.h"
 #include "core/timing.h"
+#include "obscura/ao.h"
 #include "obscura/detail/large_alloc.h"
 
 namespace obscura {
@@ -115,8 +116,8 @@ AoPipeline::AoPipeline(SimdTarget simd) : mImpl(std::make_unique<Impl>()) {
     mImpl->kernels = detail::aoKernels(t);
     for (int i = 0; i < detail::kNumRotations; ++i) {
         const double a = 2.0 * 3.14159265358979323846 * double(i) / detail::kNumRotations;
-        mImpl->rotCos[i] = float(std::cos(a));
-        mImpl->rotSin[i] = float(std::sin(a));
+        mImpl->rotCos[i] = float(portable::cos(a));
+        mImpl->rotSin[i] = float(portable::sin(a));
     }
 }
 

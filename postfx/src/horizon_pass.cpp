@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "ao_passes.h"
+#include "core/portable_math.h"
 #include "pass_vectors-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -266,7 +267,7 @@ void HorizonT(const AoFrame& f, int y0, int y1) {
             hn::Store(ao, df, out + x);
         }
         if (f.power != 1.0f && f.power != 1.5f)
-            for (int x = 0; x < f.w; ++x) out[x] = std::pow(out[x], f.power);
+            for (int x = 0; x < f.w; ++x) out[x] = float(portable::pow(double(out[x]), double(f.power)));
     }
 }
 

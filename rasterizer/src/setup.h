@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/portable_math.h"
 #include "fixed_point.h"
 #include "obscura/rasterizer.h"
 
@@ -130,7 +131,7 @@ struct SetupTex {
 //! The mip level of a whole triangle: half log2 of texels per pixel, from its
 //! texel and pixel areas (shared by both set-up paths, for the same bits).
 inline float mipLevel(double texArea, double pixArea, const TextureView& tex) {
-    const double lod = texArea > 0 && pixArea > 0 ? 0.5 * std::log2(texArea / pixArea) : 0.0;
+    const double lod = texArea > 0 && pixArea > 0 ? 0.5 * portable::log2(texArea / pixArea) : 0.0;
     return float(std::clamp(lod, 0.0, double(tex.numLevels - 1)));
 }
 

@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "core/portable_math.h"
+
 namespace obscura::scenes {
 
 uint32_t MeshBuilder::vertex(glm::vec3 p, glm::vec3 n) {
@@ -74,7 +76,7 @@ void MeshBuilder::sphere(glm::vec3 center, float radius, int segments, int rings
         const float theta = kPi * float(j) / float(rings);
         for (int i = 0; i <= segments; ++i) {
             const float phi = 2.0f * kPi * float(i) / float(segments);
-            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+            const glm::vec3 n(portable::sin(theta) * portable::cos(phi), portable::cos(theta), -portable::sin(theta) * portable::sin(phi));
             vertex(center + radius * n, n);
         }
     }
@@ -96,7 +98,7 @@ void MeshBuilder::cylinder(glm::vec3 base, float height, float r0, float r1, int
         const float r = r0 + (r1 - r0) * t;
         for (int i = 0; i <= segments; ++i) {
             const float phi = 2.0f * kPi * float(i) / float(segments);
-            const glm::vec3 dir(std::cos(phi), 0.0f, -std::sin(phi));
+            const glm::vec3 dir(portable::cos(phi), 0.0f, -portable::sin(phi));
             vertex(base + glm::vec3(0, height * t, 0) + r * dir, glm::normalize(dir + glm::vec3(0, slope, 0)));
         }
     }
@@ -115,7 +117,7 @@ void MeshBuilder::cylinder(glm::vec3 base, float height, float r0, float r1, int
         const uint32_t ring = mMesh.numVertices();
         for (int i = 0; i <= segments; ++i) {
             const float phi = 2.0f * kPi * float(i) / float(segments);
-            vertex(base + glm::vec3(r * std::cos(phi), y, -r * std::sin(phi)), n);
+            vertex(base + glm::vec3(r * portable::cos(phi), y, -r * portable::sin(phi)), n);
         }
         for (int i = 0; i < segments; ++i) {
             if (cap) triangle(centre, ring + i, ring + i + 1);
@@ -128,7 +130,7 @@ void MeshBuilder::tube(glm::vec3 base, float height, float rOuter, float rInner,
     constexpr float kPi = 3.14159265358979f;
     const auto dir = [&](int i) {
         const float phi = 2.0f * kPi * float(i) / float(segments);
-        return glm::vec3(std::cos(phi), 0.0f, -std::sin(phi));
+        return glm::vec3(portable::cos(phi), 0.0f, -portable::sin(phi));
     };
     const glm::vec3 up(0, height, 0);
     for (int i = 0; i < segments; ++i) {

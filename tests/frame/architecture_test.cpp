@@ -49,8 +49,8 @@ uint64_t frameHash(const Case& c, SimdTarget simd) {
 TEST(Architecture, SameFramesOnEveryArchitecture) {
     const Case cases[] = {
         // Widths whose last vector is partial for 4, 8 and 16 lanes alike, but one.
-        {"default", 0.25f, 150, 90, true, 0.0f, 0x26f776db9b04aedcull, 0},
-        {"default", 0.25f, 160, 90, false, 1.0f, 0x3db9bb0af74edc4dull, 0xd1f247f96a447e14ull},
+        {"default", 0.25f, 150, 90, true, 0.0f, 0xeeae3a1b03e53ad3ull, 0},
+        {"default", 0.25f, 160, 90, false, 1.0f, 0x6ab5c0e627def389ull, 0x2ad7e064ce8b48e4ull},
         {"materials", 0.25f, 118, 68, true, 0.0f, 0x4ce3cbc5b70851e6ull, 0},
         {"sphere-plane", 1.0f, 94, 64, true, 1.0f, 0xde7ffc1b6e088304ull, 0x73f6d0ebfe3c0bd8ull},
     };

@@ -28,7 +28,7 @@ def cli_image_hash(*lens):
     """The CLI's hash of the room at W x H from (7.5, 2.6, 7.5) towards (-2, 1.6, -4), near 0.1, far 60."""
     out = subprocess.run([CLI, "render", "default", "--detail", "0.25", "--width", str(W), "--height", str(H),
                           "--eye", "7.5,2.6,7.5", "--target", "-2,1.6,-4", *lens, "--near", "0.1", "--far", "60",
-                          "--hash"], capture_output=True, text=True, check=True).stdout
+                          "--hash-only"], capture_output=True, text=True, check=True).stdout
     return next(l for l in out.splitlines() if l.startswith("hash image ")).split()[-1]
 
 

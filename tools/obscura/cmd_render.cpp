@@ -11,6 +11,7 @@
 #include "commands.h"
 #include <glm/trigonometric.hpp>
 
+#include "core/portable_math.h"
 #include "obscura/image_compare.h"
 #include "obscura/image_io.h"
 #include "obscura/reference_ao.h"
@@ -89,7 +90,7 @@ int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& s
         if (opt.orbitStep != 0.0f) {
             const float a = glm::radians(opt.orbitStep * float(f));
             const glm::vec3 d = base.eye - base.target;
-            camera->eye = base.target + glm::vec3(d.x * std::cos(a) + d.z * std::sin(a), d.y, -d.x * std::sin(a) + d.z * std::cos(a));
+            camera->eye = base.target + glm::vec3(d.x * portable::cos(a) + d.z * portable::sin(a), d.y, -d.x * portable::sin(a) + d.z * portable::cos(a));
         }
         if (Status s = renderer.render(*camera, scheduler, t); !s.ok()) return renderFailure(s, opt);
         if (opt.orbitStep == 0.0f || opt.hashOnly) continue;

@@ -4,13 +4,15 @@
 #include <array>
 #include <cmath>
 
+#include "core/portable_math.h"
+
 namespace obscura {
 
-float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : float(portable::pow(double((c + 0.055f) / 1.055f), 2.4)); }
 
 float linearToSrgb(float c) {
     c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return c <= 0.0031308f ? c * 12.92f : 1.055f * float(portable::pow(double(c), 1.0 / 2.4)) - 0.055f;
 }
 
 namespace {
