@@ -55,6 +55,16 @@ double reduceQuarterTurns(double x, int* quadrant) {
     return ((x - k * kPio2Hi) - k * kPio2Mid) - k * kPio2Lo;
 }
 
+// sin(q * pi/2 + r) for a quadrant q in 0..3.
+double sinOfQuarterTurns(double r, int q) {
+    switch (q) {
+        case 0: return sinReduced(r);
+        case 1: return cosReduced(r);
+        case 2: return -sinReduced(r);
+        default: return -cosReduced(r);
+    }
+}
+
 // ln(m) for m in [sqrt(1/2), sqrt(2)): 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172.
 double logReduced(double m) {
     const double s = (m - 1.0) / (m + 1.0), z = s * s;
@@ -73,6 +83,15 @@ double splitMantissa(double x, int* e) {
     return m;
 }
 
+// The logarithms of NaN, negative numbers, zero and infinity; false for finite x > 0.
+bool logSpecialCase(double x, double* result) {
+    if (std::isnan(x) || x < 0.0) *result = std::numeric_limits<double>::quiet_NaN();
+    else if (x == 0.0) *result = -std::numeric_limits<double>::infinity();
+    else if (std::isinf(x)) *result = x;
+    else return false;
+    return true;
+}
+
 }  // namespace
 
 double exp(double x) {
@@ -85,18 +104,14 @@ double exp(double x) {
 }
 
 double log(double x) {
-    if (std::isnan(x) || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
-    if (x == 0.0) return -std::numeric_limits<double>::infinity();
-    if (std::isinf(x)) return x;
+    if (double special = 0.0; logSpecialCase(x, &special)) return special;
     int e = 0;
     const double m = splitMantissa(x, &e);
     return double(e) * kLn2Hi + (double(e) * kLn2Lo + logReduced(m));
 }
 
 double log2(double x) {
-    if (std::isnan(x) || x < 0.0) return std::numeric_limits<double>::quiet_NaN();
-    if (x == 0.0) return -std::numeric_limits<double>::infinity();
-    if (std::isinf(x)) return x;
+    if (double special = 0.0; logSpecialCase(x, &special)) return special;
     int e = 0;
     const double m = splitMantissa(x, &e);
     return double(e) + logReduced(m) * kInvLn2;
@@ -113,24 +128,14 @@ double sin(double x) {
     if (!std::isfinite(x)) return std::numeric_limits<double>::quiet_NaN();
     int q = 0;
     const double r = reduceQuarterTurns(x, &q);
-    switch (q) {
-        case 0: return sinReduced(r);
-        case 1: return cosReduced(r);
-        case 2: return -sinReduced(r);
-        default: return -cosReduced(r);
-    }
+    return sinOfQuarterTurns(r, q);
 }
 
 double cos(double x) {
     if (!std::isfinite(x)) return std::numeric_limits<double>::quiet_NaN();
     int q = 0;
     const double r = reduceQuarterTurns(x, &q);
-    switch (q) {
-        case 0: return cosReduced(r);
-        case 1: return -sinReduced(r);
-        case 2: return -cosReduced(r);
-        default: return sinReduced(r);
-    }
+    return sinOfQuarterTurns(r, (q + 1) & 3);  // cos x = sin(x + pi/2)
 }
 
 double tan(double x) { return sin(x) / cos(x); }
