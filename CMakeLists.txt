@@ -36,6 +36,9 @@ add_compile_options(-ffp-contract=off -fno-fast-math)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   # NEON only: the kernels keep vectors in arrays and structs, which SVE's sizeless types forbid.
   add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+else()
+  # SSSE3: attainable, but no SimdTarget selects it, so its copy of every kernel was dead code.
+  add_compile_definitions("HWY_DISABLED_TARGETS=HWY_SSSE3")
 endif()
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
