@@ -26,5 +26,10 @@ cmake --build "$build" -j"$(nproc)" >/dev/null
 # The emulator runs every test executable and the CLI (CMAKE_CROSSCOMPILING_EMULATOR).
 qemu-aarch64-static -L / "$build/tests/obscura_postfx_tests" --gtest_filter="*SimdEveryTarget*" --gtest_brief=1 |
   tail -1
-ctest --test-dir "$build" -j"$(nproc)" --no-tests=error --output-on-failure | grep -E "tests passed|Failed|FAILED"
+if ! ctest --test-dir "$build" -j"$(nproc)" --no-tests=error --output-on-failure > "$build/ctest.log" 2>&1; then
+  tail -60 "$build/ctest.log"
+  echo "test-aarch64: failed (the whole log: $build/ctest.log)"
+  exit 1
+fi
+grep -E "tests passed" "$build/ctest.log"
 echo "test-aarch64: passed in $(( $(date +%s) - start )) s"
