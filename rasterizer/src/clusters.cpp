@@ -6,6 +6,8 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "core/portable_math.h"
+
 namespace obscura {
 
 // The margin widening every normal cone: a triangle culled as back-facing
@@ -68,10 +70,10 @@ std::vector<TriangleCluster> buildTriangleClusters(const float* positions, uint3
             const glm::dvec3 axis = normalSum / sumLength;
             double minDot = 1.0;
             for (uint32_t t = 0; t < c.numTriangles; ++t) minDot = std::min(minDot, glm::dot(normals[t], axis));
-            const double halfAngle = std::acos(std::clamp(minDot, -1.0, 1.0)) + kConeMargin;
+            const double halfAngle = portable::acos(std::clamp(minDot, -1.0, 1.0)) + kConeMargin;
             if (halfAngle < 1.5) {  // comfortably below a right angle, or no cone
                 c.coneAxis = glm::vec3(axis);
-                c.coneSinHalfAngle = float(std::sin(halfAngle) + 1e-6);  // rounded up: the test stays conservative
+                c.coneSinHalfAngle = float(portable::sin(halfAngle) + 1e-6);  // rounded up: the test stays conservative
             }
         }
         out.push_back(c);

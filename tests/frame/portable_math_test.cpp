@@ -43,6 +43,10 @@ const Function kFunctions[] = {
     {"cos", portable::cos, [](double x) { return std::cos(x); }, -1000.0, 1000.0, 2.0},
     {"tan", portable::tan, [](double x) { return std::tan(x); }, -1.5, 1.5, 4.0},
     {"atan", portable::atan, [](double x) { return std::atan(x); }, -100.0, 100.0, 4.0},
+    {"asin", portable::asin, [](double x) { return std::asin(x); }, -1.0, 1.0, 4.0},
+    {"acos", portable::acos, [](double x) { return std::acos(x); }, -1.0, 1.0, 4.0},
+    {"atan2", [](double x) { return portable::atan2(x - 0.5, 0.3 - x); }, [](double x) { return std::atan2(x - 0.5, 0.3 - x); },
+     -3.0, 3.0, 4.0},
 };
 
 TEST(PortableMath, WithinAFewUlpsOfTheCLibrary) {
@@ -87,6 +91,10 @@ TEST(PortableMath, ExactWhereTheValueIsExact) {
     EXPECT_EQ(portable::sin(0.0), 0.0);
     EXPECT_EQ(portable::cos(0.0), 1.0);
     EXPECT_EQ(portable::atan(0.0), 0.0);
+    EXPECT_EQ(portable::acos(1.0), 0.0);
+    EXPECT_EQ(portable::asin(0.0), 0.0);
+    EXPECT_EQ(portable::atan2(0.0, 1.0), 0.0);
+    EXPECT_EQ(portable::atan2(1.0, 0.0), portable::acos(0.0));
     EXPECT_TRUE(std::isnan(portable::log(-1.0)));
     EXPECT_EQ(portable::log(0.0), -INFINITY);
     EXPECT_EQ(portable::exp(1000.0), INFINITY);
@@ -104,7 +112,7 @@ TEST(PortableMath, SameBitsOnEveryArchitecture) {
         const double y = portable::pow(input(i, 0.0, 1.0), input(i + 7, 0.0, 4.0));
         h = test::fnv1a(h, &y, sizeof y);
     }
-    EXPECT_EQ(h, 0xd2de77e6eb72cc80ull) << "not x86-64's recorded hash: 0x" << std::hex << h;
+    EXPECT_EQ(h, 0x372c0e0fd444de4ull) << "not x86-64's recorded hash: 0x" << std::hex << h;
 }
 
 }  // namespace

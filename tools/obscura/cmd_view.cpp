@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "commands.h"
+#include "core/portable_math.h"
 #include "obscura/image_io.h"
 #include "obscura/tbb_scheduler.h"
 #include "options.h"
@@ -51,11 +52,11 @@ struct Orbit {
     explicit Orbit(const Camera& c) : target(c.target) {
         const glm::vec3 d = c.eye - c.target;
         distance = glm::length(d);
-        yaw = std::atan2(d.x, d.z);
-        pitch = std::asin(std::clamp(d.y / std::max(distance, 1e-6f), -1.0f, 1.0f));
+        yaw = portable::atan2(d.x, d.z);
+        pitch = portable::asin(std::clamp(d.y / std::max(distance, 1e-6f), -1.0f, 1.0f));
     }
     glm::vec3 eye() const {
-        return target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw));
+        return target + distance * glm::vec3(portable::cos(pitch) * portable::sin(yaw), portable::sin(pitch), portable::cos(pitch) * portable::cos(yaw));
     }
 };
 

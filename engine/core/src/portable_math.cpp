@@ -164,4 +164,16 @@ double atan(double x) {
     return negative ? -r : r;
 }
 
+double atan2(double y, double x) {
+    if (std::isnan(x) || std::isnan(y)) return std::numeric_limits<double>::quiet_NaN();
+    if (x == 0.0) return y > 0.0 ? kPi / 2.0 : y < 0.0 ? -kPi / 2.0 : (std::signbit(x) ? (std::signbit(y) ? -kPi : kPi) : y);
+    const double a = atan(y / x);
+    if (x > 0.0) return a;
+    return std::signbit(y) ? a - kPi : a + kPi;
+}
+
+// (1 - x)(1 + x) rather than 1 - x^2: exact near |x| = 1, where the angle is most sensitive.
+double asin(double x) { return atan2(x, std::sqrt((1.0 - x) * (1.0 + x))); }
+double acos(double x) { return atan2(std::sqrt((1.0 - x) * (1.0 + x)), x); }
+
 }  // namespace obscura::portable

@@ -14,6 +14,9 @@ double sin(double x);   //!< argument reduction exact for |x| < 1e6
 double cos(double x);
 double tan(double x);
 double atan(double x);
+double atan2(double y, double x);
+double asin(double x);  //!< |x| <= 1
+double acos(double x);  //!< |x| <= 1
 
 // Float arguments: computed in double, rounded once (the correctly rounded float almost always).
 inline float exp(float x) { return float(exp(double(x))); }
@@ -23,5 +26,7 @@ inline float sin(float x) { return float(sin(double(x))); }
 inline float cos(float x) { return float(cos(double(x))); }
 inline float tan(float x) { return float(tan(double(x))); }
 inline float atan(float x) { return float(atan(double(x))); }
+inline float atan2(float y, float x) { return float(atan2(double(y), double(x))); }
+inline float asin(float x) { return float(asin(double(x))); }
 
 }  // namespace obscura::portable
