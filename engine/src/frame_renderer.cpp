@@ -36,8 +36,8 @@ PunctualLight viewLight(const Light& l, const glm::mat4& view) {
     v.range = l.range;
     v.position = glm::vec3(view * glm::vec4(l.position, 1.0f));
     v.direction = glm::normalize(glm::mat3(view) * l.direction);
-    v.cosInner = float(portable::cos(double(l.innerConeAngle)));
-    v.cosOuter = float(portable::cos(double(l.outerConeAngle)));
+    v.cosInner = portable::cos(l.innerConeAngle);
+    v.cosOuter = portable::cos(l.outerConeAngle);
     return v;
 }
 
@@ -82,7 +82,7 @@ glm::mat4 projectionMatrix(const Camera& camera, int width, int height) {
     }
     // glm::perspective's matrix, with the tangent from portable::tan rather than libm's.
     const float aspect = float(width) / float(height), n = camera.nearPlane, f = camera.farPlane;
-    const float tanHalfFov = float(portable::tan(double(glm::radians(camera.fovYDegrees) / 2.0f)));
+    const float tanHalfFov = portable::tan(glm::radians(camera.fovYDegrees) / 2.0f);
     glm::mat4 p(0.0f);
     p[0][0] = 1.0f / (aspect * tanHalfFov);
     p[1][1] = 1.0f / tanHalfFov;

@@ -106,7 +106,7 @@ Camera frameSphere(const BoundingSphere& sphere) {
     const float radius = sphere.radius > 0.0f ? sphere.radius : 1.0f;
     c.fovYDegrees = 50.0f;
     const float halfFov = glm::radians(c.fovYDegrees * 0.5f);
-    const float distance = radius / float(portable::sin(double(halfFov)));
+    const float distance = radius / portable::sin(halfFov);
     c.target = sphere.center;
     c.eye = sphere.center + glm::normalize(glm::vec3(1.0f, 0.6f, 1.4f)) * distance;
     c.up = glm::vec3(0, 1, 0);

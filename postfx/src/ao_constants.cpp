@@ -39,7 +39,7 @@ void makeTaps(const AoSettings& s, AoConstants& c) {
             spacing = std::max(0.5f * (hi - lo), 1.0f);
         }
         c.tapOffset[i] = int(p);
-        c.tapWeight[i] = float(portable::exp(double(-p * p / (2.0f * sigma * sigma)))) * spacing;
+        c.tapWeight[i] = portable::exp(-p * p / (2.0f * sigma * sigma)) * spacing;
     }
 }
 

@@ -266,7 +266,7 @@ void AoT(const AoFrame& f, int y0, int y1) {
             hn::Store(ao, df, out + x);
         }
         if (f.power != 1.0f && f.power != 1.5f)
-            for (int x = 0; x < f.w; ++x) out[x] = float(portable::pow(double(out[x]), double(f.power)));
+            for (int x = 0; x < f.w; ++x) out[x] = portable::pow(out[x], f.power);
     }
 }
 

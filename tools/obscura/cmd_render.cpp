@@ -90,7 +90,8 @@ int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& s
         if (opt.orbitStep != 0.0f) {
             const float a = glm::radians(opt.orbitStep * float(f));
             const glm::vec3 d = base.eye - base.target;
-            camera->eye = base.target + glm::vec3(d.x * portable::cos(a) + d.z * portable::sin(a), d.y, -d.x * portable::sin(a) + d.z * portable::cos(a));
+            const float c = portable::cos(a), s = portable::sin(a);
+            camera->eye = base.target + glm::vec3(d.x * c + d.z * s, d.y, -d.x * s + d.z * c);
         }
         if (Status s = renderer.render(*camera, scheduler, t); !s.ok()) return renderFailure(s, opt);
         if (opt.orbitStep == 0.0f || opt.hashOnly) continue;
