@@ -132,6 +132,7 @@ struct FrameRenderer::Impl {
     std::vector<SurfaceMaterial> mSurfaceMaterials;  // the frame's metallic-roughness draws, by primitive range
     uint32_t mLastRejectedDraws = 0;
     bool mMaterialOcclusion = false;  // a draw has an occlusion texture
+    bool mMaterialTexels = false;     // a draw has an emissive or a metallic-roughness texture
 };
 
 Status FrameRenderer::Impl::setScene(const Scene& scene) {
@@ -190,6 +191,7 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
     mSurfaces.clear();
     mSurfaceMaterials.clear();
     mMaterialOcclusion = false;
+    mMaterialTexels = false;
     *rejected = 0;
     uint32_t firstPrim = 0;  // the rasterizer's primitive ids: draws in order, triangles in order
     if (!mScene) return Status::error(StatusCode::kInvalidArgument, "no scene: call setScene first");
@@ -213,17 +215,26 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
         d.albedo = packAlbedo(material.baseColor);
         const uint32_t numTriangles = uint32_t(mesh.indices.size() / 3);
-        if (material.unlit || material.emissive != glm::vec3(0.0f))
-            mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive});
-        if (material.metallicRoughness && !material.unlit && numTriangles > 0)
-            mSurfaceMaterials.push_back({firstPrim, firstPrim + numTriangles, material.metallic, material.roughness});
-        firstPrim += numTriangles;
         d.alphaCutoff = material.alphaCutoff;
         // A material's texture with the mesh's coordinates for it, or none.
         const size_t numVertices = mesh.numVertices();
         auto texture = [&](int index, const std::vector<float>& uv) -> const TextureView* {
             return index >= 0 && size_t(index) < mTextureViews.size() && uv.size() == numVertices * 2 ? &mTextureViews[size_t(index)] : nullptr;
         };
+        if ((d.emissiveTexture = texture(material.emissiveTexture, mesh.emissiveTexcoords))) {
+            d.emissiveTexcoords = mesh.emissiveTexcoords.data();
+            mMaterialTexels = true;
+        }
+        if ((d.metallicRoughnessTexture = texture(material.metallicRoughnessTexture, mesh.metallicRoughnessTexcoords))) {
+            d.metallicRoughnessTexcoords = mesh.metallicRoughnessTexcoords.data();
+            mMaterialTexels = true;
+        }
+        if (material.unlit || material.emissive != glm::vec3(0.0f))
+            mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr});
+        if (material.metallicRoughness && !material.unlit && numTriangles > 0)
+            mSurfaceMaterials.push_back(
+                {firstPrim, firstPrim + numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr});
+        firstPrim += numTriangles;
         if ((d.baseColorTexture = texture(material.baseColorTexture, mesh.texcoords))) d.texcoords = mesh.texcoords.data();
         if (mesh.colors.size() == numVertices * 4) d.colors = mesh.colors.data();
         if (mesh.tangents.size() == numVertices * 4 && (d.normalTexture = texture(material.normalTexture, mesh.normalTexcoords))) {
@@ -281,6 +292,8 @@ void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& pr
         if (d.normalTexcoords) d.normalTexcoords = lm.normalTexcoords.data();
         if (d.tangents) d.tangents = lm.tangents.data();
         if (d.occlusionTexcoords) d.occlusionTexcoords = lm.occlusionTexcoords.data();
+        if (d.emissiveTexcoords) d.emissiveTexcoords = lm.emissiveTexcoords.data();
+        if (d.metallicRoughnessTexcoords) d.metallicRoughnessTexcoords = lm.metallicRoughnessTexcoords.data();
         d.numVertices = lm.numVertices();
         d.indices = lm.indices.data();
         d.numIndices = uint32_t(lm.indices.size());
@@ -322,8 +335,10 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     FrameTimings t;
     if (mGBuffer.width() != w || mGBuffer.height() != h) mGBuffer.resize(w, h);
     if (mSettings.antialias && !mGBuffer.hasCoverage()) mGBuffer.withCoverage();
+    if (mMaterialTexels && !mGBuffer.hasMaterialTexels()) mGBuffer.withMaterialTexels();
     GBufferView gbuffer = mGBuffer.view();
     if (!mSettings.antialias) gbuffer.coverage = nullptr;
+    if (!mMaterialTexels) gbuffer.emissive = gbuffer.metallicRoughness = nullptr;
     if (!target) detail::resizeWithHugePages(mImage, size_t(w) * h);
 
     RasterFrame frame;

@@ -308,7 +308,7 @@ Status Loader::readUv(const tinygltf::Primitive& p, int texCoord, const tinygltf
     return Status::success();
 }
 
-// The base colour, occlusion and normal textures' coordinates, and the normal texture's
+// The base colour, occlusion, emissive, metallic-roughness and normal textures' coordinates, and the normal texture's
 // tangents (TANGENT, else computed from its coordinates).
 Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& where, Mesh* mesh) {
     if (p.material < 0 || size_t(p.material) >= mModel.materials.size()) return Status::success();
@@ -319,6 +319,17 @@ Status Loader::readTexcoords(const tinygltf::Primitive& p, const std::string& wh
     const tinygltf::OcclusionTextureInfo& occlusion = m.occlusionTexture;
     if (occlusion.index >= 0)
         if (Status s = readUv(p, occlusion.texCoord, occlusion.extensions, where + " (occlusion texture)", *mesh, &mesh->occlusionTexcoords);
+            !s.ok())
+            return s;
+    const tinygltf::TextureInfo& emissive = m.emissiveTexture;
+    if (emissive.index >= 0)
+        if (Status s = readUv(p, emissive.texCoord, emissive.extensions, where + " (emissive texture)", *mesh, &mesh->emissiveTexcoords);
+            !s.ok())
+            return s;
+    const tinygltf::TextureInfo& metalRough = m.pbrMetallicRoughness.metallicRoughnessTexture;
+    if (metalRough.index >= 0)
+        if (Status s = readUv(p, metalRough.texCoord, metalRough.extensions, where + " (metallic-roughness texture)", *mesh,
+                              &mesh->metallicRoughnessTexcoords);
             !s.ok())
             return s;
     const tinygltf::NormalTextureInfo& normal = m.normalTexture;
@@ -461,6 +472,8 @@ uint32_t Loader::material(int index) {
         m.baseColorTexture = texture(g.pbrMetallicRoughness.baseColorTexture.index);
         m.normalTexture = texture(g.normalTexture.index, true);
         m.occlusionTexture = texture(g.occlusionTexture.index, true);
+        m.emissiveTexture = texture(g.emissiveTexture.index);
+        m.metallicRoughnessTexture = texture(g.pbrMetallicRoughness.metallicRoughnessTexture.index, true);
         if (std::isfinite(g.occlusionTexture.strength) && g.occlusionTexture.strength >= 0.0 && g.occlusionTexture.strength <= 1.0) {
             m.occlusionStrength = float(g.occlusionTexture.strength);
         } else {

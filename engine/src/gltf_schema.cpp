@@ -217,16 +217,12 @@ void materialFeatures(const Json& doc, std::vector<std::string>* out) {
     for (size_t i = 0; i < materials->size(); ++i) {
         const Json& m = (*materials)[i];
         if (!m.is_object()) continue;
-        for (const char* t : {"emissiveTexture"})
-            if (m.contains(t) && m[t].is_object()) uses[t].push_back(i);
-        if (const auto pbr = m.find("pbrMetallicRoughness"); pbr != m.end() && pbr->is_object())
-            if (pbr->contains("metallicRoughnessTexture")) uses["pbrMetallicRoughness.metallicRoughnessTexture"].push_back(i);
         if (const auto ext = m.find("extensions"); ext != m.end() && ext->is_object())
             for (auto it = ext->begin(); it != ext->end(); ++it)
                 if (!kImplementedExtensions.count(it.key())) uses["extensions." + it.key()].push_back(i);
     }
     for (const auto& [feature, indices] : uses)
-        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, vertex colours, normal and occlusion textures, metallic-roughness factors, emission); ignored");
+        out->push_back(listOf("materials", indices) + ": " + feature + " is not drawn (Obscura shades base colour, vertex colours, normal, occlusion, emissive and metallic-roughness textures and factors); ignored");
 }
 
 }  // namespace

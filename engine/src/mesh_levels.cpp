@@ -42,6 +42,8 @@ Mesh compactLevel(const Mesh& full, const std::vector<uint32_t>& indices, std::v
     stream(full.normalTexcoords, out.normalTexcoords);
     stream(full.tangents, out.tangents);
     stream(full.occlusionTexcoords, out.occlusionTexcoords);
+    stream(full.emissiveTexcoords, out.emissiveTexcoords);
+    stream(full.metallicRoughnessTexcoords, out.metallicRoughnessTexcoords);
     return out;
 }
 

@@ -115,14 +115,15 @@ struct MaterialCursor {
 };
 
 // The lanes' metallic and roughness (-1: Lambert, no material range).
+// texels: the lanes' metallic-roughness texels, or null (no such plane).
 template <class D>
-HWY_INLINE void materialLanes(D df, hn::Vec<hn::RebindToUnsigned<D>> prims, MaterialCursor* cursor, hn::Vec<D>* metallic,
-                              hn::Vec<D>* roughness) {
+HWY_INLINE void materialLanes(D df, hn::Vec<hn::RebindToUnsigned<D>> prims, const uint32_t* texels, MaterialCursor* cursor,
+                              hn::Vec<D>* metallic, hn::Vec<D>* roughness) {
     const hn::RebindToUnsigned<D> du;
     const uint32_t p0 = hn::GetLane(prims);
     const SurfaceMaterial* m0 = cursor->find(p0);
     // In range: prim - first <= count - 1, unsigned (wrapping below first).
-    if (m0) {
+    if (m0 && !m0->textured) {
         const auto offset = hn::Sub(prims, hn::Set(du, m0->firstPrim));
         if (hn::AllTrue(du, hn::Eq(hn::Min(offset, hn::Set(du, m0->endPrim - m0->firstPrim - 1)), offset))) {
             *metallic = hn::Set(df, m0->metallic);
@@ -137,6 +138,10 @@ HWY_INLINE void materialLanes(D df, hn::Vec<hn::RebindToUnsigned<D>> prims, Mate
         const SurfaceMaterial* m = p[i] == kNoPrimitive ? nullptr : cursor->find(p[i]);
         mv[i] = m ? m->metallic : -1.0f;
         rv[i] = m ? m->roughness : 1.0f;
+        if (m && m->textured && texels) {  // lanes past the row's end hold no primitive: never read
+            mv[i] *= float((texels[i] >> 16) & 0xFFu) * (1.0f / 255.0f);
+            rv[i] *= float((texels[i] >> 8) & 0xFFu) * (1.0f / 255.0f);
+        }
     }
     *metallic = hn::Load(df, mv);
     *roughness = hn::Load(df, rv);
@@ -200,7 +205,10 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadeGeneral(D df, const CompositeJo
     const auto py = hn::Div(hn::Mul(hn::Set(df, ndcY + cs.projShiftY), scale), hn::Set(df, cs.projY));
     const auto pz = hn::Neg(depth);
     hn::Vec<D> metallic = hn::Set(df, -1.0f), roughness = one;
-    if (cs.numMaterials > 0) materialLanes(df, prims, cursor, &metallic, &roughness);
+    if (cs.numMaterials > 0) {
+        const uint32_t* texels = gb.metallicRoughness ? gb.metallicRoughness + size_t(y) * size_t(gb.stride) + size_t(x) : nullptr;
+        materialLanes(df, prims, texels, cursor, &metallic, &roughness);
+    }
     const auto pbr = hn::Ge(metallic, zero);
     const bool anyPbr = !hn::AllFalse(df, pbr);
     const auto albedo = hn::BitCast(di, albedoBits);

@@ -38,9 +38,12 @@ void applySurfaceShading(const GBufferConstView& g, const SurfaceShading* surfac
                     row[x] = (albedo[x] & 0x00FFFFFFu) | 0xFF000000u;
                     continue;
                 }
+                const uint32_t texel = last->emissiveTextured && g.emissive ? g.emissive[size_t(y) * size_t(g.stride) + size_t(x)] : 0xFFFFFFFFu;
                 uint32_t c = 0xFF000000u;
-                for (int k = 0; k < 3; ++k)
-                    c |= encode(decode[(row[x] >> (8 * k)) & 0xFFu] + last->emissive[k]) << (8 * k);
+                for (int k = 0; k < 3; ++k) {
+                    const float emission = last->emissive[k] * decode[(texel >> (8 * k)) & 0xFFu];
+                    c |= encode(decode[(row[x] >> (8 * k)) & 0xFFu] + emission) << (8 * k);
+                }
                 row[x] = c;
             }
         }

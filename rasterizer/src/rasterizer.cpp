@@ -70,9 +70,11 @@ struct DrawInfo {
     bool coloured = false;      // vertex colours
     bool normalMapped = false;  // a normal texture
     bool occluded = false;      // an occlusion texture
+    bool emissive = false;      // an emissive texture
+    bool metallicRoughness = false;  // a metallic-roughness texture
     // Every triangle through the scalar set-up: the vector one carries no
-    // colour, tangent or second and third uv planes, and such draws are rare.
-    bool scalarSetup() const { return coloured || normalMapped || occluded; }
+    // colour, tangent or further uv planes, and such draws are rare.
+    bool scalarSetup() const { return coloured || normalMapped || occluded || emissive || metallicRoughness; }
     bool shaded() const { return textured || scalarSetup(); }  // it needs a DrawShading
     glm::mat3 viewFromObject3{1.0f};  // for tangents
     detail::DrawShading shading{};
@@ -288,6 +290,8 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
             c.uv2 = glm::vec2(d.normalTexcoords[2 * i], d.normalTexcoords[2 * i + 1]);
         }
         if (info.occluded) c.uv3 = glm::vec2(d.occlusionTexcoords[2 * i], d.occlusionTexcoords[2 * i + 1]);
+        if (info.emissive) c.uv4 = glm::vec2(d.emissiveTexcoords[2 * i], d.emissiveTexcoords[2 * i + 1]);
+        if (info.metallicRoughness) c.uv5 = glm::vec2(d.metallicRoughnessTexcoords[2 * i], d.metallicRoughnessTexcoords[2 * i + 1]);
         return c;
     };
     // Triangles that need no clipping are staged and set up a vector at a time
@@ -425,6 +429,8 @@ void Rasterizer::Impl::rasterTile(uint32_t tile) {
     const size_t origin = size_t(tileY) * size_t(target.stride) + size_t(tileX);
     kernels.resolveTile(buf, depthKey, w, h, target.depth + origin, target.primId + origin, target.normal + origin,
                         target.albedo + origin, size_t(target.stride));
+    if (target.emissive) detail::copyTilePlane(buf.emissive, w, h, target.emissive + origin, size_t(target.stride));
+    if (target.metallicRoughness) detail::copyTilePlane(buf.metallicRoughness, w, h, target.metallicRoughness + origin, size_t(target.stride));
     tileScratch.release(slot);
 }
 
@@ -523,6 +529,11 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
         info.occluded = usable(d.occlusionTexture) && d.occlusionTexcoords && std::isfinite(d.occlusionStrength);
         info.shading.occlusionTexture = info.occluded ? d.occlusionTexture : nullptr;
         info.shading.occlusionStrength = d.occlusionStrength;
+        // Drawn only into a G-buffer with the planes their texels go to.
+        info.emissive = target.emissive && usable(d.emissiveTexture) && d.emissiveTexcoords;
+        info.shading.emissiveTexture = info.emissive ? d.emissiveTexture : nullptr;
+        info.metallicRoughness = target.metallicRoughness && usable(d.metallicRoughnessTexture) && d.metallicRoughnessTexcoords;
+        info.shading.metallicRoughnessTexture = info.metallicRoughness ? d.metallicRoughnessTexture : nullptr;
         if (info.shaded()) {
             info.shading.texture = info.textured ? d.baseColorTexture : nullptr;
             info.shading.vertexColors = info.coloured;

@@ -37,6 +37,8 @@ inline ClipVertex intersect(const ClipVertex& in, float dIn, const ClipVertex& o
     r.tangent = in.tangent + t * (out.tangent - in.tangent);
     r.uv2 = in.uv2 + t * (out.uv2 - in.uv2);
     r.uv3 = in.uv3 + t * (out.uv3 - in.uv3);
+    r.uv4 = in.uv4 + t * (out.uv4 - in.uv4);
+    r.uv5 = in.uv5 + t * (out.uv5 - in.uv5);
     return r;
 }
 
@@ -81,6 +83,8 @@ inline ScreenVertex project(const ClipVertex& v, const ViewportParams& vp) {
     s.uv2OverW = v.uv2 * invW;
     s.tangentW = v.tangent.w;
     s.uv3OverW = v.uv3 * invW;
+    s.uv4OverW = v.uv4 * invW;
+    s.uv5OverW = v.uv5 * invW;
     return s;
 }
 
@@ -183,6 +187,16 @@ void emitFacing(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
             x.u3 = makePlane(a.uv3OverW.x, b.uv3OverW.x, c.uv3OverW.x, dx1, dy1, dx2, dy2, invArea);
             x.v3 = makePlane(a.uv3OverW.y, b.uv3OverW.y, c.uv3OverW.y, dx1, dy1, dx2, dy2, invArea);
             x.lod3 = lodOf(a.uv3OverW, b.uv3OverW, c.uv3OverW, *shading->occlusionTexture);
+        }
+        if (shading->emissiveTexture) {
+            x.u4 = makePlane(a.uv4OverW.x, b.uv4OverW.x, c.uv4OverW.x, dx1, dy1, dx2, dy2, invArea);
+            x.v4 = makePlane(a.uv4OverW.y, b.uv4OverW.y, c.uv4OverW.y, dx1, dy1, dx2, dy2, invArea);
+            x.lod4 = lodOf(a.uv4OverW, b.uv4OverW, c.uv4OverW, *shading->emissiveTexture);
+        }
+        if (shading->metallicRoughnessTexture) {
+            x.u5 = makePlane(a.uv5OverW.x, b.uv5OverW.x, c.uv5OverW.x, dx1, dy1, dx2, dy2, invArea);
+            x.v5 = makePlane(a.uv5OverW.y, b.uv5OverW.y, c.uv5OverW.y, dx1, dy1, dx2, dy2, invArea);
+            x.lod5 = lodOf(a.uv5OverW, b.uv5OverW, c.uv5OverW, *shading->metallicRoughnessTexture);
         }
         if (shading->normalTexture) {
             for (int k = 0; k < 3; ++k) {

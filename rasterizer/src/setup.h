@@ -37,6 +37,8 @@ struct DrawShading {
     float normalScale;
     const TextureView* occlusionTexture;  //!< baked ambient occlusion (SetupTex::u3, v3), or null
     float occlusionStrength;
+    const TextureView* emissiveTexture;           //!< SetupTex::u4, v4, or null
+    const TextureView* metallicRoughnessTexture;  //!< SetupTex::u5, v5, or null
 };
 
 //! Kept to 128 bytes (two cache lines): set-up writes one per triangle and the
@@ -126,6 +128,10 @@ struct SetupTex {
     float lod2;
     Plane u3, v3;  //!< the occlusion texture's coordinates over w, with shading->occlusionTexture
     float lod3;
+    Plane u4, v4;  //!< the emissive texture's, with shading->emissiveTexture
+    float lod4;
+    Plane u5, v5;  //!< the metallic-roughness texture's, with shading->metallicRoughnessTexture
+    float lod5;
 };
 
 //! The mip level of a whole triangle: half log2 of texels per pixel, from its
@@ -143,6 +149,8 @@ struct ClipVertex {
     glm::vec4 tangent{0.0f};  //!< view space xyz, bitangent sign w (normal-mapped draws)
     glm::vec2 uv2{0.0f};      //!< normal texture coordinates
     glm::vec2 uv3{0.0f};      //!< occlusion texture coordinates
+    glm::vec2 uv4{0.0f};      //!< emissive texture coordinates
+    glm::vec2 uv5{0.0f};      //!< metallic-roughness texture coordinates
 };
 
 struct ScreenVertex {
@@ -155,6 +163,8 @@ struct ScreenVertex {
     glm::vec2 uv2OverW{0.0f};
     float tangentW = 1.0f;
     glm::vec2 uv3OverW{0.0f};  //!< occlusion-textured draws only
+    glm::vec2 uv4OverW{0.0f};  //!< emissive-textured draws only
+    glm::vec2 uv5OverW{0.0f};  //!< metallic-roughness-textured draws only
 };
 
 //! A transformed vertex: computed once per vertex, shared by its triangles.

@@ -99,6 +99,18 @@ uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, cons
     return out | (uint32_t(std::lround(std::clamp(occlusion, 0.0f, 1.0f) * 255.0f)) << 24);
 }
 
+uint32_t sampleTexel(const TextureView& t, float u, float v, float lod) {
+    const Tables& tab = tables();
+    float rgba[4];
+    sampleTexture(t, u, v, lod, rgba);
+    uint32_t out = 0;
+    for (int c = 0; c < 3; ++c) {
+        const float x = std::clamp(rgba[c], 0.0f, 1.0f);
+        out |= (t.linear ? uint32_t(std::lround(x * 255.0f)) : tab.encode[size_t(x * 4096.0f + 0.5f)]) << (8 * c);
+    }
+    return out | (uint32_t(std::lround(std::clamp(rgba[3], 0.0f, 1.0f) * 255.0f)) << 24);
+}
+
 float sampleOcclusion(const DrawShading& s, float u, float v, float lod) {
     float texel[4];
     sampleTexture(*s.occlusionTexture, u, v, lod, texel);

@@ -19,6 +19,10 @@ uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, cons
 const float* textureDecodeTable();
 const uint32_t* textureEncodeTable();
 
+//! t's filtered texel at (u, v) as RGBA8, encoded as the texture is (RGB sRGB
+//! unless t is linear; A linear), for the G-buffer's material texel planes.
+uint32_t sampleTexel(const TextureView& t, float u, float v, float lod);
+
 //! s.occlusionTexture's occlusion at (u, v): 1 + strength (R - 1), clamped to [0, 1].
 float sampleOcclusion(const DrawShading& s, float u, float v, float lod);
 

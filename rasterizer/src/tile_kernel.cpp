@@ -206,19 +206,22 @@ HWY_INLINE bool sampleBaseColorLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
 // Out of line: the per-lane calls dwarf a call, and inlined it grew the
 // untextured windows' code and slowed them.
 HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
-                                   hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr, hn::Vec<DF>* normal = nullptr) {
+                                   hn::Mask<DU> active, hn::Mask<DU>* alphaPass = nullptr, hn::Vec<DF>* normal = nullptr,
+                                   hn::Vec<DU>* materialTexels = nullptr) {
     const DF df;
     const DU du;
     constexpr size_t kMaxLanes = 16;
     const size_t N = hn::Lanes(du);
     alignas(64) float us[kMaxLanes], vs[kMaxLanes], dxs[kMaxLanes], dys[kMaxLanes], ws[kMaxLanes], ns[3][kMaxLanes];
-    alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes];
+    alignas(64) uint32_t alive[kMaxLanes], texel[kMaxLanes], emission[kMaxLanes], metalRough[kMaxLanes];
     hn::Store(u, df, us);
     hn::Store(v, df, vs);
     const bool coloured = x.shading->vertexColors;
     const bool mapped = normal && x.shading->normalTexture;
     const bool occluded = x.shading->occlusionTexture != nullptr;
-    if (!coloured && !mapped && !occluded && x.shading->texture) {
+    const bool emissive = materialTexels && x.shading->emissiveTexture;
+    const bool metallicRoughness = materialTexels && x.shading->metallicRoughnessTexture;
+    if (!coloured && !mapped && !occluded && !emissive && !metallicRoughness && x.shading->texture) {
         hn::Vec<DU> colour;
         if (sampleBaseColorLanes(x, u, v, active, &colour, alphaPass)) return colour;
     }
@@ -229,7 +232,7 @@ HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
     hn::Store(w, df, ws);
     hn::Store(hn::IfThenElseZero(active, hn::Set(du, 1u)), du, alive);
     for (size_t l = 0; l < N; ++l) {
-        texel[l] = 0;
+        texel[l] = emission[l] = metalRough[l] = 0;
         if (!alive[l]) continue;
         float alpha = 1.0f;
         // An attribute at the lane: the planes' evaluation order of the vector lanes, (c + a dx) + b dy, times w.
@@ -246,11 +249,27 @@ HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
             mapNormal(*x.shading, at(x.u2), at(x.v2), x.lod2, tangent, x.tangentSign, n);
             for (int k = 0; k < 3; ++k) ns[k][l] = n[k];
         }
+        if (emissive) emission[l] = sampleTexel(*x.shading->emissiveTexture, at(x.u4), at(x.v4), x.lod4);
+        if (metallicRoughness) metalRough[l] = sampleTexel(*x.shading->metallicRoughnessTexture, at(x.u5), at(x.v5), x.lod5);
     }
+    if (emissive) materialTexels[0] = hn::Load(du, emission);
+    if (metallicRoughness) materialTexels[1] = hn::Load(du, metalRough);
     if (mapped)
         for (int k = 0; k < 3; ++k) normal[k] = hn::Load(df, ns[k]);
     if (alphaPass) *alphaPass = hn::Ne(hn::Load(du, alive), hn::Zero(du));
     return hn::Load(du, texel);
+}
+
+// A textured vector's albedo (and mapped normals), its emissive and
+// metallic-roughness texels stored for the lanes of `mask` at tile offset `off`.
+HWY_INLINE hn::Vec<DU> shadeTexturedLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<DF> v, hn::Vec<DF> dx, hn::Vec<DF> dy, hn::Vec<DF> w,
+                                          hn::Mask<DU> mask, hn::Vec<DF>* normal, const TileBuffer& tile, size_t off) {
+    const DU du;
+    hn::Vec<DU> texels[2] = {hn::Zero(du), hn::Zero(du)};
+    const auto albedo = sampleLanes(x, u, v, dx, dy, w, mask, nullptr, normal, texels);
+    if (x.shading->emissiveTexture) hn::BlendedStore(texels[0], mask, du, tile.emissive + off);
+    if (x.shading->metallicRoughnessTexture) hn::BlendedStore(texels[1], mask, du, tile.metallicRoughness + off);
+    return albedo;
 }
 
 // Depth test, then attribute writes, for the pixels of rows [ly, ly + rows)
@@ -370,7 +389,7 @@ HWY_INLINE void shadeWindow(const SetupTri& t, const SetupTex* x, uint32_t seq, 
                 VF normal[3] = {eval(1), eval(2), eval(3)};
                 if constexpr (kTextured) {
                     const auto w = perspectiveW(*x, z);
-                    albedo = sampleLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, passU, nullptr, normal);
+                    albedo = shadeTexturedLanes(*x, hn::Mul(eval(4), w), hn::Mul(eval(5), w), dxOf(col), dy, w, passU, normal, tile, off);
                 }
                 // The normal is stored as three floats and encoded in the resolve:
                 // encoding here would divide on every passing vector, overdraw included.
@@ -563,7 +582,7 @@ uint32_t ShadeTris(const SetupTri* tris, const SetupTex* texs, const BinRun* run
                         hn::Vec<DF> normal[3] = {eval(t.nx), eval(t.ny), eval(t.nz)};
                         if (x) {
                             const auto w = perspectiveW(*x, eval(t.invW));
-                            albedo = sampleLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), dx, dy, w, won, nullptr, normal);
+                            albedo = shadeTexturedLanes(*x, hn::Mul(eval(x->u), w), hn::Mul(eval(x->v), w), dx, dy, w, won, normal, tile, off);
                         }
                         hn::BlendedStore(primIdV, won, du, tile.primId + off);
                         hn::BlendedStore(albedo, won, du, tile.albedo + off);
@@ -707,6 +726,17 @@ namespace obscura::detail {
 HWY_EXPORT(RasterTris);
 HWY_EXPORT(ShadeTris);
 HWY_EXPORT(ResolveTile);
+
+// Scalar: only draws with emissive or metallic-roughness textures need it.
+void copyTilePlane(const uint32_t* tilePlane, int width, int height, uint32_t* out, size_t stride) {
+    for (int y = 0; y < height; ++y) {
+        const uint32_t* blockRow = tilePlane + size_t(y / kBlock) * size_t(kBlocksPerTile) * size_t(kBlock * kBlock) + size_t(y % kBlock) * kBlock;
+        for (int x = 0; x < width; x += kBlock) {
+            const uint32_t* src = blockRow + size_t(x / kBlock) * size_t(kBlock * kBlock);
+            std::copy(src, src + std::min(kBlock, width - x), out + size_t(y) * stride + size_t(x));
+        }
+    }
+}
 
 TileKernels tileKernels(SimdTarget target) {
     return {pickKernel(HWY_DISPATCH_TABLE(RasterTris), target), pickKernel(HWY_DISPATCH_TABLE(ShadeTris), target),

@@ -18,6 +18,9 @@ struct TileBuffer {
     //! per pixel in the resolve, not for every fragment that passes the depth test.
     float *normalX, *normalY, *normalZ;
     uint32_t* albedo;
+    //! Texels of the draws with an emissive or a metallic-roughness texture
+    //! (other pixels keep stale values: the G-buffer's readers skip them).
+    uint32_t *emissive, *metallicRoughness;
 };
 
 //! One chunk's triangles in one tile: a tile's list is its ranges in chunk
@@ -30,7 +33,7 @@ struct TileRange {
 };
 
 //! Planes of a TileBuffer (each kTile * kTile 32-bit values).
-inline constexpr size_t kTilePlanes = 7;
+inline constexpr size_t kTilePlanes = 9;
 
 //! Visibility pass: rasterizes the triangles of runs[0, numRuns) (setup.h's
 //! BinRun: indices into tris) into the tile whose top-left pixel is (tileX,
@@ -59,6 +62,10 @@ struct DepthKey {
 //! depth 0, no primitive, zero normal and albedo).
 using ResolveTileFn = void (*)(const TileBuffer& tile, const DepthKey& key, int width, int height, float* depth, uint32_t* primId,
                                uint32_t* normal, uint32_t* albedo, size_t stride);
+
+//! Copies the first `width` x `height` pixels of a block-linear tile plane to
+//! row-major rows `stride` apart.
+void copyTilePlane(const uint32_t* tilePlane, int width, int height, uint32_t* out, size_t stride);
 
 struct TileKernels {
     RasterTrisFn rasterTris;

@@ -51,7 +51,7 @@ public:
         uint32_t* base = mBuffers.get() + size_t(slot) * kPixels * kTilePlanes;
         auto plane = [&](size_t i) { return base + i * kPixels; };
         auto floatPlane = [&](size_t i) { return reinterpret_cast<float*>(plane(i)); };
-        return {floatPlane(0), plane(1), plane(2), floatPlane(3), floatPlane(4), floatPlane(5), plane(6)};
+        return {floatPlane(0), plane(1), plane(2), floatPlane(3), floatPlane(4), floatPlane(5), plane(6), plane(7), plane(8)};
     }
 
 private:

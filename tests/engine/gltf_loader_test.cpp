@@ -268,11 +268,11 @@ TEST(GltfLoader, MalformedFieldsAndUndrawnFeaturesAreNamed) {
              "materials[1].normalTexture.scale: expected a number, got a string",
              "nodes[0].scale: expected 3 numbers, got 2",
              "extensionsUsed: KHR_materials_clearcoat is not implemented",
-             "materials[1]: emissiveTexture is not drawn",
              "materials[1]: extensions.KHR_materials_clearcoat is not drawn",
          })
         EXPECT_TRUE(has(expected)) << "no warning contains: " << expected;
     EXPECT_FALSE(has("normalTexture is not drawn")) << "drawn: no warning";
+    EXPECT_FALSE(has("emissiveTexture is not drawn")) << "drawn: no warning";
     EXPECT_FALSE(has("extensionsUsed: KHR_texture_transform")) << "implemented: no warning";
     EXPECT_FALSE(has("emissiveFactor")) << "drawn: no warning";
 }
@@ -872,6 +872,91 @@ TEST(GltfLoader, MetallicRoughnessMatchesTheSpecsBrdf) {
                     const double want = 1.5 * nl * brdfTimesPi(base[ch], c.metallic, c.roughness, {0, 0, 1}, toLight, v);
                     EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
                         << "metallic " << c.metallic << " roughness " << c.roughness << " pixel " << x << "," << y << " channel " << ch;
+                }
+                ++checked;
+            }
+        EXPECT_GT(checked, 100);
+    }
+}
+
+// An emissive texture (one texel) on a black wall, AO and anti-aliasing on:
+// each pixel is emissiveFactor x strength x the texel's linear value, the
+// lighting adding nothing (black light and ambient: Schlick's Fresnel
+// reflects some of any light even at an F0 of 0).
+TEST(GltfLoader, EmissiveTextureMultipliesTheEmission) {
+    TempDir dir;
+    const uint32_t texel = 200u | 100u << 8 | 50u << 16 | 0xFF000000u;
+    ASSERT_TRUE(writeRgba8(dir.path("glow.png"), 1, 1, &texel, 1).ok());
+    const std::string json = texturedWall(R"({"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1]}, "emissiveTexture": {"index": 0},
+        "emissiveFactor": [1, 0.5, 0.25], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 1.5}}})",
+                                          "glow.png", false);
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("glow.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    for (const std::string& w : r.warnings)
+        if (w.find("KHR_materials_emissive_strength") == std::string::npos) ADD_FAILURE() << "unexpected warning: " << w;
+    ASSERT_EQ(r.scene.materials.size(), 1u);
+    ASSERT_GE(r.scene.materials[0].emissiveTexture, 0);
+    FrameSettings settings;
+    settings.width = kWallW;
+    settings.height = kWallH;
+    settings.composite.lightColor = settings.composite.ambientColor = settings.composite.groundAmbientColor = glm::vec3(0.0f);
+    const std::vector<uint32_t> image = renderFromOrigin(r.scene, settings, 90.0f);
+    const double factor[3] = {1.5, 0.75, 0.375};
+    int checked = 0;
+    for (int y = 1; y < kWallH; y += 5)
+        for (int x = 1; x < kWallW; x += 5) {
+            const glm::dvec3 p = wallPoint(x, y);
+            if (std::fabs(p.x) > 3.9) continue;
+            for (int ch = 0; ch < 3; ++ch) {
+                const double want = factor[ch] * srgbToLinear(float((texel >> (8 * ch)) & 0xFF) / 255.0f);
+                EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
+                    << "pixel " << x << "," << y << " channel " << ch;
+            }
+            ++checked;
+        }
+    EXPECT_GT(checked, 150);
+}
+
+// A metallic-roughness texture (one texel: G roughness 153, B metallic 102)
+// under a directional light at a known angle: the factors times the texel's
+// channels, against the BRDF evaluated here, on every SIMD target.
+TEST(GltfLoader, MetallicRoughnessTextureScalesTheFactors) {
+    TempDir dir;
+    const uint32_t texel = 0u | 153u << 8 | 102u << 16 | 0xFF000000u;
+    ASSERT_TRUE(writeRgba8(dir.path("mr.png"), 1, 1, &texel, 1).ok());
+    const glm::dvec3 toLight = glm::normalize(glm::dvec3(0.3, 0.4, 1.0));
+    const glm::dvec3 axis = glm::normalize(glm::cross(glm::dvec3(0, 0, -1), -toLight));
+    const double angle = std::acos(glm::dot(glm::dvec3(0, 0, -1), -toLight));
+    char rotation[128];
+    std::snprintf(rotation, sizeof rotation, "%.17g, %.17g, %.17g, %.17g", axis.x * std::sin(angle / 2.0), axis.y * std::sin(angle / 2.0),
+                  axis.z * std::sin(angle / 2.0), std::cos(angle / 2.0));
+    for (const double metallicFactor : {1.0, 0.5}) {
+        char material[256];
+        std::snprintf(material, sizeof material,
+                      R"({"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.2, 1], "metallicFactor": %g, "roughnessFactor": 1,
+                          "metallicRoughnessTexture": {"index": 0}}})",
+                      metallicFactor);
+        GltfLoadResult r;
+        const Status s = loadGltf(dir.write("mr.gltf", texturedWall(material, "mr.png", false, 1.5, rotation)), {}, &r);
+        ASSERT_TRUE(s.ok()) << s.message;
+        for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+        const std::vector<uint32_t> image = renderWall(r.scene);
+        for (const SimdTarget t : kAllSimdTargets)
+            if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), image) << simdTargetName(t);
+        const double metallic = metallicFactor * 102.0 / 255.0, roughness = 153.0 / 255.0;
+        const double base[3] = {srgbToLinear(float(srgbCode(0.8)) / 255.0f), srgbToLinear(float(srgbCode(0.6)) / 255.0f),
+                                srgbToLinear(float(srgbCode(0.2)) / 255.0f)};
+        int checked = 0;
+        for (int y = 2; y < kWallH; y += 6)
+            for (int x = 2; x < kWallW; x += 6) {
+                const glm::dvec3 p = wallPoint(x, y);
+                if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
+                const glm::dvec3 v = glm::normalize(-p);
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double want = 1.5 * toLight.z * brdfTimesPi(base[ch], metallic, roughness, {0, 0, 1}, toLight, v);
+                    EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
+                        << "metallicFactor " << metallicFactor << " pixel " << x << "," << y << " channel " << ch;
                 }
                 ++checked;
             }

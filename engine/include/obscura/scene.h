@@ -24,6 +24,8 @@ struct Mesh {
     std::vector<float> normalTexcoords;
     std::vector<float> tangents;
     std::vector<float> occlusionTexcoords;  //!< uv per vertex for the material's occlusion texture, or empty
+    std::vector<float> emissiveTexcoords;   //!< uv per vertex for the material's emissive texture, or empty
+    std::vector<float> metallicRoughnessTexcoords;  //!< uv per vertex for its metallic-roughness texture, or empty
     std::vector<uint32_t> indices;  //!< three per triangle
     uint32_t numVertices() const { return uint32_t(positions.size() / 3); }
     uint32_t numTriangles() const { return uint32_t(indices.size() / 3); }
@@ -37,12 +39,16 @@ struct Material {
     //! Linear radiance added after lighting (glTF emissiveFactor times
     //! KHR_materials_emissive_strength), not darkened by AO.
     glm::vec3 emissive{0.0f};
+    int emissiveTexture = -1;  //!< sRGB texture (index into Scene::textures) multiplying emissive; -1 = none
     bool unlit = false;  //!< KHR_materials_unlit: the base colour as it is, without light or AO
     //! Shaded with glTF's metallic-roughness BRDF (the factors below); false:
     //! Lambert (the built-in scenes' materials).
     bool metallicRoughness = false;
     float metallic = 1.0f;   //!< metallicFactor, [0, 1]
     float roughness = 1.0f;  //!< roughnessFactor, [0, 1]
+    //! Linear texture whose B and G channels multiply metallic and roughness
+    //! (glTF's metallicRoughnessTexture); -1 = none.
+    int metallicRoughnessTexture = -1;
     //! Tangent-space normal map (index into Scene::textures, -1 = none; a linear
     //! texture) and its scale, which multiplies the map's x and y.
     int normalTexture = -1;

@@ -33,6 +33,9 @@ struct PunctualLight {
 struct SurfaceMaterial {
     uint32_t firstPrim = 0, endPrim = 0;
     float metallic = 1.0f, roughness = 1.0f;  //!< in [0, 1]
+    //! The factors are multiplied by the G-buffer's metallicRoughness texel
+    //! (metallic by B / 255, roughness by G / 255); needs that plane.
+    bool textured = false;
 };
 
 struct CompositeSettings {
@@ -73,6 +76,8 @@ struct SurfaceShading {
     uint32_t firstPrim = 0, endPrim = 0;  //!< the G-buffer primIds [firstPrim, endPrim) it applies to
     bool unlit = false;                   //!< the albedo as it is (no light, no AO)
     glm::vec3 emissive{0.0f};             //!< linear radiance added to the lit colour
+    //! emissive is multiplied by the G-buffer's emissive texel (RGB, sRGB-decoded); needs that plane.
+    bool emissiveTextured = false;
 };
 
 //! Applies `surfaces` (ascending, disjoint ranges) to the composited image:

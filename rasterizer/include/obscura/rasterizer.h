@@ -95,6 +95,13 @@ struct DrawCall {
     const TextureView* occlusionTexture = nullptr;
     const float* occlusionTexcoords = nullptr;
     float occlusionStrength = 1.0f;
+    //! Optional emissive texture (sRGB) and metallic-roughness texture
+    //! (linear), each with its uv per vertex: their texels go to the G-buffer's
+    //! emissive and metallicRoughness planes, when the target has them.
+    const TextureView* emissiveTexture = nullptr;
+    const float* emissiveTexcoords = nullptr;
+    const TextureView* metallicRoughnessTexture = nullptr;
+    const float* metallicRoughnessTexcoords = nullptr;
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
     //! Optional: clusters covering the draw's triangles in order, contiguous, from
     //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).

@@ -31,6 +31,12 @@ struct GBufferView {
     uint32_t* primId = nullptr; //!< global triangle index in submission order; kNoPrimitive = background
     //! Optional: edge coverage words (edge_coverage.h), written when non-null.
     uint32_t* coverage = nullptr;
+    //! Optional material texels, written when non-null, and only for pixels of
+    //! draws with that texture (others keep whatever they held): the emissive
+    //! texture's RGBA8 (RGB sRGB-encoded), and the metallic-roughness texture's
+    //! (linear; G roughness, B metallic, as glTF stores them).
+    uint32_t* emissive = nullptr;
+    uint32_t* metallicRoughness = nullptr;
 };
 
 //! Read-only view, as post-fx sees it.
@@ -43,15 +49,19 @@ struct GBufferConstView {
     const uint32_t* albedo = nullptr;
     const uint32_t* primId = nullptr;
     const uint32_t* coverage = nullptr;
+    const uint32_t* emissive = nullptr;
+    const uint32_t* metallicRoughness = nullptr;
 
     GBufferConstView() = default;
     GBufferConstView(const GBufferView& v)  // NOLINT: implicit by design
         : width(v.width), height(v.height), stride(v.stride), depth(v.depth),
-          normal(v.normal), albedo(v.albedo), primId(v.primId), coverage(v.coverage) {}
+          normal(v.normal), albedo(v.albedo), primId(v.primId), coverage(v.coverage),
+          emissive(v.emissive), metallicRoughness(v.metallicRoughness) {}
 };
 
 //! Owning G-buffer with tightly packed planes (stride == width). The coverage
-//! plane is allocated on first use (withCoverage).
+//! and material texel planes are allocated on first use (withCoverage,
+//! withMaterialTexels).
 class GBuffer {
 public:
     GBuffer() = default;
@@ -65,6 +75,10 @@ public:
         mAlbedo.resize(n);
         mPrimId.resize(n);
         if (mWantCoverage) mCoverage.resize(n);
+        if (mWantMaterialTexels) {
+            mEmissive.resize(n);
+            mMetallicRoughness.resize(n);
+        }
         mWidth = width;
         mHeight = height;
     }
@@ -76,24 +90,34 @@ public:
         mWantCoverage = true;  // only once the plane holds the size
     }
     bool hasCoverage() const { return mWantCoverage; }
-    //! The planes; coverage is null until withCoverage.
+    //! Allocates the emissive and metallic-roughness planes (kept from then on). Throws std::bad_alloc like resize.
+    void withMaterialTexels() {
+        mEmissive.resize(size_t(mWidth) * size_t(mHeight));
+        mMetallicRoughness.resize(size_t(mWidth) * size_t(mHeight));
+        mWantMaterialTexels = true;
+    }
+    bool hasMaterialTexels() const { return mWantMaterialTexels; }
+    //! The planes; coverage is null until withCoverage, the material texels until withMaterialTexels.
     GBufferView view() {
         return {mWidth, mHeight, mWidth, mDepth.data(), mNormal.data(), mAlbedo.data(), mPrimId.data(),
-                mWantCoverage ? mCoverage.data() : nullptr};
+                mWantCoverage ? mCoverage.data() : nullptr, mWantMaterialTexels ? mEmissive.data() : nullptr,
+                mWantMaterialTexels ? mMetallicRoughness.data() : nullptr};
     }
     GBufferConstView view() const {
         GBufferConstView v;
         v.width = mWidth; v.height = mHeight; v.stride = mWidth;
         v.depth = mDepth.data(); v.normal = mNormal.data(); v.albedo = mAlbedo.data(); v.primId = mPrimId.data();
         v.coverage = mWantCoverage ? mCoverage.data() : nullptr;
+        v.emissive = mWantMaterialTexels ? mEmissive.data() : nullptr;
+        v.metallicRoughness = mWantMaterialTexels ? mMetallicRoughness.data() : nullptr;
         return v;
     }
 
 private:
     int mWidth = 0, mHeight = 0;
-    bool mWantCoverage = false;
+    bool mWantCoverage = false, mWantMaterialTexels = false;
     std::vector<float, detail::LargeAllocator<float>> mDepth;
-    std::vector<uint32_t, detail::LargeAllocator<uint32_t>> mNormal, mAlbedo, mPrimId, mCoverage;
+    std::vector<uint32_t, detail::LargeAllocator<uint32_t>> mNormal, mAlbedo, mPrimId, mCoverage, mEmissive, mMetallicRoughness;
 };
 
 // Octahedral normal encoding (Cigolle et al. 2014, "A Survey of Efficient
