@@ -26,6 +26,18 @@ uint32_t packAlbedo(const glm::vec4& linear) {
     return out | (uint32_t(std::lround(std::clamp(linear.a, 0.0f, 1.0f) * 255.0f)) << 24);
 }
 
+// The centre of the mesh's bounding box (object space).
+glm::vec3 meshCentre(const Mesh& mesh) {
+    if (mesh.positions.empty()) return glm::vec3(0.0f);
+    glm::vec3 lo(mesh.positions[0], mesh.positions[1], mesh.positions[2]), hi = lo;
+    for (size_t i = 0; i + 2 < mesh.positions.size(); i += 3) {
+        const glm::vec3 p(mesh.positions[i], mesh.positions[i + 1], mesh.positions[i + 2]);
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    return 0.5f * (lo + hi);
+}
+
 PunctualLight viewLight(const Light& l, const glm::mat4& view) {
     PunctualLight v;
     v.type = l.type == Light::Type::kDirectional ? PunctualLight::Type::kDirectional
@@ -108,6 +120,10 @@ struct FrameRenderer::Impl {
     Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
                        FrameTimings* timings, const RgbaTarget* target);
     Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
+    DrawCall drawOf(const Instance& inst, const Mesh& mesh, const Material& material) const;
+    //! Rasterizes, shades and blends the frame's alpha-blended draws over `image`, farthest first.
+    Status blendLayers(const RasterFrame& opaque, const CompositeSettings& lighting, uint32_t* image, int imageStride,
+                       Scheduler& scheduler);
     //! Points each draw at the coarsest level of its mesh that lodPixelError allows.
     void chooseLevels(const Camera& camera, const glm::mat4& projection, Scheduler& scheduler);
     float aoRadius() const { return resolveAoRadius(mSettings.ao, mSceneRadius); }
@@ -133,6 +149,19 @@ struct FrameRenderer::Impl {
     uint32_t mLastRejectedDraws = 0;
     bool mMaterialOcclusion = false;  // a draw has an occlusion texture
     bool mMaterialTexels = false;     // a draw has an emissive or a metallic-roughness texture
+    // An alpha-blended draw, drawn after the opaque ones into a G-buffer of its own.
+    struct BlendLayer {
+        DrawCall draw;
+        SurfaceShading surface;  // applied when `shaded`
+        SurfaceMaterial material;  // applied when `pbr`
+        bool shaded = false, pbr = false;
+        glm::vec3 centre{0.0f};  // of its mesh's box, object space: the sort key's point
+        uint32_t order = 0;      // its place among the frame's draws: ties keep it
+        float viewDepth = 0.0f;
+    };
+    std::vector<BlendLayer> mLayers;
+    GBuffer mLayerGBuffer;
+    std::vector<uint32_t> mLayerImage;
 };
 
 Status FrameRenderer::Impl::setScene(const Scene& scene) {
@@ -190,6 +219,7 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
     mDrawMesh.clear();
     mSurfaces.clear();
     mSurfaceMaterials.clear();
+    mLayers.clear();
     mMaterialOcclusion = false;
     mMaterialTexels = false;
     *rejected = 0;
@@ -204,50 +234,38 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         }
         const Mesh& mesh = scene.meshes[inst.mesh];
         const Material material = inst.material < scene.materials.size() ? scene.materials[inst.material] : Material{};
-        DrawCall d;
-        d.positions = mesh.positions.data();
-        d.normals = mesh.normals.empty() ? nullptr : mesh.normals.data();
-        d.indices = mesh.indices.data();
-        d.numVertices = mesh.numVertices();
-        d.numIndices = uint32_t(mesh.indices.size());
-        d.idCount = d.numIndices / 3;
-        d.world = inst.world;
-        d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
-        d.albedo = packAlbedo(material.baseColor);
         const uint32_t numTriangles = uint32_t(mesh.indices.size() / 3);
-        d.alphaCutoff = material.alphaCutoff;
-        // A material's texture with the mesh's coordinates for it, or none.
-        const size_t numVertices = mesh.numVertices();
-        auto texture = [&](int index, const std::vector<float>& uv) -> const TextureView* {
-            return index >= 0 && size_t(index) < mTextureViews.size() && uv.size() == numVertices * 2 ? &mTextureViews[size_t(index)] : nullptr;
-        };
-        if ((d.emissiveTexture = texture(material.emissiveTexture, mesh.emissiveTexcoords))) {
-            d.emissiveTexcoords = mesh.emissiveTexcoords.data();
-            mMaterialTexels = true;
+        DrawCall d = drawOf(inst, mesh, material);
+        if (material.alphaBlend) {
+            // Drawn after the opaque pass as a layer of its own (primitive ids from 0);
+            // in the opaque pass an empty draw keeps the ids of the draws after it.
+            BlendLayer layer;
+            layer.draw = d;
+            layer.draw.alphaToAlbedo = true;
+            layer.draw.clusters = nullptr;
+            layer.draw.numClusters = 0;
+            layer.surface = {0, numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr};
+            layer.shaded = material.unlit || material.emissive != glm::vec3(0.0f);
+            layer.material = {0, numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr};
+            layer.pbr = material.metallicRoughness && !material.unlit && numTriangles > 0;
+            layer.centre = meshCentre(mesh);
+            layer.order = i;
+            mLayers.push_back(layer);
+            d = DrawCall{};
+            d.positions = mesh.positions.data();
+            d.indices = mesh.indices.data();
+            d.idCount = numTriangles;
+        } else {
+            mMaterialTexels = mMaterialTexels || d.emissiveTexture || d.metallicRoughnessTexture;
+            mMaterialOcclusion = mMaterialOcclusion || d.occlusionTexture;
+            if (material.unlit || material.emissive != glm::vec3(0.0f))
+                mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr});
+            if (material.metallicRoughness && !material.unlit && numTriangles > 0)
+                mSurfaceMaterials.push_back(
+                    {firstPrim, firstPrim + numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr});
         }
-        if ((d.metallicRoughnessTexture = texture(material.metallicRoughnessTexture, mesh.metallicRoughnessTexcoords))) {
-            d.metallicRoughnessTexcoords = mesh.metallicRoughnessTexcoords.data();
-            mMaterialTexels = true;
-        }
-        if (material.unlit || material.emissive != glm::vec3(0.0f))
-            mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr});
-        if (material.metallicRoughness && !material.unlit && numTriangles > 0)
-            mSurfaceMaterials.push_back(
-                {firstPrim, firstPrim + numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr});
         firstPrim += numTriangles;
-        if ((d.baseColorTexture = texture(material.baseColorTexture, mesh.texcoords))) d.texcoords = mesh.texcoords.data();
-        if (mesh.colors.size() == numVertices * 4) d.colors = mesh.colors.data();
-        if (mesh.tangents.size() == numVertices * 4 && (d.normalTexture = texture(material.normalTexture, mesh.normalTexcoords))) {
-            d.normalTexcoords = mesh.normalTexcoords.data();
-            d.tangents = mesh.tangents.data();
-            d.normalScale = material.normalScale;
-        }
-        if ((d.occlusionTexture = texture(material.occlusionTexture, mesh.occlusionTexcoords))) {
-            d.occlusionTexcoords = mesh.occlusionTexcoords.data();
-            d.occlusionStrength = material.occlusionStrength;
-            mMaterialOcclusion = true;
-        }
-        if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
+        if (!material.alphaBlend && inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
             d.clusters = mClusters[inst.mesh].data();
             d.numClusters = uint32_t(mClusters[inst.mesh].size());
         }
@@ -255,6 +273,40 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         mDrawMesh.push_back(inst.mesh);
     }
     return Status::success();
+}
+
+DrawCall FrameRenderer::Impl::drawOf(const Instance& inst, const Mesh& mesh, const Material& material) const {
+    DrawCall d;
+    d.positions = mesh.positions.data();
+    d.normals = mesh.normals.empty() ? nullptr : mesh.normals.data();
+    d.indices = mesh.indices.data();
+    d.numVertices = mesh.numVertices();
+    d.numIndices = uint32_t(mesh.indices.size());
+    d.idCount = d.numIndices / 3;
+    d.world = inst.world;
+    d.cull = material.doubleSided ? CullMode::kNone : CullMode::kBack;
+    d.albedo = packAlbedo(material.baseColor);
+    d.alphaCutoff = material.alphaCutoff;
+    // A material's texture with the mesh's coordinates for it, or none.
+    const size_t numVertices = mesh.numVertices();
+    auto texture = [&](int index, const std::vector<float>& uv) -> const TextureView* {
+        return index >= 0 && size_t(index) < mTextureViews.size() && uv.size() == numVertices * 2 ? &mTextureViews[size_t(index)] : nullptr;
+    };
+    if ((d.emissiveTexture = texture(material.emissiveTexture, mesh.emissiveTexcoords))) d.emissiveTexcoords = mesh.emissiveTexcoords.data();
+    if ((d.metallicRoughnessTexture = texture(material.metallicRoughnessTexture, mesh.metallicRoughnessTexcoords)))
+        d.metallicRoughnessTexcoords = mesh.metallicRoughnessTexcoords.data();
+    if ((d.baseColorTexture = texture(material.baseColorTexture, mesh.texcoords))) d.texcoords = mesh.texcoords.data();
+    if (mesh.colors.size() == numVertices * 4) d.colors = mesh.colors.data();
+    if (mesh.tangents.size() == numVertices * 4 && (d.normalTexture = texture(material.normalTexture, mesh.normalTexcoords))) {
+        d.normalTexcoords = mesh.normalTexcoords.data();
+        d.tangents = mesh.tangents.data();
+        d.normalScale = material.normalScale;
+    }
+    if ((d.occlusionTexture = texture(material.occlusionTexture, mesh.occlusionTexcoords))) {
+        d.occlusionTexcoords = mesh.occlusionTexcoords.data();
+        d.occlusionStrength = material.occlusionStrength;
+    }
+    return d;
 }
 
 void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& projection, Scheduler& scheduler) {
@@ -278,6 +330,7 @@ void FrameRenderer::Impl::chooseLevels(const Camera& camera, const glm::mat4& pr
     }
     const float pixelsPerUnit = projection[1][1] * 0.5f * float(mSettings.height);
     for (size_t i = 0; i < mDraws.size(); ++i) {
+        if (mDraws[i].numIndices == 0) continue;  // nothing to simplify (or a blended draw's place)
         const uint32_t m = mDrawMesh[i];
         const int k = detail::chooseMeshLevel(mLevels[m], mDraws[i].world, camera, pixelsPerUnit, mSettings.lodPixelError);
         if (k < 0) continue;
@@ -393,6 +446,11 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
         mEdgeResolver.resolve(gbuffer.coverage, gbuffer.stride, w, h, image, imageStride, scheduler);
         t.antialiasMs = t.raster.coverageMs + detail::msSince(resolveStart);
     }
+    if (!mLayers.empty() && !mSettings.composite.aoOnly) {
+        const auto blendStart = std::chrono::steady_clock::now();
+        if (Status b = blendLayers(frame, lighting, image, imageStride, scheduler); !b.ok()) return b;
+        t.blendMs = detail::msSince(blendStart);
+    }
     t.frameMs = detail::msSince(frameStart);
     t.rejectedDraws = rejected + t.raster.rejectedDraws;
     // Said when the count changes, not every frame: a game's per-frame log stays quiet.
@@ -403,6 +461,36 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     }
     mLastRejectedDraws = t.rejectedDraws;
     if (timingsOut) *timingsOut = t;
+    return Status::success();
+}
+
+Status FrameRenderer::Impl::blendLayers(const RasterFrame& opaque, const CompositeSettings& lighting, uint32_t* image, int imageStride,
+                                        Scheduler& scheduler) {
+    const int w = mSettings.width, h = mSettings.height;
+    for (BlendLayer& layer : mLayers) layer.viewDepth = -(opaque.view * (layer.draw.world * glm::vec4(layer.centre, 1.0f))).z;
+    std::stable_sort(mLayers.begin(), mLayers.end(), [](const BlendLayer& a, const BlendLayer& b) { return a.viewDepth > b.viewDepth; });
+    if (mLayerGBuffer.width() != w || mLayerGBuffer.height() != h) mLayerGBuffer.resize(w, h);
+    const bool texels = std::any_of(mLayers.begin(), mLayers.end(),
+                                    [](const BlendLayer& l) { return l.draw.emissiveTexture || l.draw.metallicRoughnessTexture; });
+    if (texels && !mLayerGBuffer.hasMaterialTexels()) mLayerGBuffer.withMaterialTexels();
+    detail::resizeWithHugePages(mLayerImage, size_t(w) * h);
+    GBufferView layerView = mLayerGBuffer.view();
+    layerView.coverage = nullptr;  // layers are point-sampled
+    const GBufferConstView opaqueView = mGBuffer.view();
+    for (const BlendLayer& layer : mLayers) {
+        RasterFrame frame = opaque;
+        frame.draws = &layer.draw;
+        frame.numDraws = 1;
+        RasterStats stats;
+        if (Status s = mRasterizer.render(frame, layerView, scheduler, &stats); !s.ok()) return s;
+        CompositeSettings shading = lighting;
+        shading.materials = layer.pbr ? &layer.material : nullptr;
+        shading.numMaterials = layer.pbr ? 1 : 0;
+        shading.materialOcclusion = false;  // the albedo's alpha is the layer's alpha
+        composite(layerView, nullptr, 0, shading, mLayerImage.data(), w, scheduler, mSettings.simd);
+        if (layer.shaded) applySurfaceShading(layerView, &layer.surface, 1, mLayerImage.data(), w, scheduler);
+        blendLayer(layerView, mLayerImage.data(), opaqueView.depth, image, imageStride, scheduler);
+    }
     return Status::success();
 }
 

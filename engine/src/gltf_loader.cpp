@@ -217,7 +217,7 @@ private:
     std::map<int, uint32_t> mMaterials;
     std::map<std::pair<int, bool>, int> mTextures;  // glTF texture, linear -> scene texture (-1: unusable)
     size_t mTrianglePrimitives = 0;  // triangle-mode primitives met, valid or not
-    bool mWarnedLines = false, mWarnedBlend = false, mWarnedSkins = false;
+    bool mWarnedLines = false, mWarnedSkins = false;
     size_t mRepairedNormals = 0, mDroppedTriangles = 0;
 };
 
@@ -487,10 +487,7 @@ uint32_t Loader::material(int index) {
         if (g.alphaMode == "MASK") m.alphaCutoff = std::isfinite(g.alphaCutoff) ? float(g.alphaCutoff) : 0.5f;
         emissive(g, index, &m);
         m.unlit = g.extensions.count("KHR_materials_unlit") > 0;
-        if (g.alphaMode == "BLEND" && !mWarnedBlend) {
-            warn("materials[" + std::to_string(index) + "]: alphaMode BLEND is drawn opaque");
-            mWarnedBlend = true;
-        }
+        m.alphaBlend = g.alphaMode == "BLEND";
     }
     mOut->scene.materials.push_back(m);
     const uint32_t id = uint32_t(mOut->scene.materials.size() - 1);

@@ -50,4 +50,30 @@ void applySurfaceShading(const GBufferConstView& g, const SurfaceShading* surfac
     });
 }
 
+void blendLayer(const GBufferConstView& layer, const uint32_t* layerColour, const float* opaqueDepth, uint32_t* image, int imageStride,
+                Scheduler& scheduler) {
+    const float* decode = srgbDecodeTable();
+    const detail::SrgbEncoder& encode = detail::srgbEncoder();
+    const uint32_t tasks = uint32_t((layer.height + kRowsPerTask - 1) / kRowsPerTask);
+    detail::parallelForRethrow(scheduler, tasks, [&](uint32_t task) {
+        const int y0 = int(task) * kRowsPerTask, y1 = std::min(layer.height, y0 + kRowsPerTask);
+        for (int y = y0; y < y1; ++y) {
+            const size_t row = size_t(y) * size_t(layer.stride);
+            uint32_t* out = image + size_t(y) * size_t(imageStride);
+            for (int x = 0; x < layer.width; ++x) {
+                const float depth = layer.depth[row + size_t(x)], behind = opaqueDepth[row + size_t(x)];
+                if (!(depth > 0.0f) || (behind > 0.0f && !(depth < behind))) continue;
+                const float a = float(layer.albedo[row + size_t(x)] >> 24) * (1.0f / 255.0f);
+                const uint32_t front = layerColour[row + size_t(x)], back = out[x];
+                uint32_t c = 0xFF000000u;
+                for (int k = 0; k < 3; ++k) {
+                    const float f = decode[(front >> (8 * k)) & 0xFFu], b = decode[(back >> (8 * k)) & 0xFFu];
+                    c |= encode(f * a + b * (1.0f - a)) << (8 * k);
+                }
+                out[x] = c;
+            }
+        }
+    });
+}
+
 }  // namespace obscura

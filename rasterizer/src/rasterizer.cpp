@@ -273,8 +273,9 @@ void Rasterizer::Impl::setupChunk(uint32_t chunkIndex) {
     detail::SetupSink sink{triArena.data() + r.arenaOffset, chunkTris, &chunk.overflow, &chunk.texs, &chunk.binCodes};
     const PostVertex* base = vertices.data() + info.firstVertex;
     const detail::DrawShading* shading = info.shaded() ? &info.shading : nullptr;
-    // The G-buffer's alpha is the material's occlusion: none for an untextured triangle.
-    const uint32_t albedo = (d.albedo & 0x00FFFFFFu) | 0xFF000000u;
+    // The G-buffer's alpha is the material's occlusion (none for an untextured
+    // triangle), or for a blended layer its alpha.
+    const uint32_t albedo = d.alphaToAlbedo ? d.albedo : (d.albedo & 0x00FFFFFFu) | 0xFF000000u;
     // The clip-space vertex, recomputed for the few triangles that need clipping
     // with the operations of the vertex kernel (glm's products).
     auto clipVertex = [&](uint32_t i) {
@@ -544,6 +545,7 @@ Rasterizer::Impl::DrawTotals Rasterizer::Impl::prepareDraws(RasterStats& stats) 
         }
         totals.anyTextured = totals.anyTextured || info.textured;
         info.shading.alphaCutoff = d.alphaCutoff;
+        info.shading.alphaToAlbedo = d.alphaToAlbedo;
         if (!info.textured && !info.coloured && d.alphaCutoff >= 0.0f && float(d.albedo >> 24) / 255.0f < d.alphaCutoff) {
             info.valid = false;  // alpha-masked away entirely
             continue;

@@ -31,6 +31,7 @@ struct DrawShading {
     const TextureView* texture;  //!< base colour texture; null: vertex colours only
     float factor[4];             //!< base colour factor, linear RGBA
     float alphaCutoff;           //!< < 0: alpha ignored
+    bool alphaToAlbedo;          //!< the texel's A is the alpha, not the occlusion (DrawCall::alphaToAlbedo)
     bool vertexColors;           //!< SetupTex::color holds the triangle's COLOR_0
     bool affine;                 //!< orthographic frame: attributes need no perspective divide
     const TextureView* normalTexture;  //!< tangent-space normal map (SetupTex::tangent, u2, v2), or null

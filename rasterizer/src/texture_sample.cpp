@@ -96,7 +96,7 @@ uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, cons
     }
     const float a = std::clamp(rgba[3] * s.factor[3] * sane(vc[3]), 0.0f, 1.0f);
     *alpha = a;
-    return out | (uint32_t(std::lround(std::clamp(occlusion, 0.0f, 1.0f) * 255.0f)) << 24);
+    return out | (uint32_t(std::lround(std::clamp(s.alphaToAlbedo ? a : occlusion, 0.0f, 1.0f) * 255.0f)) << 24);
 }
 
 uint32_t sampleTexel(const TextureView& t, float u, float v, float lod) {

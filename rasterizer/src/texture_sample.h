@@ -10,8 +10,8 @@ namespace obscura::detail {
 //! Samples s.texture (when there is one) at (u, v) on mip level `lod`
 //! (rounded), bilinear in linear space unless the sampler asks for nearest,
 //! multiplies by the factor and by `vertexColor` (linear RGBA) and returns
-//! RGB8 (sRGB-encoded) with `occlusion` (in [0, 1]) as A. *alpha gets the
-//! linear alpha (for the alpha test).
+//! RGB8 (sRGB-encoded) with `occlusion` (in [0, 1]; with s.alphaToAlbedo the
+//! alpha) as A. *alpha gets the linear alpha (for the alpha test).
 uint32_t sampleBaseColor(const DrawShading& s, float u, float v, float lod, const float* vertexColor, float occlusion, float* alpha);
 
 //! The tables sampleBaseColor uses: sRGB code -> linear (256), and linear x

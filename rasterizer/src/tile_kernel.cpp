@@ -221,7 +221,7 @@ HWY_NOINLINE hn::Vec<DU> sampleLanes(const SetupTex& x, hn::Vec<DF> u, hn::Vec<D
     const bool occluded = x.shading->occlusionTexture != nullptr;
     const bool emissive = materialTexels && x.shading->emissiveTexture;
     const bool metallicRoughness = materialTexels && x.shading->metallicRoughnessTexture;
-    if (!coloured && !mapped && !occluded && !emissive && !metallicRoughness && x.shading->texture) {
+    if (!coloured && !mapped && !occluded && !emissive && !metallicRoughness && !x.shading->alphaToAlbedo && x.shading->texture) {
         hn::Vec<DU> colour;
         if (sampleBaseColorLanes(x, u, v, active, &colour, alphaPass)) return colour;
     }

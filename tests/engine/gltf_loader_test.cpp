@@ -964,6 +964,106 @@ TEST(GltfLoader, MetallicRoughnessTextureScalesTheFactors) {
     }
 }
 
+// Square quads facing the camera, centred on the view axis: half-size, z, and
+// the material (JSON) of each; one mesh, node and material per quad, in order.
+struct Quad {
+    double half, z;
+    std::string material;
+};
+std::string quadsFile(const std::vector<Quad>& quads) {
+    std::vector<uint8_t> buf;
+    for (const Quad& q : quads) {
+        const float h = float(q.half), z = float(q.z);
+        append<float>(buf, {-h, -h, z, h, -h, z, h, h, z, -h, h, z});
+    }
+    const size_t indexOffset = buf.size();
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    std::string nodes, meshes, materials, accessors, roots;
+    for (size_t i = 0; i < quads.size(); ++i) {
+        const std::string n = std::to_string(i), sep = i ? ", " : "";
+        char bounds[128];
+        std::snprintf(bounds, sizeof bounds, R"("min": [%g, %g, %g], "max": [%g, %g, %g])", -quads[i].half, -quads[i].half, quads[i].z,
+                      quads[i].half, quads[i].half, quads[i].z);
+        roots += sep + n;
+        nodes += sep + R"({"mesh": )" + n + "}";
+        meshes += sep + R"({"primitives": [{"attributes": {"POSITION": )" + n + R"(}, "indices": )" + std::to_string(quads.size()) +
+                  R"(, "material": )" + n + "}]}";
+        materials += sep + quads[i].material;
+        accessors += sep + R"({"bufferView": 0, "byteOffset": )" + std::to_string(48 * i) +
+                     R"(, "componentType": 5126, "count": 4, "type": "VEC3", )" + bounds + "}";
+    }
+    accessors += R"(, {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"})";
+    return R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_unlit"], "scenes": [{"nodes": [)" + roots +
+           R"(]}], "nodes": [)" + nodes + R"(], "meshes": [)" + meshes + R"(], "materials": [)" + materials + R"(],
+      "accessors": [)" + accessors + R"(],
+      "bufferViews": [{"buffer": 0, "byteLength": )" + std::to_string(indexOffset) + R"(}, {"buffer": 0, "byteOffset": )" +
+           std::to_string(indexOffset) + R"(, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+}
+
+// Alpha BLEND: unlit layers of known colours and alphas over an opaque quad
+// and the background, listed nearest first in the file: each pixel is the
+// layers blended over what is behind, farthest first, in linear light (each
+// step rounded to an sRGB code, as the image stores it); a layer behind the
+// opaque quad does not show there.
+TEST(GltfLoader, AlphaBlendedLayersComposeFarthestFirst) {
+    auto unlit = [](double r, double g, double b, double a) {
+        char m[160];
+        std::snprintf(m, sizeof m, R"({"pbrMetallicRoughness": {"baseColorFactor": [%g, %g, %g, %g]}, "alphaMode": "%s",
+                         "extensions": {"KHR_materials_unlit": {}}})",
+                      r, g, b, a, a < 1.0 ? "BLEND" : "OPAQUE");
+        return std::string(m);
+    };
+    const std::string json = quadsFile({{1.0, -2.0, unlit(0.9, 0.1, 0.1, 0.4)},    // nearest
+                                        {2.0, -3.0, unlit(0.1, 0.8, 0.2, 0.5)},
+                                        {1.0, -4.0, unlit(0.2, 0.3, 0.9, 1.0)},    // opaque
+                                        {3.0, -6.0, unlit(0.7, 0.7, 0.1, 0.75)}});  // farthest, mostly behind the opaque one
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("layers.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+    ASSERT_EQ(r.scene.materials.size(), 4u);
+    EXPECT_TRUE(r.scene.materials[0].alphaBlend);
+    EXPECT_FALSE(r.scene.materials[2].alphaBlend);
+    FrameSettings settings;
+    settings.width = settings.height = 64;
+    const std::vector<uint32_t> image = renderFromOrigin(r.scene, settings, 90.0f);
+    // The expected colour: codes decoded, blended in double, encoded per layer.
+    auto decode = [](uint32_t code) { return double(srgbToLinear(float(code) / 255.0f)); };
+    auto over = [&](uint32_t back, double cr, double cg, double cb, double a) {
+        const uint32_t front = rgba(cr, cg, cb);
+        const double alpha = double(std::lround(a * 255.0)) / 255.0;
+        uint32_t out = 0xFF000000u;
+        for (int k = 0; k < 3; ++k)
+            out |= srgbCode(decode((front >> (8 * k)) & 0xFF) * alpha + decode((back >> (8 * k)) & 0xFF) * (1.0 - alpha)) << (8 * k);
+        return out;
+    };
+    const uint32_t background = settings.composite.background;
+    auto near1 = [](uint32_t want, uint32_t got) {
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(int((want >> (8 * k)) & 0xFF) - int((got >> (8 * k)) & 0xFF)) > 1) return false;
+        return true;
+    };
+    // Pixel columns at ndc 0 (every quad), 0.375 (all but the opaque one) and 0.6 (the second quad alone), row 32.
+    const uint32_t centre = over(over(rgba(0.2, 0.3, 0.9), 0.1, 0.8, 0.2, 0.5), 0.9, 0.1, 0.1, 0.4);
+    const uint32_t beside = over(over(over(background, 0.7, 0.7, 0.1, 0.75), 0.1, 0.8, 0.2, 0.5), 0.9, 0.1, 0.1, 0.4);
+    const uint32_t outer = over(background, 0.1, 0.8, 0.2, 0.5);
+    for (const auto& [x, want] : {std::pair{32, centre}, std::pair{44, beside}, std::pair{51, outer}}) {
+        const uint32_t got = image[32 * 64 + size_t(x)];
+        EXPECT_TRUE(near1(want, got)) << "x " << x << std::hex << ": want " << want << ", got " << got;
+    }
+    for (const SimdTarget t : kAllSimdTargets) {
+        if (!simdTargetSupported(t)) continue;
+        FrameSettings other = settings;
+        other.simd = t;
+        EXPECT_EQ(renderFromOrigin(r.scene, other, 90.0f), image) << simdTargetName(t);
+    }
+    // Drawn opaque instead, the nearest quad would hide the rest: the test sees the blend.
+    for (Material& m : r.scene.materials) m.alphaBlend = false;
+    EXPECT_EQ(renderFromOrigin(r.scene, settings, 90.0f)[32 * 64 + 32], rgba(0.9, 0.1, 0.1));
+}
+
 TEST(GltfLoader, MalformedLightsAreWarnedAndSkipped) {
     const std::string lights = R"([{"type": "area"}, {"type": "point", "intensity": -1}, {"type": "spot", "spot": {"innerConeAngle": 0.9, "outerConeAngle": 0.5}}])";
     std::vector<std::string> nodes;

@@ -122,7 +122,7 @@ TEST(SetupKernel, EveryTargetMatchesTheScalarSetUpBitForBit) {
     texture.numLevels = 9;
     texture.levelWidth[0] = 256;
     texture.levelHeight[0] = 128;
-    DrawShading shading{&texture, {1.0f, 1.0f, 1.0f, 1.0f}, -1.0f, false, false, nullptr, 1.0f, nullptr, 1.0f};
+    DrawShading shading{&texture, {1.0f, 1.0f, 1.0f, 1.0f}, -1.0f, false, false, false, nullptr, 1.0f, nullptr, 1.0f, nullptr, nullptr};
     for (const auto& size : {std::pair{1920, 1080}, std::pair{37, 23}, std::pair{16384, 16384}, std::pair{1, 1}}) {
         const ViewportParams vp = makeViewport(size.first, size.second);
         const std::vector<Triangle> tris = randomTriangles(vp, uint32_t(size.first * 7 + size.second), 20000);

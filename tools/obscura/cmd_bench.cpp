@@ -51,13 +51,13 @@ Summary summarize(std::vector<double> v) {
 }
 
 // One frame's stage times, in the order of kStageNames.
-constexpr int kStages = 13, kGbufferStage = 4;
-constexpr const char* kStageNames[kStages] = {"vertex", "setup", "raster",   "coverage", "gbuffer",   "downsample", "ao",
-                                              "blur",   "upsample", "postfx", "composite", "antialias", "frame"};
+constexpr int kStages = 14, kGbufferStage = 4;
+constexpr const char* kStageNames[kStages] = {"vertex", "setup",     "raster",    "coverage", "gbuffer", "downsample", "ao",
+                                              "blur",   "upsample",  "postfx",    "composite", "antialias", "blend", "frame"};
 void appendStages(const FrameTimings& t, std::vector<double> (&out)[kStages]) {
     const double v[kStages] = {t.vertexMs,  t.setupMs,       t.rasterMs,  t.raster.coverageMs, t.gbufferMs,
                                t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs, t.ao.upsampleMs,     t.postfxMs,
-                               t.compositeMs, t.antialiasMs, t.frameMs};
+                               t.compositeMs, t.antialiasMs, t.blendMs, t.frameMs};
     for (int k = 0; k < kStages; ++k) out[k].push_back(v[k]);
 }
 

@@ -218,10 +218,10 @@ int runRender(int argc, char** argv) {
     std::printf("camera: %s\n", cameraFlags(camera).c_str());
     for (const std::string& h : hashes) std::printf("%s\n", h.c_str());
     std::printf("timings (ms, %s): load %.2f | vertex %.2f  setup+bin %.2f  raster %.2f  coverage %.2f  = gbuffer %.2f | downsample %.2f"
-                "  ao %.2f  blur %.2f  upsample %.2f  = postfx %.2f | composite %.2f | antialias %.2f | frame %.2f | write %.2f\n",
+                "  ao %.2f  blur %.2f  upsample %.2f  = postfx %.2f | composite %.2f | antialias %.2f | blend %.2f | frame %.2f | write %.2f\n",
                 opt.frames > 1 ? "last frame" : "first frame: includes one-time allocation, see obscura bench", loaded.loadMs,
                 t.vertexMs, t.setupMs, t.rasterMs, t.raster.coverageMs, t.gbufferMs, t.ao.downsampleMs, t.ao.aoMs, t.ao.blurMs, t.ao.upsampleMs,
-                t.postfxMs, t.compositeMs, t.antialiasMs, t.frameMs, writeMs);
+                t.postfxMs, t.compositeMs, t.antialiasMs, t.blendMs, t.frameMs, writeMs);
     return kExitOk;
 }
 

@@ -47,6 +47,7 @@ struct FrameTimings {
     double postfxMs = 0;     //!< all AO passes
     double compositeMs = 0;
     double antialiasMs = 0;  //!< edge coverage (raster.coverageMs) plus the resolve
+    double blendMs = 0;      //!< the alpha-blended draws: their raster, shading and blend
     double frameMs = 0;      //!< the whole frame
     RasterStats raster;
     uint32_t rejectedDraws = 0;  //!< draws naming a missing mesh, plus the rasterizer's rejections

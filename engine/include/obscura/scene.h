@@ -36,6 +36,10 @@ struct Material {
     bool doubleSided = false;                     //!< no culling; back faces get flipped normals
     int baseColorTexture = -1;                    //!< index into Scene::textures, -1 = none
     float alphaCutoff = -1.0f;                    //!< alphaMode MASK: discard below it; < 0 = opaque
+    //! alphaMode BLEND: drawn after the opaque surfaces, blended over them by its
+    //! alpha (base colour x texture x vertex colour), farthest draw first;
+    //! within a draw, its nearest surface. Not in the data AOVs.
+    bool alphaBlend = false;
     //! Linear radiance added after lighting (glTF emissiveFactor times
     //! KHR_materials_emissive_strength), not darkened by AO.
     glm::vec3 emissive{0.0f};

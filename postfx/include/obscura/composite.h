@@ -86,4 +86,13 @@ struct SurfaceShading {
 void applySurfaceShading(const GBufferConstView& gbuffer, const SurfaceShading* surfaces, uint32_t numSurfaces, uint32_t* out,
                          int outStride, Scheduler& scheduler);
 
+//! Blends a layer over `image`: each pixel the layer covers (depth > 0) in
+//! front of the opaque surface there (opaqueDepth 0: the background, or
+//! farther than the layer) becomes layerColour x a + image x (1 - a) in linear
+//! light, a = the layer albedo's A / 255 (DrawCall::alphaToAlbedo), encoded to
+//! the nearest sRGB code. layerColour: the layer composited, its stride the
+//! layer's; opaqueDepth: the opaque G-buffer's depth plane, same size and stride.
+void blendLayer(const GBufferConstView& layer, const uint32_t* layerColour, const float* opaqueDepth, uint32_t* image, int imageStride,
+                Scheduler& scheduler);
+
 }  // namespace obscura

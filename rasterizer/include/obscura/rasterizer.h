@@ -103,6 +103,9 @@ struct DrawCall {
     const TextureView* metallicRoughnessTexture = nullptr;
     const float* metallicRoughnessTexcoords = nullptr;
     float alphaCutoff = -1.0f;         //!< fragments whose alpha (albedo x texture) is below it are discarded; < 0 = off
+    //! The G-buffer albedo's A gets the fragment's alpha (albedo x texture x
+    //! vertex colour) instead of the baked occlusion: a layer to blend.
+    bool alphaToAlbedo = false;
     //! Optional: clusters covering the draw's triangles in order, contiguous, from
     //! triangle 0 to the last (a draw whose clusters do not is drawn unclustered).
     const TriangleCluster* clusters = nullptr;
