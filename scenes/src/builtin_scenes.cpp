@@ -171,8 +171,8 @@ Scene makeFillScene() {
 }
 
 // The material model on show: a row of spheres from rough dielectric to
-// polished metal, a row of metals rough to smooth, an emissive and an unlit
-// sphere, under a warm key spot, a cool point light and a dim directional
+// polished metal, a row of metals rough to smooth, an emissive, an unlit and
+// an alpha-blended sphere, under a warm key spot, a cool point light and a dim directional
 // fill, on a grey floor against a back wall.
 Scene makeMaterialsScene(float detail) {
     Scene s;
@@ -203,6 +203,10 @@ Scene makeMaterialsScene(float detail) {
     const uint32_t flat = addMaterial(s, {0.2f, 0.55f, 0.9f});
     s.materials[flat].unlit = true;
     addMesh(s, flat, [&](MeshBuilder& b) { b.sphere({1.0f, 0.35f, 3.0f}, 0.35f, seg, rings); });
+    const uint32_t glass = pbr({0.05f, 0.4f, 0.35f}, 0.0f, 0.1f);
+    s.materials[glass].baseColor.a = 0.5f;
+    s.materials[glass].alphaBlend = true;
+    addMesh(s, glass, [&](MeshBuilder& b) { b.sphere({0.0f, 0.5f, 2.6f}, 0.5f, seg, rings); });
     Light key;
     key.type = Light::Type::kSpot;
     key.color = {1.0f, 0.92f, 0.8f};
@@ -235,7 +239,7 @@ const std::vector<BuiltinSceneInfo>& builtinScenes() {
         {"sphere-plane", "a sphere resting on a plane"},
         {"tiny-triangles", "about 1M triangles of 1-4 pixels each (benchmark)"},
         {"fill", "eight full-screen layers drawn back to front (fill-rate benchmark)"},
-        {"materials", "metallic-roughness spheres, an emissive and an unlit one, under a spot, a point and a directional light"},
+        {"materials", "metallic-roughness spheres, an emissive, an unlit and a blended one, under a spot, a point and a directional light"},
         {"colonnade", "AO corpus: a 32 m hall with two rows of columns, beams, a dais and benches"},
         {"stairwell", "AO corpus: switchback stairs with thin balusters in a 12 m shaft"},
         {"heatsink", "AO corpus: a 10 cm heat sink with 1.5 mm fins and bored bosses"},
