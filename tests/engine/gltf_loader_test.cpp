@@ -834,14 +834,41 @@ TEST(GltfLoader, LitWallIsTheSameOnEveryTarget) {
     }
 }
 
+// The rotation (x, y, z, w) that turns a light node's -Z into -toLight: a
+// directional light from the direction toLight.
+glm::dvec4 rotationTowards(const glm::dvec3& toLight) {
+    const glm::dvec3 axis = glm::normalize(glm::cross(glm::dvec3(0, 0, -1), -toLight));
+    const double angle = std::acos(glm::dot(glm::dvec3(0, 0, -1), -toLight));
+    return {axis * std::sin(angle / 2.0), std::cos(angle / 2.0)};
+}
+
+// The wall (base colour 0.8, 0.6, 0.2 as the G-buffer stores it, facing +z)
+// under a directional light of 1.5 from toLight, no ambient: every sampled
+// pixel against the spec's BRDF at its own view direction, within one code.
+void expectWallShadedAsTheBrdf(const std::vector<uint32_t>& image, const glm::dvec3& toLight, double metallic, double roughness) {
+    const double base[3] = {srgbToLinear(float(srgbCode(0.8)) / 255.0f), srgbToLinear(float(srgbCode(0.6)) / 255.0f),
+                            srgbToLinear(float(srgbCode(0.2)) / 255.0f)};
+    int checked = 0;
+    for (int y = 2; y < kWallH; y += 6)
+        for (int x = 2; x < kWallW; x += 6) {
+            const glm::dvec3 p = wallPoint(x, y);
+            if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
+            const glm::dvec3 v = glm::normalize(-p);
+            for (int ch = 0; ch < 3; ++ch) {
+                const double want = 1.5 * std::max(toLight.z, 0.0) * brdfTimesPi(base[ch], metallic, roughness, {0, 0, 1}, toLight, v);
+                EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
+                    << "metallic " << metallic << " roughness " << roughness << " pixel " << x << "," << y << " channel " << ch;
+            }
+            ++checked;
+        }
+    EXPECT_GT(checked, 100);
+}
+
 // A metal and a dielectric wall under a directional light at a known angle,
 // against the BRDF evaluated here (no ambient): each pixel's own view direction.
 TEST(GltfLoader, MetallicRoughnessMatchesTheSpecsBrdf) {
     const glm::dvec3 toLight = glm::normalize(glm::dvec3(0.3, 0.4, 1.0));
-    // The light points from +z towards the wall: its node's -Z is -toLight.
-    const glm::dvec3 axis = glm::normalize(glm::cross(glm::dvec3(0, 0, -1), -toLight));
-    const double angle = std::acos(glm::dot(glm::dvec3(0, 0, -1), -toLight));
-    const glm::dvec4 q(axis * std::sin(angle / 2.0), std::cos(angle / 2.0));
+    const glm::dvec4 q = rotationTowards(toLight);
     char node[256];
     std::snprintf(node, sizeof node, R"({"rotation": [%.17g, %.17g, %.17g, %.17g], "extensions": {"KHR_lights_punctual": {"light": 0}}})", q.x, q.y,
                   q.z, q.w);
@@ -858,24 +885,7 @@ TEST(GltfLoader, MetallicRoughnessMatchesTheSpecsBrdf) {
         const Status s = loadGltf(dir.write("pbr.gltf", litWall(R"([{"type": "directional", "intensity": 1.5}])", {node}, material)), {}, &r);
         ASSERT_TRUE(s.ok()) << s.message;
         ASSERT_EQ(r.scene.lights.size(), 1u);
-        const std::vector<uint32_t> image = renderWall(r.scene);
-        const double base[3] = {srgbToLinear(float(srgbCode(0.8)) / 255.0f), srgbToLinear(float(srgbCode(0.6)) / 255.0f),
-                                srgbToLinear(float(srgbCode(0.2)) / 255.0f)};  // as the G-buffer stores it
-        int checked = 0;
-        for (int y = 2; y < kWallH; y += 6)
-            for (int x = 2; x < kWallW; x += 6) {
-                const glm::dvec3 p = wallPoint(x, y);
-                if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
-                const glm::dvec3 v = glm::normalize(-p);
-                const double nl = std::max(toLight.z, 0.0);
-                for (int ch = 0; ch < 3; ++ch) {
-                    const double want = 1.5 * nl * brdfTimesPi(base[ch], c.metallic, c.roughness, {0, 0, 1}, toLight, v);
-                    EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
-                        << "metallic " << c.metallic << " roughness " << c.roughness << " pixel " << x << "," << y << " channel " << ch;
-                }
-                ++checked;
-            }
-        EXPECT_GT(checked, 100);
+        expectWallShadedAsTheBrdf(renderWall(r.scene), toLight, c.metallic, c.roughness);
     }
 }
 
@@ -926,11 +936,9 @@ TEST(GltfLoader, MetallicRoughnessTextureScalesTheFactors) {
     const uint32_t texel = 0u | 153u << 8 | 102u << 16 | 0xFF000000u;
     ASSERT_TRUE(writeRgba8(dir.path("mr.png"), 1, 1, &texel, 1).ok());
     const glm::dvec3 toLight = glm::normalize(glm::dvec3(0.3, 0.4, 1.0));
-    const glm::dvec3 axis = glm::normalize(glm::cross(glm::dvec3(0, 0, -1), -toLight));
-    const double angle = std::acos(glm::dot(glm::dvec3(0, 0, -1), -toLight));
+    const glm::dvec4 q = rotationTowards(toLight);
     char rotation[128];
-    std::snprintf(rotation, sizeof rotation, "%.17g, %.17g, %.17g, %.17g", axis.x * std::sin(angle / 2.0), axis.y * std::sin(angle / 2.0),
-                  axis.z * std::sin(angle / 2.0), std::cos(angle / 2.0));
+    std::snprintf(rotation, sizeof rotation, "%.17g, %.17g, %.17g, %.17g", q.x, q.y, q.z, q.w);
     for (const double metallicFactor : {1.0, 0.5}) {
         char material[256];
         std::snprintf(material, sizeof material,
@@ -944,23 +952,7 @@ TEST(GltfLoader, MetallicRoughnessTextureScalesTheFactors) {
         const std::vector<uint32_t> image = renderWall(r.scene);
         for (const SimdTarget t : kAllSimdTargets)
             if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), image) << simdTargetName(t);
-        const double metallic = metallicFactor * 102.0 / 255.0, roughness = 153.0 / 255.0;
-        const double base[3] = {srgbToLinear(float(srgbCode(0.8)) / 255.0f), srgbToLinear(float(srgbCode(0.6)) / 255.0f),
-                                srgbToLinear(float(srgbCode(0.2)) / 255.0f)};
-        int checked = 0;
-        for (int y = 2; y < kWallH; y += 6)
-            for (int x = 2; x < kWallW; x += 6) {
-                const glm::dvec3 p = wallPoint(x, y);
-                if (std::fabs(p.x) > 3.9 || std::fabs(p.y) > 3.9) continue;
-                const glm::dvec3 v = glm::normalize(-p);
-                for (int ch = 0; ch < 3; ++ch) {
-                    const double want = 1.5 * toLight.z * brdfTimesPi(base[ch], metallic, roughness, {0, 0, 1}, toLight, v);
-                    EXPECT_NEAR(double((image[size_t(y) * kWallW + size_t(x)] >> (8 * ch)) & 0xFF), double(srgbCode(want)), 1.0)
-                        << "metallicFactor " << metallicFactor << " pixel " << x << "," << y << " channel " << ch;
-                }
-                ++checked;
-            }
-        EXPECT_GT(checked, 100);
+        expectWallShadedAsTheBrdf(image, toLight, metallicFactor * 102.0 / 255.0, 153.0 / 255.0);
     }
 }
 
