@@ -1000,7 +1000,7 @@ std::string quadsFile(const std::vector<Quad>& quads) {
 // opaque quad does not show there.
 TEST(GltfLoader, AlphaBlendedLayersComposeFarthestFirst) {
     auto unlit = [](double r, double g, double b, double a) {
-        char m[160];
+        char m[256];
         std::snprintf(m, sizeof m, R"({"pbrMetallicRoughness": {"baseColorFactor": [%g, %g, %g, %g]}, "alphaMode": "%s",
                          "extensions": {"KHR_materials_unlit": {}}})",
                       r, g, b, a, a < 1.0 ? "BLEND" : "OPAQUE");
