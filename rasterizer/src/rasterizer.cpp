@@ -696,7 +696,7 @@ void Rasterizer::Impl::buildTileRanges(RasterStats& stats) {
 // consecutive tiles of a worker copy out neighbouring pieces of the same
 // G-buffer rows.
 void Rasterizer::Impl::rasterStage(Scheduler& scheduler) {
-    tileScratch.reset(std::max<uint32_t>(1, scheduler.concurrency()));
+    tileScratch.reset(std::max<uint32_t>(1, scheduler.concurrency()), target.emissive || target.metallicRoughness);
     scheduler.parallelFor(uint32_t(tilesX * tilesY), [](void* ctx, uint32_t i) { static_cast<Impl*>(ctx)->rasterTile(i); }, this);
 }
 

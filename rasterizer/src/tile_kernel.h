@@ -32,8 +32,8 @@ struct TileRange {
     uint32_t numRuns;
 };
 
-//! Planes of a TileBuffer (each kTile * kTile 32-bit values).
-inline constexpr size_t kTilePlanes = 9;
+//! Planes of a TileBuffer (each kTile * kTile 32-bit values), the optional material texel planes aside.
+inline constexpr size_t kTilePlanes = 7;
 
 //! Visibility pass: rasterizes the triangles of runs[0, numRuns) (setup.h's
 //! BinRun: indices into tris) into the tile whose top-left pixel is (tileX,
