@@ -473,9 +473,10 @@ Status FrameRenderer::Impl::blendLayers(const RasterFrame& opaque, const Composi
     const bool texels = std::any_of(mLayers.begin(), mLayers.end(),
                                     [](const BlendLayer& l) { return l.draw.emissiveTexture || l.draw.metallicRoughnessTexture; });
     if (texels && !mLayerGBuffer.hasMaterialTexels()) mLayerGBuffer.withMaterialTexels();
+    if (mSettings.antialias && !mLayerGBuffer.hasCoverage()) mLayerGBuffer.withCoverage();
     detail::resizeWithHugePages(mLayerImage, size_t(w) * h);
     GBufferView layerView = mLayerGBuffer.view();
-    layerView.coverage = nullptr;  // layers are point-sampled
+    if (!mSettings.antialias) layerView.coverage = nullptr;
     const GBufferConstView opaqueView = mGBuffer.view();
     for (const BlendLayer& layer : mLayers) {
         RasterFrame frame = opaque;
@@ -489,7 +490,9 @@ Status FrameRenderer::Impl::blendLayers(const RasterFrame& opaque, const Composi
         shading.materialOcclusion = false;  // the albedo's alpha is the layer's alpha
         composite(layerView, nullptr, 0, shading, mLayerImage.data(), w, scheduler, mSettings.simd);
         if (layer.shaded) applySurfaceShading(layerView, &layer.surface, 1, mLayerImage.data(), w, scheduler);
-        blendLayer(layerView, mLayerImage.data(), opaqueView.depth, image, imageStride, scheduler);
+        blendLayer(layerView, mLayerImage.data(), opaqueView.depth, image, imageStride, scheduler, layerView.coverage);
+        // The layer's silhouettes, from its own edge coverage over the blended image.
+        if (layerView.coverage) mEdgeResolver.resolve(layerView.coverage, layerView.stride, w, h, image, imageStride, scheduler);
     }
     return Status::success();
 }

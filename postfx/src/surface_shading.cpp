@@ -51,9 +51,20 @@ void applySurfaceShading(const GBufferConstView& g, const SurfaceShading* surfac
 }
 
 void blendLayer(const GBufferConstView& layer, const uint32_t* layerColour, const float* opaqueDepth, uint32_t* image, int imageStride,
-                Scheduler& scheduler) {
+                Scheduler& scheduler, uint32_t* layerCoverage) {
     const float* decode = srgbDecodeTable();
     const detail::SrgbEncoder& encode = detail::srgbEncoder();
+    // A layer pixel in front of the opaque surface there (or of the background).
+    auto visible = [&](size_t i) {
+        const float depth = layer.depth[i], behind = opaqueDepth[i];
+        return depth > 0.0f && (!(behind > 0.0f) || depth < behind);
+    };
+    auto visibleNear = [&](int x, int y) {
+        for (int ny = std::max(0, y - 1); ny <= std::min(layer.height - 1, y + 1); ++ny)
+            for (int nx = std::max(0, x - 1); nx <= std::min(layer.width - 1, x + 1); ++nx)
+                if (visible(size_t(ny) * size_t(layer.stride) + size_t(nx))) return true;
+        return false;
+    };
     const uint32_t tasks = uint32_t((layer.height + kRowsPerTask - 1) / kRowsPerTask);
     detail::parallelForRethrow(scheduler, tasks, [&](uint32_t task) {
         const int y0 = int(task) * kRowsPerTask, y1 = std::min(layer.height, y0 + kRowsPerTask);
@@ -61,8 +72,8 @@ void blendLayer(const GBufferConstView& layer, const uint32_t* layerColour, cons
             const size_t row = size_t(y) * size_t(layer.stride);
             uint32_t* out = image + size_t(y) * size_t(imageStride);
             for (int x = 0; x < layer.width; ++x) {
-                const float depth = layer.depth[row + size_t(x)], behind = opaqueDepth[row + size_t(x)];
-                if (!(depth > 0.0f) || (behind > 0.0f && !(depth < behind))) continue;
+                if (layerCoverage && layerCoverage[row + size_t(x)] && !visibleNear(x, y)) layerCoverage[row + size_t(x)] = 0;
+                if (!visible(row + size_t(x))) continue;
                 const float a = float(layer.albedo[row + size_t(x)] >> 24) * (1.0f / 255.0f);
                 const uint32_t front = layerColour[row + size_t(x)], back = out[x];
                 uint32_t c = 0xFF000000u;

@@ -1056,6 +1056,46 @@ TEST(GltfLoader, AlphaBlendedLayersComposeFarthestFirst) {
     EXPECT_EQ(renderFromOrigin(r.scene, settings, 90.0f)[32 * 64 + 32], rgba(0.9, 0.1, 0.1));
 }
 
+// A blended layer's silhouette is anti-aliased like an opaque one: an unlit
+// quad (alpha 0.5) whose right edge runs through the centres of pixel
+// column 40 leaves that column half covered: half the blend, half the
+// background, in linear light (within a sample of the 16, plus a code).
+TEST(GltfLoader, BlendedLayerSilhouetteIsAntiAliased) {
+    std::vector<uint8_t> buf;
+    const float right = float(2.0 * (40.5 / 32.0 - 1.0));  // pixel 40's centre at z = -2 (90 degrees, 64 px)
+    append<float>(buf, {-1, -1, -2, right, -1, -2, right, 1, -2, -1, 1, -2});
+    append<uint16_t>(buf, {0, 1, 2, 0, 2, 3});
+    const std::string json = R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_unlit"], "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.8, 0.1, 0.5]}, "alphaMode": "BLEND",
+                     "extensions": {"KHR_materials_unlit": {}}}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, -2], "max": [)" +
+                             std::to_string(right) + R"(, 1, -2]},
+                    {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+      "buffers": [)" + embeddedBuffer(buf) + "]}";
+    TempDir dir;
+    GltfLoadResult r;
+    const Status s = loadGltf(dir.write("edge.gltf", json), {}, &r);
+    ASSERT_TRUE(s.ok()) << s.message;
+    FrameSettings settings;
+    settings.width = settings.height = 64;
+    const std::vector<uint32_t> image = renderFromOrigin(r.scene, settings, 90.0f);
+    const uint32_t background = settings.composite.background, front = rgba(0.9, 0.8, 0.1);
+    auto decode = [](uint32_t c, int k) { return double(srgbToLinear(float((c >> (8 * k)) & 0xFF) / 255.0f)); };
+    const double alpha = 128.0 / 255.0;
+    for (int k = 0; k < 3; ++k) {
+        const double inside = decode(front, k) * alpha + decode(background, k) * (1.0 - alpha), outside = decode(background, k);
+        EXPECT_NEAR(double((image[32 * 64 + 38] >> (8 * k)) & 0xFF), double(srgbCode(inside)), 1.0) << "inside, channel " << k;
+        EXPECT_EQ((image[32 * 64 + 43] >> (8 * k)) & 0xFF, srgbCode(outside)) << "outside, channel " << k;
+        // Half the samples, give or take one of 16: the colour between those bounds.
+        const double lo = srgbCode(outside + (inside - outside) * 7.0 / 16.0), hi = srgbCode(outside + (inside - outside) * 9.0 / 16.0);
+        const double edge = double((image[32 * 64 + 40] >> (8 * k)) & 0xFF);
+        EXPECT_GE(edge, std::min(lo, hi) - 1.0) << "edge, channel " << k;
+        EXPECT_LE(edge, std::max(lo, hi) + 1.0) << "edge, channel " << k;
+    }
+}
+
 TEST(GltfLoader, MalformedLightsAreWarnedAndSkipped) {
     const std::string lights = R"([{"type": "area"}, {"type": "point", "intensity": -1}, {"type": "spot", "spot": {"innerConeAngle": 0.9, "outerConeAngle": 0.5}}])";
     std::vector<std::string> nodes;

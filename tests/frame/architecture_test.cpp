@@ -51,7 +51,7 @@ TEST(Architecture, SameFramesOnEveryArchitecture) {
         // Widths whose last vector is partial for 4, 8 and 16 lanes alike, but one.
         {"default", 0.25f, 150, 90, true, 0.0f, 0xeeae3a1b03e53ad3ull, 0},
         {"default", 0.25f, 160, 90, false, 1.0f, 0x6ab5c0e627def389ull, 0x2ad7e064ce8b48e4ull},
-        {"materials", 0.25f, 118, 68, true, 0.0f, 0xb1d5714e8191bad5ull, 0},
+        {"materials", 0.25f, 118, 68, true, 0.0f, 0xe544c3c45c1c9fb2ull, 0},
         {"sphere-plane", 1.0f, 94, 64, true, 1.0f, 0xde7ffc1b6e088304ull, 0x73f6d0ebfe3c0bd8ull},
     };
     for (const Case& c : cases) {

@@ -92,7 +92,10 @@ void applySurfaceShading(const GBufferConstView& gbuffer, const SurfaceShading* 
 //! light, a = the layer albedo's A / 255 (DrawCall::alphaToAlbedo), encoded to
 //! the nearest sRGB code. layerColour: the layer composited, its stride the
 //! layer's; opaqueDepth: the opaque G-buffer's depth plane, same size and stride.
+//! With `layerCoverage` (the layer's edge coverage words, its stride), also
+//! clears the words of pixels no visible layer pixel is within one pixel of, so
+//! that an edge resolve after it smooths the visible layer's silhouettes only.
 void blendLayer(const GBufferConstView& layer, const uint32_t* layerColour, const float* opaqueDepth, uint32_t* image, int imageStride,
-                Scheduler& scheduler);
+                Scheduler& scheduler, uint32_t* layerCoverage = nullptr);
 
 }  // namespace obscura
