@@ -156,8 +156,7 @@ struct FrameRenderer::Impl {
         SurfaceMaterial material;  // applied when `pbr`
         bool shaded = false, pbr = false;
         glm::vec3 centre{0.0f};  // of its mesh's box, object space: the sort key's point
-        uint32_t order = 0;      // its place among the frame's draws: ties keep it
-        float viewDepth = 0.0f;
+        float viewDepth = 0.0f;  // sorted by, farthest first; a stable sort keeps the draws' order on ties
     };
     std::vector<BlendLayer> mLayers;
     GBuffer mLayerGBuffer;
@@ -242,14 +241,11 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             BlendLayer layer;
             layer.draw = d;
             layer.draw.alphaToAlbedo = true;
-            layer.draw.clusters = nullptr;
-            layer.draw.numClusters = 0;
             layer.surface = {0, numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr};
             layer.shaded = material.unlit || material.emissive != glm::vec3(0.0f);
             layer.material = {0, numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr};
             layer.pbr = material.metallicRoughness && !material.unlit && numTriangles > 0;
             layer.centre = meshCentre(mesh);
-            layer.order = i;
             mLayers.push_back(layer);
             d = DrawCall{};
             d.positions = mesh.positions.data();
@@ -265,10 +261,6 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
                     {firstPrim, firstPrim + numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr});
         }
         firstPrim += numTriangles;
-        if (!material.alphaBlend && inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
-            d.clusters = mClusters[inst.mesh].data();
-            d.numClusters = uint32_t(mClusters[inst.mesh].size());
-        }
         mDraws.push_back(d);
         mDrawMesh.push_back(inst.mesh);
     }
@@ -305,6 +297,10 @@ DrawCall FrameRenderer::Impl::drawOf(const Instance& inst, const Mesh& mesh, con
     if ((d.occlusionTexture = texture(material.occlusionTexture, mesh.occlusionTexcoords))) {
         d.occlusionTexcoords = mesh.occlusionTexcoords.data();
         d.occlusionStrength = material.occlusionStrength;
+    }
+    if (inst.mesh < mClusters.size() && !mClusters[inst.mesh].empty()) {
+        d.clusters = mClusters[inst.mesh].data();
+        d.numClusters = uint32_t(mClusters[inst.mesh].size());
     }
     return d;
 }
