@@ -1096,6 +1096,25 @@ TEST(GltfLoader, BlendedLayerSilhouetteIsAntiAliased) {
     }
 }
 
+// A blended layer wholly behind an opaque quad changes no pixel, its edge
+// coverage included (anti-aliasing on): the image equals the one without it.
+// Its edges lie within a pixel of the quad's, where the quad's own edge
+// coverage has mixed colours that a second resolve would mix again.
+TEST(GltfLoader, HiddenBlendedLayerLeavesTheImageAlone) {
+    const std::string opaque = R"({"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.3, 0.9, 1], "metallicFactor": 0}})";
+    const std::string glass = R"({"pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.8, 0.1, 0.5]}, "alphaMode": "BLEND"})";
+    TempDir dir;
+    GltfLoadResult with, without;
+    ASSERT_TRUE(loadGltf(dir.write("hidden.gltf", quadsFile({{1.5, -3.0, opaque}, {2.47, -5.0, glass}})), {}, &with).ok());
+    ASSERT_TRUE(loadGltf(dir.write("alone.gltf", quadsFile({{1.5, -3.0, opaque}})), {}, &without).ok());
+    FrameSettings settings;
+    settings.width = settings.height = 64;
+    EXPECT_EQ(renderFromOrigin(with.scene, settings, 90.0f), renderFromOrigin(without.scene, settings, 90.0f));
+    // Moved in front, the same layer shows.
+    with.scene.instances[1].world = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 3));
+    EXPECT_NE(renderFromOrigin(with.scene, settings, 90.0f), renderFromOrigin(without.scene, settings, 90.0f));
+}
+
 TEST(GltfLoader, MalformedLightsAreWarnedAndSkipped) {
     const std::string lights = R"([{"type": "area"}, {"type": "point", "intensity": -1}, {"type": "spot", "spot": {"innerConeAngle": 0.9, "outerConeAngle": 0.5}}])";
     std::vector<std::string> nodes;
