@@ -101,6 +101,8 @@ Texture makeTexture(std::vector<uint32_t> level0, int width, int height, bool li
     return t;
 }
 
+float fovYFromFocal(float height, float fy) { return glm::degrees(2.0f * portable::atan(0.5f * height / fy)); }
+
 Camera frameSphere(const BoundingSphere& sphere) {
     Camera c;
     const float radius = sphere.radius > 0.0f ? sphere.radius : 1.0f;

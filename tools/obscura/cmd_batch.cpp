@@ -22,7 +22,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "core/portable_math.h"
 #include "obscura/tbb_scheduler.h"
 #include "options.h"
 #include "outputs.h"
@@ -126,7 +125,7 @@ Camera parseCamera(const Json& c, int width, int height) {
         const float fx = k.at("fx").get<float>(), fy = k.at("fy").get<float>(), cx = k.at("cx").get<float>(), cy = k.at("cy").get<float>();
         if (!(fy > 0.0f) || std::fabs(fx - fy) > 1e-3f * fy) throw std::runtime_error("camera.intrinsics: fx must equal fy (square pixels)");
         if (!std::isfinite(cx) || !std::isfinite(cy)) throw std::runtime_error("camera.intrinsics: cx and cy must be finite");
-        cam.fovYDegrees = glm::degrees(2.0f * portable::atan(0.5f * float(height) / fy));
+        cam.fovYDegrees = fovYFromFocal(float(height), fy);
         cam.principalShift = {2.0f * cx / float(width) - 1.0f, 1.0f - 2.0f * cy / float(height)};
     }
     if (c.contains("pose")) {

@@ -453,6 +453,9 @@ PYBIND11_MODULE(_obscura, m) {
           "classes: {name: class id}, the semantic_id of instances whose node (else mesh) has that name, "
           "over the file's extras.semantic_id");
     m.def("builtin_scenes", &builtinNames, "the built-in scenes' names, the default one first");
+    m.def("_fov_from_focal", &fovYFromFocal, py::arg("height"), py::arg("fy"),
+          "vertical field of view (degrees) of focal length fy pixels over `height` pixels, with the engine's own atan "
+          "(the batch manifest's bits)");
 
     py::class_<PyFrame>(m, "Frame")
         .def_readonly("color", &PyFrame::color, "HxWx4 uint8, sRGB RGBA")

@@ -137,6 +137,11 @@ struct Scene {
     BoundingSphere bounds() const;
 };
 
+//! The vertical field of view (degrees) of a pinhole camera with focal length
+//! fy pixels over an image `height` pixels tall, with Obscura's own atan: the
+//! same bits on every machine (the batch manifest's and Python's intrinsics).
+float fovYFromFocal(float height, float fy);
+
 //! The fallback view: look at the bounding sphere's centre from direction
 //! normalize(1, 0.6, 1.4), at the distance that fits the sphere in a 50 degree
 //! vertical field of view; near and far enclose the sphere.

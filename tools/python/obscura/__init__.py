@@ -11,7 +11,8 @@ import math
 import numpy as np
 
 from ._obscura import (AoBlurMode, AoMethod, AoNoise, AoResolution, AoSettings, AoUpsample, Camera,
-                       CompositeSettings, Frame, FrameSettings, Renderer, Scene, SimdTarget, builtin_scenes, load)
+                       CompositeSettings, Frame, FrameSettings, Renderer, Scene, SimdTarget, _fov_from_focal, builtin_scenes,
+                       load)
 
 __all__ = ["AoBlurMode", "AoMethod", "AoNoise", "AoResolution", "AoSettings", "AoUpsample", "Camera",
            "CompositeSettings", "Frame", "FrameSettings", "Renderer", "Scene", "SimdTarget", "builtin_scenes", "load", "save"]
@@ -63,7 +64,7 @@ def _from_intrinsics(fx, fy, cx, cy, width, height, pose=None, near=0.1, far=100
         raise ValueError("intrinsics: fx %g != fy %g (non-square pixels are not supported)" % (fx, fy))
     if not (math.isfinite(cx) and math.isfinite(cy)):
         raise ValueError("intrinsics: cx and cy must be finite")
-    fov = math.degrees(2.0 * math.atan(height / (2.0 * fy)))
+    fov = _fov_from_focal(height, fy)  # the engine's atan, not libm's: the same bits as a batch manifest's intrinsics
     cam = _from_pose(np.eye(4) if pose is None else pose, fov, near, far, convention)
     cam.principal_shift = (2.0 * cx / width - 1.0, 1.0 - 2.0 * cy / height)
     return cam
