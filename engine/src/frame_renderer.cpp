@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -36,6 +37,19 @@ glm::vec3 meshCentre(const Mesh& mesh) {
         hi = glm::max(hi, p);
     }
     return 0.5f * (lo + hi);
+}
+
+// What the surface shading applies to the triangle range [first, first + count) of
+// a draw with `material`, if anything (unlit or emissive).
+std::optional<SurfaceShading> surfaceShadingOf(const Material& material, const DrawCall& d, uint32_t first, uint32_t count) {
+    if (!material.unlit && material.emissive == glm::vec3(0.0f)) return std::nullopt;
+    return SurfaceShading{first, first + count, material.unlit, material.emissive, d.emissiveTexture != nullptr};
+}
+
+// The metallic-roughness factors the composite gives that range, if it is shaded so.
+std::optional<SurfaceMaterial> surfaceMaterialOf(const Material& material, const DrawCall& d, uint32_t first, uint32_t count) {
+    if (!material.metallicRoughness || material.unlit || count == 0) return std::nullopt;
+    return SurfaceMaterial{first, first + count, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr};
 }
 
 PunctualLight viewLight(const Light& l, const glm::mat4& view) {
@@ -152,13 +166,13 @@ struct FrameRenderer::Impl {
     // An alpha-blended draw, drawn after the opaque ones into a G-buffer of its own.
     struct BlendLayer {
         DrawCall draw;
-        SurfaceShading surface;  // applied when `shaded`
-        SurfaceMaterial material;  // applied when `pbr`
-        bool shaded = false, pbr = false;
+        std::optional<SurfaceShading> surface;
+        std::optional<SurfaceMaterial> material;
         glm::vec3 centre{0.0f};  // of its mesh's box, object space: the sort key's point
         float viewDepth = 0.0f;  // sorted by, farthest first; a stable sort keeps the draws' order on ties
     };
     std::vector<BlendLayer> mLayers;
+    std::vector<glm::vec3> mMeshCentres;  // per scene mesh, its box's centre (blended draws' sort key), built by updateMesh
     GBuffer mLayerGBuffer;
     std::vector<uint32_t> mLayerImage;
 };
@@ -187,6 +201,7 @@ Status FrameRenderer::Impl::setScene(const Scene& scene) {
         v.linear = t.linear;
     }
     mClusters.assign(scene.meshes.size(), {});
+    mMeshCentres.assign(scene.meshes.size(), glm::vec3(0.0f));
     mLevels.assign(scene.meshes.size(), {});
     mLevelsBuilt.assign(scene.meshes.size(), 0);
     for (uint32_t i = 0; i < scene.meshes.size(); ++i) (void)updateMesh(i);
@@ -201,12 +216,14 @@ Status FrameRenderer::Impl::updateMesh(uint32_t meshIndex) {
     if (meshIndex >= mScene->meshes.size())
         return Status::error(StatusCode::kInvalidArgument, "updateMesh: mesh " + std::to_string(meshIndex) + " is not in the scene");
     if (mClusters.size() < mScene->meshes.size()) mClusters.resize(mScene->meshes.size());
+    if (mMeshCentres.size() < mScene->meshes.size()) mMeshCentres.resize(mScene->meshes.size());
     if (mLevelsBuilt.size() < mScene->meshes.size()) {
         mLevels.resize(mScene->meshes.size());
         mLevelsBuilt.resize(mScene->meshes.size(), 0);
     }
     mLevelsBuilt[meshIndex] = 0;
     const Mesh& mesh = mScene->meshes[meshIndex];
+    mMeshCentres[meshIndex] = meshCentre(mesh);
     mClusters[meshIndex] = mSettings.clusterCulling ? buildTriangleClusters(mesh.positions.data(), mesh.numVertices(), mesh.indices.data(),
                                                                            uint32_t(mesh.indices.size()))
                                                     : std::vector<TriangleCluster>{};
@@ -241,11 +258,9 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
             BlendLayer layer;
             layer.draw = d;
             layer.draw.alphaToAlbedo = true;
-            layer.surface = {0, numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr};
-            layer.shaded = material.unlit || material.emissive != glm::vec3(0.0f);
-            layer.material = {0, numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr};
-            layer.pbr = material.metallicRoughness && !material.unlit && numTriangles > 0;
-            layer.centre = meshCentre(mesh);
+            layer.surface = surfaceShadingOf(material, d, 0, numTriangles);
+            layer.material = surfaceMaterialOf(material, d, 0, numTriangles);
+            layer.centre = inst.mesh < mMeshCentres.size() ? mMeshCentres[inst.mesh] : meshCentre(mesh);  // a mesh added since setScene
             mLayers.push_back(layer);
             d = DrawCall{};
             d.positions = mesh.positions.data();
@@ -254,11 +269,8 @@ Status FrameRenderer::Impl::buildDraws(const Instance* draws, uint32_t numDraws,
         } else {
             mMaterialTexels = mMaterialTexels || d.emissiveTexture || d.metallicRoughnessTexture;
             mMaterialOcclusion = mMaterialOcclusion || d.occlusionTexture;
-            if (material.unlit || material.emissive != glm::vec3(0.0f))
-                mSurfaces.push_back({firstPrim, firstPrim + numTriangles, material.unlit, material.emissive, d.emissiveTexture != nullptr});
-            if (material.metallicRoughness && !material.unlit && numTriangles > 0)
-                mSurfaceMaterials.push_back(
-                    {firstPrim, firstPrim + numTriangles, material.metallic, material.roughness, d.metallicRoughnessTexture != nullptr});
+            if (const auto surface = surfaceShadingOf(material, d, firstPrim, numTriangles)) mSurfaces.push_back(*surface);
+            if (const auto pbr = surfaceMaterialOf(material, d, firstPrim, numTriangles)) mSurfaceMaterials.push_back(*pbr);
         }
         firstPrim += numTriangles;
         mDraws.push_back(d);
@@ -478,14 +490,13 @@ Status FrameRenderer::Impl::blendLayers(const RasterFrame& opaque, const Composi
         RasterFrame frame = opaque;
         frame.draws = &layer.draw;
         frame.numDraws = 1;
-        RasterStats stats;
-        if (Status s = mRasterizer.render(frame, layerView, scheduler, &stats); !s.ok()) return s;
+        if (Status s = mRasterizer.render(frame, layerView, scheduler, nullptr); !s.ok()) return s;
         CompositeSettings shading = lighting;
-        shading.materials = layer.pbr ? &layer.material : nullptr;
-        shading.numMaterials = layer.pbr ? 1 : 0;
+        shading.materials = layer.material ? &*layer.material : nullptr;
+        shading.numMaterials = layer.material ? 1 : 0;
         shading.materialOcclusion = false;  // the albedo's alpha is the layer's alpha
         composite(layerView, nullptr, 0, shading, mLayerImage.data(), w, scheduler, mSettings.simd);
-        if (layer.shaded) applySurfaceShading(layerView, &layer.surface, 1, mLayerImage.data(), w, scheduler);
+        if (layer.surface) applySurfaceShading(layerView, &*layer.surface, 1, mLayerImage.data(), w, scheduler);
         blendLayer(layerView, mLayerImage.data(), opaqueView.depth, image, imageStride, scheduler, layerView.coverage);
         // The layer's silhouettes, from its own edge coverage over the blended image.
         if (layerView.coverage) mEdgeResolver.resolve(layerView.coverage, layerView.stride, w, h, image, imageStride, scheduler);
