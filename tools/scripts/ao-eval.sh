@@ -30,7 +30,7 @@ mkdir -p "$refdir" "$run"
 rm -f "$run"/*.png "$run"/*.exr
 lines=$out/lines.txt
 : >"$lines"
-sheetArgs=()
+sheetArgs=() tiles=0
 declare -A ruleOf  # scene -> the radius of the CLI's default rule
 # The reference's radius is the view's; the default rule's radius is read once per
 # scene from a render without --ao-radius (the CLI prints the reference's radius it used).
@@ -45,9 +45,17 @@ while IFS='|' read -r h view scene radius camera reason; do
     "$obscura" "${common[@]}" --ao reference --ao-reference-rays "$rays" --view ao --aov ao,depth \
       -o "$refdir/$view.png" >"$refdir/$view.log" 2>&1 || { echo "ao-eval.sh: reference of $view failed:" >&2; cat "$refdir/$view.log" >&2; exit 1; }
   fi
-  "$obscura" "${common[@]}" "${extra[@]}" --view ao --aov ao -o "$run/$view.png" >"$run/$view.log" 2>&1 ||
+  "$obscura" "${common[@]}" "${extra[@]}" --view ao --aov ao,depth -o "$run/$view.png" >"$run/$view.log" 2>&1 ||
     { echo "ao-eval.sh: SSAO render of $view failed:" >&2; cat "$run/$view.log" >&2; exit 1; }
   m=$("$obscura" diff --ao "$run/$view.ao.exr" "$refdir/$view.ao.exr" --mask "$refdir/$view.depth.exr" | grep '^AODIFF')
+  # A cached reference must cover the pixels this build covers: one made before a change
+  # to the camera or the loader (clip planes, say) would measure another image.
+  covered=$("$obscura" diff --ao "$run/$view.ao.exr" "$refdir/$view.ao.exr" --mask "$run/$view.depth.exr" | sed -n 's/^AODIFF pixels=\([0-9]*\).*/\1/p')
+  if [ "$covered" != "$(echo "$m" | sed -n 's/^AODIFF pixels=\([0-9]*\).*/\1/p')" ]; then
+    echo "ao-eval.sh: the cached reference of $view covers other pixels than this build's render ($covered here);" \
+      "delete $refdir/$view.* to render it again" >&2
+    exit 1
+  fi
   if [ -z "${ruleOf[$scene]:-}" ]; then
     ruleOf[$scene]=$("$obscura" render "$scene" --width 16 --height 9 --ao reference --ao-reference-rays 1 -o "$run/rule.png" 2>/dev/null |
                      sed -n 's/.*radius \([^,]*\),.*/\1/p')
@@ -57,7 +65,8 @@ while IFS='|' read -r h view scene radius camera reason; do
   echo "EVAL half=$h view=$view radius=$radius rule_radius=$rule ${m#AODIFF }" | tee -a "$lines"
   if [ "$sheet" = 1 ]; then
     "$obscura" diff "$run/$view.png" "$refdir/$view.png" -o "$run/$view.heat.png" >/dev/null
-    for img in "$run/$view.png" "$refdir/$view.png" "$run/$view.heat.png"; do sheetArgs+=("$img" --resize 320x180); done
+    # Three channels each: a tile with alpha beside one without gets alpha 0 in the mosaic.
+    for img in "$run/$view.png" "$refdir/$view.png" "$run/$view.heat.png"; do sheetArgs+=("$img" --ch R,G,B --resize 320x180); tiles=$((tiles + 1)); done
   fi
 done <scenes/ao-corpus/views.txt
 
@@ -69,9 +78,8 @@ for h in tune held; do
             printf "SUMMARY half=%s views=%d median_fit_rmse=%.5f worst_fit_rmse=%.5f worst_pearson=%.5f\n", h, n, med, maxf, minp } }'
 done | tee -a "$lines"
 
-if [ "$sheet" = 1 ] && [ ${#sheetArgs[@]} -gt 0 ]; then
+if [ "$sheet" = 1 ] && [ "$tiles" -gt 0 ]; then
   # Tiles of 320x180, two views (SSAO | reference | error, twice) per row.
-  tiles=$(( ${#sheetArgs[@]} / 3 ))
   while [ $(( tiles % 6 )) -ne 0 ]; do sheetArgs+=(--pattern black 320x180 3); tiles=$((tiles + 1)); done
   oiiotool "${sheetArgs[@]}" --mosaic 6x$(( tiles / 6 )) -o "$out/sheet.png"
   echo "wrote $out/sheet.png"
