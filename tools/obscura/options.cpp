@@ -250,6 +250,13 @@ OptionResult parseAoOption(const std::string& a, const char* value, bool hasValu
         (a == "--ao-radius" ? out.ao.radius : a == "--ao-intensity" ? out.ao.intensity : a == "--ao-power" ? out.ao.power : out.ao.bias) = f;
         return {2, ""};
     }
+    if (a == "--blur-depth-sigma" || a == "--blur-normal-power") {
+        if (!hasValue) return {1, a + " needs a value"};
+        if (!parseFloat(value, &f)) return {2, a + ": expected a number, got '" + value + "'"};
+        (a == "--blur-depth-sigma" ? out.ao.blurDepthSigma : out.ao.blurNormalPower) = f;
+        if (Status st = validateAoSettings(out.ao); !st.ok()) return {2, a + ": " + st.message};
+        return {2, ""};
+    }
     return {};
 }
 
@@ -328,7 +335,9 @@ const char* commonOptionsHelp() {
            "  --ao-noise tile4|ign|none     per-pixel kernel rotation (default tile4)\n"
            "  --no-ao-flip          do not flip kernel offsets into the normal's hemisphere\n"
            "  --blur-mode bilateral|discard|off   (default bilateral)\n"
-           "  --blur-taps K --blur-stride S       taps per direction (odd, default 9), pixels between taps (1-4, default 2)\n"
+           "  --blur-taps K --blur-stride S       taps per direction (odd, default 5), pixels between taps (1-4, default 2)\n"
+           "  --blur-depth-sigma D --blur-normal-power P   depth difference (relative, to the local plane) that\n"
+           "                        halves a blur tap's weight (default 0.02); normal weight max(0, dot)^P (1-16, default 8)\n"
            "  --blur-jitter --blur-importance     jittered / importance-sampled taps\n"
            "  --upsample joint|bilinear|nearest   (default joint)\n"
            "  --ao-temporal         accumulate AO over frames (kernel rotated per frame, history reprojected)\n"
