@@ -950,8 +950,10 @@ TEST(GltfLoader, MetallicRoughnessTextureScalesTheFactors) {
         ASSERT_TRUE(s.ok()) << s.message;
         for (const std::string& w : r.warnings) ADD_FAILURE() << "unexpected warning: " << w;
         const std::vector<uint32_t> image = renderWall(r.scene);
-        for (const SimdTarget t : kAllSimdTargets)
-            if (simdTargetSupported(t)) EXPECT_EQ(renderWall(r.scene, t), image) << simdTargetName(t);
+        for (const SimdTarget t : kAllSimdTargets) {
+            if (!simdTargetSupported(t)) continue;
+            EXPECT_EQ(renderWall(r.scene, t), image) << simdTargetName(t);
+        }
         expectWallShadedAsTheBrdf(image, toLight, metallicFactor * 102.0 / 255.0, 153.0 / 255.0);
     }
 }
