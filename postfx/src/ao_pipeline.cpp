@@ -47,7 +47,6 @@ AoSettings aoPreset(AoPreset preset) {
         case AoPreset::kBalanced: break;
         case AoPreset::kLow:
             s.sampleCount = 4;
-            s.blurTaps = 7;
             break;
     }
     return s;

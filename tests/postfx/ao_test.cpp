@@ -487,14 +487,17 @@ TEST(Ao, SimdEveryTargetMatchesScalarBitForBit) {
     for (SimdTarget t : kAllSimdTargets) {
         if (!simdTargetSupported(t)) continue;
         AoPipeline simd(t);
-        // Plus the default blur at every stride: the 16-lane horizontal pass
-        // takes the -o taps' normal terms from the +o taps' (shifted lanes).
+        // Plus the blur of 5 taps (the default) and of 9 at every stride: with 9,
+        // the 16-lane horizontal pass takes the -o taps' normal terms from the
+        // +o taps' (shifted lanes).
         std::vector<AoSettings> variants = settingVariants();
-        for (int stride = 1; stride <= 4; ++stride) {
-            AoSettings s;
-            s.blurStride = stride;
-            variants.push_back(s);
-        }
+        for (int stride = 1; stride <= 4; ++stride)
+            for (int taps : {5, 9}) {
+                AoSettings s;
+                s.blurStride = stride;
+                s.blurTaps = taps;
+                variants.push_back(s);
+            }
         for (const GBuffer* g : {&gb, &corner, &floorAndSky})
             for (const AoSettings& s : variants) {
                 ASSERT_TRUE(scalar.run(g->view(), {kFocal, kFocal}, s, sched).ok());
@@ -549,7 +552,7 @@ TEST(Ao, SamePixelsOnEveryArchitecture) {
             }
         if (expected == 0) expected = h;
         EXPECT_EQ(h, expected) << simdTargetName(t) << " differs from scalar";
-        EXPECT_EQ(h, 0x73c49bb15c7e8895ull) << simdTargetName(t) << ": not the x86-64 bits (hash 0x" << std::hex << h << ")";
+        EXPECT_EQ(h, 0xe68fb8cd4f76793full) << simdTargetName(t) << ": not the x86-64 bits (hash 0x" << std::hex << h << ")";
     }
 }
 

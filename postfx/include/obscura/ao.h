@@ -56,11 +56,11 @@ struct AoSettings {
     float bias = 0.0f;          //!< fraction of radius a surface must be in front of a sample to occlude it (on top of the slope-scaled part)
     AoNoise noise = AoNoise::kTile4;
     AoBlurMode blurMode = AoBlurMode::kBilateral;
-    int blurTaps = 9;           //!< taps per direction, odd, [1, 31]
+    int blurTaps = 5;           //!< taps per direction, odd, [1, 31]; at stride 2, 5 already average a pixel's four ranks of the 4x4 pattern
     int blurStride = 2;         //!< pixels between taps: 1 = ordinary blur; footprint (taps-1)*stride+1
     bool blurJitter = false;    //!< offset the tap comb by a function of the pixel position (breaks the interleave)
     bool blurImportance = false;//!< taps denser near the centre (weights readjusted to their spacing)
-    float blurDepthSigma = 0.02f; //!< relative depth difference (to the local plane) at which a tap's weight halves
+    float blurDepthSigma = 0.04f; //!< relative depth difference (to the local plane) at which a tap's weight halves
     float blurNormalPower = 8.0f; //!< normal weight = max(0, dot)^power (rounded to 1, 2, 4, 8 or 16)
     AoUpsample upsample = AoUpsample::kJoint;
     bool temporal = false;      //!< accumulate over frames: rotate the kernel per frame, reproject the history
@@ -71,9 +71,9 @@ struct AoSettings {
 
 //! Presets from the evaluation corpus's tuning half (docs/ao-quality.md; they set
 //! resolution, samples and blur taps; everything else keeps its default):
-//!   kQuality:  half resolution, 16 taps (two slices), 9 blur taps (~1.5x the post-fx)
-//!   kBalanced: half resolution,  8 taps (one slice), 9 blur taps (the defaults)
-//!   kLow:      half resolution,  4 taps, 7 blur taps
+//!   kQuality:  half resolution, 16 taps (two slices), 5 blur taps (~1.5x the post-fx)
+//!   kBalanced: half resolution,  8 taps (one slice), 5 blur taps (the defaults)
+//!   kLow:      half resolution,  4 taps, 5 blur taps
 enum class AoPreset : uint8_t { kQuality, kBalanced, kLow };
 AoSettings aoPreset(AoPreset preset);
 
