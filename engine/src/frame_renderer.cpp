@@ -135,6 +135,11 @@ struct FrameRenderer::Impl {
                        FrameTimings* timings, const RgbaTarget* target);
     Status buildDraws(const Instance* draws, uint32_t numDraws, uint32_t* rejected);
     DrawCall drawOf(const Instance& inst, const Mesh& mesh, const Material& material) const;
+    //! Lights the frame's G-buffer with `ao` (null: none) into `image`: composite, surface shading,
+    //! the edge resolve and the blended layers.
+    Status composeImage(const GBufferView& gbuffer, const RasterFrame& frame, const Camera& camera, const float* ao, int aoStride,
+                        uint32_t* image, int imageStride, Scheduler& scheduler, FrameTimings& t);
+    Status composeWithAo(const PlaneView& ao, Scheduler& scheduler);
     //! Rasterizes, shades and blends the frame's alpha-blended draws over `image`, farthest first.
     Status blendLayers(const RasterFrame& opaque, const CompositeSettings& lighting, uint32_t* image, int imageStride,
                        Scheduler& scheduler);
@@ -175,10 +180,16 @@ struct FrameRenderer::Impl {
     std::vector<glm::vec3> mMeshCentres;  // per scene mesh, its box's centre (blended draws' sort key), built by updateMesh
     GBuffer mLayerGBuffer;
     std::vector<uint32_t> mLayerImage;
+    // The last frame's view of mGBuffer, matrices and camera: what composeWithAo lights again.
+    GBufferView mLastView;
+    RasterFrame mLastFrame;
+    Camera mLastCamera;
+    bool mHaveFrame = false;
 };
 
 Status FrameRenderer::Impl::setScene(const Scene& scene) {
     mScene = &scene;
+    mHaveFrame = false;
     const float sceneRadius = scene.bounds().radius;  // one pass over the vertices, at upload
     mSceneRadius = sceneRadius;
     mDraws.reserve(scene.instances.size());
@@ -389,6 +400,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
     const int w = mSettings.width, h = mSettings.height;
     if (target && (!target->pixels || target->stride < w))
         return Status::error(StatusCode::kInvalidArgument, "RgbaTarget: null pixels or stride < width");
+    mHaveFrame = false;  // until this frame completes: its draws replace the last one's
     uint32_t rejected = 0;
     if (Status b = buildDraws(draws, numDraws, &rejected); !b.ok()) return b;
     if (const char* problem = cameraProblem(camera)) return Status::error(StatusCode::kInvalidArgument, problem);
@@ -425,8 +437,34 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
 
     // A pass of its own: the passes are bound by their arithmetic, not by
     // reading the planes, so fusing it into the upsample gains nothing.
-    const auto compositeStart = std::chrono::steady_clock::now();
     const PlaneView aoPlane = mAo.ao();
+    uint32_t* const image = target ? target->pixels : mImage.data();
+    const int imageStride = target ? target->stride : w;
+    if (Status c = composeImage(gbuffer, frame, camera, ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, image, imageStride,
+                                scheduler, t);
+        !c.ok())
+        return c;
+    mLastView = gbuffer;
+    mLastFrame = frame;
+    mLastCamera = camera;
+    mHaveFrame = true;
+    t.frameMs = detail::msSince(frameStart);
+    t.rejectedDraws = rejected + t.raster.rejectedDraws;
+    // Said when the count changes, not every frame: a game's per-frame log stays quiet.
+    if (t.rejectedDraws != mLastRejectedDraws && t.rejectedDraws > 0 && mSettings.log.fn) {
+        const std::string m = std::to_string(t.rejectedDraws) + " of " + std::to_string(numDraws) +
+                              " draws rejected (missing mesh, non-finite transform or null buffers)";
+        mSettings.log(LogLevel::kWarning, m.c_str());
+    }
+    mLastRejectedDraws = t.rejectedDraws;
+    if (timingsOut) *timingsOut = t;
+    return Status::success();
+}
+
+Status FrameRenderer::Impl::composeImage(const GBufferView& gbuffer, const RasterFrame& frame, const Camera& camera, const float* ao,
+                                         int aoStride, uint32_t* image, int imageStride, Scheduler& scheduler, FrameTimings& t) {
+    const int w = mSettings.width, h = mSettings.height;
+    const auto compositeStart = std::chrono::steady_clock::now();
     CompositeSettings lighting = mSettings.composite;
     lighting.projX = frame.projection[0][0];
     lighting.projY = frame.projection[1][1];
@@ -443,10 +481,7 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
         lighting.lights = mViewLights.data();
         lighting.numLights = uint32_t(mViewLights.size());
     }
-    uint32_t* const image = target ? target->pixels : mImage.data();
-    const int imageStride = target ? target->stride : w;
-    composite(gbuffer, ao.enabled ? aoPlane.data : nullptr, aoPlane.stride, lighting, image, imageStride, scheduler,
-              mSettings.simd);
+    composite(gbuffer, ao, aoStride, lighting, image, imageStride, scheduler, mSettings.simd);
     if (!mSettings.composite.aoOnly) applySurfaceShading(gbuffer, mSurfaces.data(), uint32_t(mSurfaces.size()), image, imageStride, scheduler);
     t.compositeMs = detail::msSince(compositeStart);
     if (gbuffer.coverage) {
@@ -459,17 +494,18 @@ Status FrameRenderer::Impl::renderDraws(const Camera& camera, const Instance* dr
         if (Status b = blendLayers(frame, lighting, image, imageStride, scheduler); !b.ok()) return b;
         t.blendMs = detail::msSince(blendStart);
     }
-    t.frameMs = detail::msSince(frameStart);
-    t.rejectedDraws = rejected + t.raster.rejectedDraws;
-    // Said when the count changes, not every frame: a game's per-frame log stays quiet.
-    if (t.rejectedDraws != mLastRejectedDraws && t.rejectedDraws > 0 && mSettings.log.fn) {
-        const std::string m = std::to_string(t.rejectedDraws) + " of " + std::to_string(numDraws) +
-                              " draws rejected (missing mesh, non-finite transform or null buffers)";
-        mSettings.log(LogLevel::kWarning, m.c_str());
-    }
-    mLastRejectedDraws = t.rejectedDraws;
-    if (timingsOut) *timingsOut = t;
     return Status::success();
+}
+
+Status FrameRenderer::Impl::composeWithAo(const PlaneView& ao, Scheduler& scheduler) {
+    const int w = mSettings.width, h = mSettings.height;
+    if (!mHaveFrame || mGBuffer.width() != w || mGBuffer.height() != h)
+        return Status::error(StatusCode::kInvalidArgument, "composeWithAo: no frame of this size rendered before");
+    if (!ao.data || ao.width != w || ao.height != h || ao.stride < w)
+        return Status::error(StatusCode::kInvalidArgument, "composeWithAo: ao must be a width x height plane");
+    detail::resizeWithHugePages(mImage, size_t(w) * h);
+    FrameTimings t;
+    return composeImage(mLastView, mLastFrame, mLastCamera, ao.data, ao.stride, mImage.data(), w, scheduler, t);
 }
 
 Status FrameRenderer::Impl::blendLayers(const RasterFrame& opaque, const CompositeSettings& lighting, uint32_t* image, int imageStride,
@@ -532,6 +568,9 @@ Status FrameRenderer::renderDraws(const Camera& camera, const Instance* draws, u
 }
 const GBuffer& FrameRenderer::gbuffer() const { return mImpl->mGBuffer; }
 const std::vector<uint32_t>& FrameRenderer::image() const { return mImpl->mImage; }
+Status FrameRenderer::composeWithAo(const PlaneView& ao, Scheduler& scheduler) {
+    return detail::guardStatus("composeWithAo", mImpl->mSettings.log, [&] { return mImpl->composeWithAo(ao, scheduler); });
+}
 const AoPipeline& FrameRenderer::ao() const { return mImpl->mAo; }
 float FrameRenderer::aoRadius() const { return mImpl->aoRadius(); }
 const FrameSettings& FrameRenderer::settings() const { return mImpl->mSettings; }

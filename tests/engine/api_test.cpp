@@ -50,6 +50,30 @@ TEST(Api, DrawListMatchesTheSceneWithTheSameInstances) {
     EXPECT_NE(imageHash(b.image(), 96, 64), before) << "moving the ball changes the image";
 }
 
+// Lighting a frame again with an AO plane of its own (the CLI's --ao reference):
+// with AO 1 everywhere it must be the frame rendered without AO, lights, materials,
+// anti-aliasing and blended layers included (the materials scene has all of them).
+TEST(Api, ComposeWithAoLightsTheFrameAsItsOwnAoWould) {
+    const Scene scene = *makeBuiltinScene("materials", 0.25f);
+    const Camera cam = *scene.defaultCamera;
+    const int w = 120, h = 68;
+    SerialScheduler serial;
+    FrameSettings noAo = sized(w, h);
+    noAo.ao.enabled = false;
+    FrameRenderer plain(noAo), relit(sized(w, h));
+    ASSERT_TRUE(plain.setScene(scene).ok());
+    ASSERT_TRUE(plain.render(cam, serial).ok());
+    ASSERT_TRUE(relit.setScene(scene).ok());
+    const std::vector<float> open(size_t(w) * h, 1.0f);
+    EXPECT_EQ(relit.composeWithAo(PlaneView{open.data(), w, h, w}, serial).code, StatusCode::kInvalidArgument) << "no frame yet";
+    ASSERT_TRUE(relit.render(cam, serial).ok());
+    const std::string withSsao = imageHash(relit.image(), w, h);
+    EXPECT_EQ(relit.composeWithAo(PlaneView{open.data(), w - 1, h, w}, serial).code, StatusCode::kInvalidArgument) << "wrong size";
+    ASSERT_TRUE(relit.composeWithAo(PlaneView{open.data(), w, h, w}, serial).ok());
+    EXPECT_EQ(imageHash(relit.image(), w, h), imageHash(plain.image(), w, h));
+    EXPECT_NE(imageHash(relit.image(), w, h), withSsao) << "the SSAO darkens the frame somewhere";
+}
+
 TEST(Api, ResizeAndCallerOwnedImage) {
     const Scene scene = *makeBuiltinScene("sphere-plane", 1.0f);
     const FrameSettings s = sized(64, 48);

@@ -111,7 +111,7 @@ struct ReferenceFrame {
     std::vector<uint32_t> image;
 };
 
-int traceReference(const CommonOptions& opt, const LoadedScene& loaded, const FrameRenderer& renderer, const Camera& camera,
+int traceReference(const CommonOptions& opt, const LoadedScene& loaded, FrameRenderer& renderer, const Camera& camera,
                    Scheduler& scheduler, ReferenceFrame* out) {
     if (!referenceAoAvailable()) return fail(kExitUsage, "--ao reference needs Embree 3 (libembree-dev); this build has none");
     ProgressTicker progress("tracing reference AO");
@@ -123,9 +123,9 @@ int traceReference(const CommonOptions& opt, const LoadedScene& loaded, const Fr
     rs.rays = opt.referenceRays;
     out->ao.resize(size_t(opt.width) * size_t(opt.height));
     (void)tracer.renderImage(renderer.gbuffer().view(), camera, rs, out->ao.data(), scheduler);
-    out->image.resize(out->ao.size());
-    composite(renderer.gbuffer().view(), out->ao.data(), opt.width, renderer.settings().composite, out->image.data(), opt.width,
-              scheduler, opt.simd);
+    if (Status s = renderer.composeWithAo(PlaneView{out->ao.data(), opt.width, opt.height, opt.width}, scheduler); !s.ok())
+        return fail(kExitUsage, s.message);
+    out->image = renderer.image();
     std::printf("reference AO: %d rays per pixel, radius %g, %.1f ms\n", rs.rays, rs.radius,
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     return kExitOk;

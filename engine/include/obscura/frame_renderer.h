@@ -113,6 +113,11 @@ public:
     Status renderDraws(const Camera& camera, const Instance* draws, uint32_t numDraws, Scheduler& scheduler,
                        FrameTimings* timings = nullptr, const RgbaTarget* target = nullptr);
 
+    //! Lights the last frame again with `ao` (width x height, 1 = open; e.g. ray-traced
+    //! AO) in place of its SSAO, into image(): the same lights, materials, anti-aliasing
+    //! and blended layers. kInvalidArgument when no frame of this size came before.
+    Status composeWithAo(const PlaneView& ao, Scheduler& scheduler);
+
     //! The last frame's G-buffer.
     const GBuffer& gbuffer() const;
     //! The last frame's image: RGBA8 sRGB, width x height, R in the low byte.
