@@ -337,7 +337,7 @@ const char* commonOptionsHelp() {
            "  --blur-mode bilateral|discard|off   (default bilateral)\n"
            "  --blur-taps K --blur-stride S       taps per direction (odd, default 5), pixels between taps (1-4, default 2)\n"
            "  --blur-depth-sigma D --blur-normal-power P   depth difference (relative, to the local plane) that\n"
-           "                        halves a blur tap's weight (default 0.02); normal weight max(0, dot)^P (1-16, default 8)\n"
+           "                        halves a blur tap's weight (default 0.04); normal weight max(0, dot)^P (1-16, default 8)\n"
            "  --blur-jitter --blur-importance     jittered / importance-sampled taps\n"
            "  --upsample joint|bilinear|nearest   (default joint)\n"
            "  --ao-temporal         accumulate AO over frames (kernel rotated per frame, history reprojected)\n"
