@@ -49,9 +49,11 @@ while IFS='|' read -r h view scene radius camera reason; do
     { echo "ao-eval.sh: SSAO render of $view failed:" >&2; cat "$run/$view.log" >&2; exit 1; }
   m=$("$obscura" diff --ao "$run/$view.ao.exr" "$refdir/$view.ao.exr" --mask "$refdir/$view.depth.exr" | grep '^AODIFF')
   # A cached reference must cover the pixels this build covers: one made before a change
-  # to the camera or the loader (clip planes, say) would measure another image.
+  # to the camera or the loader (clip planes, say) would measure another image. Within 1%:
+  # levels of detail (--lod, --preset low) move silhouettes by a few pixels.
   covered=$("$obscura" diff --ao "$run/$view.ao.exr" "$refdir/$view.ao.exr" --mask "$run/$view.depth.exr" | sed -n 's/^AODIFF pixels=\([0-9]*\).*/\1/p')
-  if [ "$covered" != "$(echo "$m" | sed -n 's/^AODIFF pixels=\([0-9]*\).*/\1/p')" ]; then
+  refCovered=$(echo "$m" | sed -n 's/^AODIFF pixels=\([0-9]*\).*/\1/p')
+  if [ $(( (covered - refCovered) * 100 )) -gt "$refCovered" ] || [ $(( (refCovered - covered) * 100 )) -gt "$refCovered" ]; then
     echo "ao-eval.sh: the cached reference of $view covers other pixels than this build's render ($covered here);" \
       "delete $refdir/$view.* to render it again" >&2
     exit 1
