@@ -63,6 +63,9 @@ HWY_INLINE hn::Vec<DF> upsampleWeighted(const AoFrame& f, const Fetch& fetch, hn
             dotn = hn::Mul(dotn, dotn);
             dotn = hn::Mul(dotn, dotn);
             dotn = hn::Mul(dotn, dotn);
+            // A floor under the normal term: AO runs on across a concave crease, and a
+            // sample on the other face keeps a fifth of its weight there.
+            dotn = hn::Add(hn::Set(df, 0.2f), hn::Mul(hn::Set(df, 0.8f), dotn));
             w = hn::Mul(hn::Mul(w, wd), dotn);
         }
         sum = hn::Add(sum, hn::Mul(w, hn::Sub(as[k], bestAo)));
@@ -75,7 +78,7 @@ HWY_INLINE hn::Vec<DF> upsampleWeighted(const AoFrame& f, const Fetch& fetch, hn
 
 // Joint bilateral upsampling (Kopf et al. 2007): the four nearest AO samples,
 // bilinear weights x depth similarity to the full-resolution pixel x normal
-// similarity (dot^8); when every weight vanishes, the sample nearest in depth
+// similarity (0.2 + 0.8 dot^8); when every weight vanishes, the sample nearest in depth
 // (the usual cause of upsampling halos is averaging across a silhouette).
 void Upsample(const AoFrame& f, int y0, int y1) {
     const DF df;

@@ -41,8 +41,8 @@ AoErrorMetrics measure(const char* name, float detail, const Camera* view = null
 TEST(AoReferenceRegression, DefaultSettingsStayCloseToTheReference) {
     if (!referenceAoAvailable()) GTEST_SKIP() << "built without Embree";
     const AoErrorMetrics room = measure("default", 0.25f);
-    EXPECT_LT(room.fitRmse, 0.078);  // measured 0.0754
-    EXPECT_GT(room.ssim, 0.77);      // 0.794
+    EXPECT_LT(room.fitRmse, 0.076);  // measured 0.0738
+    EXPECT_GT(room.ssim, 0.78);      // 0.797
     EXPECT_LT(std::fabs(room.bias), 0.03);
     const AoErrorMetrics ball = measure("sphere-plane", 1.0f);
     EXPECT_LT(ball.fitRmse, 0.033);  // 0.0314
@@ -59,14 +59,14 @@ TEST(AoReferenceRegression, HeldOutCorpusViewsStayCloseToTheReference) {
     const Camera tableTop{.eye = {0.3f, 1.25f, 0.45f}, .target = {0.05f, 0.75f, 0.0f}, .fovYDegrees = 45.0f, .nearPlane = 0.02f, .farPlane = 20.0f};
     const Camera hallLow{.eye = {-13.0f, 0.5f, -1.5f}, .target = {10.0f, 1.0f, -3.2f}, .fovYDegrees = 60.0f, .nearPlane = 0.1f, .farPlane = 80.0f};
     const AoErrorMetrics a = measure("bracket", 1.0f, &bracket, 0.01f);
-    EXPECT_LT(a.fitRmse, 0.072);  // measured 0.0696
-    EXPECT_GT(a.pearson, 0.76);   // 0.777
+    EXPECT_LT(a.fitRmse, 0.068);  // measured 0.0657
+    EXPECT_GT(a.pearson, 0.79);   // 0.804
     const AoErrorMetrics b = measure("tabletop", 1.0f, &tableTop, 0.03f);
-    EXPECT_LT(b.fitRmse, 0.057);  // 0.0545
-    EXPECT_GT(b.pearson, 0.73);   // 0.746
+    EXPECT_LT(b.fitRmse, 0.055);  // 0.0531
+    EXPECT_GT(b.pearson, 0.745);  // 0.761
     const AoErrorMetrics c = measure("colonnade", 0.25f, &hallLow, 0.4f);
-    EXPECT_LT(c.fitRmse, 0.076);  // 0.0735
-    EXPECT_GT(c.pearson, 0.75);   // 0.766
+    EXPECT_LT(c.fitRmse, 0.076);  // 0.0732
+    EXPECT_GT(c.pearson, 0.75);   // 0.768
 }
 
 }  // namespace

@@ -49,10 +49,10 @@ uint64_t frameHash(const Case& c, SimdTarget simd) {
 TEST(Architecture, SameFramesOnEveryArchitecture) {
     const Case cases[] = {
         // Widths whose last vector is partial for 4, 8 and 16 lanes alike, but one.
-        {"default", 0.25f, 150, 90, true, 0.0f, 0x811e0e7d12b5e2e6ull, 0},
-        {"default", 0.25f, 160, 90, false, 1.0f, 0xc888b669707efc8bull, 0x9586e46e555a0a8cull},
-        {"materials", 0.25f, 118, 68, true, 0.0f, 0x2106d0436ffef74dull, 0},
-        {"sphere-plane", 1.0f, 94, 64, true, 1.0f, 0xd81719b3c0f9761cull, 0x6e7a96f890ba6c18ull},
+        {"default", 0.25f, 150, 90, true, 0.0f, 0x0eecc78780de18baull, 0},
+        {"default", 0.25f, 160, 90, false, 1.0f, 0x5e1e2d52a5c1fb37ull, 0xd8e17f4c72b95a4cull},
+        {"materials", 0.25f, 118, 68, true, 0.0f, 0xe3749b62c4da6c24ull, 0},
+        {"sphere-plane", 1.0f, 94, 64, true, 1.0f, 0xe4436514aece74e0ull, 0x72351b1389d4320dull},
     };
     for (const Case& c : cases) {
         const std::string name = std::string(c.scene) + (c.antialias ? " aa" : "") + (c.lodPixels > 0.0f ? " lod" : "");

@@ -552,7 +552,7 @@ TEST(Ao, SamePixelsOnEveryArchitecture) {
             }
         if (expected == 0) expected = h;
         EXPECT_EQ(h, expected) << simdTargetName(t) << " differs from scalar";
-        EXPECT_EQ(h, 0xe68fb8cd4f76793full) << simdTargetName(t) << ": not the x86-64 bits (hash 0x" << std::hex << h << ")";
+        EXPECT_EQ(h, 0x147b309aae676cfbull) << simdTargetName(t) << ": not the x86-64 bits (hash 0x" << std::hex << h << ")";
     }
 }
 
