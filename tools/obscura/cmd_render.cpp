@@ -105,10 +105,9 @@ int renderFrames(const CommonOptions& opt, FrameRenderer& renderer, Scheduler& s
     return kExitOk;
 }
 
-// --ao reference: ray-traced AO for every pixel, and the image lit with it.
+// --ao reference: ray-traced AO for every pixel; the renderer's image is lit with it.
 struct ReferenceFrame {
     std::vector<float> ao;
-    std::vector<uint32_t> image;
 };
 
 int traceReference(const CommonOptions& opt, const LoadedScene& loaded, FrameRenderer& renderer, const Camera& camera,
@@ -125,7 +124,6 @@ int traceReference(const CommonOptions& opt, const LoadedScene& loaded, FrameRen
     (void)tracer.renderImage(renderer.gbuffer().view(), camera, rs, out->ao.data(), scheduler);
     if (Status s = renderer.composeWithAo(PlaneView{out->ao.data(), opt.width, opt.height, opt.width}, scheduler); !s.ok())
         return fail(kExitUsage, s.message);
-    out->image = renderer.image();
     std::printf("reference AO: %d rays per pixel, radius %g, %.1f ms\n", rs.rays, rs.radius,
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     return kExitOk;
@@ -135,7 +133,7 @@ int traceReference(const CommonOptions& opt, const LoadedScene& loaded, FrameRen
 int writeOutputs(const CommonOptions& opt, const LoadedScene& loaded, const FrameRenderer& renderer, const ReferenceFrame& reference,
                  std::vector<std::string>* hashes) {
     const IdSource ids{&loaded.scene, &loaded.instances};
-    const uint32_t* finalImage = opt.aoReference ? reference.image.data() : renderer.image().data();
+    const uint32_t* finalImage = renderer.image().data();
     const bool write = !opt.hashOnly;
     if (write)
         if (Status s = writeRgba8(opt.output, opt.width, opt.height, finalImage, opt.width, true); !s.ok()) return fail(kExitOutput, s.message);
